@@ -1,0 +1,32 @@
+# uavmaneuver: reproduce "Online Maneuver Design for UAV-Enabled NOMA Systems via Reinforcement
+# Learning" end to end. `snakemake -j2` builds every figure and the claims table; see README.md.
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+# The paper's setup, unless a whole other config is given (`--configfile config/test.yaml`):
+# Snakemake would otherwise merge the two, key by key.
+if not config:
+
+    configfile: "config/config.yaml"
+
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/scenario.smk"
+include: "workflow/rules/pretrain.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/aggregate.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/claims.smk"
+include: "workflow/rules/notebooks.smk"
+include: "workflow/rules/paper.smk"
+
+
+rule all:
+    input:
+        ALL_FIGURES,
+        CLAIMS_OUTPUTS,
+        NOTEBOOK_OUTPUTS,
+    default_target: True

@@ -1,0 +1,4 @@
+# %% [markdown]
+# placeholder
+# %%
+print(1)

@@ -1,0 +1,122 @@
+"""Tidy tables (one row per observation, units in column names) computed from run artifacts.
+
+Every figure and claim reads these tables; nothing here simulates.
+"""
+
+import numpy as np
+import pandas as pd
+
+from .stats import mean_ci, moving_average
+
+
+def _ci_columns(values, prefix="throughput_bps_hz"):
+    mean, low, high, n = mean_ci(values, axis=0)
+    return {f"{prefix}_mean": mean, f"{prefix}_ci_low": low, f"{prefix}_ci_high": high, "n_seeds": n}
+
+
+def convergence_table(runs, window, stride):
+    """Moving-average throughput per slot: mean and 95% CI over seeds, every `stride` slots.
+
+    Parameters
+    ----------
+    runs : dict policy -> run dict with ``rate`` (S, N)
+    """
+    frames = []
+    for policy, run in runs.items():
+        ma = moving_average(run["rate"], window, axis=1)  # (S, N)
+        slots = np.arange(0, ma.shape[1], stride)
+        if slots[-1] != ma.shape[1] - 1:
+            slots = np.append(slots, ma.shape[1] - 1)
+        frames.append(pd.DataFrame({"policy": policy, "slot": slots, **_ci_columns(ma[:, slots])}))
+    return pd.concat(frames, ignore_index=True)
+
+
+def duration_table(runs, durations):
+    """Average throughput over the first N slots of each run, per policy and N.
+
+    A duration is a prefix of one long run; because epsilon decays per slot, not relative to the
+    horizon, the prefix is exactly what a run of length N would have produced.
+    """
+    rows = []
+    for policy, run in runs.items():
+        csum = np.cumsum(run["rate"].astype(float), axis=1)
+        for n in durations:
+            if n > csum.shape[1]:
+                raise ValueError(f"figures.durations: {n} exceeds the horizon {csum.shape[1]}")
+            rows.append({"policy": policy, "duration_slots": int(n), **_scalar_ci(csum[:, n - 1] / n)})
+    return pd.DataFrame(rows)
+
+
+def _scalar_ci(values, prefix="throughput_bps_hz"):
+    mean, low, high, n = mean_ci(values)
+    return {f"{prefix}_mean": float(mean), f"{prefix}_ci_low": float(low), f"{prefix}_ci_high": float(high), "n_seeds": int(n)}
+
+
+def learning_table(runs_by_set, params_by_set):
+    """Average throughput over the horizon for each learning-parameter set."""
+    rows = []
+    for name, run in runs_by_set.items():
+        p = params_by_set[name]
+        rows.append({"learning_set": name, "alpha": p.alpha, "gamma": p.gamma, "epsilon": p.epsilon,
+                     **_scalar_ci(run["rate"].mean(axis=1))})
+    return pd.DataFrame(rows)
+
+
+def regret_table(runs, references=("oracle", "static_best")):
+    """Per-seed average-throughput gap to each reference (paired: same channel draws)."""
+    rows = []
+    for ref in references:
+        if ref not in runs:
+            continue
+        ref_avg = runs[ref]["rate"].mean(axis=1)
+        for policy, run in runs.items():
+            if policy == ref:
+                continue
+            gap = ref_avg - run["rate"].mean(axis=1)
+            rows.append({"policy": policy, "reference": ref, **_scalar_ci(gap, "regret_bps_hz"),
+                         "regret_pct_mean": float(100 * gap.mean() / ref_avg.mean())})
+    return pd.DataFrame(rows)
+
+
+def locations_table(scenario, runs, slots, seed_row):
+    """UAV and user positions at chosen slots for one representative seed (row index)."""
+    centres = scenario.grid.centres
+    rows = []
+    for policy, run in runs.items():
+        for n in slots:
+            if n >= scenario.n_slots:
+                raise ValueError(f"figures.location_slots: slot {n} is beyond the horizon {scenario.n_slots}")
+            c = int(run["cell"][seed_row, n])
+            rows.append({"policy": policy, "slot": int(n), "who": "uav", "index": 0,
+                         "x_m": centres[c, 0], "y_m": centres[c, 1], "los_users": int(run["los_users"][seed_row, n])})
+    for n in slots:
+        for k in range(scenario.n_users):
+            x, y = scenario.users_xy[n, k]
+            rows.append({"policy": "", "slot": int(n), "who": "user", "index": k, "x_m": x, "y_m": y,
+                         "los_users": -1})
+    return pd.DataFrame(rows)
+
+
+def occupancy_table(scenario, run, first_slot):
+    """Share of (seed, slot) pairs the UAV spends over each cell from `first_slot` on."""
+    cells = run["cell"][:, first_slot:].ravel()
+    counts = np.bincount(cells, minlength=scenario.grid.n_cells)
+    centres = scenario.grid.centres
+    return pd.DataFrame({"cell": np.arange(scenario.grid.n_cells), "x_m": centres[:, 0], "y_m": centres[:, 1],
+                         "share": counts / max(cells.size, 1)})
+
+
+def study_table(study, parameter, values_runs):
+    """Average throughput per (parameter value, policy) for a sensitivity study.
+
+    values_runs : list of (value, policy, run dict); a run may pool several layouts (see pool_runs)
+    """
+    rows = [{"study": study, "parameter": parameter, "value": value, "policy": policy,
+             **_scalar_ci(run["rate"].mean(axis=1))} for value, policy, run in values_runs]
+    return pd.DataFrame(rows)
+
+
+def pool_runs(runs):
+    """Stack several runs of one policy (e.g. different layouts) along the seed axis."""
+    return {"rate": np.concatenate([r["rate"] for r in runs]), "cell": np.concatenate([r["cell"] for r in runs]),
+            "los_users": np.concatenate([r["los_users"] for r in runs])}

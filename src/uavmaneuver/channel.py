@@ -1,0 +1,139 @@
+"""The segmented air-to-ground channel and the expert (average-gain) models of the paper.
+
+Channel power gain of user k at slot n (paper eq. 1 and Section IV):
+``h = |g|^2 * xi * beta * d^-alpha`` with (beta, alpha, shadowing, Rician K) taken from the LoS or
+the NLoS set depending on whether the user-UAV segment clears every building.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .units import db_to_linear, dbm_to_watt
+
+
+def fading_from_normals(z_real, z_imag, k_factor):
+    """Unit-mean Rician power gain built from two standard normals per draw.
+
+    g = sqrt(K / (K + 1)) + sqrt(1 / (K + 1)) * w with w ~ CN(0, 1); returns |g|^2.
+    Building the gain from given normals lets LoS and NLoS share the same random numbers.
+    """
+    k = np.asarray(k_factor, float)
+    scatter = np.sqrt(1.0 / (2.0 * (k + 1.0)))
+    return (np.sqrt(k / (k + 1.0)) + scatter * z_real) ** 2 + (scatter * z_imag) ** 2
+
+
+def rician_power(rng, k_factor, size):
+    """Unit-mean small-scale power gains |g|^2 for a linear Rician K-factor (0 gives Rayleigh)."""
+    if np.any(np.asarray(k_factor) < 0):
+        raise ValueError(f"k_factor must be >= 0 (linear), got {k_factor}")
+    z = rng.standard_normal((2,) + tuple(np.atleast_1d(size)))
+    return fading_from_normals(z[0], z[1], k_factor).reshape(size)
+
+
+def los_probability(elevation_deg, C, D):
+    """Probabilistic-LoS model: ``1 / (1 + C exp(-D (theta - C)))``, theta in degrees."""
+    return 1.0 / (1.0 + C * np.exp(-D * (np.asarray(elevation_deg, float) - C)))
+
+
+def elevation_deg(horizontal_m, height_m):
+    """Elevation angle of the UAV seen from a ground user, in degrees."""
+    return np.degrees(np.arctan2(height_m, np.asarray(horizontal_m, float)))
+
+
+@dataclass(frozen=True)
+class LinkState:
+    """Large- and small-scale parameters of one propagation state (LoS or NLoS)."""
+
+    beta_db: float
+    alpha: float
+    shadowing_std_db: float
+    rician_k_db: float | None  # None: Rayleigh
+
+    @property
+    def k_linear(self):
+        return 0.0 if self.rician_k_db is None else float(db_to_linear(self.rician_k_db))
+
+    def mean_gain(self, distance_m):
+        """Path loss ``beta d^-alpha`` (linear); shadowing and fading have unit mean in |g|^2."""
+        return db_to_linear(self.beta_db) * np.power(distance_m, -self.alpha)
+
+    def random_factor(self, z_shadow, z_real, z_imag):
+        """Shadowing times fading from standard normals: ``xi * |g|^2``."""
+        xi = db_to_linear(self.shadowing_std_db * z_shadow)
+        return xi * fading_from_normals(z_real, z_imag, self.k_linear)
+
+
+@dataclass(frozen=True)
+class SegmentedChannel:
+    """The true channel: LoS parameters when the segment is clear, NLoS ones otherwise."""
+
+    tx_power_dbm: float
+    noise_dbm: float
+    los: LinkState
+    nlos: LinkState
+
+    @property
+    def snr_scale(self):
+        """P / sigma^2 (linear)."""
+        return float(dbm_to_watt(self.tx_power_dbm) / dbm_to_watt(self.noise_dbm))
+
+    def mean_snr(self, los, distance_m):
+        """Received SNR without shadowing and fading, given LoS flags and 3D distances."""
+        return self.snr_scale * np.where(los, self.los.mean_gain(distance_m), self.nlos.mean_gain(distance_m))
+
+    @classmethod
+    def from_config(cls, cfg):
+        """Build from the ``channel`` config section (see config/README.md)."""
+        spread = cfg.get("shadowing_spread", "variance_db2")
+        if spread not in ("variance_db2", "std_db"):
+            raise ValueError(f"channel.shadowing_spread must be 'variance_db2' or 'std_db', got {spread!r}")
+
+        def state(name):
+            s = cfg[name]
+            width = s["shadowing_db"]
+            if width < 0:
+                raise ValueError(f"channel.{name}.shadowing_db must be >= 0, got {width}")
+            std = float(np.sqrt(width)) if spread == "variance_db2" else float(width)
+            return LinkState(float(s["beta_db"]), float(s["alpha"]), std, s.get("rician_k_db"))
+
+        return cls(float(cfg["tx_power_dbm"]), float(cfg["noise_dbm"]), state("los"), state("nlos"))
+
+
+@dataclass(frozen=True)
+class ExpertModel:
+    """Average channel gain the UAV assumes before it has measured anything (paper eq. 2).
+
+    ``h = (p_LoS + eta (1 - p_LoS)) beta d^-alpha``; the pure-LoS expert is p_LoS = 1.
+    """
+
+    kind: str  # "probabilistic_los" or "los"
+    beta_db: float
+    alpha: float
+    C: float = 0.0
+    D: float = 0.0
+    eta: float = 1.0
+
+    def __post_init__(self):
+        if self.kind not in ("probabilistic_los", "los"):
+            raise ValueError(f"expert kind must be 'probabilistic_los' or 'los', got {self.kind!r}")
+
+    def mean_gain(self, horizontal_m, height_m):
+        """Average power gain (linear) at horizontal distance `horizontal_m` for altitude `height_m`."""
+        horizontal_m = np.asarray(horizontal_m, float)
+        d = np.hypot(horizontal_m, height_m)
+        path = db_to_linear(self.beta_db) * np.power(d, -self.alpha)
+        if self.kind == "los":
+            return path
+        p = los_probability(elevation_deg(horizontal_m, height_m), self.C, self.D)
+        return (p + self.eta * (1.0 - p)) * path
+
+    @classmethod
+    def from_config(cls, cfg):
+        """Build from one entry of the ``experts`` config section."""
+        kind = cfg.get("kind")
+        if kind == "los":
+            return cls("los", float(cfg["beta_db"]), float(cfg["alpha"]))
+        if kind == "probabilistic_los":
+            return cls(kind, float(cfg["beta_db"]), float(cfg["alpha"]), float(cfg["C"]), float(cfg["D"]), float(cfg["eta"]))
+        raise ValueError(f"experts.*.kind must be 'probabilistic_los' or 'los', got {kind!r}")

@@ -1,0 +1,63 @@
+"""Clairvoyant references: expected rate of every (slot, cell) and finite-horizon DP over it.
+
+The oracle knows every future user position and the channel statistics (not the realisations),
+so the best it can do is maximise the expected sum of rates; no causal policy can do better in
+expectation from the same start cell, which makes it an upper bound for regret.
+"""
+
+import numpy as np
+
+from .noma import sum_rate
+
+
+def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=128):
+    """Monte-Carlo estimate of E[sum rate] per (slot, cell) and its standard error.
+
+    The same `n_samples` shadowing/fading draws are used for every (slot, cell), which keeps the
+    estimate smooth in space and time (common random numbers).
+
+    Returns
+    -------
+    mean, stderr : ndarray, shape (N, C), bps/Hz
+    """
+    k = scenario.n_users
+    z = rng.standard_normal((3, n_samples, k))
+    f_los = channel.los.random_factor(z[0], z[1], z[2])  # (M, K)
+    f_nlos = channel.nlos.random_factor(z[0], z[1], z[2])
+    mean = np.empty((scenario.n_slots, scenario.grid.n_cells))
+    stderr = np.empty_like(mean)
+    for lo in range(0, scenario.n_slots, chunk_slots):
+        slots = np.arange(lo, min(lo + chunk_slots, scenario.n_slots))
+        los = scenario.los[slots]  # (T, K, C)
+        snr0 = np.moveaxis(channel.mean_snr(los, scenario.distances(slots)), 1, -1)  # (T, C, K)
+        factor = np.where(np.moveaxis(los, 1, -1)[:, :, None, :], f_los, f_nlos)  # (T, C, M, K)
+        rates = sum_rate(snr0[:, :, None, :] * factor)  # (T, C, M)
+        mean[slots] = rates.mean(axis=-1)
+        stderr[slots] = rates.std(axis=-1, ddof=1) / np.sqrt(n_samples)
+    return mean, stderr
+
+
+def plan_oracle(expected, transitions):
+    """Finite-horizon DP: the action maximising the expected sum rate to the end, per (slot, cell).
+
+    ``V_n(c) = E r_n(c) + max_a V_{n+1}(next(c, a))`` with ``V_N = 0``.
+
+    Returns
+    -------
+    policy : ndarray of int8, shape (N, C)
+    value : ndarray, shape (C,)  expected total rate from slot 0 per start cell
+    """
+    nxt, _ = transitions
+    n_slots, n_cells = expected.shape
+    policy = np.empty((n_slots, n_cells), dtype=np.int8)
+    value = np.zeros(n_cells)
+    for n in range(n_slots - 1, -1, -1):
+        ahead = value[nxt]  # (C, A)
+        policy[n] = ahead.argmax(axis=1)
+        value = expected[n] + ahead.max(axis=1)
+    return policy, value
+
+
+def best_static_cell(expected):
+    """The cell with the largest expected total rate over the horizon."""
+    return int(np.argmax(expected.sum(axis=0)))

@@ -1,0 +1,156 @@
+"""Every maneuver policy behind one interface, and the loop that runs one for a batch of seeds.
+
+A policy answers, slot by slot, where the UAV goes next given where it is and the rate it just
+measured; `simulate` feeds it the true channel and records what the figures need.
+"""
+
+import numpy as np
+
+from .environment import Environment
+from .geometry import Grid
+from .learning import N_ACTIONS, OnlineQLearner, expert_rates
+from .oracle import best_static_cell, plan_oracle
+from .streams import stream
+
+LEARNERS = ("rl", "enhanced_plos", "enhanced_los")
+REFERENCES = ("heuristic", "oracle", "static_best", "random")
+POLICIES = LEARNERS + REFERENCES
+
+
+def check_policy(name):
+    if name not in POLICIES:
+        raise ValueError(f"unknown policy {name!r}; allowed: {', '.join(POLICIES)}")
+    return name
+
+
+def toward_table(grid: Grid):
+    """Action that brings the UAV closest to each target cell, shape (C, C); hover wins ties."""
+    nxt, _ = grid.transitions()
+    centres = grid.centres
+    dist = np.linalg.norm(centres[nxt][:, :, None, :] - centres[None, None, :, :], axis=-1)  # (C, A, C)
+    return dist.argmin(axis=1).astype(np.int8)  # argmin keeps the first minimum: hover is action 0
+
+
+class TargetFollower:
+    """Flies toward a per-slot target cell (the heuristic, and static_best with a fixed target)."""
+
+    def __init__(self, grid, targets):
+        self.targets = np.asarray(targets, dtype=np.intp)  # (N,)
+        self.next_cell = grid.transitions()[0]
+        self.toward = toward_table(grid)
+
+    def start(self, rngs):
+        pass
+
+    def prepare(self, slot0, n_slots):
+        self.slot0 = slot0
+
+    def act(self, t, cells, rates):
+        target = self.targets[self.slot0 + t]
+        return self.next_cell[cells, self.toward[cells, target]]
+
+
+class Heuristic(TargetFollower):
+    """Paper Section IV: each slot, maximise the probabilistic-LoS sum rate over the grid (P2.n)
+    for the current user positions, then take the action that moves toward that cell."""
+
+    def __init__(self, scenario, snr_scale, expert, chunk_slots=512):
+        targets = np.concatenate([
+            expert_rates(scenario, snr_scale, expert, np.arange(lo, min(lo + chunk_slots, scenario.n_slots))).argmax(axis=1)
+            for lo in range(0, scenario.n_slots, chunk_slots)
+        ])
+        super().__init__(scenario.grid, targets)
+
+
+class StaticBest(TargetFollower):
+    """Reference: fly to the cell with the best expected total rate in hindsight, then hover."""
+
+    def __init__(self, scenario, expected):
+        super().__init__(scenario.grid, np.full(scenario.n_slots, best_static_cell(expected)))
+
+
+class Oracle:
+    """Reference: the clairvoyant DP plan on expected rates (see :mod:`uavmaneuver.oracle`)."""
+
+    def __init__(self, scenario, expected):
+        self.transitions = scenario.grid.transitions()
+        self.plan, _ = plan_oracle(expected, self.transitions)
+
+    def start(self, rngs):
+        pass
+
+    def prepare(self, slot0, n_slots):
+        self.slot0 = slot0
+
+    def act(self, t, cells, rates):
+        return self.transitions[0][cells, self.plan[self.slot0 + t, cells]]
+
+
+class RandomWalk:
+    """Reference: a uniformly random action every slot (moves off the grid keep it in place)."""
+
+    def __init__(self, grid):
+        self.next_cell = grid.transitions()[0]
+
+    def start(self, rngs):
+        self.rngs = rngs
+
+    def prepare(self, slot0, n_slots):
+        self.actions = np.stack([g.integers(0, N_ACTIONS, n_slots) for g in self.rngs], axis=1)
+
+    def act(self, t, cells, rates):
+        return self.next_cell[cells, self.actions[t]]
+
+
+def make_policy(name, scenario, channel, *, params=None, q0=None, expert=None, expected=None):
+    """Build policy `name`; learners need `params` and `q0`, the heuristic an `expert`, the
+    clairvoyant references the `expected` rate table (N, C)."""
+    check_policy(name)
+    if name in LEARNERS:
+        if q0 is None or params is None:
+            raise ValueError(f"policy {name!r} needs params and an initial Q-table q0")
+        return OnlineQLearner(q0, params, scenario.grid.transitions())
+    if name == "heuristic":
+        if expert is None:
+            raise ValueError("policy 'heuristic' needs the expert model it assumes")
+        return Heuristic(scenario, channel.snr_scale, expert)
+    if name == "random":
+        return RandomWalk(scenario.grid)
+    if expected is None:
+        raise ValueError(f"policy {name!r} needs the expected-rate table")
+    return Oracle(scenario, expected) if name == "oracle" else StaticBest(scenario, expected)
+
+
+def simulate(policy, env: Environment, policy_key, progress=None):
+    """Run `policy` on every seed of `env`; returns per-seed, per-slot records.
+
+    Parameters
+    ----------
+    policy : object with start(rngs), prepare(slot0, n_slots), act(t, cells, rates)
+    env : Environment
+    policy_key : str
+        Names the policy's own random stream (with the scenario and seed).
+    progress : callable(slots_done, n_slots), optional
+
+    Returns
+    -------
+    dict with ``rate`` (S, N) float32 bps/Hz, ``cell`` (S, N) int16, ``los_users`` (S, N) int8
+    """
+    sc = env.scenario
+    n_seeds, n_slots = len(env.seeds), sc.n_slots
+    rngs = [stream(env.root_seed, env.scenario_name, policy_key, int(s)) for s in env.seeds]
+    policy.start(rngs)
+    rate = np.empty((n_slots, n_seeds), dtype=np.float32)
+    cell = np.empty((n_slots, n_seeds), dtype=np.int16)
+    cells = np.full(n_seeds, sc.start_cell, dtype=np.intp)
+    for chunk in env.chunks():
+        policy.prepare(chunk.slot0, chunk.n_slots)
+        for t in range(chunk.n_slots):
+            r = chunk.rate(t, cells)
+            rate[chunk.slot0 + t] = r
+            cell[chunk.slot0 + t] = cells
+            cells = policy.act(t, cells, r)
+        if progress is not None:
+            progress(chunk.slot0 + chunk.n_slots, n_slots)
+    los_users = sc.los[np.arange(n_slots)[:, None, None], np.arange(sc.n_users)[None, None, :], cell[:, :, None]]
+    return {"rate": rate.T.copy(), "cell": cell.T.copy(), "los_users": los_users.sum(axis=2).T.astype(np.int8)}

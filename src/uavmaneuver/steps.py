@@ -1,0 +1,222 @@
+"""The work of each pipeline step as plain functions (the Snakemake scripts only call these).
+
+Each step logs progress, checks its inputs before expensive work, and writes its output atomically
+together with the provenance of what produced it.
+"""
+
+import logging
+import time
+
+import numpy as np
+
+from .artifacts import load_npz, provenance, save_npz, write_text
+
+# Step functions import what they use locally: each rule tracks only those modules' sources
+# (workflow/rules/common.smk), and a process imports no more than its step needs.
+
+log = logging.getLogger("uavmaneuver")
+
+
+def log_to(path):
+    """Send this process's stderr, log records and warnings to the step's log file."""
+    import sys
+
+    sys.stderr = open(path, "w", buffering=1)  # noqa: SIM115 (lives as long as the process)
+    logging.basicConfig(stream=sys.stderr, level=logging.INFO, force=True,
+                        format="%(asctime)s %(levelname)s %(message)s")
+    logging.captureWarnings(True)
+
+
+class Progress:
+    """Logs slots done, throughput and ETA at most every `every_s` seconds."""
+
+    def __init__(self, label, n_seeds, every_s=5.0):
+        self.label, self.n_seeds, self.every_s = label, n_seeds, every_s
+        self.start = self.last = time.perf_counter()
+
+    def __call__(self, done, total):
+        now = time.perf_counter()
+        if now - self.last < self.every_s and done < total:
+            return
+        self.last = now
+        elapsed = now - self.start
+        rate = done * self.n_seeds / max(elapsed, 1e-9)
+        eta = elapsed * (total - done) / max(done, 1)
+        log.info("%s: %d/%d slots (%.0f seed-slots/s, ETA %.1f s)", self.label, done, total, rate, eta)
+
+
+def scenario_step(section, horizon_slots, root_seed, name, output):
+    from .scenario import build_scenario
+
+    t0 = time.perf_counter()
+    sc = build_scenario(section, horizon_slots, root_seed, name)
+    log.info("scenario %s: %d slots, %d users, %d buildings, LoS fraction %.3f (%.1f s)",
+             name, sc.n_slots, sc.n_users, len(sc.buildings), sc.los_fraction(), time.perf_counter() - t0)
+    sc.save(output, provenance({"scenario": section, "horizon_slots": horizon_slots, "root_seed": root_seed,
+                                "name": name}))
+
+
+def expected_step(scenario_path, channel_cfg, mc_samples, root_seed, name, output):
+    from .channel import SegmentedChannel
+    from .oracle import expected_rates
+    from .scenario import Scenario
+    from .streams import stream
+
+    sc = Scenario.load(scenario_path)
+    t0 = time.perf_counter()
+    mean, stderr = expected_rates(sc, SegmentedChannel.from_config(channel_cfg),
+                                  stream(root_seed, name, "expected_rate"), int(mc_samples))
+    log.info("expected rates %s: M=%d, standard error max %.4f, mean %.4f bps/Hz (%.1f s)",
+             name, mc_samples, stderr.max(), stderr.mean(), time.perf_counter() - t0)
+    save_npz(output, {"mean": mean, "stderr_max": np.float64(stderr.max()), "stderr_mean": np.float64(stderr.mean())},
+             provenance({"channel": channel_cfg, "mc_samples": mc_samples, "root_seed": root_seed, "name": name}))
+
+
+def pretrain_step(scenario_path, channel_cfg, expert_cfg, learning_cfg, pretrain_cfg, root_seed, name,
+                  expert_name, set_name, output):
+    from .channel import ExpertModel, SegmentedChannel
+    from .learning import QLearningParams
+    from .runs import pretrain, pretrain_rng
+    from .scenario import Scenario
+
+    sc = Scenario.load(scenario_path)
+    params = QLearningParams(**learning_cfg)
+    t0 = time.perf_counter()
+    q, info = pretrain(sc, SegmentedChannel.from_config(channel_cfg), ExpertModel.from_config(expert_cfg), params,
+                       pretrain_cfg["method"], pretrain_cfg, pretrain_rng(root_seed, name, expert_name, set_name))
+    log.info("pre-trained %s/%s/%s: %s (%.1f s)", name, expert_name, set_name, info, time.perf_counter() - t0)
+    save_npz(output, {"q": q}, provenance({"expert": expert_cfg, "learning": learning_cfg, "pretrain": pretrain_cfg,
+                                           "info": info, "scenario": name}))
+
+
+def simulate_step(inputs, policy, seeds, channel_cfg, learning_cfg, expert_cfg, root_seed, name, chunk_slots, output):
+    from .channel import ExpertModel, SegmentedChannel
+    from .learning import QLearningParams
+    from .runs import run_policy
+    from .scenario import Scenario
+
+    sc = Scenario.load(inputs["scenario"])
+    q0 = load_npz(inputs["q0"])[0]["q"] if "q0" in inputs else None
+    expected = load_npz(inputs["expected"])[0]["mean"] if "expected" in inputs else None
+    expert = ExpertModel.from_config(expert_cfg) if expert_cfg else None
+    seeds = np.asarray(seeds)
+    out = run_policy(policy, sc, SegmentedChannel.from_config(channel_cfg), seeds, root_seed=root_seed,
+                     scenario_name=name, params=QLearningParams(**learning_cfg), q0=q0, expert=expert,
+                     expected=expected, chunk_slots=chunk_slots, progress=Progress(f"{policy} on {name}", len(seeds)))
+    log.info("%s on %s, seeds %d-%d: mean throughput %.4f bps/Hz", policy, name, seeds[0], seeds[-1], out["rate"].mean())
+    save_npz(output, out, provenance({"policy": policy, "seeds": seeds.tolist(), "channel": channel_cfg,
+                                      "learning": learning_cfg, "expert": expert_cfg, "root_seed": root_seed,
+                                      "scenario": name, "chunk_slots": chunk_slots}))
+
+
+def write_table(df, path):
+    write_text(path, df.to_csv(index=False, float_format="%.6g"))
+
+
+def runs_by_policy(paths_by_policy):
+    from .runs import load_runs
+
+    return {policy: load_runs(paths) for policy, paths in paths_by_policy.items()}
+
+
+def aggregate_step(table, run_paths, options, output):
+    """Build one tidy table (see the TABLES spec in workflow/rules/aggregate.smk)."""
+    from . import aggregate
+    from .learning import QLearningParams
+    from .scenario import Scenario
+
+    runs = runs_by_policy(run_paths)
+    if table == "convergence":
+        df = aggregate.convergence_table(runs, options["window"], options["stride"])
+    elif table == "duration":
+        df = aggregate.duration_table(runs, options["durations"])
+    elif table == "regret":
+        df = aggregate.regret_table(runs)
+    elif table == "learning":
+        df = aggregate.learning_table(runs, {k: QLearningParams(**v) for k, v in options["learning"].items()})
+    elif table == "locations":
+        sc = Scenario.load(options["scenario_path"])
+        row = int(np.flatnonzero(next(iter(runs.values()))["seeds"] == options["seed"])[0])
+        df = aggregate.locations_table(sc, runs, options["slots"], row)
+    elif table == "occupancy":
+        sc = Scenario.load(options["scenario_path"])
+        df = aggregate.occupancy_table(sc, runs[options["policy"]], options["from_slot"])
+    else:
+        raise ValueError(f"unknown aggregate table {table!r}")
+    write_table(df, output)
+
+
+def study_step(study, groups, parameter, values_cd, output):
+    """Average throughput per study point; a point may pool several layouts' runs."""
+    from . import aggregate
+    from .runs import load_runs
+
+    parts = [(value, policy, aggregate.pool_runs([load_runs([p]) for p in paths])) for value, policy, paths in groups]
+    df = aggregate.study_table(study, parameter, parts)
+    if study == "mismatch":
+        df["C"], df["D"] = [c for c, _ in values_cd], [d for _, d in values_cd]
+    write_table(df, output)
+
+
+def claims_step(inputs, sweep_inputs, durations, claims_cfg, root_seed, n_users, outputs):
+    from .claims import evaluate_claims
+    from .streams import stream
+    from .tables import claims_to_latex, claims_to_markdown
+
+    runs = runs_by_policy(inputs)
+    sweep = runs_by_policy(sweep_inputs)
+    df = evaluate_claims(runs, sweep, durations, claims_cfg, stream(root_seed, "claims", "bootstrap"), n_users)
+    write_table(df, outputs["csv"])
+    write_text(outputs["md"], claims_to_markdown(df))
+    write_text(outputs["tex"], claims_to_latex(df))
+    log.info("claims: %d of %d hold", int(df.holds.sum()), len(df))
+
+
+def figure_step(kind, table_paths, params, outputs):
+    """Draw one figure from its aggregate table(s); also write the CSV of exactly what is drawn."""
+    import pandas as pd
+
+    from . import plotting
+    from .scenario import Scenario
+
+    tables = {k: pd.read_csv(v) for k, v in table_paths.items()}
+    sc = Scenario.load(params["scenario_path"]) if "scenario_path" in params else None
+    if kind == "setup":
+        fig = plotting.fig_setup(sc, params["los_slot"])
+        k = np.arange(sc.n_users)
+        data = pd.concat([
+            pd.DataFrame({"item": "building", "x_m": sc.buildings[:, 0], "y_m": sc.buildings[:, 1],
+                          "x2_m": sc.buildings[:, 2], "y2_m": sc.buildings[:, 3], "value": sc.buildings[:, 4]}),
+            pd.DataFrame({"item": "user_start", "x_m": sc.users_xy[0, :, 0], "y_m": sc.users_xy[0, :, 1], "value": k}),
+            pd.DataFrame({"item": "user_end", "x_m": sc.users_xy[-1, :, 0], "y_m": sc.users_xy[-1, :, 1], "value": k}),
+            pd.DataFrame({"item": "los_cell_user", "x_m": sc.grid.centres[np.nonzero(sc.los[params["los_slot"]])[1], 0],
+                          "y_m": sc.grid.centres[np.nonzero(sc.los[params["los_slot"]])[1], 1],
+                          "value": np.nonzero(sc.los[params["los_slot"]])[0]}),
+            pd.DataFrame({"item": "uav_start", "x_m": [sc.grid.centres[sc.start_cell, 0]],
+                          "y_m": [sc.grid.centres[sc.start_cell, 1]], "value": [0]}),
+        ], ignore_index=True)
+    elif kind == "convergence":
+        data = tables["table"]
+        fig = plotting.fig_convergence(data, params["policies"])
+    elif kind == "locations":
+        data = tables["table"]
+        fig = plotting.fig_locations(sc, data, tables["occupancy"], params["occupancy_policy"])
+    elif kind == "duration":
+        data = tables["table"]
+        fig = plotting.fig_duration(data, params["policies"])
+    elif kind == "learning":
+        data = tables["table"]
+        fig = plotting.fig_learning(data)
+    elif kind == "regret":
+        data = tables["table"]
+        fig = plotting.fig_regret(data)
+    elif kind == "mismatch":
+        data = tables["table"]
+        fig = plotting.fig_mismatch(data)
+    elif kind == "study":
+        data = tables["table"]
+        fig = plotting.fig_study(data, params["xlabel"])
+    else:
+        raise ValueError(f"unknown figure kind {kind!r}")
+    write_table(data, outputs["csv"])
+    plotting.save_figure(fig, outputs["pdf"], outputs["png"])

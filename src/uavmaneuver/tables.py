@@ -1,0 +1,554 @@
+"""Render the claims table, the setup table and the quoted numbers for the report.
+
+Every number the report prints comes from here, so that no figure in the text is
+typed by hand. The functions are pure (strings in, strings out) and know nothing
+of Snakemake; ``workflow/scripts/paper_inputs.py`` calls them.
+"""
+
+from __future__ import annotations
+
+import math
+from decimal import ROUND_HALF_UP, Decimal
+import re
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+__all__ = [
+    "CLAIM_COLUMNS",
+    "claims_to_latex",
+    "claims_to_markdown",
+    "flatten_config",
+    "format_number",
+    "latex_escape",
+    "lookup",
+    "macro_name",
+    "numbers_to_latex",
+    "params_to_latex",
+    "parse_bool",
+    "to_roman",
+]
+
+#: Columns of ``results/claims/claims.csv``, in order.
+CLAIM_COLUMNS = (
+    "claim_id", "claim", "metric", "definition",
+    "value", "ci_low", "ci_high", "n_seeds", "holds",
+)
+
+_LATEX_SPECIALS = {
+    "\\": r"\textbackslash{}",
+    "&": r"\&",
+    "%": r"\%",
+    "$": r"\$",
+    "#": r"\#",
+    "_": r"\_",
+    "{": r"\{",
+    "}": r"\}",
+    "~": r"\textasciitilde{}",
+    "^": r"\textasciicircum{}",
+    "<": r"\textless{}",
+    ">": r"\textgreater{}",
+    "|": r"\textbar{}",
+}
+# Characters pdflatex's utf8 input does not typeset in text mode; claims and
+# metric names written by people use them ("alpha ≥ 0.3").
+_UNICODE = {
+    "α": r"$\alpha$", "β": r"$\beta$", "γ": r"$\gamma$", "δ": r"$\delta$",
+    "ε": r"$\epsilon$", "η": r"$\eta$", "θ": r"$\theta$", "λ": r"$\lambda$",
+    "μ": r"$\mu$", "ξ": r"$\xi$", "π": r"$\pi$", "ρ": r"$\rho$",
+    "σ": r"$\sigma$", "φ": r"$\varphi$", "Δ": r"$\Delta$", "Σ": r"$\Sigma$",
+    "≥": r"$\geq$", "≤": r"$\leq$", "≠": r"$\neq$", "≈": r"$\approx$",
+    "×": r"$\times$", "±": r"$\pm$", "·": r"$\cdot$", "−": r"$-$",
+    "→": r"$\rightarrow$", "∞": r"$\infty$", "°": r"\textdegree{}",
+    "…": r"\ldots{}", "√": r"$\surd$",
+}
+_LATEX_SPECIALS.update(_UNICODE)
+_LATEX_RE = re.compile("|".join(re.escape(c) for c in _LATEX_SPECIALS))
+
+# Key-name suffix -> unit, following the project's "units in names" rule.
+_UNIT_SUFFIXES = (
+    ("_dbm", "dBm"), ("_dbi", "dBi"), ("_db", "dB"), ("_mps", "m/s"),
+    ("_m_s", "m/s"), ("_km", "km"), ("_m", "m"), ("_s", "s"), ("_ms", "ms"),
+    ("_hz", "Hz"), ("_mhz", "MHz"), ("_ghz", "GHz"), ("_deg", "deg"),
+    ("_rad", "rad"), ("_w", "W"), ("_mw", "mW"), ("_bps_hz", "bps/Hz"),
+    ("_slots", "slots"),
+)
+
+_DIGIT_WORDS = ("Zero", "One", "Two", "Three", "Four",
+                "Five", "Six", "Seven", "Eight", "Nine")
+
+
+def latex_escape(text: Any, breakable: bool = False) -> str:
+    """Escape LaTeX special characters so free text typesets verbatim.
+
+    Claim texts and config keys contain ``_``, ``%``, ``&`` and ``#``, each of
+    which would break or silently change the document if passed through raw.
+
+    Parameters
+    ----------
+    text : Any
+        Converted with ``str`` first.
+    breakable : bool
+        Allow line breaks after underscores and slashes, so that long
+        identifiers such as metric names wrap inside narrow columns.
+
+    Returns
+    -------
+    str
+        Text safe to place in LaTeX body text or a table cell.
+    """
+    out = _LATEX_RE.sub(lambda m: _LATEX_SPECIALS[m.group(0)], str(text))
+    if breakable:
+        out = out.replace(r"\_", r"\_\allowbreak{}").replace("/", r"/\allowbreak{}")
+    return out
+
+
+def to_roman(number: int) -> str:
+    """Upper-case Roman numeral of a positive integer.
+
+    TeX control-word names cannot contain digits, so claim 3 becomes the
+    suffix ``III`` in ``\\ClaimValueIII``.
+
+    Parameters
+    ----------
+    number : int
+        At least 1.
+
+    Returns
+    -------
+    str
+    """
+    number = int(number)
+    if number < 1:
+        raise ValueError(f"Roman numerals need a positive integer, got {number}")
+    out = []
+    for value, letters in ((1000, "M"), (900, "CM"), (500, "D"), (400, "CD"),
+                           (100, "C"), (90, "XC"), (50, "L"), (40, "XL"),
+                           (10, "X"), (9, "IX"), (5, "V"), (4, "IV"), (1, "I")):
+        count, number = divmod(number, value)
+        out.append(letters * count)
+    return "".join(out)
+
+
+def macro_name(*parts: Any) -> str:
+    """Build a TeX control-word name (letters only) from words and numbers.
+
+    Words are split on non-letters and capitalised; digits are spelled out,
+    because ``\\newcommand`` accepts letters only.
+
+    Parameters
+    ----------
+    *parts : Any
+        Pieces such as ``"cfg"``, ``"scenario.uav_height_m"``.
+
+    Returns
+    -------
+    str
+        For example ``CfgScenarioUavHeightM``.
+    """
+    words = []
+    for part in parts:
+        for token in re.findall(r"[A-Za-z]+|[0-9]", str(part)):
+            if token.isdigit():
+                words.append(_DIGIT_WORDS[int(token)])
+            else:
+                words.append(token[:1].upper() + token[1:])
+    name = "".join(words)
+    if not name:
+        raise ValueError(f"no letters in macro name parts {parts!r}")
+    return name
+
+
+def format_number(value: Any, digits: int = 3) -> str:
+    """Format a number for the text with ``digits`` significant figures.
+
+    Integers print in full; floats are rounded to significant figures and never
+    use exponent notation between 1e-4 and 1e6, so that the report reads
+    ``0.0123`` rather than ``1.23e-02``. Missing values print as ``n/a``.
+
+    Parameters
+    ----------
+    value : Any
+        int, float, numpy scalar, or anything else (printed with ``str``).
+    digits : int
+        Significant figures for non-integers.
+
+    Returns
+    -------
+    str
+    """
+    if value is None:
+        return "n/a"
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        x = float(value)
+        if math.isnan(x):
+            return "n/a"
+        if math.isinf(x):
+            return "inf" if x > 0 else "-inf"
+        if x == 0:
+            return "0"
+        if x.is_integer() and abs(x) < 1e15:
+            return str(int(x))
+        magnitude = math.floor(math.log10(abs(x)))
+        if -4 <= magnitude < 6:
+            decimals = max(digits - 1 - magnitude, 0)
+            # Half away from zero on the shortest decimal repr, as a reader expects.
+            quantum = Decimal(1).scaleb(-decimals)
+            text = f"{Decimal(repr(x)).quantize(quantum, rounding=ROUND_HALF_UP):f}"
+            return text.rstrip("0").rstrip(".") if "." in text else text
+        return f"{x:.{digits - 1}e}"
+    return str(value)
+
+
+def parse_bool(value: Any) -> bool | None:
+    """Read a ``holds`` cell that may be a bool, a number or ``"True"``/``"False"``.
+
+    A CSV round trip turns booleans into strings when a column has gaps, so the
+    verdict must be parsed rather than trusted to be a Python bool.
+
+    Parameters
+    ----------
+    value : Any
+
+    Returns
+    -------
+    bool or None
+        None when the cell is empty or not recognised.
+    """
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer, float, np.floating)):
+        if isinstance(value, (float, np.floating)) and math.isnan(value):
+            return None
+        return bool(value)
+    text = str(value).strip().lower()
+    if text in {"true", "t", "yes", "1"}:
+        return True
+    if text in {"false", "f", "no", "0"}:
+        return False
+    return None
+
+
+def _verdict(value: Any) -> str:
+    flag = parse_bool(value)
+    return "n/a" if flag is None else ("holds" if flag else "does not hold")
+
+
+def _sorted_claims(df: pd.DataFrame) -> pd.DataFrame:
+    missing = [c for c in CLAIM_COLUMNS if c not in df.columns]
+    if missing:
+        raise ValueError(f"claims table lacks columns {missing}")
+    out = df.copy()
+    out["claim_id"] = out["claim_id"].astype(int)
+    if out["claim_id"].duplicated().any():
+        raise ValueError("claim_id values must be unique")
+    return out.sort_values("claim_id", kind="stable").reset_index(drop=True)
+
+
+def _ci_text(low: Any, high: Any) -> str:
+    return f"[{format_number(low)}, {format_number(high)}]"
+
+
+def claims_to_markdown(df: pd.DataFrame) -> str:
+    """Render the claims as a GitHub-flavoured Markdown table.
+
+    One row per claim, sorted by ``claim_id``; pipes in free text are escaped
+    so a claim cannot split a row.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Columns :data:`CLAIM_COLUMNS`.
+
+    Returns
+    -------
+    str
+        Header, separator and one line per claim, newline-terminated.
+    """
+    rows = _sorted_claims(df)
+
+    def cell(text: Any) -> str:
+        return str(text).replace("\\", "\\\\").replace("|", "\\|").replace("\n", " ")
+
+    lines = [
+        "| id | claim | metric | value | 95% CI | seeds | verdict |",
+        "|---:|---|---|---:|---|---:|---|",
+    ]
+    for r in rows.itertuples(index=False):
+        lines.append(
+            f"| {int(r.claim_id)} | {cell(r.claim)} | {cell(r.metric)} "
+            f"| {format_number(r.value)} | {_ci_text(r.ci_low, r.ci_high)} "
+            f"| {format_number(r.n_seeds)} | {_verdict(r.holds)} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def claims_to_latex(df: pd.DataFrame, caption: str | None = None,
+                    label: str | None = None, ci_level_pct: Any = 95) -> str:
+    """Render the claims as a booktabs ``longtable`` for the report.
+
+    A ``longtable`` rather than a floating ``tabular`` so that a growing list
+    of claims (regret rows are appended after the paper's own) breaks across
+    pages instead of running off one. Wrapping text columns are ragged-right
+    and unhyphenated, which keeps each claim searchable in the PDF text.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Columns :data:`CLAIM_COLUMNS`.
+    caption : str, optional
+        LaTeX caption text (inserted as is, not escaped).
+    label : str, optional
+        ``\\label`` key for the table.
+    ci_level_pct : number
+        Confidence level of ``ci_low``/``ci_high``, for the column header.
+
+    Returns
+    -------
+    str
+        A complete ``longtable`` environment; needs ``booktabs``, ``longtable``
+        and ``array`` in the preamble.
+    """
+    rows = _sorted_claims(df)
+    wrap = r">{\raggedright\arraybackslash\hyphenpenalty=10000\exhyphenpenalty=10000}"
+    spec = (f"@{{}}r{wrap}p{{0.30\\linewidth}}{wrap}p{{0.26\\linewidth}}"
+            f"r{wrap}p{{0.12\\linewidth}}r{wrap}p{{0.08\\linewidth}}@{{}}")
+    header = (f"\\# & Claim & Metric & Value & {latex_escape(format_number(ci_level_pct))}\\,\\% CI"
+              r" & $n$ & Verdict \\")
+    out = [r"\begingroup\setlength{\tabcolsep}{4pt}",
+           f"\\begin{{longtable}}{{{spec}}}", *_caption_lines(caption, label)]
+    out += [r"\toprule", header, r"\midrule", r"\endfirsthead",
+            r"\toprule", header, r"\midrule", r"\endhead",
+            r"\bottomrule", r"\endlastfoot"]
+    for i, r in enumerate(rows.itertuples(index=False)):
+        metric = latex_escape(r.metric, breakable=True)
+        definition = str(r.definition).strip() if pd.notna(r.definition) else ""
+        if definition:
+            metric += r" \newline{\footnotesize " + latex_escape(definition, breakable=True) + "}"
+        out.append(
+            f"{to_roman(r.claim_id)} & {latex_escape(r.claim)} & {metric} & "
+            f"{latex_escape(format_number(r.value))} & "
+            f"{latex_escape(_ci_text(r.ci_low, r.ci_high))} & "
+            f"{latex_escape(format_number(r.n_seeds))} & {_verdict(r.holds)} \\\\"
+        )
+        if i < len(rows) - 1:
+            out.append(r"\addlinespace")
+    out += [r"\end{longtable}", r"\endgroup"]
+    return "\n".join(out) + "\n"
+
+
+def flatten_config(config: Mapping[str, Any], prefix: str = "") -> list[tuple[str, Any]]:
+    """Flatten a nested config into ``(dotted.key.path, value)`` pairs.
+
+    Lists of dictionaries (for example building boxes) become one summary
+    value, so the table stays one screen per section whatever the schema.
+
+    Parameters
+    ----------
+    config : Mapping
+        Nested dicts of scalars and lists.
+    prefix : str
+        Path of ``config`` itself; empty at the top.
+
+    Returns
+    -------
+    list of (str, Any)
+        In the mapping's own order (YAML order), depth first.
+    """
+    pairs: list[tuple[str, Any]] = []
+    for key, value in config.items():
+        path = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(value, Mapping):
+            if value:
+                pairs.extend(flatten_config(value, path))
+            else:
+                pairs.append((path, "{}"))
+        else:
+            pairs.append((path, value))
+    return pairs
+
+
+def lookup(config: Mapping[str, Any], *names: str, default: Any = None) -> Any:
+    """Find the first value whose key (or dotted path suffix) matches a name.
+
+    The config schema is still settling; searching by key name anywhere in the
+    tree lets the report quote ``horizon_slots`` whether it sits at the top or
+    under ``scenario``.
+
+    Parameters
+    ----------
+    config : Mapping
+    *names : str
+        Candidate key names or dotted paths, tried in order.
+    default : Any
+        Returned when nothing matches.
+
+    Returns
+    -------
+    Any
+    """
+    pairs = flatten_config(config)
+    for name in names:
+        for path, value in pairs:
+            if path == name or path.endswith("." + name):
+                return value
+        for value in _walk_keys(config, name):
+            return value
+    return default
+
+
+def _walk_keys(config: Mapping[str, Any], name: str) -> Iterable[Any]:
+    # Non-leaf matches (e.g. a ``seeds`` mapping or list) for lookup().
+    for key, value in config.items():
+        if key == name:
+            yield value
+        if isinstance(value, Mapping):
+            yield from _walk_keys(value, name)
+
+
+def _unit_of(path: str) -> str:
+    leaf = path.rsplit(".", 1)[-1].lower()
+    for suffix, unit in _UNIT_SUFFIXES:
+        if leaf.endswith(suffix) and len(leaf) > len(suffix):
+            return unit
+    return ""
+
+
+def _value_text(value: Any, max_items: int = 6, max_chars: int = 48) -> str:
+    if isinstance(value, str):
+        return value if len(value) <= max_chars else value[: max_chars - 3] + "..."
+    if isinstance(value, (list, tuple)):
+        if any(isinstance(v, (Mapping, list, tuple)) for v in value):
+            return f"({len(value)} entries)"
+        shown = ", ".join(format_number(v, 4) for v in value[:max_items])
+        more = f", ... ({len(value)} items)" if len(value) > max_items else ""
+        return f"[{shown}{more}]"
+    if value is None:
+        return "null"
+    return format_number(value, 4)
+
+
+def _caption_lines(caption: str | None, label: str | None) -> list[str]:
+    if caption is None:
+        return []
+    return [f"\\caption{{{caption}}}" + (f"\\label{{{label}}}" if label else "") + r"\\"]
+
+
+def params_to_latex(config: Mapping[str, Any], skip: Iterable[str] = (),
+                    caption: str | None = None, label: str | None = None) -> str:
+    """Render the run's configuration as a three-column booktabs ``longtable``.
+
+    The table is generated from the config the pipeline actually ran with, so
+    the setup printed in the report cannot drift from the setup simulated. Rows
+    are ``key path | value | unit``; the unit is read off the key's suffix
+    (``_m``, ``_dbm``, ...), and a rule separates top-level sections.
+
+    Parameters
+    ----------
+    config : Mapping
+        The Snakemake config (nested dicts of scalars and short lists).
+    skip : iterable of str
+        Top-level keys or dotted paths to leave out (e.g. output folders).
+    caption, label : str, optional
+        LaTeX caption text (not escaped) and ``\\label`` key.
+
+    Returns
+    -------
+    str
+        A complete ``longtable`` environment.
+    """
+    skip = tuple(skip)
+    pairs = [(p, v) for p, v in flatten_config(config)
+             if not any(p == s or p.startswith(s + ".") for s in skip)]
+    spec = (r"@{}>{\raggedright\arraybackslash}p{0.5\linewidth}"
+            r">{\raggedright\arraybackslash}p{0.34\linewidth}l@{}")
+    header = r"Key & Value & Unit \\"
+    out = [f"\\begin{{longtable}}{{{spec}}}", *_caption_lines(caption, label),
+           r"\toprule", header, r"\midrule",
+           r"\endfirsthead", r"\toprule", header, r"\midrule", r"\endhead",
+           r"\bottomrule", r"\endlastfoot"]
+    section = None
+    for path, value in pairs:
+        top = path.split(".", 1)[0]
+        if section is not None and top != section:
+            out.append(r"\midrule")
+        section = top
+        out.append(f"\\texttt{{{latex_escape(path)}}} & "
+                   f"{latex_escape(_value_text(value))} & {latex_escape(_unit_of(path))} \\\\")
+    out.append(r"\end{longtable}")
+    return "\n".join(out) + "\n"
+
+
+def _macro_value(value: Any) -> str:
+    if isinstance(value, str):
+        return latex_escape(value)
+    if isinstance(value, (list, tuple)):
+        return latex_escape(_value_text(value))
+    return latex_escape(format_number(value))
+
+
+def numbers_to_latex(df: pd.DataFrame, extra: Mapping[str, Any] | None = None) -> str:
+    """Define one macro per quoted number, so the text never types a number.
+
+    Per claim ``k`` (suffix ``R`` = Roman numeral of ``k``) this defines
+    ``\\ClaimTextR``, ``\\ClaimMetricR``, ``\\ClaimValueR``, ``\\ClaimCIlowR``,
+    ``\\ClaimCIhighR``, ``\\ClaimNSeedsR``, ``\\ClaimHoldsR`` (``holds`` /
+    ``does not hold`` / ``n/a``) and ``\\ClaimIfHoldsR{yes}{no}``, which picks
+    its first argument when the claim holds, so verdict sentences follow the
+    data. Totals: ``\\NClaims``, ``\\NClaimsHold``, ``\\NClaimsFail``,
+    ``\\ClaimIdsHold`` and ``\\ClaimIdsFail`` (lists of Roman numerals).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Columns :data:`CLAIM_COLUMNS`.
+    extra : Mapping, optional
+        More macros, ``name -> value``; names must be letters only and values
+        are formatted with :func:`format_number` or escaped when strings.
+
+    Returns
+    -------
+    str
+        ``\\newcommand`` lines, one per macro.
+    """
+    rows = _sorted_claims(df)
+    lines = ["% Generated from the claims table and the config; do not edit."]
+
+    def define(name: str, body: str, nargs: int = 0) -> None:
+        if not re.fullmatch(r"[A-Za-z]+", name):
+            raise ValueError(f"TeX macro names must be letters only: {name!r}")
+        arg = f"[{nargs}]" if nargs else ""
+        lines.append(f"\\newcommand{{\\{name}}}{arg}{{{body}}}")
+
+    held, failed = [], []
+    for r in rows.itertuples(index=False):
+        suffix = to_roman(r.claim_id)
+        flag = parse_bool(r.holds)
+        if flag is True:
+            held.append(suffix)
+        elif flag is False:
+            failed.append(suffix)
+        define(f"ClaimText{suffix}", latex_escape(r.claim))
+        define(f"ClaimMetric{suffix}", latex_escape(r.metric, breakable=True))
+        define(f"ClaimValue{suffix}", latex_escape(format_number(r.value)))
+        define(f"ClaimCIlow{suffix}", latex_escape(format_number(r.ci_low)))
+        define(f"ClaimCIhigh{suffix}", latex_escape(format_number(r.ci_high)))
+        define(f"ClaimNSeeds{suffix}", latex_escape(format_number(r.n_seeds)))
+        define(f"ClaimHolds{suffix}", _verdict(r.holds))
+        define(f"ClaimIfHolds{suffix}", "#1" if flag else "#2", nargs=2)
+    define("NClaims", str(len(rows)))
+    define("NClaimsHold", str(len(held)))
+    define("NClaimsFail", str(len(failed)))
+    define("ClaimIdsHold", ", ".join(held) if held else "none")
+    define("ClaimIdsFail", ", ".join(failed) if failed else "none")
+    for name, value in (extra or {}).items():
+        define(name, _macro_value(value))
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,142 @@
+"""Shared tiny fixtures for the simulation-core tests.
+
+A 60 m x 60 m area split into a 6 x 6 grid of 10 m cells, three boxes (one taller than the UAV),
+three users walking fixed waypoints and a horizon of a few hundred slots: every array is small
+enough that a test runs in well under a second. The channel numbers are the paper's (Section IV).
+"""
+
+import copy
+
+import numpy as np
+import pytest
+
+from uavmaneuver.channel import ExpertModel, SegmentedChannel
+from uavmaneuver.learning import QLearningParams
+from uavmaneuver.scenario import build_scenario
+
+ROOT_SEED = 20240607
+SCENARIO_NAME = "tiny"
+HORIZON_SLOTS = 300
+
+_SCENARIO = {
+    "area_m": 60.0,
+    "grid_cells": 6,
+    "step_m": 10.0,
+    "uav_height_m": 30.0,
+    "uav_start_m": [-25.0, -25.0],
+    "buildings": {
+        "layout": "explicit",
+        "boxes": [
+            [-20.0, 0.0, -8.0, 12.0, 40.0],  # taller than the UAV flies
+            [5.0, -18.0, 15.0, -6.0, 20.0],
+            [10.0, 8.0, 22.0, 20.0, 15.0],
+        ],
+    },
+    "users": {
+        "mobility": "waypoints",
+        "speed_m_per_slot": 1.0,
+        "at_end": "reverse",
+        "waypoints": [
+            [[-28.0, -28.0], [-28.0, 25.0], [0.0, 25.0]],
+            [[0.0, -28.0], [28.0, -28.0], [28.0, 0.0]],
+            [[-5.0, -3.0], [3.0, -3.0], [3.0, 5.0]],
+        ],
+    },
+}
+
+_CHANNEL = {
+    "tx_power_dbm": 23.0,
+    "noise_dbm": -80.0,
+    "shadowing_spread": "variance_db2",
+    "los": {"beta_db": -30.0, "alpha": 2.0, "shadowing_db": 2.0, "rician_k_db": 15.0},
+    "nlos": {"beta_db": -40.0, "alpha": 4.0, "shadowing_db": 5.0, "rician_k_db": None},
+}
+
+_EXPERTS = {
+    "plos": {"kind": "probabilistic_los", "beta_db": -30.0, "alpha": 2.3, "C": 10.0, "D": 0.6, "eta": 0.1},
+    "los": {"kind": "los", "beta_db": -30.0, "alpha": 2.0},
+}
+
+_LEARNING = {"alpha": 0.3, "gamma": 0.9, "epsilon": 0.9, "epsilon_decay_per_slot": 0.01, "offgrid_penalty": 10.0}
+
+
+@pytest.fixture
+def scenario_cfg():
+    """The tiny ``scenario`` config section (a fresh copy: tests may edit it)."""
+    return copy.deepcopy(_SCENARIO)
+
+
+@pytest.fixture
+def channel_cfg():
+    """The paper's ``channel`` config section (a fresh copy)."""
+    return copy.deepcopy(_CHANNEL)
+
+
+@pytest.fixture
+def tiny_config():
+    """A whole pipeline config dict around the tiny scenario (a fresh copy)."""
+    return copy.deepcopy({
+        "horizon_slots": HORIZON_SLOTS,
+        "root_seed": ROOT_SEED,
+        "scenario": _SCENARIO,
+        "channel": _CHANNEL,
+        "experts": _EXPERTS,
+        "learning": _LEARNING,
+        "learning_sweep": {"fast": {"alpha": 0.6}, "greedy": {"epsilon": 0.1}},
+        "studies": {
+            "horizon_slots": 200,
+            "user_speed_m_per_slot": [0.5, 2],
+            "n_users": [2, 4],
+            "density": {
+                "fill_probability": [0.5, 1.0],
+                "layouts": 2,
+                "block_m": 10.0,
+                "street_m": 10.0,
+                "height_m": 20.0,
+                "height_std_m": 5.0,
+            },
+            "mismatch": {"C": [5, 10], "D": [0.3, 0.6]},
+        },
+    })
+
+
+@pytest.fixture(scope="session")
+def scenario():
+    """The tiny scenario over HORIZON_SLOTS slots (shared: do not modify)."""
+    return build_scenario(copy.deepcopy(_SCENARIO), HORIZON_SLOTS, ROOT_SEED, SCENARIO_NAME)
+
+
+@pytest.fixture(scope="session")
+def channel():
+    return SegmentedChannel.from_config(copy.deepcopy(_CHANNEL))
+
+
+@pytest.fixture(scope="session")
+def plos_expert():
+    return ExpertModel.from_config(_EXPERTS["plos"])
+
+
+@pytest.fixture(scope="session")
+def los_expert():
+    return ExpertModel.from_config(_EXPERTS["los"])
+
+
+@pytest.fixture(scope="session")
+def params():
+    """Learning parameters (the paper's, with a faster epsilon decay for short horizons)."""
+    return QLearningParams(**_LEARNING)
+
+
+@pytest.fixture(scope="session")
+def root_seed():
+    return ROOT_SEED
+
+
+@pytest.fixture(scope="session")
+def scenario_name():
+    return SCENARIO_NAME
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(12345)

@@ -1,0 +1,243 @@
+"""Tabular Q-learning: the Bellman update by hand, the vectorised learner against the plain loop,
+and the expert pre-training (value iteration against Q-learning episodes)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from uavmaneuver.environment import Environment
+from uavmaneuver.geometry import Grid
+from uavmaneuver.learning import (
+    N_ACTIONS,
+    OnlineQLearner,
+    QLearningParams,
+    action_rewards,
+    expert_rates,
+    pretrain_q_learning,
+    pretrain_value_iteration,
+)
+from uavmaneuver.policies import simulate
+from uavmaneuver.reference import plain_online_q_learning
+from uavmaneuver.runs import pretrain
+
+HOVER, LEFT, RIGHT, FORWARD, BACKWARD = range(5)
+
+
+# -- parameters ------------------------------------------------------------------
+
+def test_default_parameters_are_the_papers():
+    p = QLearningParams()
+    assert (p.alpha, p.gamma, p.epsilon) == (0.3, 0.9, 0.9)
+    assert p.offgrid_penalty > 0
+
+
+@pytest.mark.parametrize("name, value", [("alpha", 1.5), ("gamma", -0.1), ("epsilon", 2.0)])
+def test_parameters_out_of_range_raise(name, value):
+    with pytest.raises(ValueError, match=rf"learning\.{name} must be in \[0, 1\], got {value}"):
+        QLearningParams(**{name: value})
+
+
+def test_negative_decay_or_penalty_raise():
+    with pytest.raises(ValueError, match="epsilon_decay_per_slot"):
+        QLearningParams(epsilon_decay_per_slot=-1.0)
+    with pytest.raises(ValueError, match="offgrid_penalty"):
+        QLearningParams(offgrid_penalty=-1.0)
+
+
+def test_epsilon_decays_exponentially():
+    p = QLearningParams(epsilon=0.8, epsilon_decay_per_slot=0.01)
+    np.testing.assert_allclose(p.epsilon_at([0, 100, 250]), [0.8, 0.8 * math.exp(-1), 0.8 * math.exp(-2.5)])
+
+
+# -- the Bellman update by hand ------------------------------------------------------
+
+def hand_learner(q0, params, n_seeds=2):
+    grid = Grid(30.0, 3)  # cells 0..8, index iy * 3 + ix
+    learner = OnlineQLearner(q0, params, grid.transitions())
+    learner.start([np.random.default_rng(s) for s in range(n_seeds)])
+    learner.prepare(0, 4)
+    return learner
+
+
+def test_q_update_matches_a_hand_computation():
+    alpha, gamma, penalty = 0.5, 0.8, 10.0
+    params = QLearningParams(alpha=alpha, gamma=gamma, epsilon=0.0, offgrid_penalty=penalty)
+    q0 = np.arange(9 * 5, dtype=float).reshape(9, 5) % 7 - 3.0  # (9, 5), distinct rows
+    learner = hand_learner(q0, params)
+    learner.explore[:] = False
+    learner.explore[0] = True  # slot 0: both seeds take a random action
+    learner.random_action[0] = [LEFT, FORWARD]
+    learner.tie_break[:] = np.linspace(0.1, 0.5, 5)
+
+    # slot 0: seed 0 in corner cell 0 tries to go left (off the grid), seed 1 in cell 4 goes forward
+    nxt = learner.act(0, np.array([0, 4]), np.array([1.0, 1.0]))
+    np.testing.assert_array_equal(nxt, [0, 7])  # the off-grid move keeps the UAV in place
+    np.testing.assert_array_equal(learner.final_tables(), np.stack([q0, q0]))  # nothing learnt yet
+
+    # slot 1: the rates measured at the cells reached reward the slot-0 actions
+    r = np.array([2.0, 3.0])
+    nxt = learner.act(1, nxt, r)
+    q = learner.final_tables()
+    expect0 = q0[0, LEFT] + alpha * (r[0] - penalty + gamma * q0[0].max() - q0[0, LEFT])
+    expect1 = q0[4, FORWARD] + alpha * (r[1] + 0.0 + gamma * q0[7].max() - q0[4, FORWARD])
+    assert q[0, 0, LEFT] == pytest.approx(expect0, rel=1e-15)
+    assert q[1, 4, FORWARD] == pytest.approx(expect1, rel=1e-15)
+    changed = np.argwhere(q != np.stack([q0, q0]))
+    np.testing.assert_array_equal(changed, [[0, 0, LEFT], [1, 4, FORWARD]])
+
+    # slot 1 was greedy on the updated tables
+    greedy0, greedy1 = q[0, 0].argmax(), q[1, 7].argmax()
+    grid_next = Grid(30.0, 3).transitions()[0]
+    np.testing.assert_array_equal(nxt, [grid_next[0, greedy0], grid_next[7, greedy1]])
+
+    # slot 2: the greedy slot-1 actions get their update in turn
+    r2 = np.array([-1.0, 0.5])
+    before = q.copy()
+    learner.act(2, nxt, r2)
+    q = learner.final_tables()
+    off = Grid(30.0, 3).transitions()[1]
+    for s, (cell, a, reward) in enumerate([(0, greedy0, r2[0]), (7, greedy1, r2[1])]):
+        target = reward - penalty * off[cell, a] + gamma * before[s, nxt[s]].max()
+        assert q[s, cell, a] == pytest.approx(before[s, cell, a] + alpha * (target - before[s, cell, a]), rel=1e-15)
+
+
+def test_greedy_ties_are_broken_by_the_tie_break_draws():
+    params = QLearningParams(epsilon=0.0)
+    q0 = np.zeros((9, 5))
+    q0[4] = [1.0, 5.0, 5.0, 0.0, 5.0]  # left, right and backward tie
+    learner = hand_learner(q0, params, n_seeds=3)
+    learner.explore[:] = False
+    learner.tie_break[0] = [[0.99, 0.1, 0.2, 0.98, 0.3],   # -> backward (best draw among the ties)
+                            [0.0, 0.7, 0.2, 0.0, 0.3],     # -> left
+                            [0.5, 0.1, 0.9, 0.0, 0.3]]     # -> right
+    nxt = learner.act(0, np.array([4, 4, 4]), np.zeros(3))
+    np.testing.assert_array_equal(nxt, [1, 3, 5])  # backward: cell 1, left: cell 3, right: cell 5
+
+
+def test_exploration_draws_follow_epsilon():
+    params = QLearningParams(epsilon=0.5, epsilon_decay_per_slot=0.0)
+    learner = OnlineQLearner(np.zeros((9, 5)), params, Grid(30.0, 3).transitions())
+    learner.start([np.random.default_rng(1)])
+    learner.prepare(0, 20_000)
+    assert learner.explore.mean() == pytest.approx(0.5, abs=0.015)
+    counts = np.bincount(learner.random_action.ravel(), minlength=5)
+    assert counts.size == 5 and np.all(np.abs(counts / 20_000 - 0.2) < 0.015)
+    decaying = OnlineQLearner(np.zeros((9, 5)), QLearningParams(epsilon=0.9, epsilon_decay_per_slot=0.01),
+                              Grid(30.0, 3).transitions())
+    decaying.start([np.random.default_rng(2)])
+    decaying.prepare(1000, 5000)  # epsilon <= 0.9 e^-10 = 4e-5 from slot 1000 on
+    assert decaying.explore.sum() <= 3
+
+
+# -- vectorised learner against the plain loop ------------------------------------------
+
+@pytest.fixture(scope="module")
+def env(scenario, channel, root_seed, scenario_name):
+    return Environment(scenario, channel, [0, 1, 2, 5], root_seed, scenario_name, chunk_slots=128)
+
+
+def enhanced_q0(scenario, channel, expert, params):
+    q0, _ = pretrain(scenario, channel, expert, params, "value_iteration", {}, None)
+    return q0
+
+
+@pytest.mark.parametrize("init", ["zero", "pretrained"])
+def test_vectorised_learner_equals_the_plain_loop(env, scenario, channel, plos_expert, params, init):
+    q0 = np.zeros((scenario.grid.n_cells, N_ACTIONS)) if init == "zero" else enhanced_q0(scenario, channel, plos_expert, params)
+    learner = OnlineQLearner(q0, params, scenario.grid.transitions())
+    out = simulate(learner, env, "rl")
+    rate, cell = plain_online_q_learning(env, q0, params, "rl")
+    assert out["rate"].shape == rate.shape == (4, scenario.n_slots)
+    np.testing.assert_array_equal(out["cell"], cell)
+    np.testing.assert_allclose(out["rate"], rate, rtol=1e-6)
+    assert len(np.unique(cell)) > 5  # the UAV actually moves around
+
+
+def test_plain_loop_horizon_argument_gives_a_prefix(env, scenario, params):
+    q0 = np.zeros((scenario.grid.n_cells, N_ACTIONS))
+    full_rate, full_cell = plain_online_q_learning(env, q0, params, "rl")
+    rate, cell = plain_online_q_learning(env, q0, params, "rl", n_slots=150)
+    np.testing.assert_array_equal(cell, full_cell[:, :150])
+    np.testing.assert_array_equal(rate, full_rate[:, :150])
+
+
+# -- expert rewards and pre-training ----------------------------------------------------------
+
+def test_expert_rates_match_a_loop(scenario, channel, plos_expert):
+    got = expert_rates(scenario, channel.snr_scale, plos_expert, [0, 17])
+    assert got.shape == (2, 36)
+    for i, n in enumerate([0, 17]):
+        for c, (cx, cy) in enumerate(scenario.grid.centres):
+            snr = 0.0
+            for ux, uy in scenario.users_xy[n]:
+                horizontal = math.hypot(ux - cx, uy - cy)
+                d = math.hypot(horizontal, scenario.uav_height_m)
+                theta = math.degrees(math.asin(scenario.uav_height_m / d))
+                p = 1 / (1 + 10.0 * math.exp(-0.6 * (theta - 10.0)))
+                snr += 10**10.3 * (p + 0.1 * (1 - p)) * 1e-3 * d**-2.3
+            assert got[i, c] == pytest.approx(math.log2(1 + snr), rel=1e-12)
+
+
+def test_action_rewards_hand_values():
+    grid = Grid(30.0, 3)
+    rates = np.arange(9, dtype=float)
+    r = action_rewards(rates, grid.transitions(), 10.0)
+    # cell 0 (corner): hover 0, left off (0 - 10), right -> 1, forward -> 3, backward off
+    np.testing.assert_array_equal(r[0], [0.0, -10.0, 1.0, 3.0, -10.0])
+    np.testing.assert_array_equal(r[4], [4.0, 3.0, 5.0, 7.0, 1.0])
+
+
+def test_value_iteration_on_a_single_cell_by_hand():
+    grid = Grid(10.0, 1)  # every move but hover leaves the grid
+    gamma, rate, penalty = 0.9, 2.0, 10.0
+    rewards = action_rewards(np.array([rate]), grid.transitions(), penalty)
+    q, _ = pretrain_value_iteration(rewards, grid.transitions(), gamma, tolerance=1e-12)
+    v = rate / (1 - gamma)
+    np.testing.assert_allclose(q[0], [v] + [rate - penalty + gamma * v] * 4, rtol=1e-10)
+
+
+@pytest.fixture(scope="module")
+def expert_problem(scenario, channel, plos_expert, params):
+    transitions = scenario.grid.transitions()
+    rates = expert_rates(scenario, channel.snr_scale, plos_expert, [0])[0]
+    return action_rewards(rates, transitions, params.offgrid_penalty), transitions
+
+
+def test_value_iteration_satisfies_bellman_optimality(expert_problem, params):
+    rewards, transitions = expert_problem
+    q, iterations = pretrain_value_iteration(rewards, transitions, params.gamma)
+    assert iterations > 10
+    residual = rewards + params.gamma * q.max(axis=1)[transitions[0]] - q
+    assert np.max(np.abs(residual)) < 1e-8
+    # with a positive penalty an off-grid action is worse than hovering at the same cell
+    off = transitions[1]
+    assert np.all(q[off] < np.broadcast_to(q[:, :1], q.shape)[off])
+    assert q.max() == pytest.approx(rewards.max() / (1 - params.gamma), rel=0.05)
+
+
+def test_q_learning_pretraining_converges_to_value_iteration(expert_problem, params, scenario):
+    rewards, transitions = expert_problem
+    q_vi, _ = pretrain_value_iteration(rewards, transitions, params.gamma)
+    q_ql, episodes = pretrain_q_learning(rewards, transitions, params, scenario.start_cell,
+                                         np.random.default_rng(0), episode_slots=100, tolerance=1e-8)
+    assert episodes > 20
+    assert np.max(np.abs(q_ql - q_vi)) < 1e-6 * np.max(np.abs(q_vi))
+    np.testing.assert_array_equal(q_ql.argmax(axis=1), q_vi.argmax(axis=1))
+
+
+def test_q_learning_pretraining_that_cannot_converge_raises(expert_problem, params, scenario):
+    rewards, transitions = expert_problem
+    with pytest.raises(RuntimeError, match="tolerance"):
+        pretrain_q_learning(rewards, transitions, params, scenario.start_cell, np.random.default_rng(0),
+                            episode_slots=10, tolerance=1e-12, max_episodes=40)
+
+
+def test_pretrain_methods_agree_and_unknown_method_raises(scenario, channel, plos_expert, params):
+    q_vi, info_vi = pretrain(scenario, channel, plos_expert, params, "value_iteration", {}, None)
+    q_ql, info_ql = pretrain(scenario, channel, plos_expert, params, "q_learning",
+                             {"episode_slots": 100, "tolerance": 1e-8}, np.random.default_rng(1))
+    assert info_vi["method"] == "value_iteration" and info_ql["method"] == "q_learning"
+    assert np.max(np.abs(q_ql - q_vi)) < 1e-6 * np.max(np.abs(q_vi))
+    with pytest.raises(ValueError, match=r"pretrain\.method must be one of \('q_learning', 'value_iteration'\), got 'sarsa'"):
+        pretrain(scenario, channel, plos_expert, params, "sarsa", {}, None)

@@ -1,0 +1,260 @@
+"""Tests of the report's table and macro rendering (uavmaneuver.tables)."""
+
+import re
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from uavmaneuver import tables
+
+
+def make_claims(n=10, holds=None):
+    holds = holds if holds is not None else [i % 3 != 0 for i in range(1, n + 1)]
+    return pd.DataFrame({
+        "claim_id": list(range(n, 0, -1)),  # deliberately unsorted
+        "claim": [f"claim {i}: gain_% & rank #{i}" for i in range(n, 0, -1)],
+        "metric": [f"metric_{i}_bps_hz" for i in range(n, 0, -1)],
+        "definition": [f"mean over 100% of slots, {{k}} ~ {i}" for i in range(n, 0, -1)],
+        "value": np.linspace(0.5, 5.0, n),
+        "ci_low": np.linspace(0.4, 4.9, n),
+        "ci_high": np.linspace(0.6, 5.1, n),
+        "n_seeds": [32] * n,
+        "holds": list(reversed(holds)),
+    })
+
+
+def body_rows(latex):
+    """Data rows of a generated longtable: lines after \\endlastfoot ending in \\\\."""
+    body = latex.split(r"\endlastfoot", 1)[1]
+    return [line for line in body.splitlines() if line.rstrip().endswith("\\\\")]
+
+
+# -- escaping ----------------------------------------------------------------
+
+@pytest.mark.parametrize("raw, escaped", [
+    ("a_b", r"a\_b"),
+    ("50%", r"50\%"),
+    ("A & B", r"A \& B"),
+    ("#3", r"\#3"),
+    ("$x$", r"\$x\$"),
+    ("{y}", r"\{y\}"),
+    ("~", r"\textasciitilde{}"),
+    ("^", r"\textasciicircum{}"),
+    ("back\\slash", r"back\textbackslash{}slash"),
+])
+def test_latex_escape_special_characters(raw, escaped):
+    assert tables.latex_escape(raw) == escaped
+
+
+def test_latex_escape_does_not_escape_twice():
+    # The backslash that escape inserts must not itself be escaped again.
+    assert tables.latex_escape("a_b%c") == r"a\_b\%c"
+    assert "textbackslash" not in tables.latex_escape("_%&#")
+
+
+def test_latex_escape_breakable_allows_breaks_after_underscores():
+    out = tables.latex_escape("slots_to_final", breakable=True)
+    assert out == r"slots\_\allowbreak{}to\_\allowbreak{}final"
+
+
+def test_no_unescaped_specials_in_claims_latex():
+    latex = tables.claims_to_latex(make_claims())
+    for row in body_rows(latex):
+        for char in "_%#&":
+            # every occurrence of the character is preceded by a backslash,
+            # except '&' used as column separator " & "
+            for m in re.finditer(re.escape(char), row):
+                if char == "&" and row[m.start() - 1: m.end() + 1] == " & ":
+                    continue
+                assert row[m.start() - 1] == "\\", (char, row)
+
+
+# -- roman numerals and macro names -------------------------------------------
+
+@pytest.mark.parametrize("n, roman", [
+    (1, "I"), (2, "II"), (3, "III"), (4, "IV"), (5, "V"), (8, "VIII"),
+    (9, "IX"), (10, "X"), (12, "XII"), (14, "XIV"), (40, "XL"), (1994, "MCMXCIV"),
+])
+def test_to_roman(n, roman):
+    assert tables.to_roman(n) == roman
+
+
+def test_to_roman_rejects_zero():
+    with pytest.raises(ValueError):
+        tables.to_roman(0)
+
+
+def test_macro_name_is_letters_only():
+    name = tables.macro_name("cfg", "channel.los.beta_db", 2)
+    assert name == "CfgChannelLosBetaDbTwo"
+    assert re.fullmatch(r"[A-Za-z]+", tables.macro_name("x1.y_23"))
+
+
+# -- claims tables ---------------------------------------------------------------
+
+def test_claims_latex_one_row_per_claim_sorted():
+    df = make_claims(10)
+    latex = tables.claims_to_latex(df)
+    rows = body_rows(latex)
+    assert len(rows) == 10
+    ids = [row.split(" & ", 1)[0] for row in rows]
+    assert ids == [tables.to_roman(i) for i in range(1, 11)]
+    assert latex.count(r"\begin{longtable}") == 1
+    assert r"\toprule" in latex and r"\bottomrule" in latex
+
+
+def test_claims_latex_renders_verdicts():
+    df = make_claims(4, holds=[True, False, True, False])
+    rows = body_rows(tables.claims_to_latex(df))
+    assert [r.rstrip(" \\").rsplit(" & ", 1)[1] for r in rows] == [
+        "holds", "does not hold", "holds", "does not hold"]
+
+
+@pytest.mark.parametrize("true, false", [("True", "False"), ("true", "false"), (1, 0)])
+def test_holds_parsed_from_csv_strings(true, false):
+    df = make_claims(2)
+    df["holds"] = pd.Series([false, true], dtype=object)  # claim 2 first (unsorted)
+    md = tables.claims_to_markdown(df)
+    lines = md.strip().splitlines()[2:]
+    assert lines[0].endswith("| holds |") and lines[1].endswith("| does not hold |")
+
+
+def test_missing_verdict_is_na_not_false():
+    df = make_claims(2)
+    df["holds"] = pd.Series([np.nan, "True"], dtype=object)
+    latex = tables.claims_to_latex(df)
+    assert "n/a" in body_rows(latex)[1]
+
+
+def test_claims_csv_round_trip_markdown_rows(tmp_path):
+    df = make_claims(9)
+    path = tmp_path / "claims.csv"
+    df.to_csv(path, index=False)
+    back = pd.read_csv(path)
+    md = tables.claims_to_markdown(back)
+    lines = md.strip().splitlines()
+    assert len(lines) == 2 + 9
+    assert set(lines[1]) <= set("|-: ")
+    # every row has the header's number of cells, despite '|' free text elsewhere
+    n_cells = lines[0].count("|")
+    assert all(line.replace("\\|", "").count("|") == n_cells for line in lines)
+    assert lines[2].startswith("| 1 |") and lines[-1].startswith("| 9 |")
+
+
+def test_markdown_escapes_pipes():
+    df = make_claims(1)
+    df.loc[0, "claim"] = "a | b"
+    row = tables.claims_to_markdown(df).strip().splitlines()[2]
+    assert "a \\| b" in row
+
+
+def test_claims_missing_column_raises():
+    with pytest.raises(ValueError, match="ci_high"):
+        tables.claims_to_latex(make_claims(2).drop(columns="ci_high"))
+
+
+def test_duplicate_claim_ids_raise():
+    df = make_claims(2)
+    df["claim_id"] = 1
+    with pytest.raises(ValueError):
+        tables.claims_to_markdown(df)
+
+
+# -- numbers -------------------------------------------------------------------------
+
+def macros(text):
+    return dict(re.findall(r"\\newcommand\{\\([A-Za-z]+)\}(?:\[\d\])?\{(.*)\}$", text, re.M))
+
+
+def test_numbers_macros_per_claim_with_roman_suffixes():
+    df = make_claims(12, holds=[True] * 6 + [False] * 6)
+    out = macros(tables.numbers_to_latex(df, {"NSeeds": 32, "HorizonSlots": 10000}))
+    for i in range(1, 13):
+        r = tables.to_roman(i)
+        for stem in ("ClaimValue", "ClaimCIlow", "ClaimCIhigh", "ClaimHolds", "ClaimText"):
+            assert stem + r in out
+    assert out["ClaimHoldsI"] == "holds"
+    assert out["ClaimHoldsXII"] == "does not hold"
+    assert out["ClaimIfHoldsI"] == "#1" and out["ClaimIfHoldsXII"] == "#2"
+    assert out["NSeeds"] == "32" and out["HorizonSlots"] == "10000"
+    assert out["NClaims"] == "12" and out["NClaimsHold"] == "6" and out["NClaimsFail"] == "6"
+    assert out["ClaimIdsFail"] == "VII, VIII, IX, X, XI, XII"
+
+
+def test_numbers_values_match_claims():
+    df = make_claims(3)
+    df["value"] = [0.123456, 12.3456, 1234.5]  # claim ids 3, 2, 1
+    out = macros(tables.numbers_to_latex(df))
+    assert out["ClaimValueIII"] == "0.123"
+    assert out["ClaimValueII"] == "12.3"
+    assert out["ClaimValueI"] == "1235"  # half away from zero
+
+
+def test_numbers_escape_text_and_reject_bad_names():
+    out = tables.numbers_to_latex(make_claims(1), {"Label": "a_b 5%"})
+    assert r"\newcommand{\Label}{a\_b 5\%}" in out
+    with pytest.raises(ValueError):
+        tables.numbers_to_latex(make_claims(1), {"Seeds2": 3})
+
+
+def test_numbers_have_no_digits_in_macro_names():
+    text = tables.numbers_to_latex(make_claims(10))
+    names = re.findall(r"\\newcommand\{\\([^}]*)\}", text)
+    assert names and all(re.fullmatch(r"[A-Za-z]+", n) for n in names)
+
+
+@pytest.mark.parametrize("value, text", [
+    (10000, "10000"), (32.0, "32"), (0.3, "0.3"), (2.34567, "2.35"),
+    (-0.0123456, "-0.0123"), (float("nan"), "n/a"), (np.float64(1.5), "1.5"),
+    (np.int64(7), "7"), (True, "true"), (None, "n/a"),
+])
+def test_format_number(value, text):
+    assert tables.format_number(value) == text
+
+
+# -- params --------------------------------------------------------------------------
+
+CONFIG = {
+    "seeds": 32,
+    "horizon_slots": 10000,
+    "scenario": {"uav_height_m": 100, "users": {"n": 3, "speed_mps": 0.5}, "start_m": [-95, -95]},
+    "channel": {"noise_dbm": -80, "los": {"beta_db": -30, "alpha": 2}},
+    "learning": {"alpha": 0.3, "gamma": 0.9, "epsilon": 0.9, "grid": list(range(20))},
+    "buildings": [{"x": 1}, {"x": 2}],
+    "outputs": {"dir": "results_%_x"},
+}
+
+
+def test_flatten_config_paths():
+    flat = dict(tables.flatten_config(CONFIG))
+    assert flat["scenario.users.speed_mps"] == 0.5
+    assert flat["channel.los.beta_db"] == -30
+    assert flat["scenario.start_m"] == [-95, -95]
+    assert len(flat) == 15
+
+
+def test_params_latex_one_row_per_leaf_escaped_with_units():
+    latex = tables.params_to_latex(CONFIG, skip=["outputs"])
+    rows = body_rows(latex)
+    assert len(rows) == 14
+    assert r"\texttt{scenario.uav\_height\_m} & 100 & m \\" in latex
+    assert r"\texttt{channel.noise\_dbm} & -80 & dBm \\" in latex
+    assert r"\texttt{channel.los.beta\_db} & -30 & dB \\" in latex
+    assert "[-95, -95]" in latex
+    assert "(2 entries)" in latex          # list of dicts summarised
+    assert "(20 items)" in latex           # long list shortened
+    assert "results" not in latex          # skipped section
+
+
+def test_params_latex_escapes_values():
+    latex = tables.params_to_latex({"tag_x": "a_b & 5%"})
+    assert r"a\_b \& 5\%" in latex
+
+
+def test_lookup_finds_nested_keys_and_paths():
+    assert tables.lookup(CONFIG, "uav_height_m") == 100
+    assert tables.lookup(CONFIG, "learning.alpha") == 0.3
+    assert tables.lookup(CONFIG, "missing", "horizon_slots") == 10000
+    assert tables.lookup(CONFIG, "users") == {"n": 3, "speed_mps": 0.5}
+    assert tables.lookup(CONFIG, "nope", default="d") == "d"

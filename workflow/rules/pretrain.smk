@@ -1,0 +1,21 @@
+# The enhanced learners' initial Q-tables, trained on an expert model at the users' start positions.
+
+
+rule pretrain:
+    input:
+        scenario="results/scenarios/{scenario}.npz",
+        code=code("runs", "scenario"),
+    output:
+        "results/pretrain/{scenario}/{expert}/{lset}.npz",
+    params:
+        channel=config["channel"],
+        expert=lambda w: EXPERTS[w.expert],
+        learning=lambda w: conf.learning_section(config, w.lset),
+        pretrain=config["pretrain"],
+        root_seed=config["root_seed"],
+    log:
+        "logs/pretrain/{scenario}/{expert}/{lset}.log",
+    benchmark:
+        "benchmarks/pretrain/{scenario}/{expert}/{lset}.tsv"
+    script:
+        "../scripts/pretrain.py"

@@ -1,0 +1,36 @@
+# Scenarios: city, grid, user walks and exact LoS flags; and the oracle's expected-rate table.
+
+
+rule scenario:
+    input:
+        code=code("scenario"),
+    output:
+        "results/scenarios/{scenario}.npz",
+    params:
+        section=lambda w: conf.scenario_section(config, w.scenario)[0],
+        horizon=lambda w: conf.scenario_section(config, w.scenario)[1],
+        root_seed=config["root_seed"],
+    log:
+        "logs/scenario/{scenario}.log",
+    benchmark:
+        "benchmarks/scenario/{scenario}.tsv"
+    script:
+        "../scripts/scenario.py"
+
+
+rule expected_rate:
+    input:
+        scenario="results/scenarios/{scenario}.npz",
+        code=code("oracle", "scenario", "channel"),
+    output:
+        "results/expected/{scenario}.npz",
+    params:
+        channel=config["channel"],
+        mc_samples=config["oracle"]["mc_samples"],
+        root_seed=config["root_seed"],
+    log:
+        "logs/expected_rate/{scenario}.log",
+    benchmark:
+        "benchmarks/expected_rate/{scenario}.tsv"
+    script:
+        "../scripts/expected_rate.py"

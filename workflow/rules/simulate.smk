@@ -1,0 +1,30 @@
+# One policy, one seed batch, vectorised across the batch.
+
+
+def simulate_inputs(w):
+    inputs = {"scenario": f"results/scenarios/{w.scenario}.npz", "code": code("runs", "scenario")}
+    if w.policy in LEARNERS and w.policy != "rl":
+        inputs["q0"] = f"results/pretrain/{w.scenario}/{w.expert}/{w.lset}.npz"
+    if w.policy in ("oracle", "static_best"):
+        inputs["expected"] = f"results/expected/{w.scenario}.npz"
+    return inputs
+
+
+rule simulate:
+    input:
+        unpack(simulate_inputs),
+    output:
+        "results/runs/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.npz",
+    params:
+        seeds=lambda w: list(range(int(w.first), int(w.last) + 1)),
+        channel=config["channel"],
+        learning=lambda w: conf.learning_section(config, w.lset),
+        expert=lambda w: EXPERTS.get(w.expert, {}),
+        root_seed=config["root_seed"],
+        chunk_slots=config["chunk_slots"],
+    log:
+        "logs/simulate/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.log",
+    benchmark:
+        "benchmarks/simulate/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.tsv"
+    script:
+        "../scripts/simulate.py"

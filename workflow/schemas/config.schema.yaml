@@ -1,0 +1,193 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  Configuration of the uavmaneuver pipeline. Units are in key names (_m metres, _db decibels,
+  _dbm dBm, _slots time slots). config/README.md explains every key and its source.
+type: object
+additionalProperties: false
+$defs:
+  number_list:
+    type: array
+    items: {type: number}
+    minItems: 1
+  link_state:
+    type: object
+    additionalProperties: false
+    required: [beta_db, alpha, shadowing_db]
+    properties:
+      beta_db: {type: number, description: "reference channel power gain at 1 m, dB"}
+      alpha: {type: number, exclusiveMinimum: 0, description: "path-loss exponent"}
+      shadowing_db: {type: number, minimum: 0, description: "spread of 10log10(xi): a variance in dB^2 or a std in dB (channel.shadowing_spread)"}
+      rician_k_db: {type: ["number", "null"], default: null, description: "Rician K-factor in dB; null means Rayleigh fading"}
+  expert:
+    type: object
+    additionalProperties: false
+    required: [kind, beta_db, alpha]
+    properties:
+      kind: {type: string, enum: [probabilistic_los, los], description: "average-gain model (paper eq. 2) or pure LoS"}
+      beta_db: {type: number, description: "average reference gain, dB"}
+      alpha: {type: number, exclusiveMinimum: 0, description: "average path-loss exponent"}
+      C: {type: number, minimum: 0, description: "LoS-probability parameter C"}
+      D: {type: number, minimum: 0, description: "LoS-probability parameter D (per degree)"}
+      eta: {type: number, minimum: 0, maximum: 1, description: "extra NLoS attenuation factor (linear, < 1)"}
+  learning_override:
+    type: object
+    additionalProperties: false
+    properties:
+      alpha: {type: number, minimum: 0, maximum: 1}
+      gamma: {type: number, minimum: 0, maximum: 1}
+      epsilon: {type: number, minimum: 0, maximum: 1}
+      epsilon_decay_per_slot: {type: number, minimum: 0}
+      offgrid_penalty: {type: number, minimum: 0}
+  policy:
+    type: string
+    enum: [rl, enhanced_plos, enhanced_los, heuristic, oracle, static_best, random]
+required: [horizon_slots, seeds, scenario, channel, experts, learning, policies]
+properties:
+  root_seed: {type: integer, minimum: 0, default: 20210, description: "root entropy of every random stream"}
+  horizon_slots: {type: integer, minimum: 10, description: "number of time slots N of the main scenario"}
+  seeds: {type: integer, minimum: 2, description: "independent seeds per curve (channel draws and exploration)"}
+  seeds_per_job: {type: integer, minimum: 1, default: 64, description: "seeds simulated together in one vectorised job"}
+  chunk_slots: {type: integer, minimum: 1, default: 512, description: "slots per chunk of channel draws; bounds memory"}
+  scenario:
+    type: object
+    additionalProperties: false
+    required: [area_m, grid_cells, step_m, uav_height_m, uav_start_m, buildings, users]
+    properties:
+      area_m: {type: number, exclusiveMinimum: 0, description: "side of the square area centred at the origin, m"}
+      grid_cells: {type: integer, minimum: 2, maximum: 200, description: "cells per side of the UAV grid"}
+      step_m: {type: number, exclusiveMinimum: 0, description: "UAV displacement per slot, a multiple of the cell size, m"}
+      uav_height_m: {type: number, exclusiveMinimum: 0, description: "fixed UAV altitude H, m"}
+      uav_start_m: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "UAV start (a cell centre), m"}
+      buildings:
+        type: object
+        additionalProperties: false
+        required: [layout]
+        properties:
+          layout: {type: string, enum: [explicit, manhattan, file], description: "explicit boxes, a seeded Manhattan generator, or a CSV file"}
+          boxes:
+            type: array
+            description: "explicit: [xmin, ymin, xmax, ymax, height_m] per building"
+            items: {type: array, items: {type: number}, minItems: 5, maxItems: 5}
+          path: {type: string, description: "file: CSV with columns xmin,ymin,xmax,ymax,height_m"}
+          block_m: {type: number, exclusiveMinimum: 0}
+          street_m: {type: number, minimum: 0}
+          height_m: {type: number, minimum: 0}
+          height_std_m: {type: number, minimum: 0, default: 0}
+          fill_probability: {type: number, minimum: 0, maximum: 1, default: 1}
+          layout_seed: {type: integer, minimum: 0, default: 0}
+      users:
+        type: object
+        additionalProperties: false
+        required: [mobility, speed_m_per_slot]
+        properties:
+          mobility: {type: string, enum: [waypoints, random_waypoint], description: "how users walk"}
+          speed_m_per_slot: {type: number, minimum: 0, description: "walking speed, m per slot"}
+          at_end: {type: string, enum: [reverse, stop, loop], default: reverse, description: "waypoints: what a walker does at its last waypoint"}
+          waypoints:
+            type: array
+            description: "waypoints: one polyline of [x, y] points (m) per user"
+            items: {type: array, minItems: 1, items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}}
+          n_users: {type: integer, minimum: 1, description: "random_waypoint: number of users K"}
+          users_seed: {type: integer, minimum: 0, default: 0}
+  channel:
+    type: object
+    additionalProperties: false
+    required: [tx_power_dbm, noise_dbm, los, nlos]
+    properties:
+      tx_power_dbm: {type: number, description: "user transmit power P, dBm"}
+      noise_dbm: {type: number, description: "noise power sigma^2, dBm"}
+      shadowing_spread: {type: string, enum: [variance_db2, std_db], default: variance_db2, description: "how shadowing_db is read"}
+      los: {$ref: "#/$defs/link_state"}
+      nlos: {$ref: "#/$defs/link_state"}
+  experts:
+    type: object
+    required: [plos, los]
+    additionalProperties: {$ref: "#/$defs/expert"}
+  learning:
+    type: object
+    additionalProperties: false
+    required: [alpha, gamma, epsilon]
+    properties:
+      alpha: {type: number, minimum: 0, maximum: 1, description: "learning rate"}
+      gamma: {type: number, minimum: 0, maximum: 1, description: "discount factor"}
+      epsilon: {type: number, minimum: 0, maximum: 1, description: "initial exploration probability"}
+      epsilon_decay_per_slot: {type: number, minimum: 0, default: 0.001, description: "epsilon_n = epsilon exp(-decay n)"}
+      offgrid_penalty: {type: number, minimum: 0, default: 10, description: "reward subtracted for a move off the grid, bps/Hz"}
+  learning_sweep:
+    type: object
+    default: {paper: {}}
+    description: "named learning-parameter sets for Fig. 5; 'paper' is `learning` itself"
+    propertyNames: {pattern: "^[A-Za-z0-9.]+$"}
+    additionalProperties: {anyOf: [{$ref: "#/$defs/learning_override"}, {type: "null"}]}
+  pretrain:
+    type: object
+    additionalProperties: false
+    default: {method: q_learning, episode_slots: 400, tolerance: 1.0e-4, check_every: 20, max_episodes: 200000}
+    properties:
+      method: {type: string, enum: [q_learning, value_iteration], default: q_learning}
+      episode_slots: {type: integer, minimum: 1, default: 400}
+      tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-4}
+      check_every: {type: integer, minimum: 1, default: 20}
+      max_episodes: {type: integer, minimum: 1, default: 200000}
+  oracle:
+    type: object
+    additionalProperties: false
+    default: {mc_samples: 32}
+    properties:
+      mc_samples: {type: integer, minimum: 2, default: 32, description: "Monte-Carlo draws per (slot, cell)"}
+  policies:
+    type: array
+    items: {$ref: "#/$defs/policy"}
+    minItems: 1
+    uniqueItems: true
+    description: "policies to run on the main scenario"
+  figures:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      moving_average_slots: {type: integer, minimum: 1, default: 200}
+      convergence_stride_slots: {type: integer, minimum: 1, default: 10}
+      durations: {type: array, items: {type: integer, minimum: 1}, minItems: 1, default: [100, 1000, 10000]}
+      location_slots: {type: array, items: {type: integer, minimum: 0}, minItems: 1, default: [0]}
+      representative_seed: {type: integer, minimum: 0, default: 0}
+      los_region_slot: {type: integer, minimum: 0, default: 0}
+      occupancy_from_slot: {type: integer, minimum: 0, default: 0}
+  claims:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      convergence_tolerance: {type: number, exclusiveMinimum: 0, default: 0.05}
+      final_window_slots: {type: integer, minimum: 1, default: 1000}
+      rl_convergence_band_slots: {type: array, items: {type: integer, minimum: 0}, minItems: 2, maxItems: 2, default: [2000, 6000]}
+      bootstrap_resamples: {type: integer, minimum: 10, default: 1000}
+  studies:
+    type: object
+    additionalProperties: false
+    default: {in_all: false, seeds: 8, horizon_slots: 2000, policies: [rl]}
+    properties:
+      in_all: {type: boolean, default: false, description: "build the study figures as part of `all`"}
+      seeds: {type: integer, minimum: 2, default: 8}
+      horizon_slots: {type: integer, minimum: 10, default: 2000}
+      policies: {type: array, items: {$ref: "#/$defs/policy"}, minItems: 1, default: [rl]}
+      mismatch:
+        type: object
+        additionalProperties: false
+        required: [C, D]
+        properties:
+          C: {$ref: "#/$defs/number_list"}
+          D: {$ref: "#/$defs/number_list"}
+      user_speed_m_per_slot: {$ref: "#/$defs/number_list"}
+      n_users: {type: array, items: {type: integer, minimum: 1}, minItems: 1}
+      density:
+        type: object
+        additionalProperties: false
+        required: [fill_probability, layouts, block_m, street_m, height_m]
+        properties:
+          fill_probability: {$ref: "#/$defs/number_list"}
+          layouts: {type: integer, minimum: 1}
+          block_m: {type: number, exclusiveMinimum: 0}
+          street_m: {type: number, minimum: 0}
+          height_m: {type: number, minimum: 0}
+          height_std_m: {type: number, minimum: 0, default: 0}

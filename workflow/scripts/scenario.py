@@ -1,0 +1,6 @@
+"""Build one scenario (uavmaneuver.steps.scenario_step)."""
+from uavmaneuver.steps import log_to, scenario_step
+
+log_to(snakemake.log[0])
+p = snakemake.params
+scenario_step(p.section, p.horizon, p.root_seed, snakemake.wildcards.scenario, snakemake.output[0])
