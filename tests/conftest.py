@@ -82,7 +82,11 @@ def tiny_config():
         "channel": _CHANNEL,
         "experts": _EXPERTS,
         "learning": _LEARNING,
-        "learning_sweep": {"fast": {"alpha": 0.6}, "greedy": {"epsilon": 0.1}},
+        "learning_sweep": {"paper": {}, "fast": {"alpha": 0.6}, "greedy": {"epsilon": 0.1}},
+        "pretrain": {"method": "value_iteration", "episode_slots": 100, "tolerance": 1e-6},
+        "seeds": 4,
+        "policies": ["rl", "enhanced_plos", "enhanced_los", "heuristic", "oracle", "static_best", "random"],
+        "figures": {"durations": [100, 300], "location_slots": [0, 150], "representative_seed": 0},
         "studies": {
             "horizon_slots": 200,
             "user_speed_m_per_slot": [0.5, 2],

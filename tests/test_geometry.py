@@ -15,6 +15,7 @@ from uavmaneuver.geometry import (
     manhattan_layout,
     segment_blocked,
 )
+from uavmaneuver.scenario import compute_los
 
 N_SAMPLES = 20_000
 #: hover, left (-x), right (+x), forward (+y), backward (-y), as in the paper
@@ -376,3 +377,24 @@ def test_manhattan_layout_rejects_bad_arguments():
         manhattan_layout(rng, 100.0, 0.0, 5.0, 20.0)
     with pytest.raises(ValueError, match="does not fit"):
         manhattan_layout(rng, 10.0, 20.0, 5.0, 20.0)
+
+
+# -- the scenario's LoS table -------------------------------------------------------------
+
+def test_scenario_los_table_matches_pointwise_line_of_sight(scenario):
+    assert scenario.los.shape == (scenario.n_slots, scenario.n_users, scenario.grid.n_cells)
+    assert 0.2 < scenario.los_fraction() < 0.95  # the boxes block a real share of the links
+    centres = scenario.grid.centres
+    rng = np.random.default_rng(0)
+    for n in rng.integers(0, scenario.n_slots, size=25):
+        for k in range(scenario.n_users):
+            for c in range(scenario.grid.n_cells):
+                start = np.append(scenario.users_xy[n, k], 0.0)
+                end = np.append(centres[c], scenario.uav_height_m)
+                assert scenario.los[n, k, c] == (not segment_blocked(start, end, scenario.buildings))
+
+
+def test_compute_los_does_not_depend_on_the_chunk_size(scenario):
+    args = (scenario.users_xy, scenario.grid, scenario.buildings, scenario.uav_height_m)
+    np.testing.assert_array_equal(compute_los(*args, chunk_slots=7), scenario.los)
+    np.testing.assert_array_equal(compute_los(*args, chunk_slots=1000), scenario.los)

@@ -132,9 +132,12 @@ def test_exploration_draws_follow_epsilon():
 
 # -- vectorised learner against the plain loop ------------------------------------------
 
+SEEDS = [0, 1, 2, 5]
+
+
 @pytest.fixture(scope="module")
 def env(scenario, channel, root_seed, scenario_name):
-    return Environment(scenario, channel, [0, 1, 2, 5], root_seed, scenario_name, chunk_slots=128)
+    return Environment(scenario, channel, SEEDS, root_seed, scenario_name, chunk_slots=128)
 
 
 def enhanced_q0(scenario, channel, expert, params):
@@ -143,21 +146,26 @@ def enhanced_q0(scenario, channel, expert, params):
 
 
 @pytest.mark.parametrize("init", ["zero", "pretrained"])
-def test_vectorised_learner_equals_the_plain_loop(env, scenario, channel, plos_expert, params, init):
+def test_vectorised_learner_equals_the_plain_loop(env, scenario, channel, plos_expert, params, root_seed,
+                                                  scenario_name, init):
     q0 = np.zeros((scenario.grid.n_cells, N_ACTIONS)) if init == "zero" else enhanced_q0(scenario, channel, plos_expert, params)
     learner = OnlineQLearner(q0, params, scenario.grid.transitions())
     out = simulate(learner, env, "rl")
-    rate, cell = plain_online_q_learning(env, q0, params, "rl")
-    assert out["rate"].shape == rate.shape == (4, scenario.n_slots)
+    rate, cell = plain_online_q_learning(scenario, channel, SEEDS, root_seed, scenario_name, q0, params, "rl")
+    assert out["rate"].shape == rate.shape == (len(SEEDS), scenario.n_slots)
     np.testing.assert_array_equal(out["cell"], cell)
     np.testing.assert_allclose(out["rate"], rate, rtol=1e-6)
     assert len(np.unique(cell)) > 5  # the UAV actually moves around
+    # a different policy key is a different exploration stream: the loop is not trivially equal
+    _, other = plain_online_q_learning(scenario, channel, SEEDS, root_seed, scenario_name, q0, params, "other")
+    assert not np.array_equal(other, cell)
 
 
-def test_plain_loop_horizon_argument_gives_a_prefix(env, scenario, params):
+def test_plain_loop_horizon_argument_gives_a_prefix(scenario, channel, params, root_seed, scenario_name):
     q0 = np.zeros((scenario.grid.n_cells, N_ACTIONS))
-    full_rate, full_cell = plain_online_q_learning(env, q0, params, "rl")
-    rate, cell = plain_online_q_learning(env, q0, params, "rl", n_slots=150)
+    args = (scenario, channel, [3, 4], root_seed, scenario_name, q0, params, "rl")
+    full_rate, full_cell = plain_online_q_learning(*args)
+    rate, cell = plain_online_q_learning(*args, n_slots=150)
     np.testing.assert_array_equal(cell, full_cell[:, :150])
     np.testing.assert_array_equal(rate, full_rate[:, :150])
 

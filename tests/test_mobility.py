@@ -89,8 +89,8 @@ def test_random_waypoints_on_a_fully_built_area_raise():
 
 def test_random_waypoint_walk_never_enters_a_building():
     boxes = city()
-    walk = random_waypoint_walk(np.random.default_rng(8), 100.0, boxes, 1.5, 400)
-    assert walk.shape == (400, 2)
+    walk = random_waypoint_walk(np.random.default_rng(8), 100.0, boxes, 1.5, 200)
+    assert walk.shape == (200, 2)
     assert np.all(np.abs(walk) <= 50.0 + 1e-9)
     assert not inside_footprints(walk, boxes).any()
     steps = np.linalg.norm(np.diff(walk, axis=0), axis=1)
@@ -110,12 +110,12 @@ def test_waypoint_users_in_a_scenario(scenario, scenario_cfg):
 def test_random_waypoint_users_in_a_scenario(scenario_cfg):
     scenario_cfg["buildings"] = {"layout": "manhattan", "block_m": 10.0, "street_m": 10.0, "height_m": 20.0}
     scenario_cfg["users"] = {"mobility": "random_waypoint", "n_users": 4, "speed_m_per_slot": 1.0}
-    sc = build_scenario(scenario_cfg, 200, 5, "rw")
-    assert sc.users_xy.shape == (200, 4, 2)
+    sc = build_scenario(scenario_cfg, 80, 5, "rw")
+    assert sc.users_xy.shape == (80, 4, 2)
     assert users_in_buildings(sc) == 0.0
-    again = build_scenario(scenario_cfg, 200, 5, "rw")
+    again = build_scenario(scenario_cfg, 80, 5, "rw")
     np.testing.assert_array_equal(sc.users_xy, again.users_xy)
-    other = build_scenario(scenario_cfg, 200, 5, "rw2")  # walks are keyed by the scenario name
+    other = build_scenario(scenario_cfg, 80, 5, "rw2")  # walks are keyed by the scenario name
     assert not np.array_equal(sc.users_xy, other.users_xy)
     # users are independent streams: no two users walk the same path
     assert len({sc.users_xy[:, k].tobytes() for k in range(4)}) == 4

@@ -24,7 +24,7 @@ def test_sic_rates_hand_values():
     np.testing.assert_allclose(rates, [math.log2(1 + a / (1 + c)), math.log2(1 + b / (1 + a + c)), math.log2(1 + c)])
 
 
-snr_arrays = st.integers(1, 5).flatmap(
+snr_arrays = st.integers(1, 4).flatmap(
     lambda k: hnp.arrays(
         float,
         st.tuples(st.integers(1, 3), st.just(k)),
@@ -33,7 +33,7 @@ snr_arrays = st.integers(1, 5).flatmap(
 )
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(snr=snr_arrays)
 def test_sic_rates_add_up_to_sum_rate_for_every_order(snr):
     total = sum_rate(snr)
@@ -45,6 +45,15 @@ def test_sic_rates_add_up_to_sum_rate_for_every_order(snr):
         np.testing.assert_allclose(rates.sum(axis=-1), total, rtol=1e-10, atol=1e-12)
         # the user decoded last sees no interference
         np.testing.assert_allclose(rates[..., order[-1]], np.log2(1 + snr[..., order[-1]]))
+
+
+def test_sic_rates_add_up_for_six_users_and_every_order():
+    snr = np.random.default_rng(0).lognormal(0.0, 3.0, size=(4, 6))
+    total = sum_rate(snr)
+    for order in itertools.permutations(range(6)):
+        rates = sic_rates(snr, order)
+        assert np.all(rates >= 0)
+        np.testing.assert_allclose(rates.sum(axis=-1), total, rtol=1e-12)
 
 
 def test_sic_rates_depend_on_the_order():

@@ -2,9 +2,11 @@
 
 It exists to check the vectorised learner (same random numbers, same result) and to measure how
 much the vectorisation buys (benchmarks/bench_online.py). It reads top to bottom like the paper's
-algorithm and is deliberately not optimised.
+algorithm, does every computation slot by slot with Python scalars, and is deliberately not
+optimised; only the scenario's LoS flags (a property of the city, not of the learner) are looked up.
 """
 
+import math
 
 import numpy as np
 
@@ -12,47 +14,56 @@ from .learning import N_ACTIONS
 from .streams import stream
 
 
-def plain_online_q_learning(env, q0, params, policy_key, n_slots=None):
-    """Run zero-init or pre-trained online Q-learning seed by seed with Python scalars.
+def plain_online_q_learning(scenario, channel, seeds, root_seed, scenario_name, q0, params, policy_key, n_slots=None):
+    """Run online Q-learning seed by seed, slot by slot.
 
-    Consumes exactly the random numbers of :class:`~uavmaneuver.learning.OnlineQLearner` run in
-    :func:`~uavmaneuver.policies.simulate`, so both give the same rates and cells.
+    Draws exactly the random numbers of :class:`~uavmaneuver.learning.OnlineQLearner` run in
+    :func:`~uavmaneuver.policies.simulate` (the streams are sequential, so one draw per slot equals
+    one draw per chunk), hence gives the same cells and, up to rounding, the same rates.
 
     Returns
     -------
     rate : ndarray, shape (S, n_slots)
     cell : ndarray, shape (S, n_slots)
     """
-    sc = env.scenario
+    sc = scenario
     n_slots = sc.n_slots if n_slots is None else n_slots
     nxt, off = sc.grid.transitions()
-    chunks = [c for c in env.chunks() if c.slot0 < n_slots]
-    rates = np.zeros((len(env.seeds), n_slots))
-    cells = np.zeros((len(env.seeds), n_slots), dtype=int)
-    for i, seed in enumerate(env.seeds):
-        rng = stream(env.root_seed, env.scenario_name, policy_key, int(seed))
+    nxt, off = nxt.tolist(), off.tolist()
+    centres = sc.grid.centres.tolist()
+    states = {True: channel.los, False: channel.nlos}
+    beta = {s: 10 ** (st.beta_db / 10) for s, st in states.items()}
+    k_factor = {s: st.k_linear for s, st in states.items()}
+    snr_scale, height = channel.snr_scale, sc.uav_height_m
+    rates = np.zeros((len(seeds), n_slots))
+    cells = np.zeros((len(seeds), n_slots), dtype=int)
+    for i, seed in enumerate(seeds):
+        channel_rng = stream(root_seed, scenario_name, "channel", int(seed))
+        policy_rng = stream(root_seed, scenario_name, policy_key, int(seed))
         q = [list(row) for row in np.asarray(q0, float)]
         s, prev = sc.start_cell, None
-        for chunk in chunks:
-            u = rng.random((chunk.n_slots, 2 + N_ACTIONS))
-            for t in range(chunk.n_slots):
-                n = chunk.slot0 + t
-                if n >= n_slots:
-                    break
-                snr = 0.0
-                for k in range(sc.n_users):
-                    factor = chunk.factor_los[t, k, i] if chunk.los[t, k, s] else chunk.factor_nlos[t, k, i]
-                    snr += chunk.mean_snr[t, k, s] * factor
-                r = float(np.log2(1.0 + snr))
-                rates[i, n], cells[i, n] = r, s
-                if prev is not None:
-                    ps, pa, penalty = prev
-                    q[ps][pa] += params.alpha * (r + penalty + params.gamma * max(q[s]) - q[ps][pa])
-                best = max(q[s])
-                ties = [a for a in range(N_ACTIONS) if q[s][a] == best]
-                greedy = max(ties, key=lambda a: u[t, 2 + a])
-                epsilon = float(params.epsilon_at(n))
-                a = int(u[t, 1] * N_ACTIONS) if u[t, 0] < epsilon else greedy
-                prev = (s, a, -params.offgrid_penalty if off[s, a] else 0.0)
-                s = int(nxt[s, a])
+        for n in range(n_slots):
+            z = channel_rng.standard_normal((sc.n_users, 3)).tolist()
+            u = policy_rng.random(2 + N_ACTIONS).tolist()
+            snr = 0.0
+            for k in range(sc.n_users):
+                ux, uy = sc.users_xy[n, k]
+                d = math.sqrt((ux - centres[s][0]) ** 2 + (uy - centres[s][1]) ** 2 + height**2)
+                los = bool(sc.los[n, k, s])
+                st = states[los]
+                xi = 10 ** (st.shadowing_std_db * z[k][0] / 10)
+                scatter = math.sqrt(1 / (2 * (k_factor[los] + 1)))
+                g2 = (math.sqrt(k_factor[los] / (k_factor[los] + 1)) + scatter * z[k][1]) ** 2 + (scatter * z[k][2]) ** 2
+                snr += snr_scale * beta[los] * d ** (-st.alpha) * xi * g2
+            r = math.log2(1.0 + snr)
+            rates[i, n], cells[i, n] = r, s
+            if prev is not None:
+                ps, pa, penalty = prev
+                q[ps][pa] += params.alpha * (r + penalty + params.gamma * max(q[s]) - q[ps][pa])
+            best = max(q[s])
+            greedy = max((a for a in range(N_ACTIONS) if q[s][a] == best), key=lambda a: u[2 + a])
+            epsilon = params.epsilon * math.exp(-params.epsilon_decay_per_slot * n)
+            a = int(u[1] * N_ACTIONS) if u[0] < epsilon else greedy
+            prev = (s, a, -params.offgrid_penalty if off[s][a] else 0.0)
+            s = nxt[s][a]
     return rates, cells

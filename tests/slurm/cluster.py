@@ -37,6 +37,7 @@ import signal
 import socket
 import subprocess
 import tempfile
+import threading
 import time
 from pathlib import Path
 from typing import Iterator
@@ -150,6 +151,7 @@ def render_slurm_conf(
     controller: str,
     hardware: dict[str, str],
     state_dir: Path,
+    spool_dir: Path,
     log_dir: Path,
     munge_socket: Path,
     ctld_port: int,
@@ -184,6 +186,9 @@ SchedulerType=sched/backfill
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core_Memory
 ReturnToService=2
+# A job whose launch fails must fail, not sit requeued-and-held forever.
+JobRequeue=0
+MailProg=/bin/true
 # Keep finished jobs visible to squeue long enough for the executor plugin,
 # which polls squeue because there is no accounting database.
 MinJobAge=600
@@ -193,7 +198,7 @@ Waittime=0
 SlurmctldTimeout=30
 SlurmdTimeout=60
 StateSaveLocation={state_dir / "ctld"}
-SlurmdSpoolDir={state_dir / "spool"}
+SlurmdSpoolDir={spool_dir}
 SlurmctldPidFile={state_dir / "slurmctld.pid"}
 SlurmdPidFile={state_dir / "slurmd.pid"}
 SlurmctldLogFile={log_dir / "slurmctld.log"}
@@ -246,6 +251,10 @@ def _cancel_jobs(env: dict[str, str], timeout: float = 15.0) -> None:
         time.sleep(0.5)
 
 
+def _raise_system_exit(signum, frame):
+    raise SystemExit(128 + signum)
+
+
 def _wait_until(predicate, timeout: float, interval: float = 0.5) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -264,21 +273,36 @@ def _wait_until(predicate, timeout: float, interval: float = 0.5) -> bool:
 def slurm_cluster(workdir: os.PathLike | str, timeout: float = 30.0) -> Iterator[ClusterInfo]:
     """Run munged, slurmctld and slurmd for the duration of the ``with`` block.
 
-    ``workdir`` receives the state, spool and log directories.  The munge
-    files live in a private directory under the system temp dir instead,
+    ``workdir`` receives the controller state and all logs.  Two things live
+    in a short private directory under ``/tmp`` instead: the munge files,
     because ``munged`` runs as user ``munge`` and may not be able to reach
-    ``workdir`` (pytest's temp dirs are private to root).
+    ``workdir`` (pytest's temp dirs are private to root), and the slurmd
+    spool, because slurmstepd puts Unix sockets there and their paths must
+    stay below 108 bytes.
+
+    While the block runs, SIGTERM is turned into ``SystemExit`` (main thread
+    only) so that a terminated test run still stops the daemons.
     """
     check_available()
     workdir = Path(workdir).resolve()
     base = workdir / "slurm-cluster"
     state_dir, log_dir = base / "state", base / "log"
-    for path in (state_dir / "ctld", state_dir / "spool", log_dir):
+    for path in (state_dir / "ctld", log_dir):
         path.mkdir(parents=True, exist_ok=True)
 
     munge_user = pwd.getpwnam("munge")
-    munge_dir = Path(tempfile.mkdtemp(prefix="uavm-munge-"))
+    short_tmp = "/tmp" if os.path.isdir("/tmp") else None
+    runtime_dir = Path(tempfile.mkdtemp(prefix="uavm-slurm-", dir=short_tmp))
+    runtime_dir.chmod(0o755)
+    spool_dir = runtime_dir / "spool"
+    spool_dir.mkdir()
+    munge_dir = runtime_dir / "munge"
+    munge_dir.mkdir()
     munge_socket = munge_dir / "munge.socket"
+    # slurmstepd creates sockets named like "<node>_<jobid>.<stepid>" there
+    if len(str(spool_dir)) + 40 > 107:
+        shutil.rmtree(runtime_dir, ignore_errors=True)
+        raise SlurmUnavailable(f"temp dir path too long for Unix sockets: {spool_dir}")
     logs = {
         "munged": munge_dir / "munged.log",
         "slurmctld": log_dir / "slurmctld.log",
@@ -293,6 +317,9 @@ def slurm_cluster(workdir: os.PathLike | str, timeout: float = 30.0) -> Iterator
     conf_written = False
     conf_dir_created = False
     info: ClusterInfo | None = None
+    previous_sigterm = None
+    if threading.current_thread() is threading.main_thread():
+        previous_sigterm = signal.signal(signal.SIGTERM, _raise_system_exit)
 
     def _fail(message: str) -> ClusterStartError:
         details = info.read_logs() if info is not None else ""
@@ -356,6 +383,7 @@ def slurm_cluster(workdir: os.PathLike | str, timeout: float = 30.0) -> Iterator
             controller=controller,
             hardware=hardware,
             state_dir=state_dir,
+            spool_dir=spool_dir,
             log_dir=log_dir,
             munge_socket=munge_socket,
             ctld_port=_free_port(),
@@ -422,6 +450,8 @@ def slurm_cluster(workdir: os.PathLike | str, timeout: float = 30.0) -> Iterator
         yield info
 
     finally:
+        if previous_sigterm is not None:
+            signal.signal(signal.SIGTERM, previous_sigterm)
         if info is not None and "slurmctld" in procs and procs["slurmctld"].poll() is None:
             with contextlib.suppress(Exception):
                 _cancel_jobs(info.env())
@@ -443,7 +473,7 @@ def slurm_cluster(workdir: os.PathLike | str, timeout: float = 30.0) -> Iterator
         with contextlib.suppress(Exception):
             if logs["munged"].exists():
                 shutil.copy(logs["munged"], log_dir / "munged.log")
-        shutil.rmtree(munge_dir, ignore_errors=True)
+        shutil.rmtree(runtime_dir, ignore_errors=True)
 
 
 if __name__ == "__main__":  # manual smoke test: python tests/slurm/cluster.py [DIR]

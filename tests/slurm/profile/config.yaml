@@ -37,6 +37,9 @@ rerun-incomplete: true
 # visible for MinJobAge=600 s).
 slurm-status-command: squeue
 slurm-status-attempts: 5
+# A job whose launch fails should fail the run at once instead of being
+# requeued (and held) by SLURM.
+slurm-no-requeue: true
 # Poll quickly: jobs of the test configuration take seconds, not hours.
 slurm-init-seconds-before-status-checks: 2
 seconds-between-status-checks: 2

@@ -1,0 +1,67 @@
+"""Throughput of the vectorised online Q-learner against a plain per-seed, per-slot loop.
+
+Runs the learner for 100 seeds x 10,000 slots on the default scenario (config/config.yaml) and,
+in the same process, the plain reference loop (uavmaneuver.reference) on a slice of that work,
+then prints one line:
+
+    seed_slots_per_s=<float> plain_loop_seed_slots_per_s=<float> ratio=<float> peak_rss_mib=<float>
+
+Targets: >= 2e6 seed-slots/s on one core, ratio >= 100, peak memory <= 1 GiB. Times exclude the
+scenario build (LoS flags) and the per-scenario mean-SNR table, which no learner pays per run.
+Usage: python benchmarks/bench_online.py [--seeds 100] [--slots 10000] [--plain-seeds 2] [--plain-slots 2000]
+"""
+
+import argparse
+import resource
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from uavmaneuver.configuration import channel_model, learning_params, scenario_section
+from uavmaneuver.environment import Environment
+from uavmaneuver.learning import OnlineQLearner
+from uavmaneuver.policies import simulate
+from uavmaneuver.reference import plain_online_q_learning
+from uavmaneuver.scenario import build_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--config", default=ROOT / "config" / "config.yaml")
+    parser.add_argument("--seeds", type=int, default=100)
+    parser.add_argument("--slots", type=int, default=10_000)
+    parser.add_argument("--plain-seeds", type=int, default=2)
+    parser.add_argument("--plain-slots", type=int, default=2_000)
+    args = parser.parse_args()
+
+    config = yaml.safe_load(Path(args.config).read_text())
+    section, _ = scenario_section(config, "paper")
+    t0 = time.perf_counter()
+    scenario = build_scenario(section, args.slots, config["root_seed"], "paper")
+    channel, params = channel_model(config), learning_params(config)
+    env = Environment(scenario, channel, np.arange(args.seeds), config["root_seed"], "paper", config["chunk_slots"])
+    print(f"setup (scenario + mean SNR, not timed below): {time.perf_counter() - t0:.1f} s", flush=True)
+
+    q0 = np.zeros((scenario.grid.n_cells, 5))
+    learner = OnlineQLearner(q0, params, scenario.grid.transitions())
+    t0 = time.perf_counter()
+    simulate(learner, env, "rl")
+    vectorised = args.seeds * args.slots / (time.perf_counter() - t0)
+
+    plain_env = Environment(scenario, channel, np.arange(args.plain_seeds), config["root_seed"], "paper",
+                            config["chunk_slots"])
+    t0 = time.perf_counter()
+    plain_online_q_learning(plain_env, q0, params, "rl", n_slots=args.plain_slots)
+    plain = args.plain_seeds * args.plain_slots / (time.perf_counter() - t0)
+
+    peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"seed_slots_per_s={vectorised:.0f} plain_loop_seed_slots_per_s={plain:.0f} "
+          f"ratio={vectorised / plain:.1f} peak_rss_mib={peak_mib:.1f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,155 @@
+"""Artifacts: byte-reproducible, pickle-free .npz files written atomically, with provenance."""
+
+import hashlib
+import json
+import os
+import time
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import uavmaneuver
+from uavmaneuver import artifacts
+from uavmaneuver.artifacts import atomic_path, load_npz, provenance, save_npz, write_text
+from uavmaneuver.scenario import Scenario
+
+ARRAYS = {
+    "rate": np.linspace(0.0, 1.0, 12, dtype=np.float32).reshape(3, 4),
+    "cell": np.arange(12, dtype=np.int16).reshape(3, 4),
+    "flags": np.array([True, False, True]),
+    "scalar": np.float64(2.5),
+}
+META = {"config": {"alpha": 0.3, "seeds": [0, 1, 2]}, "n": np.int64(3), "grid": np.arange(2)}
+
+
+def files_in(folder):
+    return sorted(p.name for p in Path(folder).iterdir())
+
+
+def stamped_zip(path):
+    """A zip whose member carries the current time, as zipfile does for a member given by name."""
+    with zipfile.ZipFile(path, "w") as zf:
+        zf.writestr("x.npy", b"data")
+
+
+def test_save_npz_is_byte_reproducible(tmp_path, monkeypatch):
+    save_npz(tmp_path / "a.npz", ARRAYS, META)
+    stamped_zip(tmp_path / "guard1.zip")
+    # a later clock (a day on): a time-stamping writer would now produce other bytes
+    later = time.time() + 86_400
+    monkeypatch.setattr(time, "time", lambda: later)
+    stamped_zip(tmp_path / "guard2.zip")
+    # same content, members and meta keys given in another order
+    save_npz(tmp_path / "b.npz", dict(reversed(list(ARRAYS.items()))), dict(reversed(list(META.items()))))
+    monkeypatch.undo()
+    assert (tmp_path / "guard1.zip").read_bytes() != (tmp_path / "guard2.zip").read_bytes()  # the clock moved
+    assert (tmp_path / "a.npz").read_bytes() == (tmp_path / "b.npz").read_bytes()
+
+
+def test_save_npz_content_changes_change_the_bytes(tmp_path):
+    save_npz(tmp_path / "a.npz", ARRAYS, META)
+    save_npz(tmp_path / "b.npz", {**ARRAYS, "rate": ARRAYS["rate"] + 1}, META)
+    save_npz(tmp_path / "c.npz", ARRAYS, {**META, "n": 4})
+    blobs = {(tmp_path / f"{x}.npz").read_bytes() for x in "abc"}
+    assert len(blobs) == 3
+
+
+def test_saved_files_load_without_pickle(tmp_path):
+    path = tmp_path / "run.npz"
+    save_npz(path, ARRAYS, META)
+    arrays, meta = load_npz(path)
+    assert set(arrays) == set(ARRAYS)
+    for name, value in ARRAYS.items():
+        np.testing.assert_array_equal(arrays[name], value)
+        assert arrays[name].dtype == np.asarray(value).dtype
+    assert meta == {"config": {"alpha": 0.3, "seeds": [0, 1, 2]}, "n": 3, "grid": [0, 1]}
+    with np.load(path, allow_pickle=False) as data:  # plain numpy reads it without pickling
+        assert sorted(data.files) == sorted([*ARRAYS, "meta_json"])
+        assert json.loads(str(data["meta_json"]))["n"] == 3
+    with zipfile.ZipFile(path) as zf:
+        assert all(info.date_time == (1980, 1, 1, 0, 0, 0) for info in zf.infolist())
+
+
+def test_object_arrays_are_refused_and_leave_nothing_behind(tmp_path):
+    path = tmp_path / "bad.npz"
+    with pytest.raises(ValueError):
+        save_npz(path, {"obj": np.array([{"a": 1}], dtype=object)}, {})
+    assert files_in(tmp_path) == []
+
+
+def test_failure_inside_atomic_path_leaves_no_file(tmp_path):
+    target = tmp_path / "sub" / "out.bin"
+    with pytest.raises(RuntimeError, match="boom"):
+        with atomic_path(target) as tmp:
+            assert tmp.parent == target.parent and tmp != target
+            tmp.write_bytes(b"partial")
+            raise RuntimeError("boom")
+    assert not target.exists()
+    assert files_in(target.parent) == []
+
+
+def test_failure_inside_atomic_path_keeps_the_existing_file(tmp_path):
+    target = tmp_path / "out.npz"
+    save_npz(target, ARRAYS, META)
+    before = target.read_bytes()
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_path(target) as tmp:
+            tmp.write_bytes(b"half-written")
+            raise KeyboardInterrupt
+    assert target.read_bytes() == before
+    with pytest.raises(ValueError):
+        save_npz(target, {"obj": np.array([None, 1], dtype=object)}, {})
+    assert target.read_bytes() == before
+    assert files_in(tmp_path) == ["out.npz"]
+
+
+def test_atomic_path_success_replaces_the_file(tmp_path):
+    target = tmp_path / "t.txt"
+    target.write_text("old")
+    with atomic_path(target) as tmp:
+        tmp.write_text("new")
+        assert target.read_text() == "old"  # not visible before the block ends
+    assert target.read_text() == "new"
+    write_text(tmp_path / "u.txt", "hello")
+    assert (tmp_path / "u.txt").read_text() == "hello"
+    assert files_in(tmp_path) == ["t.txt", "u.txt"]
+
+
+def test_provenance_records_config_version_and_source_hash():
+    prov = provenance({"scenario": {"area_m": 60}})
+    assert prov["config"] == {"scenario": {"area_m": 60}}
+    assert prov["package_version"] == uavmaneuver.__version__
+    digest = hashlib.sha256()
+    for path in sorted(Path(artifacts.__file__).parent.glob("*.py")):
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    assert prov["source_sha256"] == digest.hexdigest()
+    assert provenance({})["source_sha256"] == prov["source_sha256"]
+
+
+def test_scenario_round_trips_through_an_artifact(tmp_path, scenario):
+    path = tmp_path / "scenario.npz"
+    scenario.save(path, provenance({"name": "tiny"}))
+    back = Scenario.load(path)
+    assert back.grid == scenario.grid
+    assert back.uav_height_m == scenario.uav_height_m and back.start_cell == scenario.start_cell
+    for name in ("buildings", "users_xy", "los"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(scenario, name))
+        assert getattr(back, name).dtype == getattr(scenario, name).dtype
+    assert load_npz(path)[1]["config"] == {"name": "tiny"}
+    scenario.save(tmp_path / "again.npz", provenance({"name": "tiny"}))
+    assert (tmp_path / "again.npz").read_bytes() == path.read_bytes()
+
+
+def test_atomic_writes_get_the_permissions_of_a_plain_write(tmp_path):
+    """An artifact must be readable by whoever could read a file written the ordinary way (other
+    pipeline users, a cluster's shared group): the temporary file must not leak its private mode."""
+    plain = tmp_path / "plain.txt"
+    plain.write_text("x")
+    expected = os.stat(plain).st_mode & 0o777
+    save_npz(tmp_path / "a.npz", ARRAYS, META)
+    write_text(tmp_path / "b.txt", "x")
+    assert os.stat(tmp_path / "a.npz").st_mode & 0o777 == expected
+    assert os.stat(tmp_path / "b.txt").st_mode & 0o777 == expected
