@@ -48,7 +48,7 @@ def test_unknown_learning_set_lists_the_allowed_names(tiny_config):
 
 def test_bad_learning_value_names_the_key(tiny_config):
     tiny_config["learning"]["gamma"] = 1.5
-    with pytest.raises(ValueError, match=r"learning\.gamma must be in \[0, 1\]"):
+    with pytest.raises(ValueError, match=r"learning\.gamma must be in \[0, 1\)"):
         learning_params(tiny_config)
 
 

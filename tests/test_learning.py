@@ -32,9 +32,11 @@ def test_default_parameters_are_the_papers():
     assert p.offgrid_penalty > 0
 
 
-@pytest.mark.parametrize("name, value", [("alpha", 1.5), ("gamma", -0.1), ("epsilon", 2.0)])
-def test_parameters_out_of_range_raise(name, value):
-    with pytest.raises(ValueError, match=rf"learning\.{name} must be in \[0, 1\], got {value}"):
+@pytest.mark.parametrize("name, value, interval", [
+    ("alpha", 1.5, r"\[0, 1\]"), ("gamma", -0.1, r"\[0, 1\)"), ("gamma", 1.0, r"\[0, 1\)"), ("epsilon", 2.0, r"\[0, 1\]"),
+])
+def test_parameters_out_of_range_raise(name, value, interval):
+    with pytest.raises(ValueError, match=rf"learning\.{name} must be in {interval}, got {value}"):
         QLearningParams(**{name: value})
 
 
@@ -63,7 +65,7 @@ def hand_learner(q0, params, n_seeds=2):
 def test_q_update_matches_a_hand_computation():
     alpha, gamma, penalty = 0.5, 0.8, 10.0
     params = QLearningParams(alpha=alpha, gamma=gamma, epsilon=0.0, offgrid_penalty=penalty)
-    q0 = np.arange(9 * 5, dtype=float).reshape(9, 5) % 7 - 3.0  # (9, 5), distinct rows
+    q0 = np.arange(9 * 5, dtype=float).reshape(9, 5) % 7 - 3.0  # (9, 5), no ties within a row
     learner = hand_learner(q0, params)
     learner.explore[:] = False
     learner.explore[0] = True  # slot 0: both seeds take a random action
@@ -100,6 +102,22 @@ def test_q_update_matches_a_hand_computation():
     for s, (cell, a, reward) in enumerate([(0, greedy0, r2[0]), (7, greedy1, r2[1])]):
         target = reward - penalty * off[cell, a] + gamma * before[s, nxt[s]].max()
         assert q[s, cell, a] == pytest.approx(before[s, cell, a] + alpha * (target - before[s, cell, a]), rel=1e-15)
+
+
+def test_hover_update_is_seen_by_the_next_greedy_choice():
+    """After hovering, the entry updated is in the row the UAV acts from next."""
+    params = QLearningParams(alpha=0.5, gamma=0.8, epsilon=0.0)
+    q0 = np.zeros((9, 5))
+    q0[4, RIGHT] = 1.0
+    learner = hand_learner(q0, params, n_seeds=1)
+    learner.explore[:] = False
+    learner.explore[0] = True
+    learner.random_action[0] = HOVER
+    assert learner.act(0, np.array([4]), np.array([0.0]))[0] == 4
+    nxt = learner.act(1, np.array([4]), np.array([10.0]))
+    # Q(4, hover) = 0 + 0.5 (10 + 0.8 * max_a Q(4, a) - 0), the max taken before the update
+    assert learner.final_tables()[0, 4, HOVER] == pytest.approx(0.5 * (10.0 + 0.8 * 1.0))
+    assert nxt[0] == 4  # hover (5.4) now beats right (1.0)
 
 
 def test_greedy_ties_are_broken_by_the_tie_break_draws():

@@ -115,7 +115,7 @@ def base_env(env: dict[str, str] | None = None) -> dict[str, str]:
 def run_snakemake(workdir: Path, extra_args: list[str], env: dict[str, str], label: str) -> str:
     """Run Snakemake in ``workdir``; fail with its output if it fails or hangs."""
     cmd = [sys.executable, "-m", "snakemake", "--configfile", CONFIGFILE, *extra_args, *targets()]
-    log_path = workdir.parent / f"snakemake-{label}.log"
+    log_path = workdir.parent / f"snakemake-{label}.log"  # outside the moved tree
     started = time.monotonic()
     with open(log_path, "wb") as log:
         proc = subprocess.Popen(
@@ -197,17 +197,23 @@ def test_slurm_run_matches_local_run(tmp_path):
         pytest.skip(f"no workflow yet: {REPO / 'Snakefile'} does not exist")
     assert (TEST_PROFILE / "config.yaml").is_file(), TEST_PROFILE
 
-    local_dir = copy_workflow(tmp_path / "local" / "wf")
-    slurm_dir = copy_workflow(tmp_path / "slurm" / "wf")
+    # Both runs happen in the same absolute directory (one after the other,
+    # each in a fresh copy), so outputs that happen to embed the working
+    # directory cannot make them differ.  Each tree is moved aside afterwards.
+    workdir = tmp_path / "wf"
+    local_dir, slurm_dir = tmp_path / "local", tmp_path / "slurm"
 
     # 1. plain local run
-    run_snakemake(local_dir, ["-j2"], base_env(), "local")
+    copy_workflow(workdir)
+    run_snakemake(workdir, ["-j2"], base_env(), "local")
+    workdir.rename(local_dir)
 
     # 2. the same workflow through SLURM; the context manager stops every
     #    daemon it started even when Snakemake fails or the test is interrupted.
+    copy_workflow(workdir)
     with cluster.slurm_cluster(tmp_path / "cluster") as info:
         output = run_snakemake(
-            slurm_dir,
+            workdir,
             ["--workflow-profile", str(TEST_PROFILE)],
             base_env(info.env()),
             "slurm",
@@ -216,6 +222,7 @@ def test_slurm_run_matches_local_run(tmp_path):
             ["squeue", "-h", "-t", "all", "-o", "%i %j %T"],
             capture_output=True, text=True, env=info.env(), timeout=30,
         ).stdout
+    workdir.rename(slurm_dir)
 
     # 3. at least one job really went through the scheduler
     submitted = re.findall(r"submitted with SLURM jobid (\d+)", output)

@@ -8,12 +8,12 @@ import sys
 import numpy as np
 import pytest
 
+from uavmaneuver.artifacts import save_npz
 from uavmaneuver.environment import Environment
 from uavmaneuver.learning import OnlineQLearner
 from uavmaneuver.policies import simulate
 from uavmaneuver.runs import load_runs, pretrain, run_policy
 from uavmaneuver.scenario import build_scenario
-from uavmaneuver.artifacts import save_npz
 from uavmaneuver.streams import name_key, stream
 
 RANDOMISED = ("rl", "enhanced_plos", "random")

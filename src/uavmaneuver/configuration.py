@@ -18,7 +18,8 @@ def learning_params(config, set_name="paper"):
     """:class:`QLearningParams` of a named set in ``learning_sweep`` (``paper`` = ``learning``)."""
     sweep = config.get("learning_sweep", {})
     if set_name != "paper" and set_name not in sweep:
-        raise ValueError(f"unknown learning set {set_name!r}; allowed: paper, {', '.join(sweep)}")
+        allowed = ["paper", *(name for name in sweep if name != "paper")]
+        raise ValueError(f"unknown learning set {set_name!r}; allowed: {', '.join(allowed)}")
     values = {**config["learning"], **(sweep.get(set_name) or {})}
     return QLearningParams(**values)
 

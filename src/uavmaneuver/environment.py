@@ -60,13 +60,16 @@ class Environment:
         """Yield :class:`Chunk` objects covering the horizon in order."""
         sc, ch = self.scenario, self.channel
         gens = [stream(self.root_seed, self.scenario_name, "channel", int(s)) for s in self.seeds]
+        z = np.empty((len(gens), self.chunk_slots, sc.n_users, 3))
         for slot0 in range(0, sc.n_slots, self.chunk_slots):
             stop = min(slot0 + self.chunk_slots, sc.n_slots)
-            z = np.stack([g.standard_normal((stop - slot0, sc.n_users, 3)) for g in gens], axis=-1)  # (T, K, 3, S)
+            for i, g in enumerate(gens):  # each seed's stream in order: batching cannot change it
+                g.standard_normal(out=z[i, : stop - slot0])
+            zt = np.moveaxis(z[:, : stop - slot0], 0, -1)  # (T, K, 3, S) view
             yield Chunk(
                 slot0,
                 self.mean_snr[slot0:stop],
                 sc.los[slot0:stop],
-                ch.los.random_factor(z[:, :, 0], z[:, :, 1], z[:, :, 2]),
-                ch.nlos.random_factor(z[:, :, 0], z[:, :, 1], z[:, :, 2]),
+                np.ascontiguousarray(ch.los.random_factor(zt[:, :, 0], zt[:, :, 1], zt[:, :, 2])),
+                np.ascontiguousarray(ch.nlos.random_factor(zt[:, :, 0], zt[:, :, 1], zt[:, :, 2])),
             )

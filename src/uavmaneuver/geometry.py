@@ -34,7 +34,7 @@ def check_buildings(buildings):
 
 def _axis_interval(s, d, lo, hi):
     """Parameter interval [near, far] where s + t d lies in [lo, hi] (whole line if d == 0 inside)."""
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         t_lo = (lo - s) / d
         t_hi = (hi - s) / d
     moving = d != 0

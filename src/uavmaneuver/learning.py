@@ -29,10 +29,11 @@ class QLearningParams:
     offgrid_penalty: float = 10.0
 
     def __post_init__(self):
-        for name, lo, hi in (("alpha", 0, 1), ("gamma", 0, 1), ("epsilon", 0, 1)):
-            value = getattr(self, name)
-            if not lo <= value <= hi:
-                raise ValueError(f"learning.{name} must be in [{lo}, {hi}], got {value}")
+        for name in ("alpha", "epsilon"):
+            if not 0 <= getattr(self, name) <= 1:
+                raise ValueError(f"learning.{name} must be in [0, 1], got {getattr(self, name)}")
+        if not 0 <= self.gamma < 1:  # gamma = 1 has no fixed point for the pre-training to reach
+            raise ValueError(f"learning.gamma must be in [0, 1), got {self.gamma}")
         if self.epsilon_decay_per_slot < 0 or self.offgrid_penalty < 0:
             raise ValueError("learning.epsilon_decay_per_slot and learning.offgrid_penalty must be >= 0")
 
@@ -61,6 +62,7 @@ class OnlineQLearner:
         self.q = np.tile(self.q0, (n_seeds, 1))  # (S * C, A): row = seed * C + cell
         self.row_base = np.arange(n_seeds) * n_cells
         self.seed_index = np.arange(n_seeds)
+        self.flat_base = self.row_base * N_ACTIONS  # rows * A + a == cells * A + a + flat_base
         self.next_flat = self.next_cell.ravel()
         self.penalty_flat = self.penalty.ravel()
         self.prev_flat = None
@@ -76,18 +78,18 @@ class OnlineQLearner:
     def act(self, t, cells, rates):
         p, q, seeds = self.params, self.q, self.seed_index
         rows = self.row_base + cells
+        q_now = np.take(q, rows, axis=0)  # (S, A)
         if self.prev_flat is not None:
-            q_next = np.take(q, rows, axis=0)  # (S, A); max via argmax + gather is ~2x faster than .max
-            target = rates + self.prev_penalty + p.gamma * q_next[seeds, q_next.argmax(axis=1)]
+            # max via argmax + gather: ~2x faster than .max on short rows
+            target = rates + self.prev_penalty + p.gamma * q_now[seeds, q_now.argmax(axis=1)]
             flat_q = q.reshape(-1)
             old = flat_q[self.prev_flat]
             flat_q[self.prev_flat] = old + p.alpha * (target - old)
-        q_now = np.take(q, rows, axis=0)
+            q_now = np.take(q, rows, axis=0)  # the update may have touched this row (hover)
         best = q_now[seeds, q_now.argmax(axis=1)]
         greedy = ((q_now == best[:, None]) * self.tie_break[t]).argmax(axis=1)
-        actions = np.where(self.explore[t], self.random_action[t], greedy)
-        flat = cells * N_ACTIONS + actions
-        self.prev_flat = rows * N_ACTIONS + actions
+        flat = cells * N_ACTIONS + np.where(self.explore[t], self.random_action[t], greedy)
+        self.prev_flat = flat + self.flat_base
         self.prev_penalty = self.penalty_flat[flat]
         return self.next_flat[flat]
 

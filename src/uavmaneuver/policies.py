@@ -26,9 +26,9 @@ def check_policy(name):
 def toward_table(grid: Grid):
     """Action that brings the UAV closest to each target cell, shape (C, C); hover wins ties."""
     nxt, _ = grid.transitions()
-    centres = grid.centres
-    dist = np.linalg.norm(centres[nxt][:, :, None, :] - centres[None, None, :, :], axis=-1)  # (C, A, C)
-    return dist.argmin(axis=1).astype(np.int8)  # argmin keeps the first minimum: hover is action 0
+    ix, iy = np.arange(grid.n_cells) % grid.n, np.arange(grid.n_cells) // grid.n  # integer cell coordinates
+    dist2 = (ix[nxt][:, :, None] - ix) ** 2 + (iy[nxt][:, :, None] - iy) ** 2  # (C, A, C), exact in integers
+    return dist2.argmin(axis=1).astype(np.int8)  # argmin keeps the first minimum: hover is action 0
 
 
 class TargetFollower:

@@ -3,9 +3,12 @@
 import numpy as np
 
 
+_LN10_OVER_10 = np.log(10.0) / 10.0
+
+
 def db_to_linear(value_db):
-    """Power ratio in dB -> linear (works on scalars and arrays)."""
-    return np.power(10.0, np.asarray(value_db, dtype=float) / 10.0)
+    """Power ratio in dB -> linear (works on scalars and arrays); exp is ~2x faster than 10**x."""
+    return np.exp(np.asarray(value_db, dtype=float) * _LN10_OVER_10)
 
 
 def dbm_to_watt(value_dbm):

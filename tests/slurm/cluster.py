@@ -113,11 +113,21 @@ class ClusterInfo:
 # --------------------------------------------------------------------------
 
 
-def check_available() -> None:
-    """Raise ``SlurmUnavailable`` unless the cluster can be started here."""
+def _which(tool: str) -> str | None:
+    """Like ``shutil.which`` but also looks in the sbin dirs, where the daemons live."""
+    path = os.pathsep.join([os.environ.get("PATH", os.defpath), "/usr/sbin", "/sbin"])
+    return shutil.which(tool, path=path)
+
+
+def check_available() -> dict[str, str]:
+    """Raise ``SlurmUnavailable`` unless the cluster can be started here.
+
+    Returns the absolute path of every required tool.
+    """
     if not hasattr(os, "geteuid") or os.geteuid() != 0:
         raise SlurmUnavailable("the test SLURM cluster must be started as root")
-    missing = [tool for tool in REQUIRED_TOOLS if shutil.which(tool) is None]
+    found = {tool: _which(tool) for tool in REQUIRED_TOOLS}
+    missing = [tool for tool, path in found.items() if path is None]
     if missing:
         raise SlurmUnavailable(
             "missing on PATH: " + ", ".join(missing) + " (run: bash tests/slurm/install.sh)"
@@ -126,6 +136,7 @@ def check_available() -> None:
         pwd.getpwnam("munge")
     except KeyError:
         raise SlurmUnavailable("no 'munge' system user (install the munge package)") from None
+    return found
 
 
 def _free_port() -> int:
@@ -134,10 +145,10 @@ def _free_port() -> int:
         return sock.getsockname()[1]
 
 
-def _node_hardware() -> dict[str, str]:
+def _node_hardware(slurmd: str = "slurmd") -> dict[str, str]:
     """Parse the first line of ``slurmd -C`` into key/value pairs."""
     out = subprocess.run(
-        ["slurmd", "-C"], capture_output=True, text=True, timeout=30, check=True
+        [slurmd, "-C"], capture_output=True, text=True, timeout=30, check=True
     ).stdout
     first = out.strip().splitlines()[0]
     fields = dict(item.split("=", 1) for item in first.split() if "=" in item)
@@ -283,7 +294,7 @@ def slurm_cluster(workdir: os.PathLike | str, timeout: float = 30.0) -> Iterator
     While the block runs, SIGTERM is turned into ``SystemExit`` (main thread
     only) so that a terminated test run still stops the daemons.
     """
-    check_available()
+    tools = check_available()
     workdir = Path(workdir).resolve()
     base = workdir / "slurm-cluster"
     state_dir, log_dir = base / "state", base / "log"
@@ -341,7 +352,7 @@ def slurm_cluster(workdir: os.PathLike | str, timeout: float = 30.0) -> Iterator
         key.chmod(0o600)
         procs["munged"] = subprocess.Popen(
             [
-                "munged", "--foreground", "--force",
+                tools["munged"], "--foreground", "--force",
                 f"--socket={munge_socket}",
                 f"--key-file={key}",
                 f"--pid-file={munge_dir / 'munged.pid'}",
@@ -363,12 +374,12 @@ def slurm_cluster(workdir: os.PathLike | str, timeout: float = 30.0) -> Iterator
             if not munge_socket.exists():
                 return False
             cred = subprocess.run(
-                ["munge", "-n", "-S", str(munge_socket)], capture_output=True, timeout=10
+                [tools["munge"], "-n", "-S", str(munge_socket)], capture_output=True, timeout=10
             )
             if cred.returncode != 0:
                 return False
             check = subprocess.run(
-                ["unmunge", "-S", str(munge_socket)], input=cred.stdout,
+                [tools["unmunge"], "-S", str(munge_socket)], input=cred.stdout,
                 capture_output=True, timeout=10,
             )
             return check.returncode == 0
@@ -377,7 +388,7 @@ def slurm_cluster(workdir: os.PathLike | str, timeout: float = 30.0) -> Iterator
             raise _fail("munged did not answer on its socket in time")
 
         # ---- slurm.conf ----------------------------------------------------
-        hardware = _node_hardware()
+        hardware = _node_hardware(tools["slurmd"])
         controller = socket.gethostname().split(".")[0]
         conf_text = render_slurm_conf(
             controller=controller,
@@ -413,8 +424,8 @@ def slurm_cluster(workdir: os.PathLike | str, timeout: float = 30.0) -> Iterator
 
         # ---- slurm daemons -------------------------------------------------
         for name, cmd in (
-            ("slurmctld", ["slurmctld", "-D", "-i", "-f", str(SLURM_CONF)]),
-            ("slurmd", ["slurmd", "-D", "-f", str(SLURM_CONF)]),
+            ("slurmctld", [tools["slurmctld"], "-D", "-i", "-f", str(SLURM_CONF)]),
+            ("slurmd", [tools["slurmd"], "-D", "-f", str(SLURM_CONF)]),
         ):
             handle = open(logs[f"{name}-stdout"], "wb")
             handles.append(handle)

@@ -23,7 +23,7 @@ rule paper_inputs:
     input:
         claims="results/claims/claims.csv",
         figures=expand("results/figures/{name}.pdf", name=PAPER_FIGURES),
-        code="src/uavmaneuver/tables.py",
+        code=code("tables"),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},
     params:

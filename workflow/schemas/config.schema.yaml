@@ -34,7 +34,7 @@ $defs:
     additionalProperties: false
     properties:
       alpha: {type: number, minimum: 0, maximum: 1}
-      gamma: {type: number, minimum: 0, maximum: 1}
+      gamma: {type: number, minimum: 0, exclusiveMaximum: 1}
       epsilon: {type: number, minimum: 0, maximum: 1}
       epsilon_decay_per_slot: {type: number, minimum: 0}
       offgrid_penalty: {type: number, minimum: 0}
@@ -54,7 +54,7 @@ properties:
     required: [area_m, grid_cells, step_m, uav_height_m, uav_start_m, buildings, users]
     properties:
       area_m: {type: number, exclusiveMinimum: 0, description: "side of the square area centred at the origin, m"}
-      grid_cells: {type: integer, minimum: 2, maximum: 200, description: "cells per side of the UAV grid"}
+      grid_cells: {type: integer, minimum: 2, maximum: 50, description: "cells per side of the UAV grid"}
       step_m: {type: number, exclusiveMinimum: 0, description: "UAV displacement per slot, a multiple of the cell size, m"}
       uav_height_m: {type: number, exclusiveMinimum: 0, description: "fixed UAV altitude H, m"}
       uav_start_m: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "UAV start (a cell centre), m"}
@@ -109,7 +109,7 @@ properties:
     required: [alpha, gamma, epsilon]
     properties:
       alpha: {type: number, minimum: 0, maximum: 1, description: "learning rate"}
-      gamma: {type: number, minimum: 0, maximum: 1, description: "discount factor"}
+      gamma: {type: number, minimum: 0, exclusiveMaximum: 1, description: "discount factor, < 1"}
       epsilon: {type: number, minimum: 0, maximum: 1, description: "initial exploration probability"}
       epsilon_decay_per_slot: {type: number, minimum: 0, default: 0.001, description: "epsilon_n = epsilon exp(-decay n)"}
       offgrid_penalty: {type: number, minimum: 0, default: 10, description: "reward subtracted for a move off the grid, bps/Hz"}

@@ -1,0 +1,207 @@
+"""Helpers for the workflow integration tests: copy the workflow into a scratch folder, run
+Snakemake there as a subprocess and read what it reports.
+
+Each copy also gets its own copy of the package source (``<copy>/pkg/uavmaneuver``), put first on
+``PYTHONPATH`` for Snakemake and every job it starts. The rules list the package's source files
+as tracked ``code`` inputs (absolute paths from ``uavmaneuver.artifacts.module_sources``), so in a
+copy those are the copy's files. A test can then "edit" a module by bumping the mtime of the copy
+without touching the repository's ``src/``: nothing outside the scratch folder changes, a crash
+between bump and restore cannot leave the repository looking edited, and other processes that use
+the installed package (or run the pipeline in the repository) are never disturbed. The installed
+package is an editable install through a ``.pth`` path entry, which ``PYTHONPATH`` precedes.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+PACKAGE_SRC = REPO / "src" / "uavmaneuver"
+TEST_CONFIG = "config/test.yaml"
+
+#: What a workflow copy consists of (relative to the repository root).
+WORKFLOW_ITEMS = ("Snakefile", "workflow", "config", "profiles", "notebooks", "benchmarks/bench_online.py")
+_IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints", ".snakemake", "results", "logs")
+
+#: Seconds one Snakemake invocation may take before the test gives up on it.
+RUN_TIMEOUT_S = float(os.environ.get("UAVMANEUVER_WORKFLOW_TIMEOUT", 900))
+
+
+def copy_workflow(dest: Path) -> Path:
+    """Copy the workflow and the package source (not results, logs or state) into ``dest``."""
+    dest = Path(dest)
+    dest.mkdir(parents=True, exist_ok=True)
+    for item in WORKFLOW_ITEMS:
+        src, dst = REPO / item, dest / item
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        if src.is_dir():
+            shutil.copytree(src, dst, ignore=_IGNORE)
+        else:
+            shutil.copy2(src, dst)
+    shutil.copytree(PACKAGE_SRC, package_dir(dest), ignore=_IGNORE)
+    return dest
+
+
+def package_dir(workdir: Path) -> Path:
+    """The copy's own package source folder."""
+    return Path(workdir) / "pkg" / "uavmaneuver"
+
+
+def env_for(workdir: Path) -> dict[str, str]:
+    """Environment for Snakemake in ``workdir``: the copy's package first on PYTHONPATH, and the
+    venv's ``bin`` first on PATH (the notebook rule calls ``jupytext`` and ``jupyter``)."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(package_dir(workdir).parent), env.get("PYTHONPATH")]))
+    env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
+    env.setdefault("MPLBACKEND", "Agg")
+    return env
+
+
+def snakemake_cmd(*args: str, configfile: str = TEST_CONFIG, jobs: int = 2) -> list[str]:
+    return [sys.executable, "-m", "snakemake", f"-j{jobs}", "--configfile", configfile, *args]
+
+
+def run_snakemake(workdir: Path, *args: str, configfile: str = TEST_CONFIG, jobs: int = 2,
+                  timeout: float = RUN_TIMEOUT_S) -> subprocess.CompletedProcess:
+    """Run Snakemake in ``workdir``; stdout and stderr are merged into ``.stdout``."""
+    return subprocess.run(snakemake_cmd(*args, configfile=configfile, jobs=jobs), cwd=workdir, env=env_for(workdir),
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=timeout)
+
+
+def start_snakemake(workdir: Path, *args: str, log_path: Path, configfile: str = TEST_CONFIG,
+                    jobs: int = 2) -> subprocess.Popen:
+    """Start Snakemake in its own process group (so it can be interrupted like Ctrl-C would)."""
+    log = open(log_path, "w")  # noqa: SIM115 (closed by the caller through `proc.log`)
+    proc = subprocess.Popen(snakemake_cmd(*args, configfile=configfile, jobs=jobs), cwd=workdir, env=env_for(workdir),
+                            stdout=log, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    proc.log = log
+    return proc
+
+
+def interrupt(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout: float = 120) -> int:
+    """Send ``sig`` to the process group of ``proc`` and wait for it to exit; return its code."""
+    try:
+        os.killpg(proc.pid, sig)
+        return proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+        raise
+    finally:
+        proc.log.close()
+
+
+def wait_for(predicate, timeout: float, poll: float = 0.2) -> bool:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if predicate():
+            return True
+        time.sleep(poll)
+    return predicate()
+
+
+def assert_ok(proc: subprocess.CompletedProcess, what: str = "snakemake") -> None:
+    assert proc.returncode == 0, f"{what} failed with exit code {proc.returncode}:\n{tail(proc.stdout)}"
+
+
+def tail(text: str, n: int = 80) -> str:
+    return "\n".join(text.splitlines()[-n:])
+
+
+# ----------------------------------------------------------------------------------------------
+# Reading what Snakemake says
+# ----------------------------------------------------------------------------------------------
+
+NOTHING_TO_DO = "Nothing to be done"
+
+
+def job_counts(output: str) -> dict[str, int]:
+    """The "Job stats" table of a (dry) run as {rule: count}, without the total row."""
+    counts: dict[str, int] = {}
+    lines = output.splitlines()
+    try:
+        start = next(i for i, line in enumerate(lines) if line.strip() == "Job stats:")
+    except StopIteration:
+        return counts
+    for line in lines[start + 1:]:
+        m = re.fullmatch(r"\s*(\S+)\s+(\d+)\s*", line)
+        if not m:
+            continue  # header and rule lines
+        if m.group(1) == "total":
+            break
+        counts[m.group(1)] = int(m.group(2))
+    return counts
+
+
+def planned_jobs(output: str) -> list[dict[str, str]]:
+    """Every job block of a dry run as {"rule": ..., "output": ..., "wildcards": ...}."""
+    jobs: list[dict[str, str]] = []
+    for line in output.splitlines():
+        m = re.match(r"^(?:local)?rule (\w+):\s*$", line)
+        if m:
+            jobs.append({"rule": m.group(1)})
+            continue
+        m = re.match(r"^\s+(output|wildcards|reason): (.*)$", line)
+        if m and jobs:
+            jobs[-1].setdefault(m.group(1), m.group(2))
+    return jobs
+
+
+def outputs_of(jobs: list[dict[str, str]], rule: str) -> list[str]:
+    return sorted(o.strip() for job in jobs if job["rule"] == rule for o in job.get("output", "").split(","))
+
+
+# ----------------------------------------------------------------------------------------------
+# Configs and results
+# ----------------------------------------------------------------------------------------------
+
+
+def load_test_config() -> dict:
+    return yaml.safe_load((REPO / TEST_CONFIG).read_text())
+
+
+def write_config(workdir: Path, name: str, config: dict) -> str:
+    """Write ``config`` as ``config/<name>.yaml`` in the copy; return its relative path."""
+    rel = f"config/{name}.yaml"
+    (Path(workdir) / rel).write_text(yaml.safe_dump(config, sort_keys=False))
+    return rel
+
+
+def result_files(workdir: Path) -> dict[str, Path]:
+    """Every file under results/, by path relative to the copy."""
+    root = Path(workdir)
+    return {str(p.relative_to(root)): p for p in sorted((root / "results").rglob("*")) if p.is_file()}
+
+
+def leftover_temporaries(workdir: Path) -> list[str]:
+    """Temporary files of the atomic writes (``.<name>.<random>.tmp``) still under results/."""
+    root = Path(workdir) / "results"
+    if not root.exists():
+        return []
+    return sorted(str(p) for p in root.rglob("*") if p.name.startswith(".") or p.name.endswith(".tmp"))
+
+
+def load_artifact(path: Path) -> tuple[dict[str, np.ndarray], dict]:
+    """Load an .npz artifact without pickling: (arrays, provenance dict from meta_json)."""
+    with np.load(path, allow_pickle=False) as data:
+        arrays = {k: data[k] for k in data.files}
+    assert "meta_json" in arrays, f"{path}: no meta_json member (members: {sorted(arrays)})"
+    return arrays, json.loads(str(arrays.pop("meta_json")))
+
+
+def package_source_hash(workdir: Path) -> str:
+    """``uavmaneuver.artifacts.source_hash()`` of the copy's package, as its jobs compute it."""
+    out = subprocess.run([sys.executable, "-c", "from uavmaneuver.artifacts import source_hash; print(source_hash())"],
+                         cwd=workdir, env=env_for(workdir), capture_output=True, text=True, check=True)
+    return out.stdout.strip()
