@@ -1,9 +1,11 @@
 # Jupytext notebooks executed against the pipeline's outputs and rendered to HTML.
 
 NOTEBOOKS = {
-    "explore_scenario": [f"results/scenarios/{MAIN}.npz"],
-    "read_results": ["results/aggregates/convergence.csv", "results/aggregates/duration.csv"]
-    + run_files(MAIN, "enhanced_plos"),
+    "explore_scenario": [f"results/scenarios/{MAIN}.npz"]
+    + run_files(MAIN, "enhanced_plos")
+    + run_files(MAIN, "enhanced_los"),
+    "read_results": [f"results/scenarios/{MAIN}.npz", "results/aggregates/convergence.csv",
+                     "results/aggregates/duration.csv"] + run_files(MAIN, "enhanced_plos"),
 }
 NOTEBOOK_OUTPUTS = [f"results/notebooks/{name}.html" for name in NOTEBOOKS]
 
@@ -12,7 +14,7 @@ rule notebook:
     input:
         notebook="notebooks/{notebook}.py",
         data=lambda w: NOTEBOOKS[w.notebook],
-        code=code("plotting", "runs", "scenario"),
+        code=code("plotting", "runs", "scenario", "configuration", "learning", "channel", "stats"),
     output:
         html="results/notebooks/{notebook}.html",
     wildcard_constraints:
