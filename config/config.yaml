@@ -92,7 +92,7 @@ pretrain:
   max_episodes: 200000
 
 oracle:
-  mc_samples: 32            # Monte-Carlo draws per (slot, cell) for the expected rate
+  mc_samples: 64            # Monte-Carlo draws per (slot, cell) for the expected rate
 
 policies: [rl, enhanced_plos, enhanced_los, heuristic, oracle, static_best, random]
 

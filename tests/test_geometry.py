@@ -398,3 +398,17 @@ def test_compute_los_does_not_depend_on_the_chunk_size(scenario):
     args = (scenario.users_xy, scenario.grid, scenario.buildings, scenario.uav_height_m)
     np.testing.assert_array_equal(compute_los(*args, chunk_slots=7), scenario.los)
     np.testing.assert_array_equal(compute_los(*args, chunk_slots=1000), scenario.los)
+
+
+def test_fast_and_general_slab_paths_agree():
+    """A batch with one axis-parallel segment takes the general path; alone, each oblique segment
+    takes the fast path. Both must classify every segment the same, grazing cases included."""
+    rng = np.random.default_rng(11)
+    boxes = np.array([[-20, -20, 0, 10, 40], [5, -10, 25, 30, 15], [-40, 20, -30, 40, 60]], float)
+    users = rng.integers(-50, 51, size=(400, 2)).astype(float)  # integer grid: many exact touches
+    uavs = rng.integers(-50, 51, size=(400, 2)).astype(float)
+    uavs[0, 0] = users[0, 0]  # one segment parallel to the y axis forces the general path
+    batch = line_of_sight(users, uavs, boxes, 50.0)
+    oblique = (users[:, 0] != uavs[:, 0]) & (users[:, 1] != uavs[:, 1])
+    singles = np.array([line_of_sight(u, q, boxes, 50.0) for u, q in zip(users[oblique], uavs[oblique])])
+    assert np.array_equal(batch[oblique], singles)

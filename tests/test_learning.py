@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from uavmaneuver.environment import Environment
+from uavmaneuver.environment import Chunk, Environment
 from uavmaneuver.geometry import Grid
 from uavmaneuver.learning import (
     N_ACTIONS,
@@ -54,6 +54,24 @@ def test_epsilon_decays_exponentially():
 
 # -- the Bellman update by hand ------------------------------------------------------
 
+def act(learner, t, cells, rates):
+    """Slot t of the compiled online loop with prescribed measured rates: a one-slot, one-user
+    chunk whose mean SNR at each seed's cell makes log2(1 + SNR) exactly that rate."""
+    cells = np.asarray(cells)
+    n_cells = learner.q.shape[1]
+    mean_snr = np.zeros((1, 1, n_cells))
+    mean_snr[0, 0, cells] = np.exp2(rates) - 1.0
+    ones = np.ones((1, 1, len(cells)))
+    chunk = Chunk(t, mean_snr, np.ones((1, 1, n_cells), bool), ones, ones)
+    full = learner.explore, learner.random_action, learner.tie_break
+    learner.explore, learner.random_action, learner.tie_break = (a[t:t + 1] for a in full)
+    try:
+        return learner.run_chunk(chunk, cells, np.empty((1, len(cells)), np.float32),
+                                 np.empty((1, len(cells)), np.int16))
+    finally:
+        learner.explore, learner.random_action, learner.tie_break = full
+
+
 def hand_learner(q0, params, n_seeds=2):
     grid = Grid(30.0, 3)  # cells 0..8, index iy * 3 + ix
     learner = OnlineQLearner(q0, params, grid.transitions())
@@ -70,16 +88,16 @@ def test_q_update_matches_a_hand_computation():
     learner.explore[:] = False
     learner.explore[0] = True  # slot 0: both seeds take a random action
     learner.random_action[0] = [LEFT, FORWARD]
-    learner.tie_break[:] = np.linspace(0.1, 0.5, 5)
+    learner.tie_break[:] = 0.3  # no ties within a row of q0, so the draw does not matter
 
     # slot 0: seed 0 in corner cell 0 tries to go left (off the grid), seed 1 in cell 4 goes forward
-    nxt = learner.act(0, np.array([0, 4]), np.array([1.0, 1.0]))
+    nxt = act(learner, 0, np.array([0, 4]), np.array([1.0, 1.0]))
     np.testing.assert_array_equal(nxt, [0, 7])  # the off-grid move keeps the UAV in place
     np.testing.assert_array_equal(learner.final_tables(), np.stack([q0, q0]))  # nothing learnt yet
 
     # slot 1: the rates measured at the cells reached reward the slot-0 actions
     r = np.array([2.0, 3.0])
-    nxt = learner.act(1, nxt, r)
+    nxt = act(learner, 1, nxt, r)
     q = learner.final_tables()
     expect0 = q0[0, LEFT] + alpha * (r[0] - penalty + gamma * q0[0].max() - q0[0, LEFT])
     expect1 = q0[4, FORWARD] + alpha * (r[1] + 0.0 + gamma * q0[7].max() - q0[4, FORWARD])
@@ -96,7 +114,7 @@ def test_q_update_matches_a_hand_computation():
     # slot 2: the greedy slot-1 actions get their update in turn
     r2 = np.array([-1.0, 0.5])
     before = q.copy()
-    learner.act(2, nxt, r2)
+    act(learner, 2, nxt, r2)
     q = learner.final_tables()
     off = Grid(30.0, 3).transitions()[1]
     for s, (cell, a, reward) in enumerate([(0, greedy0, r2[0]), (7, greedy1, r2[1])]):
@@ -113,8 +131,8 @@ def test_hover_update_is_seen_by_the_next_greedy_choice():
     learner.explore[:] = False
     learner.explore[0] = True
     learner.random_action[0] = HOVER
-    assert learner.act(0, np.array([4]), np.array([0.0]))[0] == 4
-    nxt = learner.act(1, np.array([4]), np.array([10.0]))
+    assert act(learner, 0, np.array([4]), np.array([0.0]))[0] == 4
+    nxt = act(learner, 1, np.array([4]), np.array([10.0]))
     # Q(4, hover) = 0 + 0.5 (10 + 0.8 * max_a Q(4, a) - 0), the max taken before the update
     assert learner.final_tables()[0, 4, HOVER] == pytest.approx(0.5 * (10.0 + 0.8 * 1.0))
     assert nxt[0] == 4  # hover (5.4) now beats right (1.0)
@@ -126,11 +144,20 @@ def test_greedy_ties_are_broken_by_the_tie_break_draws():
     q0[4] = [1.0, 5.0, 5.0, 0.0, 5.0]  # left, right and backward tie
     learner = hand_learner(q0, params, n_seeds=3)
     learner.explore[:] = False
-    learner.tie_break[0] = [[0.99, 0.1, 0.2, 0.98, 0.3],   # -> backward (best draw among the ties)
-                            [0.0, 0.7, 0.2, 0.0, 0.3],     # -> left
-                            [0.5, 0.1, 0.9, 0.0, 0.3]]     # -> right
-    nxt = learner.act(0, np.array([4, 4, 4]), np.zeros(3))
-    np.testing.assert_array_equal(nxt, [1, 3, 5])  # backward: cell 1, left: cell 3, right: cell 5
+    learner.tie_break[0] = [0.1, 0.5, 0.9]  # floor(u * 3) -> the 0th, 1st, 2nd tied action
+    nxt = act(learner, 0, np.array([4, 4, 4]), np.zeros(3))
+    np.testing.assert_array_equal(nxt, [3, 5, 1])  # left: cell 3, right: cell 5, backward: cell 1
+
+
+def test_ties_are_broken_uniformly():
+    params = QLearningParams(epsilon=0.0)
+    q0 = np.zeros((9, 5))
+    q0[4] = [1.0, 5.0, 5.0, 0.0, 5.0]
+    learner = hand_learner(q0, params, n_seeds=6000)
+    learner.explore[:] = False
+    nxt = act(learner, 0, np.full(6000, 4), np.zeros(6000))
+    counts = np.array([np.sum(nxt == c) for c in (3, 5, 1)])
+    assert counts.sum() == 6000 and np.all(np.abs(counts / 6000 - 1 / 3) < 0.03)
 
 
 def test_exploration_draws_follow_epsilon():
@@ -139,8 +166,9 @@ def test_exploration_draws_follow_epsilon():
     learner.start([np.random.default_rng(1)])
     learner.prepare(0, 20_000)
     assert learner.explore.mean() == pytest.approx(0.5, abs=0.015)
-    counts = np.bincount(learner.random_action.ravel(), minlength=5)
-    assert counts.size == 5 and np.all(np.abs(counts / 20_000 - 0.2) < 0.015)
+    explored = learner.random_action[learner.explore]
+    counts = np.bincount(explored, minlength=5)
+    assert counts.size == 5 and np.all(np.abs(counts / explored.size - 0.2) < 0.02)
     decaying = OnlineQLearner(np.zeros((9, 5)), QLearningParams(epsilon=0.9, epsilon_decay_per_slot=0.01),
                               Grid(30.0, 3).transitions())
     decaying.start([np.random.default_rng(2)])

@@ -45,7 +45,11 @@ TARGET = "all"
 SNAKEMAKE_TIMEOUT = float(os.environ.get("UAVMANEUVER_SLURM_TIMEOUT", 15 * 60))
 
 #: What the workflow consists of, relative to the repository root.  The
-#: package itself is installed in the environment, so it is not copied.
+#: package is installed in the environment; in addition its source tree
+#: (``src/``) is snapshotted once and put first on PYTHONPATH, so that both
+#: runs use the very same code even if the checkout changes while the test
+#: runs (with an editable install they would otherwise see the live tree).
+PACKAGE_SRC = "src"
 REQUIRED_ITEMS = ("Snakefile", "workflow", "config")
 OPTIONAL_ITEMS = ("profiles", "notebooks", "paper")
 COPY_IGNORE = shutil.ignore_patterns(
@@ -92,11 +96,22 @@ def copy_workflow(dest: Path) -> Path:
     return dest
 
 
-def base_env(env: dict[str, str] | None = None) -> dict[str, str]:
+def snapshot_package(dest: Path) -> Path | None:
+    """Copy the package source to ``dest`` (once) and return it, if there is one."""
+    src = REPO / PACKAGE_SRC
+    if not src.is_dir():
+        return None
+    if not dest.exists():
+        shutil.copytree(src, dest, ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "*.egg-info"))
+    return dest
+
+
+def base_env(env: dict[str, str] | None = None, package_dir: Path | None = None) -> dict[str, str]:
     """Environment shared by both runs.
 
     The venv's ``bin`` goes first on PATH so that scripts and notebooks find
-    the same tools in local and SLURM jobs (sbatch exports the environment).
+    the same tools in local and SLURM jobs (sbatch exports the environment),
+    and the package snapshot, if given, goes first on PYTHONPATH.
     ``SOURCE_DATE_EPOCH`` pins the timestamps matplotlib writes into PDF/SVG
     files, and ``PYTHONHASHSEED`` pins str hashing, so that both runs see the
     same conditions.
@@ -106,6 +121,10 @@ def base_env(env: dict[str, str] | None = None) -> dict[str, str]:
         if key.startswith(("SLURM_", "SBATCH_", "SRUN_")) and key != "SLURM_CONF":
             del env[key]
     env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
+    if package_dir is not None:
+        env["PYTHONPATH"] = os.pathsep.join(
+            [str(package_dir)] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p]
+        )
     env.setdefault("SOURCE_DATE_EPOCH", "1700000000")
     env.setdefault("PYTHONHASHSEED", "0")
     env.setdefault("MPLBACKEND", "Agg")
@@ -178,7 +197,22 @@ def result_files(root: Path) -> dict[str, Path]:
 def describe_difference(a: Path, b: Path) -> str:
     da, db = a.read_bytes(), b.read_bytes()
     first = next((i for i, (x, y) in enumerate(zip(da, db)) if x != y), min(len(da), len(db)))
-    return f"sizes {len(da)} vs {len(db)} bytes, first difference at byte {first}"
+    text = f"sizes {len(da)} vs {len(db)} bytes, first difference at byte {first}"
+    if a.suffix == ".npz":  # name the arrays that differ, to point at the cause
+        try:
+            import numpy as np
+
+            with np.load(a, allow_pickle=False) as na, np.load(b, allow_pickle=False) as nb:
+                keys = sorted(set(na.files) | set(nb.files))
+                bad = [
+                    k for k in keys
+                    if k not in na.files or k not in nb.files
+                    or not np.array_equal(na[k], nb[k], equal_nan=na[k].dtype.kind in "fc")
+                ]
+            text += f"; arrays differing: {bad or 'none (container bytes only)'}"
+        except Exception as exc:  # diagnostic only
+            text += f"; could not compare arrays: {exc}"
+    return text
 
 
 # --------------------------------------------------------------------------
@@ -203,9 +237,11 @@ def test_slurm_run_matches_local_run(tmp_path):
     workdir = tmp_path / "wf"
     local_dir, slurm_dir = tmp_path / "local", tmp_path / "slurm"
 
+    package_dir = snapshot_package(tmp_path / "src")
+
     # 1. plain local run
     copy_workflow(workdir)
-    run_snakemake(workdir, ["-j2"], base_env(), "local")
+    run_snakemake(workdir, ["-j2"], base_env(package_dir=package_dir), "local")
     workdir.rename(local_dir)
 
     # 2. the same workflow through SLURM; the context manager stops every
@@ -215,7 +251,7 @@ def test_slurm_run_matches_local_run(tmp_path):
         output = run_snakemake(
             workdir,
             ["--workflow-profile", str(TEST_PROFILE)],
-            base_env(info.env()),
+            base_env(info.env(), package_dir=package_dir),
             "slurm",
         )
         queue = subprocess.run(

@@ -74,9 +74,18 @@ def snakemake_cmd(*args: str, configfile: str = TEST_CONFIG, jobs: int = 2) -> l
 
 def run_snakemake(workdir: Path, *args: str, configfile: str = TEST_CONFIG, jobs: int = 2,
                   timeout: float = RUN_TIMEOUT_S) -> subprocess.CompletedProcess:
-    """Run Snakemake in ``workdir``; stdout and stderr are merged into ``.stdout``."""
-    return subprocess.run(snakemake_cmd(*args, configfile=configfile, jobs=jobs), cwd=workdir, env=env_for(workdir),
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=timeout)
+    """Run Snakemake in ``workdir``; stdout and stderr are merged into ``.stdout``. On a timeout the
+    whole process group (Snakemake and its jobs) is killed and ``TimeoutExpired`` raised."""
+    cmd = snakemake_cmd(*args, configfile=configfile, jobs=jobs)
+    with subprocess.Popen(cmd, cwd=workdir, env=env_for(workdir), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True, start_new_session=True) as proc:
+        try:
+            out, _ = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            out, _ = proc.communicate()
+            raise subprocess.TimeoutExpired(cmd, timeout, output=out) from None
+    return subprocess.CompletedProcess(cmd, proc.returncode, out)
 
 
 def start_snakemake(workdir: Path, *args: str, log_path: Path, configfile: str = TEST_CONFIG,

@@ -48,12 +48,22 @@ def _blocked(start, delta, boxes, z_near, z_far):
     """Slab test in x and y for every box, given each box's admissible t-range from the z-slab.
 
     Loops over boxes (few) rather than broadcasting them, so temporaries stay the size of the
-    segment batch.
+    segment batch. When no segment is parallel to an axis (the usual case) the slabs need no
+    special cases, which is about twice as fast as the general path and gives the same answer.
     """
-    blocked = np.zeros(np.broadcast_shapes(start.shape[:-1], delta.shape[:-1]), dtype=bool)
+    shape = np.broadcast_shapes(start.shape[:-1], delta.shape[:-1])
+    blocked = np.zeros(shape, dtype=bool)
+    sx, sy, dx, dy = start[..., 0], start[..., 1], delta[..., 0], delta[..., 1]
+    oblique = bool(np.all(dx != 0) and np.all(dy != 0))
     for b, (xmin, ymin, xmax, ymax, _) in enumerate(boxes):
-        near_x, far_x = _axis_interval(start[..., 0], delta[..., 0], xmin, xmax)
-        near_y, far_y = _axis_interval(start[..., 1], delta[..., 1], ymin, ymax)
+        if oblique:
+            ax, bx = (xmin - sx) / dx, (xmax - sx) / dx
+            ay, by = (ymin - sy) / dy, (ymax - sy) / dy
+            near_x, far_x = np.minimum(ax, bx), np.maximum(ax, bx)
+            near_y, far_y = np.minimum(ay, by), np.maximum(ay, by)
+        else:
+            near_x, far_x = _axis_interval(sx, dx, xmin, xmax)
+            near_y, far_y = _axis_interval(sy, dy, ymin, ymax)
         enter = np.maximum(np.maximum(near_x, near_y), np.maximum(z_near[..., b], 0.0))
         leave = np.minimum(np.minimum(far_x, far_y), np.minimum(z_far[..., b], 1.0))
         blocked |= enter <= leave

@@ -8,6 +8,7 @@ grid), Bellman update ``Q(s,a) += alpha (r + gamma max_a' Q(s',a') - Q(s,a))`` (
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from .noma import sum_rate
 
@@ -46,7 +47,9 @@ class OnlineQLearner:
 
     Per slot, with the UAV at s_n and the rate r_n just measured there: update the entry of the
     previous action with reward r_n, then pick a_n epsilon-greedily (argmax ties broken at random).
-    All per-slot work is a handful of numpy operations on arrays of length S.
+    The random numbers are drawn per seed and chunk in numpy; the slot loop itself, which is
+    sequential in time and only S wide, runs compiled (:func:`_learn_chunk`), since per-slot numpy
+    calls would cost more in dispatch than in arithmetic.
     """
 
     def __init__(self, q0, params, transitions):
@@ -54,47 +57,73 @@ class OnlineQLearner:
         self.params = params
         self.next_cell, off = transitions  # (C, A)
         self.penalty = -params.offgrid_penalty * off
-        self.draws_per_slot = 2 + N_ACTIONS
 
     def start(self, rngs):
-        n_seeds, (n_cells, _) = len(rngs), self.q0.shape
         self.rngs = rngs
-        self.q = np.tile(self.q0, (n_seeds, 1))  # (S * C, A): row = seed * C + cell
-        self.row_base = np.arange(n_seeds) * n_cells
-        self.seed_index = np.arange(n_seeds)
-        self.flat_base = self.row_base * N_ACTIONS  # rows * A + a == cells * A + a + flat_base
-        self.next_flat = self.next_cell.ravel()
-        self.penalty_flat = self.penalty.ravel()
-        self.prev_flat = None
-        self.prev_penalty = None
+        self.q = np.tile(self.q0, (len(rngs), 1, 1))  # (S, C, A)
+        self.prev = np.full((len(rngs), 2), -1, dtype=np.int64)  # previous (cell, action), -1: none
+        self.prev_penalty = np.zeros(len(rngs))
 
     def prepare(self, slot0, n_slots):
-        """Draw this chunk's exploration numbers, seed by seed, so batching cannot change them."""
-        u = np.stack([g.random((n_slots, self.draws_per_slot)) for g in self.rngs], axis=1)  # (T, S, 2 + A)
-        self.explore = u[:, :, 0] < self.params.epsilon_at(np.arange(slot0, slot0 + n_slots))[:, None]
-        self.random_action = (u[:, :, 1] * N_ACTIONS).astype(np.intp)
-        self.tie_break = u[:, :, 2:]
+        """Draw this chunk's two uniforms per slot, seed by seed, so batching cannot change them.
 
-    def act(self, t, cells, rates):
-        p, q, seeds = self.params, self.q, self.seed_index
-        rows = self.row_base + cells
-        q_now = np.take(q, rows, axis=0)  # (S, A)
-        if self.prev_flat is not None:
-            # max via argmax + gather: ~2x faster than .max on short rows
-            target = rates + self.prev_penalty + p.gamma * q_now[seeds, q_now.argmax(axis=1)]
-            flat_q = q.reshape(-1)
-            old = flat_q[self.prev_flat]
-            flat_q[self.prev_flat] = old + p.alpha * (target - old)
-            q_now = np.take(q, rows, axis=0)  # the update may have touched this row (hover)
-        best = q_now[seeds, q_now.argmax(axis=1)]
-        greedy = ((q_now == best[:, None]) * self.tie_break[t]).argmax(axis=1)
-        flat = cells * N_ACTIONS + np.where(self.explore[t], self.random_action[t], greedy)
-        self.prev_flat = flat + self.flat_base
-        self.prev_penalty = self.penalty_flat[flat]
-        return self.next_flat[flat]
+        The first decides exploration (u < epsilon_n) and, rescaled, the random action; the
+        second picks uniformly among the greedy actions that tie.
+        """
+        u = np.stack([g.random((n_slots, 2)) for g in self.rngs], axis=1)  # (T, S, 2)
+        explore_u, self.tie_break = u[:, :, 0], np.ascontiguousarray(u[:, :, 1])
+        epsilon = self.params.epsilon_at(np.arange(slot0, slot0 + n_slots))[:, None]
+        self.explore = explore_u < epsilon
+        with np.errstate(divide="ignore", invalid="ignore"):
+            scaled = np.where(self.explore, explore_u / epsilon, 0.0)  # uniform in [0, 1) when exploring
+        self.random_action = np.minimum((scaled * N_ACTIONS).astype(np.int64), N_ACTIONS - 1)
+
+    def run_chunk(self, chunk, cells, rate_out, cell_out):
+        """Serve every slot of `chunk`; fills rate_out, cell_out (T, S); returns the next cells."""
+        cells = cells.astype(np.int64)
+        _learn_chunk(self.q, cells, self.prev, self.prev_penalty, chunk.mean_snr, chunk.los, chunk.factor_los,
+                     chunk.factor_nlos, self.explore, self.random_action, self.tie_break, self.next_cell,
+                     self.penalty, self.params.alpha, self.params.gamma, rate_out, cell_out)
+        return cells
 
     def final_tables(self):
-        return self.q.reshape(len(self.rngs), -1, N_ACTIONS)
+        return self.q
+
+
+@njit(cache=True)
+def _learn_chunk(q, cells, prev, prev_penalty, mean_snr, los, factor_los, factor_nlos, explore, random_action,
+                 tie_break, next_cell, penalty, alpha, gamma, rate_out, cell_out):  # pragma: no cover (compiled)
+    """The online loop over T slots x S seeds (shapes as in :class:`~uavmaneuver.environment.Chunk`)."""
+    n_slots, n_users = mean_snr.shape[0], mean_snr.shape[1]
+    n_seeds, n_actions = cells.shape[0], q.shape[2]
+    for t in range(n_slots):
+        for s in range(n_seeds):
+            c = cells[s]
+            snr = 0.0
+            for k in range(n_users):  # measured sum rate at the UAV's cell
+                factor = factor_los[t, k, s] if los[t, k, c] else factor_nlos[t, k, s]
+                snr += mean_snr[t, k, c] * factor
+            r = np.log2(1.0 + snr)
+            rate_out[t, s] = r
+            cell_out[t, s] = c
+            row = q[s, c]
+            if prev[s, 0] >= 0:  # Bellman update of the previous action, reward r (eq. 6)
+                pc, pa = prev[s, 0], prev[s, 1]
+                q[s, pc, pa] += alpha * (r + prev_penalty[s] + gamma * row.max() - q[s, pc, pa])
+            best, ties = row.max(), 0
+            for a in range(n_actions):
+                ties += row[a] == best
+            pick, greedy = int(tie_break[t, s] * ties), 0  # the pick-th of the tied greedy actions
+            for a in range(n_actions):
+                if row[a] == best:
+                    if pick == 0:
+                        greedy = a
+                        break
+                    pick -= 1
+            a = random_action[t, s] if explore[t, s] else greedy
+            prev[s, 0], prev[s, 1] = c, a
+            prev_penalty[s] = penalty[c, a]
+            cells[s] = next_cell[c, a]
 
 
 # --- expert pre-training (paper Section III-B) ---------------------------------------------------

@@ -7,8 +7,6 @@ expectation from the same start cell, which makes it an upper bound for regret.
 
 import numpy as np
 
-from .noma import sum_rate
-
 
 def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=128):
     """Monte-Carlo estimate of E[sum rate] per (slot, cell) and its standard error.
@@ -28,10 +26,11 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=128):
     stderr = np.empty_like(mean)
     for lo in range(0, scenario.n_slots, chunk_slots):
         slots = np.arange(lo, min(lo + chunk_slots, scenario.n_slots))
-        los = scenario.los[slots]  # (T, K, C)
-        snr0 = np.moveaxis(channel.mean_snr(los, scenario.distances(slots)), 1, -1)  # (T, C, K)
-        factor = np.where(np.moveaxis(los, 1, -1)[:, :, None, :], f_los, f_nlos)  # (T, C, M, K)
-        rates = sum_rate(snr0[:, :, None, :] * factor)  # (T, C, M)
+        los = np.moveaxis(scenario.los[slots], 1, -1)  # (T, C, K)
+        snr0 = np.moveaxis(channel.mean_snr(scenario.los[slots], scenario.distances(slots)), 1, -1)
+        # sum_k snr0 * (f_los if LoS else f_nlos) as two matrix products over k: (T, C, M)
+        total = np.where(los, snr0, 0.0) @ f_los.T + np.where(los, 0.0, snr0) @ f_nlos.T
+        rates = np.log2(1.0 + total)
         mean[slots] = rates.mean(axis=-1)
         stderr[slots] = rates.std(axis=-1, ddof=1) / np.sqrt(n_samples)
     return mean, stderr

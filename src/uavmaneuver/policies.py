@@ -31,7 +31,18 @@ def toward_table(grid: Grid):
     return dist2.argmin(axis=1).astype(np.int8)  # argmin keeps the first minimum: hover is action 0
 
 
-class TargetFollower:
+class SlotPolicy:
+    """A policy that decides slot by slot in numpy (cheap enough: no learning state)."""
+
+    def run_chunk(self, chunk, cells, rate_out, cell_out):
+        for t in range(chunk.n_slots):
+            rate_out[t] = chunk.rate(t, cells)
+            cell_out[t] = cells
+            cells = self.act(t, cells, rate_out[t])
+        return cells
+
+
+class TargetFollower(SlotPolicy):
     """Flies toward a per-slot target cell (the heuristic, and static_best with a fixed target)."""
 
     def __init__(self, grid, targets):
@@ -69,7 +80,7 @@ class StaticBest(TargetFollower):
         super().__init__(scenario.grid, np.full(scenario.n_slots, best_static_cell(expected)))
 
 
-class Oracle:
+class Oracle(SlotPolicy):
     """Reference: the clairvoyant DP plan on expected rates (see :mod:`uavmaneuver.oracle`)."""
 
     def __init__(self, scenario, expected):
@@ -86,7 +97,7 @@ class Oracle:
         return self.transitions[0][cells, self.plan[self.slot0 + t, cells]]
 
 
-class RandomWalk:
+class RandomWalk(SlotPolicy):
     """Reference: a uniformly random action every slot (moves off the grid keep it in place)."""
 
     def __init__(self, grid):
@@ -126,7 +137,7 @@ def simulate(policy, env: Environment, policy_key, progress=None):
 
     Parameters
     ----------
-    policy : object with start(rngs), prepare(slot0, n_slots), act(t, cells, rates)
+    policy : object with start(rngs), prepare(slot0, n_slots), run_chunk(chunk, cells, rate_out, cell_out)
     env : Environment
     policy_key : str
         Names the policy's own random stream (with the scenario and seed).
@@ -145,11 +156,8 @@ def simulate(policy, env: Environment, policy_key, progress=None):
     cells = np.full(n_seeds, sc.start_cell, dtype=np.intp)
     for chunk in env.chunks():
         policy.prepare(chunk.slot0, chunk.n_slots)
-        for t in range(chunk.n_slots):
-            r = chunk.rate(t, cells)
-            rate[chunk.slot0 + t] = r
-            cell[chunk.slot0 + t] = cells
-            cells = policy.act(t, cells, r)
+        window = slice(chunk.slot0, chunk.slot0 + chunk.n_slots)
+        cells = policy.run_chunk(chunk, cells, rate[window], cell[window])
         if progress is not None:
             progress(chunk.slot0 + chunk.n_slots, n_slots)
     los_users = sc.los[np.arange(n_slots)[:, None, None], np.arange(sc.n_users)[None, None, :], cell[:, :, None]]

@@ -44,7 +44,7 @@ def plain_online_q_learning(scenario, channel, seeds, root_seed, scenario_name, 
         s, prev = sc.start_cell, None
         for n in range(n_slots):
             z = channel_rng.standard_normal((sc.n_users, 3)).tolist()
-            u = policy_rng.random(2 + N_ACTIONS).tolist()
+            u = policy_rng.random(2).tolist()
             snr = 0.0
             for k in range(sc.n_users):
                 ux, uy = sc.users_xy[n, k]
@@ -61,9 +61,12 @@ def plain_online_q_learning(scenario, channel, seeds, root_seed, scenario_name, 
                 ps, pa, penalty = prev
                 q[ps][pa] += params.alpha * (r + penalty + params.gamma * max(q[s]) - q[ps][pa])
             best = max(q[s])
-            greedy = max((a for a in range(N_ACTIONS) if q[s][a] == best), key=lambda a: u[2 + a])
-            epsilon = params.epsilon * math.exp(-params.epsilon_decay_per_slot * n)
-            a = int(u[1] * N_ACTIONS) if u[0] < epsilon else greedy
+            ties = [a for a in range(N_ACTIONS) if q[s][a] == best]
+            epsilon = float(params.epsilon_at(n))
+            if u[0] < epsilon:
+                a = min(int(u[0] / epsilon * N_ACTIONS), N_ACTIONS - 1)
+            else:
+                a = ties[int(u[1] * len(ties))]
             prev = (s, a, -params.offgrid_penalty if off[s][a] else 0.0)
             s = nxt[s][a]
     return rates, cells

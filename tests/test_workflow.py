@@ -1,0 +1,341 @@
+"""Workflow integration tests: the Snakemake pipeline on config/test.yaml, end to end.
+
+One full run (module fixture ``full_run``) is shared by the checks of its outputs, the rerun
+checks (dry runs with a changed parameter or a touched module) and the reproducibility check.
+A second run on a fresh copy is interrupted a few seconds in and then completed with a different
+number of cores (``interrupted_run``); its results must equal the first run's byte for byte.
+Every run happens in a scratch copy of the workflow (see ``workflow_helpers``), never in the
+repository. Run with::
+
+    python -m pytest tests/test_workflow.py -q -m workflow
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import uavmaneuver
+from uavmaneuver.policies import LEARNERS
+
+import workflow_helpers as wh
+
+pytestmark = pytest.mark.workflow
+
+FIGURES = ["fig1_setup", "fig2_convergence", "fig3_locations", "fig4_duration", "fig5_learning", "fig6_regret",
+           "study_mismatch", "study_speed", "study_users", "study_density"]
+NOTEBOOKS = ["explore_scenario", "read_results"]
+CLAIMS_COLUMNS = ["claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high", "n_seeds", "holds"]
+PIPELINE_RULES = {"scenario", "expected_rate", "pretrain", "simulate", "aggregate", "aggregate_study", "figure",
+                  "claims", "notebook", "all"}
+NON_DETERMINISTIC = ()  # results/ files allowed to differ between two runs (none, see test_reproducible)
+
+
+class Run:
+    """One Snakemake run in a scratch copy: where, how it went, what it planned."""
+
+    def __init__(self, workdir: Path, proc, elapsed_s: float):
+        self.workdir, self.proc, self.elapsed_s = workdir, proc, elapsed_s
+        self.jobs = wh.planned_jobs(proc.stdout)
+        self.counts = wh.job_counts(proc.stdout)
+
+    def simulate_outputs(self, policies) -> list[str]:
+        return [o for o in wh.outputs_of(self.jobs, "simulate") if policy_of(o) in policies]
+
+
+def policy_of(run_path: str) -> str:
+    """results/runs/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.npz -> policy."""
+    return Path(run_path).parts[-3]
+
+
+def run_in(workdir: Path, *args: str, jobs: int = 2) -> Run:
+    t0 = time.monotonic()
+    proc = wh.run_snakemake(workdir, *args, jobs=jobs)
+    return Run(workdir, proc, time.monotonic() - t0)
+
+
+@pytest.fixture(scope="module")
+def full_run(tmp_path_factory) -> Run:
+    """`snakemake -j2 --configfile config/test.yaml` on a fresh copy: the whole DAG."""
+    workdir = wh.copy_workflow(tmp_path_factory.mktemp("full") / "wf")
+    run = run_in(workdir)
+    wh.assert_ok(run.proc, "the full run")
+    return run
+
+
+@pytest.fixture(scope="module")
+def interrupted_run(tmp_path_factory):
+    """A full run on another fresh copy, interrupted (SIGINT to its process group, as Ctrl-C does)
+    once some jobs have finished and others are running, then completed with -j1.
+
+    Returns (the completed run, exit code of the interrupted run, results/ files and leftover
+    temporaries right after the interrupt, log of the interrupted run)."""
+    workdir = wh.copy_workflow(tmp_path_factory.mktemp("interrupted") / "wf")
+    log_path = workdir.parent / "interrupted.log"
+    proc = wh.start_snakemake(workdir, log_path=log_path)
+    try:
+        started = wh.wait_for(lambda: len(wh.result_files(workdir)) >= 2 or proc.poll() is not None, timeout=300)
+        assert started and proc.poll() is None, f"the run to interrupt did not get going:\n{log_path.read_text()}"
+        time.sleep(2.0)  # let the next jobs get well into their work
+    finally:
+        code = wh.interrupt(proc, signal.SIGINT)
+    after = {"files": sorted(wh.result_files(workdir)), "temporaries": wh.leftover_temporaries(workdir)}
+    completed = run_in(workdir, jobs=1)
+    return completed, code, after, log_path.read_text()
+
+
+# ----------------------------------------------------------------------------------------------
+# 1. The whole DAG
+# ----------------------------------------------------------------------------------------------
+
+
+def test_full_run_builds_every_target(full_run):
+    files = wh.result_files(full_run.workdir)
+    expected = [f"results/figures/{fig}.{ext}" for fig in FIGURES for ext in ("pdf", "png", "csv")]
+    expected += [f"results/claims/claims.{ext}" for ext in ("csv", "md", "tex")]
+    expected += [f"results/notebooks/{nb}.html" for nb in NOTEBOOKS]
+    missing = [f for f in expected if f not in files]
+    assert not missing, f"missing outputs: {missing}"
+    empty = [f for f in expected if files[f].stat().st_size == 0]
+    assert not empty, f"empty outputs: {empty}"
+    for fig in FIGURES:
+        assert files[f"results/figures/{fig}.pdf"].read_bytes()[:5] == b"%PDF-", fig
+        assert files[f"results/figures/{fig}.png"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", fig
+    assert PIPELINE_RULES <= set(full_run.counts), f"rules run: {full_run.counts}"
+    assert "(100%) done" in full_run.proc.stdout
+    assert not wh.leftover_temporaries(full_run.workdir)
+
+
+@pytest.mark.parametrize("fig", FIGURES)
+def test_figure_csv_is_a_tidy_table(full_run, fig):
+    path = full_run.workdir / "results" / "figures" / f"{fig}.csv"
+    df = pd.read_csv(path)
+    assert len(df) > 0 and len(df.columns) > 1, f"{path}: {df.shape}"
+    columns = [str(c) for c in df.columns]
+    assert not [c for c in columns if c.startswith("Unnamed")], f"{path}: index or blank column in {columns}"
+    assert len(set(columns)) == len(columns), f"{path}: repeated columns {columns}"
+    assert all(c == c.strip() and c for c in columns), columns
+    all_missing = [c for c in df.columns if df[c].isna().all()]
+    assert not all_missing, f"{path}: columns without a single value: {all_missing}"
+    assert not df.duplicated().any(), f"{path}: repeated rows (not one row per observation)"
+
+
+def test_claims_table(full_run):
+    results = full_run.workdir / "results" / "claims"
+    df = pd.read_csv(results / "claims.csv")
+    assert list(df.columns) == CLAIMS_COLUMNS
+    assert sorted(df["claim_id"].tolist()) == list(range(1, 11)), df["claim_id"].tolist()
+    assert df["claim_id"].is_unique
+    assert df["claim"].map(lambda s: isinstance(s, str) and s.strip() != "").all()
+    assert df["definition"].map(lambda s: isinstance(s, str) and s.strip() != "").all()
+    assert set(df["holds"].astype(str)) <= {"True", "False"}, df["holds"].tolist()
+    assert (df["n_seeds"] == wh.load_test_config()["seeds"]).all(), df["n_seeds"].tolist()
+    for col in ("value", "ci_low", "ci_high"):
+        assert pd.api.types.is_numeric_dtype(df[col]), f"{col}: {df[col].tolist()}"
+    both = df.dropna(subset=["ci_low", "ci_high"])
+    assert (both["ci_low"] <= both["ci_high"]).all(), both[["claim_id", "ci_low", "ci_high"]]
+    for ext in ("md", "tex"):
+        assert (results / f"claims.{ext}").read_text().strip(), f"claims.{ext} is empty"
+
+
+def test_artifacts_load_without_pickle_and_carry_provenance(full_run):
+    artifacts = [p for f, p in wh.result_files(full_run.workdir).items() if f.endswith(".npz")]
+    kinds = {Path(f).parts[1] for f in wh.result_files(full_run.workdir) if f.endswith(".npz")}
+    assert {"scenarios", "expected", "pretrain", "runs"} <= kinds, kinds
+    source_sha256 = wh.package_source_hash(full_run.workdir)
+    for path in artifacts:
+        arrays, meta = wh.load_artifact(path)
+        assert arrays, f"{path}: no arrays"
+        assert meta.get("package_version") == uavmaneuver.__version__, f"{path}: {meta.get('package_version')!r}"
+        assert meta.get("source_sha256") == source_sha256, f"{path}: {meta.get('source_sha256')!r}"
+        assert "config" in meta, f"{path}: provenance without the config subset: {sorted(meta)}"
+
+
+# ----------------------------------------------------------------------------------------------
+# 2, 3. Dry runs
+# ----------------------------------------------------------------------------------------------
+
+
+def test_dry_run_lists_jobs_and_writes_nothing(tmp_path):
+    workdir = wh.copy_workflow(tmp_path / "wf")
+    run = run_in(workdir, "-n")
+    wh.assert_ok(run.proc, "the dry run")
+    assert PIPELINE_RULES <= set(run.counts), f"planned: {run.counts}"
+    assert run.counts["all"] == 1
+    assert len(wh.outputs_of(run.jobs, "figure")) == 3 * len(FIGURES)
+    assert not (workdir / "results").exists(), sorted(wh.result_files(workdir))
+
+
+def test_nothing_to_do_after_a_full_run(full_run):
+    run = run_in(full_run.workdir, "-n")
+    wh.assert_ok(run.proc, "the dry rerun")
+    assert wh.NOTHING_TO_DO in run.proc.stdout, wh.tail(run.proc.stdout)
+    assert run.counts == {}, run.counts
+
+
+# ----------------------------------------------------------------------------------------------
+# 4. A changed parameter reruns exactly its dependants
+# ----------------------------------------------------------------------------------------------
+
+
+def dry_run_with(full_run: Run, name: str, edit) -> Run:
+    config = copy.deepcopy(wh.load_test_config())
+    edit(config)
+    rel = wh.write_config(full_run.workdir, name, config)
+    t0 = time.monotonic()
+    proc = wh.run_snakemake(full_run.workdir, "-n", configfile=rel)
+    run = Run(full_run.workdir, proc, time.monotonic() - t0)
+    wh.assert_ok(run.proc, f"the dry run with {rel}")
+    return run
+
+
+def test_moving_average_reruns_convergence_figure_claims_and_notebook(full_run):
+    def edit(config):
+        config["figures"]["moving_average_slots"] += 10
+
+    run = dry_run_with(full_run, "moving_average", edit)
+    assert run.counts == {"aggregate": 1, "figure": 1, "claims": 1, "notebook": 1, "all": 1}, run.counts
+    assert wh.outputs_of(run.jobs, "aggregate") == ["results/aggregates/convergence.csv"]
+    assert wh.outputs_of(run.jobs, "figure") == [f"results/figures/fig2_convergence.{e}" for e in ("csv", "pdf", "png")]
+    assert wh.outputs_of(run.jobs, "notebook") == ["results/notebooks/read_results.html"]
+
+
+def test_mc_samples_reruns_expected_rates_and_references_only(full_run):
+    def edit(config):
+        config["oracle"]["mc_samples"] += 2
+
+    run = dry_run_with(full_run, "mc_samples", edit)
+    for rule in ("scenario", "pretrain"):
+        assert rule not in run.counts, run.counts
+    assert run.counts.get("expected_rate") == full_run.counts["expected_rate"], run.counts
+    references = {"oracle", "static_best"}
+    planned = wh.outputs_of(run.jobs, "simulate")
+    assert planned == full_run.simulate_outputs(references), planned
+    assert {"aggregate", "figure", "claims", "all"} <= set(run.counts), run.counts
+
+
+# ----------------------------------------------------------------------------------------------
+# 5. An edited module reruns the steps that use it
+# ----------------------------------------------------------------------------------------------
+
+
+def dry_run_after_touching(full_run: Run, module: str) -> Run:
+    """Dry run after bumping the mtime of the copy's ``<module>.py`` (restored afterwards)."""
+    path = wh.package_dir(full_run.workdir) / f"{module}.py"
+    st = path.stat()
+    newest = max(p.stat().st_mtime_ns for p in wh.result_files(full_run.workdir).values())
+    try:
+        bumped = max(time.time_ns(), newest) + 10**9
+        os.utime(path, ns=(st.st_atime_ns, bumped))
+        run = run_in(full_run.workdir, "-n")
+    finally:
+        os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
+    wh.assert_ok(run.proc, f"the dry run after touching {module}.py")
+    return run
+
+
+def test_touching_plotting_reruns_figures_and_notebooks_only(full_run):
+    run = dry_run_after_touching(full_run, "plotting")
+    assert run.counts == {"figure": full_run.counts["figure"], "notebook": full_run.counts["notebook"], "all": 1}, \
+        run.counts
+
+
+def test_touching_learning_reruns_pretrain_and_learners_not_scenarios(full_run):
+    run = dry_run_after_touching(full_run, "learning")
+    for rule in ("scenario", "expected_rate"):
+        assert rule not in run.counts, run.counts
+    assert run.counts.get("pretrain") == full_run.counts["pretrain"], run.counts
+    planned = set(wh.outputs_of(run.jobs, "simulate"))
+    learners = set(full_run.simulate_outputs(LEARNERS))
+    assert learners and learners <= planned, sorted(learners - planned)
+
+
+# ----------------------------------------------------------------------------------------------
+# 6. Bad configs fail before any job, naming the key
+# ----------------------------------------------------------------------------------------------
+
+
+def _set(path, value):
+    def edit(config):
+        node = config
+        for key in path[:-1]:
+            node = node[key]
+        node[path[-1]] = value
+    return edit
+
+
+def _add_policy(config):
+    config["policies"].append("teleport")
+
+
+BAD_CONFIGS = {
+    "wrong_type": (_set(["horizon_slots"], "abc"), ["horizon_slots"]),
+    "out_of_range": (_set(["learning", "alpha"], 1.5), ["learning", "alpha"]),
+    "unknown_policy": (_add_policy, ["policies", "teleport"]),
+    "unknown_top_level_key": (_set(["colour"], "red"), ["colour"]),
+    "unknown_nested_key": (_set(["channel", "bandwidth_hz"], 1.0e6), ["bandwidth_hz"]),
+    "missing_buildings_file": (_set(["scenario", "buildings"], {"layout": "file", "path": "does/not/exist.csv"}),
+                               ["path", "does/not/exist.csv"]),
+    "uav_start_off_centre": (_set(["scenario", "uav_start_m"], [-93, -95]), ["uav_start_m"]),
+    "no_users": (_set(["scenario", "users", "waypoints"], []), ["waypoints"]),
+}
+
+
+@pytest.mark.parametrize("case", BAD_CONFIGS)
+def test_bad_config_fails_before_any_job(tmp_path, case):
+    edit, keys = BAD_CONFIGS[case]
+    workdir = wh.copy_workflow(tmp_path / "wf")
+    config = copy.deepcopy(wh.load_test_config())
+    edit(config)
+    rel = wh.write_config(workdir, case, config)
+    try:
+        proc = wh.run_snakemake(workdir, configfile=rel, timeout=120)
+    except subprocess.TimeoutExpired as err:
+        pytest.fail(f"{case}: the bad config was accepted and jobs ran:\n{wh.tail(err.output or '')}")
+    assert proc.returncode != 0, f"{case}: accepted:\n{wh.tail(proc.stdout)}"
+    for key in keys:
+        assert key in proc.stdout, f"{case}: {key!r} not named in the error:\n{wh.tail(proc.stdout)}"
+    assert "Job stats:" not in proc.stdout, f"{case}: jobs were scheduled:\n{wh.tail(proc.stdout)}"
+    assert not (workdir / "results").exists(), f"{case}: wrote {sorted(wh.result_files(workdir))}"
+
+
+# ----------------------------------------------------------------------------------------------
+# 7, 8. Interrupt safety and reproducibility
+# ----------------------------------------------------------------------------------------------
+
+
+def test_interrupted_run_resumes_cleanly(interrupted_run):
+    completed, code, after, log = interrupted_run
+    assert code != 0, f"the run finished before it could be interrupted:\n{wh.tail(log)}"
+    assert "100%) done" not in log
+    assert after["files"], "the interrupted run had not written anything yet"
+    wh.assert_ok(completed.proc, "the run completing the interrupted one")
+    assert not wh.leftover_temporaries(completed.workdir), wh.leftover_temporaries(completed.workdir)
+    for path in [p for f, p in wh.result_files(completed.workdir).items() if f.endswith(".npz")]:
+        wh.load_artifact(path)  # raises on a truncated or corrupt file
+    assert wh.NOTHING_TO_DO in wh.run_snakemake(completed.workdir, "-n").stdout
+
+
+def test_interrupt_leaves_no_temporaries(interrupted_run):
+    """Right after the interrupt (before the rerun), no partial file is left under results/."""
+    _, _, after, log = interrupted_run
+    assert not after["temporaries"], f"left behind by the interrupt: {after['temporaries']}\n{wh.tail(log, 30)}"
+
+
+def test_reproducible_across_runs_and_cores(full_run, interrupted_run):
+    """-j2 in one go and -j2 interrupted then -j1 give the same bytes under results/ (the
+    notebook HTML included: nbconvert embeds no timestamp)."""
+    completed = interrupted_run[0]
+    wh.assert_ok(completed.proc, "the second run")
+    first, second = wh.result_files(full_run.workdir), wh.result_files(completed.workdir)
+    assert sorted(first) == sorted(second), sorted(set(first) ^ set(second))
+    differ = [f for f in first if f not in NON_DETERMINISTIC and first[f].read_bytes() != second[f].read_bytes()]
+    assert not differ, f"differ between the two runs: {differ}"
