@@ -220,3 +220,49 @@ def figure_step(kind, table_paths, params, outputs):
         raise ValueError(f"unknown figure kind {kind!r}")
     write_table(data, outputs["csv"])
     plotting.save_figure(fig, outputs["pdf"], outputs["png"])
+
+
+def paper_inputs_step(claims_csv, scenario_path, duration_csv, regret_csv, config, n_figures, figures_dir, outputs):
+    """The report's generated LaTeX: setup table, claims table, number macros, figure path.
+
+    Every number the report's text quotes is defined here, from the config and the outputs.
+    """
+    import os
+
+    import pandas as pd
+
+    from . import tables
+    from .configuration import n_users
+    from .scenario import Scenario
+
+    claims = pd.read_csv(claims_csv)
+    sc = Scenario.load(scenario_path)
+    duration = pd.read_csv(duration_csv)
+    full = duration[duration.duration_slots == duration.duration_slots.max()].set_index("policy")
+    regret = pd.read_csv(regret_csv)
+    vs_oracle = regret[regret.reference == "oracle"].set_index("policy")
+    scenario, learning, channel = config["scenario"], config["learning"], config["channel"]
+    numbers = {
+        "NSeeds": config["seeds"], "HorizonSlots": config["horizon_slots"], "NFigures": n_figures,
+        "CILevelPct": 95, "NUsers": n_users(config), "UavHeightM": scenario["uav_height_m"],
+        "AreaSizeM": scenario["area_m"], "GridCells": scenario["grid_cells"], "StepM": scenario["step_m"],
+        "NBuildings": len(sc.buildings), "BuildingHeightM": float(sc.buildings[:, 4].max()) if len(sc.buildings) else 0,
+        "TxPowerDbm": channel["tx_power_dbm"], "NoiseDbm": channel["noise_dbm"],
+        "LearningRate": learning["alpha"], "Discount": learning["gamma"], "EpsilonInit": learning["epsilon"],
+        "EpsilonDecay": learning["epsilon_decay_per_slot"], "LoSSharePct": 100 * sc.los_fraction(),
+        "StudySeeds": config["studies"]["seeds"], "StudyHorizonSlots": config["studies"]["horizon_slots"],
+    }
+    for policy, row in full.iterrows():
+        numbers[tables.macro_name("avg", policy)] = row.throughput_bps_hz_mean
+    for policy, row in vs_oracle.iterrows():
+        numbers[tables.macro_name("regret", "pct", policy)] = row.regret_pct_mean
+    write_text(outputs["params"], tables.params_to_latex(
+        config, caption=r"Setup of the run behind this report, generated from its configuration. "
+                        r"Units are part of the key names.", label="tab:params"))
+    write_text(outputs["claims"], tables.claims_to_latex(
+        claims, caption=r"Claims checked on our scenario: measured value, confidence interval over "
+                        r"seeds, number of seeds $n$ and verdict.", label="tab:claims", ci_level_pct=95))
+    write_text(outputs["numbers"], tables.numbers_to_latex(claims, numbers))
+    relative = os.path.relpath(figures_dir).replace(os.sep, "/").rstrip("/") + "/"
+    write_text(outputs["paths"], f"% Generated: where the report finds the figures.\n\\graphicspath{{{{{relative}}}}}\n")
+    log.info("report inputs: %d claims, %d numbers", len(claims), len(numbers))

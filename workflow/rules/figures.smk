@@ -1,41 +1,6 @@
 # Figures: plots only, from the aggregate tables. Each also has a target rule (fig1 ... fig6,
 # study_mismatch ... ) so it can be rebuilt alone: `snakemake -j2 fig2`.
 
-FIGURES = {
-    "fig1_setup": {"kind": "setup", "tables": {}, "params": {"los_slot": FIG["los_region_slot"]}, "scenario": True},
-    "fig2_convergence": {"kind": "convergence", "tables": {"table": "convergence"},
-                         "params": {"policies": CONVERGENCE_POLICIES}},
-    "fig3_locations": {"kind": "locations", "tables": {"table": "locations", "occupancy": "occupancy"},
-                       "params": {"occupancy_policy": "enhanced_plos"}, "scenario": True},
-    "fig4_duration": {"kind": "duration", "tables": {"table": "duration"}, "params": {"policies": DURATION_POLICIES}},
-    "fig5_learning": {"kind": "learning", "tables": {"table": "learning"}, "params": {}},
-    "fig6_regret": {"kind": "regret", "tables": {"table": "regret"}, "params": {}},
-    "study_mismatch": {"kind": "mismatch", "tables": {"table": "study_mismatch"}, "params": {}},
-    "study_speed": {"kind": "study", "tables": {"table": "study_speed"}, "params": {"xlabel": STUDY_PARAMETERS["speed"]}},
-    "study_users": {"kind": "study", "tables": {"table": "study_users"}, "params": {"xlabel": STUDY_PARAMETERS["users"]}},
-    "study_density": {"kind": "study", "tables": {"table": "study_density"},
-                      "params": {"xlabel": STUDY_PARAMETERS["density"]}},
-}
-CAPTIONS = "workflow/report/{fig}.rst"
-MAIN_FIGURES = [f for f in FIGURES if f.startswith("fig")]
-STUDY_FIGURES = [f for f in FIGURES if f.startswith("study")]
-
-
-def figure_files(fig):
-    return [f"results/figures/{fig}.{ext}" for ext in ("pdf", "png", "csv")]
-
-
-ALL_FIGURES = [f for fig in MAIN_FIGURES + (STUDY_FIGURES if STUDIES["in_all"] else []) for f in figure_files(fig)]
-
-
-def figure_inputs(w):
-    spec = FIGURES[w.fig]
-    inputs = {name: f"results/aggregates/{table}.csv" for name, table in spec["tables"].items()}
-    if spec.get("scenario"):
-        inputs["scenario"] = f"results/scenarios/{MAIN}.npz"
-    return {**inputs, "code": code("plotting", "scenario")}
-
-
 rule figure:
     input:
         unpack(figure_inputs),

@@ -23,13 +23,15 @@ rule paper_inputs:
     input:
         claims="results/claims/claims.csv",
         figures=expand("results/figures/{name}.pdf", name=PAPER_FIGURES),
-        code=code("tables"),
+        scenario=f"results/scenarios/{MAIN}.npz",
+        duration="results/aggregates/duration.csv",
+        regret="results/aggregates/regret.csv",
+        code=code("tables", "scenario", "configuration"),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},
     params:
         config=config,
         figures_dir=lambda wildcards, input: os.path.dirname(input.figures[0]),
-        skip_keys=["paths", "outputs", "resources"],
     log:
         "logs/paper/paper_inputs.log",
     script:

@@ -1,13 +1,4 @@
-# One policy, one seed batch, vectorised across the batch.
-
-
-def simulate_inputs(w):
-    inputs = {"scenario": f"results/scenarios/{w.scenario}.npz", "code": code("runs", "scenario")}
-    if w.policy in LEARNERS and w.policy != "rl":
-        inputs["q0"] = f"results/pretrain/{w.scenario}/{w.expert}/{w.lset}.npz"
-    if w.policy in ("oracle", "static_best"):
-        inputs["expected"] = f"results/expected/{w.scenario}.npz"
-    return inputs
+# One policy for one batch of seeds, simulated together in one process.
 
 
 rule simulate:
