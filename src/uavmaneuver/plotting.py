@@ -64,7 +64,7 @@ def draw_city(ax, scenario, grid_lines=True):
     heights = scenario.buildings[:, 4] if len(scenario.buildings) else np.array([1.0])
     norm = plt.Normalize(0, max(heights.max(), 1.0))
     for xmin, ymin, xmax, ymax, h in scenario.buildings:
-        ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, facecolor=plt.cm.Blues(0.35 + 0.5 * norm(h)),
+        ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, facecolor=plt.cm.Blues(0.3 + 0.4 * norm(h)),
                                edgecolor="#08306B", linewidth=0.5, zorder=1))
     if grid_lines:
         ticks = np.linspace(-half, half, scenario.grid.n + 1)
@@ -87,7 +87,7 @@ def fig_setup(scenario, los_slot):
         for k in range(scenario.n_users):
             colour = USER_COLOURS[k % len(USER_COLOURS)]
             for c in np.flatnonzero(scenario.los[los_slot, k]):
-                ax.add_patch(Rectangle(centres[c] - cell / 2, cell, cell, facecolor=colour, alpha=0.18, linewidth=0, zorder=2))
+                ax.add_patch(Rectangle(centres[c] - cell / 2, cell, cell, facecolor=colour, alpha=0.35, linewidth=0, zorder=2))
             path = scenario.users_xy[:, k]
             ax.plot(path[:, 0], path[:, 1], color=colour, linewidth=1.4, zorder=3, label=f"user {k + 1}")
             ax.plot(*path[0], "o", color=colour, markersize=5, zorder=4)
@@ -146,21 +146,26 @@ def fig_locations(scenario, locations, occupancy, occupancy_policy):
     return fig
 
 
+def _errorbar_lines(ax, table, x, policies):
+    """One line with 95% CI whiskers per policy, mean throughput against column `x`."""
+    for policy in policies:
+        d = table[table.policy == policy].sort_values(x)
+        if d.empty:
+            continue
+        yerr = [d.throughput_bps_hz_mean - d.throughput_bps_hz_ci_low, d.throughput_bps_hz_ci_high - d.throughput_bps_hz_mean]
+        ax.errorbar(d[x], d.throughput_bps_hz_mean, yerr=yerr, color=COLOURS.get(policy, "k"), marker="o",
+                    markersize=3, capsize=2, linewidth=1.1, linestyle=LINESTYLES.get(policy, "-"),
+                    label=_label(policy, int(d.n_seeds.iloc[0])))
+    ax.set_ylabel("average throughput (bps/Hz)")
+
+
 def fig_duration(table, policies):
     """Average throughput vs flight duration N with 95% CI."""
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(5.5, 3.6))
-        for policy in policies:
-            d = table[table.policy == policy]
-            if d.empty:
-                continue
-            yerr = [d.throughput_bps_hz_mean - d.throughput_bps_hz_ci_low, d.throughput_bps_hz_ci_high - d.throughput_bps_hz_mean]
-            ax.errorbar(d.duration_slots, d.throughput_bps_hz_mean, yerr=yerr, color=COLOURS[policy], marker="o",
-                        markersize=3, capsize=2, linewidth=1.1, linestyle=LINESTYLES.get(policy, "-"),
-                        label=_label(policy, int(d.n_seeds.iloc[0])))
+        _errorbar_lines(ax, table, "duration_slots", policies)
         ax.set_xscale("log")
         ax.set_xlabel("flight duration N (slots)")
-        ax.set_ylabel("average throughput (bps/Hz)")
         ax.legend(loc="lower right")
     return fig
 
@@ -208,15 +213,9 @@ def fig_study(table, xlabel, xscale="linear"):
     """Average throughput vs a study parameter, one line per policy."""
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(5.0, 3.4))
-        for policy in table.policy.unique():
-            d = table[table.policy == policy].sort_values("value")
-            yerr = [d.throughput_bps_hz_mean - d.throughput_bps_hz_ci_low, d.throughput_bps_hz_ci_high - d.throughput_bps_hz_mean]
-            ax.errorbar(d.value, d.throughput_bps_hz_mean, yerr=yerr, color=COLOURS.get(policy, "k"), marker="o",
-                        markersize=3, capsize=2, linewidth=1.1, linestyle=LINESTYLES.get(policy, "-"),
-                        label=_label(policy, int(d.n_seeds.iloc[0])))
+        _errorbar_lines(ax, table, "value", table.policy.unique())
         ax.set_xscale(xscale)
         ax.set_xlabel(xlabel)
-        ax.set_ylabel("average throughput (bps/Hz)")
         ax.legend(loc="best")
     return fig
 
