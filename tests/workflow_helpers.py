@@ -1,14 +1,21 @@
 """Helpers for the workflow integration tests: copy the workflow into a scratch folder, run
 Snakemake there as a subprocess and read what it reports.
 
-Each copy also gets its own copy of the package source (``<copy>/pkg/uavmaneuver``), put first on
-``PYTHONPATH`` for Snakemake and every job it starts. The rules list the package's source files
-as tracked ``code`` inputs (absolute paths from ``uavmaneuver.artifacts.module_sources``), so in a
-copy those are the copy's files. A test can then "edit" a module by bumping the mtime of the copy
-without touching the repository's ``src/``: nothing outside the scratch folder changes, a crash
-between bump and restore cannot leave the repository looking edited, and other processes that use
-the installed package (or run the pipeline in the repository) are never disturbed. The installed
-package is an editable install through a ``.pth`` path entry, which ``PYTHONPATH`` precedes.
+A test module first takes one snapshot of the repository's workflow and package source
+(:func:`snapshot`), then makes every scratch copy from that snapshot (:func:`copy_workflow`), so
+that all runs of one test session see the same code even if the repository changes meanwhile
+(every artifact records a hash of the package source, and the runs are compared byte for byte).
+
+Each copy carries its own copy of the package source (``<copy>/pkg/uavmaneuver``), put first on
+``PYTHONPATH`` for Snakemake and every job it starts (the installed package is an editable install
+through a ``.pth`` path entry, which ``PYTHONPATH`` precedes). The rules list the package's source
+files as tracked ``code`` inputs (absolute paths from ``uavmaneuver.artifacts.module_sources``), so
+in a copy those are the copy's files, and a test can edit a module (:func:`edited_module`) without
+touching the repository's ``src/``: nothing outside the scratch folder changes, a crash cannot
+leave the repository edited, and other processes using the installed package are not disturbed.
+Only bumping a module's mtime would not do: Snakemake 9 records the checksums of input files (up
+to ``--max-checksum-file-size``, 1 MB) and does not rerun a job whose newer input has unchanged
+content, so the edit must change the bytes.
 """
 
 from __future__ import annotations
@@ -21,6 +28,7 @@ import signal
 import subprocess
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -38,24 +46,50 @@ _IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints", "
 RUN_TIMEOUT_S = float(os.environ.get("UAVMANEUVER_WORKFLOW_TIMEOUT", 900))
 
 
-def copy_workflow(dest: Path) -> Path:
-    """Copy the workflow and the package source (not results, logs or state) into ``dest``."""
+def snapshot(dest: Path) -> Path:
+    """Copy the repository's workflow and package source (no results, logs or state) to ``dest``."""
+    return _copy(REPO, PACKAGE_SRC, dest)
+
+
+def copy_workflow(dest: Path, source: Path) -> Path:
+    """A fresh scratch copy of the snapshot ``source`` at ``dest``."""
+    return _copy(Path(source), package_dir(source), dest)
+
+
+def _copy(root: Path, package: Path, dest: Path) -> Path:
     dest = Path(dest)
     dest.mkdir(parents=True, exist_ok=True)
     for item in WORKFLOW_ITEMS:
-        src, dst = REPO / item, dest / item
+        src, dst = root / item, dest / item
         dst.parent.mkdir(parents=True, exist_ok=True)
         if src.is_dir():
             shutil.copytree(src, dst, ignore=_IGNORE)
         else:
             shutil.copy2(src, dst)
-    shutil.copytree(PACKAGE_SRC, package_dir(dest), ignore=_IGNORE)
+    shutil.copytree(package, package_dir(dest), ignore=_IGNORE)
     return dest
 
 
 def package_dir(workdir: Path) -> Path:
     """The copy's own package source folder."""
     return Path(workdir) / "pkg" / "uavmaneuver"
+
+
+@contextmanager
+def edited_module(workdir: Path, module: str):
+    """Edit the copy's ``<module>.py`` (a trailing comment, newer mtime) for the duration of the
+    block; restore its bytes and times afterwards, whatever happens."""
+    path = package_dir(workdir) / f"{module}.py"
+    original, st = path.read_bytes(), path.stat()
+    newest = max([p.stat().st_mtime_ns for p in Path(workdir).joinpath("results").rglob("*") if p.is_file()],
+                 default=0)
+    try:
+        path.write_bytes(original + b"\n# edited by a workflow test\n")
+        os.utime(path, ns=(st.st_atime_ns, max(time.time_ns(), newest) + 10**9))
+        yield path
+    finally:
+        path.write_bytes(original)
+        os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
 
 
 def env_for(workdir: Path) -> dict[str, str]:
@@ -176,8 +210,8 @@ def outputs_of(jobs: list[dict[str, str]], rule: str) -> list[str]:
 # ----------------------------------------------------------------------------------------------
 
 
-def load_test_config() -> dict:
-    return yaml.safe_load((REPO / TEST_CONFIG).read_text())
+def load_test_config(workdir: Path) -> dict:
+    return yaml.safe_load((Path(workdir) / TEST_CONFIG).read_text())
 
 
 def write_config(workdir: Path, name: str, config: dict) -> str:

@@ -69,7 +69,11 @@ printshellcmds: true
 rerun-incomplete: true
 
 # Job states are taken from `sacct` when the cluster has an accounting
-# database (the usual case).  On clusters without one, uncomment:
+# database (the usual case).  On clusters without one, uncomment the line
+# below; squeue only remembers finished jobs for `MinJobAge` seconds
+# (`scontrol show config | grep MinJobAge`), which must be at least three
+# times `slurm-init-seconds-before-status-checks` (default 40 s), otherwise
+# the plugin falls back to sacct.
 # slurm-status-command: squeue
 
 # Per-job SLURM logs go to .snakemake/slurm_logs/; failed jobs keep theirs.

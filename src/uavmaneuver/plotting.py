@@ -203,8 +203,8 @@ def fig_regret(table):
                   d.regret_bps_hz_ci_low.to_numpy(), d.regret_bps_hz_ci_high.to_numpy(),
                   [COLOURS.get(p, "k") for p in d.policy])
             ax.axhline(0, color="k", linewidth=0.6)
-            ax.set_ylabel(f"regret vs {LABELS[ref]} (bps/Hz)")
-            ax.set_title(f"n={int(d.n_seeds.iloc[0])} seeds", fontsize=8)
+            ax.set_ylabel("regret (bps/Hz)")
+            ax.set_title(f"against {LABELS[ref]} (n={int(d.n_seeds.iloc[0])} seeds)", fontsize=8)
         fig.tight_layout()
     return fig
 
