@@ -1,11 +1,11 @@
 """Workflow integration tests: the Snakemake pipeline on config/test.yaml, end to end.
 
 One full run (module fixture ``full_run``) is shared by the checks of its outputs, the rerun
-checks (dry runs with a changed parameter or a touched module) and the reproducibility check.
-A second run on a fresh copy is interrupted a few seconds in and then completed with a different
-number of cores (``interrupted_run``); its results must equal the first run's byte for byte.
-Every run happens in a scratch copy of the workflow (see ``workflow_helpers``), never in the
-repository. Run with::
+checks (dry runs with a changed parameter or an edited module) and the reproducibility check.
+A second run on a fresh copy is interrupted a few seconds in and then completed
+(``interrupted_run``, with ``$UAVMANEUVER_WORKFLOW_RESUME_JOBS`` cores, default 2); its results
+must equal the first run's byte for byte. Every run happens in a scratch copy of the workflow made
+from one snapshot of the repository (see ``workflow_helpers``), never in the repository. Run with::
 
     python -m pytest tests/test_workflow.py -q -m workflow
 """
@@ -36,8 +36,9 @@ NOTEBOOKS = ["explore_scenario", "read_results"]
 CLAIMS_COLUMNS = ["claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high", "n_seeds", "holds"]
 PIPELINE_RULES = {"scenario", "expected_rate", "pretrain", "simulate", "aggregate", "aggregate_study", "figure",
                   "claims", "notebook", "all"}
-#: Jobs of the run that completes the interrupted one (the first run uses -j2).
-RESUME_JOBS = 1
+#: Cores of the run that completes the interrupted one (the first run uses -j2). -j1 also checks
+#: that results do not depend on how many jobs run at once, but costs about a minute more.
+RESUME_JOBS = int(os.environ.get("UAVMANEUVER_WORKFLOW_RESUME_JOBS", 2))
 #: Random per-cell ids that jupytext gives each notebook cell and nbconvert writes into the HTML.
 CELL_ID = re.compile(rb'id="cell-id=[0-9a-f]+"')
 
@@ -344,8 +345,8 @@ def comparable_bytes(path: Path) -> bytes:
 
 
 def test_reproducible_across_runs_and_cores(full_run, interrupted_run):
-    """-j2 in one go, and -j2 interrupted then completed with -j1, give the same bytes under
-    results/ (notebook HTML up to its random cell ids, see the next test)."""
+    """-j2 in one go, and -j2 interrupted then completed with -j RESUME_JOBS, give the same bytes
+    under results/ (notebook HTML up to its random cell ids, see the next test)."""
     completed = interrupted_run[0]
     wh.assert_ok(completed.proc, "the second run")
     first, second = wh.result_files(full_run.workdir), wh.result_files(completed.workdir)

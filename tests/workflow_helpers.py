@@ -135,6 +135,8 @@ def start_snakemake(workdir: Path, *args: str, log_path: Path, configfile: str =
 def interrupt(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout: float = 120) -> int:
     """Send ``sig`` to the process group of ``proc`` and wait for it to exit; return its code."""
     try:
+        if proc.poll() is not None:
+            return proc.returncode
         os.killpg(proc.pid, sig)
         return proc.wait(timeout=timeout)
     except subprocess.TimeoutExpired:

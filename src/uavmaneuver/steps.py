@@ -266,3 +266,27 @@ def paper_inputs_step(claims_csv, scenario_path, duration_csv, regret_csv, confi
     relative = os.path.relpath(figures_dir).replace(os.sep, "/").rstrip("/") + "/"
     write_text(outputs["paths"], f"% Generated: where the report finds the figures.\n\\graphicspath{{{{{relative}}}}}\n")
     log.info("report inputs: %d claims, %d numbers", len(claims), len(numbers))
+
+
+def notebook_step(source, html, root, timeout_s=600):
+    """Execute a jupytext notebook against the pipeline's outputs and render it to HTML.
+
+    Cell ids are numbered and timings are not recorded, so the same inputs give the same bytes.
+    """
+    import os
+    from pathlib import Path
+
+    import jupytext
+    import nbconvert
+    from nbclient import NotebookClient
+
+    nb = jupytext.read(source)
+    for i, cell in enumerate(nb.cells):
+        cell["id"] = f"cell-{i}"
+    os.environ["UAVMANEUVER_ROOT"] = str(Path(root).resolve())
+    t0 = time.perf_counter()
+    NotebookClient(nb, timeout=timeout_s, kernel_name="python3", record_timing=False,
+                   resources={"metadata": {"path": str(Path(source).parent)}}).execute()
+    body, _ = nbconvert.HTMLExporter().from_notebook_node(nb)
+    write_text(html, body)
+    log.info("rendered %s in %.1f s", source, time.perf_counter() - t0)

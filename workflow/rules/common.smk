@@ -17,6 +17,7 @@ localrules:
     aggregate_study,
     figure,
     claims,
+    notebook,
     paper_inputs,
     paper,
 

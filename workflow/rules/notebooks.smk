@@ -20,15 +20,11 @@ rule notebook:
     wildcard_constraints:
         notebook="|".join(NOTEBOOKS),
     params:
-        ipynb=lambda w: f"results/notebooks/{w.notebook}.ipynb",
+        timeout_s=600,
     log:
         "logs/notebooks/{notebook}.log",
-    shell:
-        "(jupytext --to ipynb --output {params.ipynb} {input.notebook} && "
-        "UAVMANEUVER_ROOT=$PWD jupyter nbconvert --to html --execute "
-        "--ExecutePreprocessor.kernel_name=python3 --ExecutePreprocessor.timeout=600 "
-        "--output-dir results/notebooks --output {wildcards.notebook}.html {params.ipynb} && "
-        "rm -f {params.ipynb}) > {log} 2>&1"
+    script:
+        "../scripts/render_notebook.py"
 
 
 rule notebooks:

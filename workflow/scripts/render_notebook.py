@@ -1,0 +1,5 @@
+"""Execute one notebook and render it to HTML (uavmaneuver.steps.notebook_step)."""
+from uavmaneuver.steps import log_to, notebook_step
+
+log_to(snakemake.log[0])
+notebook_step(snakemake.input.notebook, snakemake.output.html, ".", snakemake.params.timeout_s)
