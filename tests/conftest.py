@@ -144,3 +144,27 @@ def scenario_name():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+# -- the pipeline on config/test.yaml, once per session --------------------------------------------
+
+
+@pytest.fixture(scope="session")
+def workflow_snapshot(tmp_path_factory):
+    """One snapshot of the workflow and package source; every pipeline run of the session is made
+    from it, so all runs see the same code (artifacts record a hash of it)."""
+    import workflow_helpers as wh
+
+    return wh.snapshot(tmp_path_factory.mktemp("snapshot") / "wf")
+
+
+@pytest.fixture(scope="session")
+def pipeline_run(workflow_snapshot, tmp_path_factory):
+    """`snakemake -j2 --configfile config/test.yaml` (the whole DAG) on a fresh copy, shared by the
+    workflow, report and SLURM tests so the suite runs the DAG from scratch as few times as it can."""
+    import workflow_helpers as wh
+
+    workdir = wh.copy_workflow(tmp_path_factory.mktemp("full") / "wf", workflow_snapshot)
+    run = wh.run_in(workdir)
+    wh.assert_ok(run.proc, "the full run on config/test.yaml")
+    return run

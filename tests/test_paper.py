@@ -1,24 +1,19 @@
 """End to end: the pipeline builds the reproduction report on config/test.yaml.
 
-Copies the workflow to a temporary folder, runs ``snakemake paper`` there and
-reads the PDF back as text: every claim and every figure caption must be in it.
+Builds ``snakemake paper`` on top of the session's pipeline run and reads the PDF
+back as text: every claim and every figure caption must be in it.
 """
 
-import os
 import re
 import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import pandas as pd
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-COPY = ["Snakefile", "workflow", "config", "notebooks", "paper", "profiles", "src",
-        "pyproject.toml"]
+import workflow_helpers as wh
+
 N_FIGURES = 10
-TIMEOUT_S = 15 * 60
 
 pytestmark = pytest.mark.paper
 
@@ -32,28 +27,19 @@ def normalise(text: str) -> str:
 
 
 @pytest.fixture(scope="module")
-def built_report(tmp_path_factory):
+def built_report(pipeline_run, tmp_path_factory):
+    """`snakemake paper` on a copy of the session's finished pipeline run: only the report's own
+    jobs run. Returns the PDF's text and the claims table."""
     for tool in ("latexmk", "pdflatex", "pdftotext"):
         if shutil.which(tool) is None:
             pytest.skip(f"{tool} not found; install TeX with paper/install-tex.sh")
-    work = tmp_path_factory.mktemp("paper")
-    for name in COPY:
-        src = ROOT / name
-        if src.is_dir():
-            shutil.copytree(src, work / name, ignore=shutil.ignore_patterns(
-                "__pycache__", "*.egg-info", ".snakemake", "results", "logs"))
-        elif src.exists():
-            shutil.copy2(src, work / name)
-    cmd = [sys.executable, "-m", "snakemake", "--configfile", "config/test.yaml",
-           "-j2", "paper"]
-    env = dict(os.environ, PYTHONPATH=str(work / "src"))
-    proc = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True,
-                          timeout=TIMEOUT_S)
+    work = wh.copy_finished_run(pipeline_run.workdir, tmp_path_factory.mktemp("paper") / "wf")
+    proc = wh.run_snakemake(work, "paper", env=wh.env_for(work, package_of=pipeline_run.workdir))
     if proc.returncode != 0:
         logs = "".join(f"\n--- {p} ---\n{p.read_text(errors='replace')[-4000:]}"
-                       for p in sorted((work / "logs").rglob("*.log")))
-        pytest.fail(f"snakemake failed ({proc.returncode})\n{proc.stdout[-6000:]}\n"
-                    f"{proc.stderr[-6000:]}{logs}")
+                       for p in sorted((work / "logs" / "paper").rglob("*.log")))
+        pytest.fail(f"snakemake paper failed ({proc.returncode})\n{wh.tail(proc.stdout)}{logs}")
+    assert set(wh.job_counts(proc.stdout)) <= {"paper_inputs", "paper"}, wh.job_counts(proc.stdout)
     pdf = work / "results" / "paper" / "report.pdf"
     assert pdf.is_file(), "snakemake succeeded but wrote no report.pdf"
     text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True,

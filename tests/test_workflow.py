@@ -3,7 +3,7 @@
 One full run (module fixture ``full_run``) is shared by the checks of its outputs, the rerun
 checks (dry runs with a changed parameter or an edited module) and the reproducibility check.
 A second run on a fresh copy is interrupted a few seconds in and then completed
-(``interrupted_run``, with ``$UAVMANEUVER_WORKFLOW_RESUME_JOBS`` cores, default 2); its results
+(``interrupted_run``, with ``$UAVMANEUVER_WORKFLOW_RESUME_JOBS`` cores, default 1); its results
 must equal the first run's byte for byte. Every run happens in a scratch copy of the workflow made
 from one snapshot of the repository (see ``workflow_helpers``), never in the repository. Run with::
 
@@ -13,13 +13,11 @@ from one snapshot of the repository (see ``workflow_helpers``), never in the rep
 from __future__ import annotations
 
 import os
-import re
 import signal
 import subprocess
 import time
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import pytest
 
@@ -36,40 +34,18 @@ NOTEBOOKS = ["explore_scenario", "read_results"]
 CLAIMS_COLUMNS = ["claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high", "n_seeds", "holds"]
 PIPELINE_RULES = {"scenario", "expected_rate", "pretrain", "simulate", "aggregate", "aggregate_study", "figure",
                   "claims", "notebook", "all"}
-#: Cores of the run that completes the interrupted one (the first run uses -j2). -j1 also checks
-#: that results do not depend on how many jobs run at once, but costs about a minute more.
-RESUME_JOBS = int(os.environ.get("UAVMANEUVER_WORKFLOW_RESUME_JOBS", 2))
-#: Random per-cell ids that jupytext gives each notebook cell and nbconvert writes into the HTML.
-CELL_ID = re.compile(rb'id="cell-id=[0-9a-f]+"')
+#: Cores of the run that completes the interrupted one: the first run uses -j2, so the comparison
+#: also checks that results do not depend on how many jobs run at once.
+RESUME_JOBS = int(os.environ.get("UAVMANEUVER_WORKFLOW_RESUME_JOBS", 1))
 
 
-class Run:
-    """One Snakemake run in a scratch copy: where, how it went, what it planned."""
-
-    def __init__(self, workdir: Path, proc, elapsed_s: float):
-        self.workdir, self.proc, self.elapsed_s = workdir, proc, elapsed_s
-        self.jobs = wh.planned_jobs(proc.stdout)
-        self.counts = wh.job_counts(proc.stdout)
-
-    def simulate_outputs(self, policies) -> list[str]:
-        return [o for o in wh.outputs_of(self.jobs, "simulate") if policy_of(o) in policies]
-
-
-def policy_of(run_path: str) -> str:
-    """results/runs/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.npz -> policy."""
-    return Path(run_path).parts[-3]
-
-
-def run_in(workdir: Path, *args: str, jobs: int = 2) -> Run:
-    t0 = time.monotonic()
-    proc = wh.run_snakemake(workdir, *args, jobs=jobs)
-    return Run(workdir, proc, time.monotonic() - t0)
+Run, run_in = wh.Run, wh.run_in
 
 
 @pytest.fixture(scope="module")
-def source(tmp_path_factory) -> Path:
-    """One snapshot of the repository's workflow and package: every copy below is made from it."""
-    return wh.snapshot(tmp_path_factory.mktemp("snapshot") / "wf")
+def source(workflow_snapshot) -> Path:
+    """The session's one snapshot of the workflow and package: every copy below is made from it."""
+    return workflow_snapshot
 
 
 @pytest.fixture
@@ -78,12 +54,10 @@ def fresh_copy(source, tmp_path) -> Path:
 
 
 @pytest.fixture(scope="module")
-def full_run(source, tmp_path_factory) -> Run:
-    """`snakemake -j2 --configfile config/test.yaml` on a fresh copy: the whole DAG."""
-    workdir = wh.copy_workflow(tmp_path_factory.mktemp("full") / "wf", source)
-    run = run_in(workdir)
-    wh.assert_ok(run.proc, "the full run")
-    return run
+def full_run(pipeline_run) -> Run:
+    """`snakemake -j2 --configfile config/test.yaml` on a fresh copy: the whole DAG (shared with the
+    report and SLURM tests)."""
+    return pipeline_run
 
 
 @pytest.fixture(scope="module")
@@ -338,27 +312,13 @@ def test_interrupt_leaves_no_temporaries(interrupted_run):
     assert not after["temporaries"], f"left behind by the interrupt: {after['temporaries']}\n{wh.tail(log, 30)}"
 
 
-def comparable_bytes(path: Path) -> bytes:
-    """The file's bytes; for notebook HTML with its random cell ids blanked (nothing else)."""
-    data = path.read_bytes()
-    return CELL_ID.sub(b'id="cell-id="', data) if path.suffix == ".html" else data
-
-
 def test_reproducible_across_runs_and_cores(full_run, interrupted_run):
     """-j2 in one go, and -j2 interrupted then completed with -j RESUME_JOBS, give the same bytes
-    under results/ (notebook HTML up to its random cell ids, see the next test)."""
+    for every file under results/, the notebook HTML included (its cell ids are numbered, not
+    random, and it records no timings)."""
     completed = interrupted_run[0]
     wh.assert_ok(completed.proc, "the second run")
     first, second = wh.result_files(full_run.workdir), wh.result_files(completed.workdir)
     assert sorted(first) == sorted(second), sorted(set(first) ^ set(second))
-    differ = [f for f in first if comparable_bytes(first[f]) != comparable_bytes(second[f])]
+    differ = [f for f in first if first[f].read_bytes() != second[f].read_bytes()]
     assert not differ, f"differ between the two runs: {differ}"
-
-
-@pytest.mark.xfail(reason="the notebook rule's jupytext step gives every cell a new random id, which nbconvert "
-                          "writes into the HTML", strict=False)
-def test_notebook_html_byte_identical(full_run, interrupted_run):
-    completed = interrupted_run[0]
-    for nb in NOTEBOOKS:
-        rel = Path("results") / "notebooks" / f"{nb}.html"
-        assert (full_run.workdir / rel).read_bytes() == (completed.workdir / rel).read_bytes(), rel

@@ -39,7 +39,7 @@ PACKAGE_SRC = REPO / "src" / "uavmaneuver"
 TEST_CONFIG = "config/test.yaml"
 
 #: What a workflow copy consists of (relative to the repository root).
-WORKFLOW_ITEMS = ("Snakefile", "workflow", "config", "profiles", "notebooks", "benchmarks/bench_online.py")
+WORKFLOW_ITEMS = ("Snakefile", "workflow", "config", "profiles", "notebooks", "paper", "benchmarks/bench_online.py")
 _IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints", ".snakemake", "results", "logs")
 
 #: Seconds one Snakemake invocation may take before the test gives up on it.
@@ -92,26 +92,56 @@ def edited_module(workdir: Path, module: str):
         os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
 
 
-def env_for(workdir: Path) -> dict[str, str]:
-    """Environment for Snakemake in ``workdir``: the copy's package first on PYTHONPATH, and the
-    venv's ``bin`` first on PATH (the notebook rule calls ``jupytext`` and ``jupyter``)."""
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(package_dir(workdir).parent), env.get("PYTHONPATH")]))
+def env_for(workdir: Path, package_of: Path | None = None, base: dict[str, str] | None = None) -> dict[str, str]:
+    """Environment for Snakemake in ``workdir``: the package of the copy ``package_of`` (default:
+    ``workdir`` itself) first on PYTHONPATH, and the venv's ``bin`` first on PATH. A copy of a
+    finished run must keep using that run's package: the rules track the package's files by
+    absolute path, and another path would look like changed inputs."""
+    env = dict(os.environ if base is None else base)
+    package = package_dir(package_of or workdir).parent
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(package), env.get("PYTHONPATH")]))
     env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
     env.setdefault("MPLBACKEND", "Agg")
     return env
 
 
 def snakemake_cmd(*args: str, configfile: str = TEST_CONFIG, jobs: int = 2) -> list[str]:
-    return [sys.executable, "-m", "snakemake", f"-j{jobs}", "--configfile", configfile, *args]
+    return [sys.executable, "-m", "snakemake", f"-j{jobs}", *args, "--configfile", configfile]  # targets first
+
+
+class Run:
+    """One Snakemake run in a scratch copy: where, how it went, what it planned."""
+
+    def __init__(self, workdir: Path, proc, elapsed_s: float):
+        self.workdir, self.proc, self.elapsed_s = workdir, proc, elapsed_s
+        self.jobs = planned_jobs(proc.stdout)
+        self.counts = job_counts(proc.stdout)
+
+    def simulate_outputs(self, policies) -> list[str]:
+        return [o for o in outputs_of(self.jobs, "simulate") if Path(o).parts[-3] in policies]
+
+
+def run_in(workdir: Path, *args: str, jobs: int = 2) -> Run:
+    t0 = time.monotonic()
+    proc = run_snakemake(workdir, *args, jobs=jobs)
+    return Run(workdir, proc, time.monotonic() - t0)
+
+
+def copy_finished_run(run_dir: Path, dest: Path) -> Path:
+    """A copy of a finished run (results, logs and Snakemake's records, times kept), to build
+    more targets on top of it without touching the original; use it with
+    ``env_for(dest, package_of=run_dir)``."""
+    shutil.copytree(run_dir, dest, symlinks=True)
+    return dest
 
 
 def run_snakemake(workdir: Path, *args: str, configfile: str = TEST_CONFIG, jobs: int = 2,
-                  timeout: float = RUN_TIMEOUT_S) -> subprocess.CompletedProcess:
+                  timeout: float = RUN_TIMEOUT_S, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
     """Run Snakemake in ``workdir``; stdout and stderr are merged into ``.stdout``. On a timeout the
     whole process group (Snakemake and its jobs) is killed and ``TimeoutExpired`` raised."""
     cmd = snakemake_cmd(*args, configfile=configfile, jobs=jobs)
-    with subprocess.Popen(cmd, cwd=workdir, env=env_for(workdir), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+    env = env_for(workdir) if env is None else env
+    with subprocess.Popen(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                           text=True, start_new_session=True) as proc:
         try:
             out, _ = proc.communicate(timeout=timeout)
