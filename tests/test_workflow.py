@@ -121,7 +121,9 @@ def test_claims_table(full_run):
     results = full_run.workdir / "results" / "claims"
     df = pd.read_csv(results / "claims.csv")
     assert list(df.columns) == CLAIMS_COLUMNS
-    assert sorted(df["claim_id"].tolist()) == list(range(1, 11)), df["claim_id"].tolist()
+    # 8 claims of the paper, 2 summaries against our references, then one regret row per
+    # (reference, other policy): oracle vs 6 policies, static_best vs 5
+    assert sorted(df["claim_id"].tolist()) == list(range(1, 22)), df["claim_id"].tolist()
     assert df["claim_id"].is_unique
     assert df["claim"].map(lambda s: isinstance(s, str) and s.strip() != "").all()
     assert df["definition"].map(lambda s: isinstance(s, str) and s.strip() != "").all()

@@ -39,26 +39,30 @@ jobs: 50
 default-resources:
   slurm_partition: "CHANGE_ME_partition"
   slurm_account: "CHANGE_ME_account"
-  runtime: 60
-  mem_mb: 4000
+  runtime: 15
+  mem_mb: 1000
   cpus_per_task: 1
 
-# The compute-heavy rules: Monte-Carlo simulation, Q-learning pre-training,
-# per-scenario evaluation and expected-rate integration.  Raise these if your
-# jobs hit TIMEOUT or OUT_OF_MEMORY (see .snakemake/slurm_logs/).
+# The compute-heavy rules: simulation of a seed batch, Q-learning pre-training,
+# scenario (LoS flags) and expected rates.  On the default config none needs
+# more than a few hundred MB or a minute (see benchmarks/<rule>/*.tsv of a
+# local run); raise these for much longer horizons or larger grids, or if
+# jobs hit TIMEOUT or OUT_OF_MEMORY (see .snakemake/slurm_logs/).  With many
+# seeds, raise the config key `seeds_per_job` (e.g. --config seeds_per_job=1024)
+# so that each job does tens of seconds of work rather than queueing overhead.
 set-resources:
   simulate:
-    mem_mb: 8000
-    runtime: 240
+    mem_mb: 2000
+    runtime: 30
   pretrain:
-    mem_mb: 8000
-    runtime: 480
+    mem_mb: 2000
+    runtime: 30
   scenario:
-    mem_mb: 8000
-    runtime: 240
+    mem_mb: 2000
+    runtime: 30
   expected_rate:
-    mem_mb: 8000
-    runtime: 240
+    mem_mb: 2000
+    runtime: 30
 
 # Seconds to wait for output files to appear on the shared file system after
 # a job ends (NFS/Lustre attribute caching can delay them).

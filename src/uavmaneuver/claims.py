@@ -43,7 +43,7 @@ def evaluate_claims(runs, sweep_runs, durations, cfg, rng, n_users):
     Parameters
     ----------
     runs : dict policy -> run dict (``rate``, ``los_users`` (S, N)); needs every RL design,
-        ``heuristic``, ``oracle`` and ``static_best``
+        ``heuristic``, ``oracle`` and ``static_best``; ``random`` joins the regret rows if present
     sweep_runs : dict learning-set name -> run dict of enhanced_plos (includes ``paper``)
     durations : list of int
     cfg : dict, the ``claims`` config section plus ``moving_average_slots``
@@ -149,4 +149,15 @@ def evaluate_claims(runs, sweep_runs, durations, cfg, rng, n_users):
                      f"worst paired gain of an RL design over static_best ({worst_mv}), bps/Hz",
                      "per seed, average throughput over the horizon of the design minus that of the best static cell; "
                      "t-based 95% CI; holds if above 0", mean, low, high, n, low > 0))
+
+    cid = 11
+    for ref in ("oracle", "static_best"):
+        ref_avg = runs[ref]["rate"].mean(axis=1)
+        for p in [q for q in RL_DESIGNS + ("heuristic", "static_best", "random") if q != ref and q in runs]:
+            mean, low, high, n = _paired(ref_avg - runs[p]["rate"].mean(axis=1))
+            rows.append(_row(cid, f"Beyond the paper: {ref} does better than {p}.",
+                             f"regret of {p} against {ref}, bps/Hz",
+                             f"per seed, average throughput over the horizon of {ref} minus that of {p}; "
+                             "t-based 95% CI; holds if above 0", mean, low, high, n, low > 0))
+            cid += 1
     return pd.DataFrame(rows)

@@ -1,7 +1,7 @@
 # The paper's claims, measured: results/claims/claims.{csv,md,tex}.
 
 CLAIMS_OUTPUTS = [f"results/claims/claims.{ext}" for ext in ("csv", "md", "tex")]
-CLAIM_POLICIES = ["rl", "enhanced_plos", "enhanced_los", "heuristic", "oracle", "static_best"]
+CLAIM_POLICIES = ["rl", "enhanced_plos", "enhanced_los", "heuristic", "oracle", "static_best", "random"]
 
 
 rule claims:
