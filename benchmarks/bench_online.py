@@ -6,9 +6,11 @@ then prints one line:
 
     seed_slots_per_s=<float> plain_loop_seed_slots_per_s=<float> ratio=<float> peak_rss_mib=<float>
 
-Targets: >= 2e6 seed-slots/s on one core, ratio >= 100, peak memory <= 1 GiB. Times exclude the
-scenario build (LoS flags) and the per-scenario mean-SNR table, which no learner pays per run.
-Usage: python benchmarks/bench_online.py [--seeds 100] [--slots 10000] [--plain-seeds 2] [--plain-slots 2000]
+Targets: >= 2e6 seed-slots/s on one core, ratio >= 100, peak memory <= 1 GiB. Rates are per second
+of this process's CPU time (one core; robust to other load on a shared machine). They exclude the
+scenario build (LoS flags) and the per-scenario mean-SNR table, which no learner pays per run, and
+the one-off compilation of the online loop (cached on disk after the first run).
+Usage: python benchmarks/bench_online.py [--seeds 100] [--slots 10000] [--plain-seeds 4] [--plain-slots 5000]
 """
 
 import argparse
@@ -34,8 +36,8 @@ def main():
     parser.add_argument("--config", default=ROOT / "config" / "config.yaml")
     parser.add_argument("--seeds", type=int, default=100)
     parser.add_argument("--slots", type=int, default=10_000)
-    parser.add_argument("--plain-seeds", type=int, default=2)
-    parser.add_argument("--plain-slots", type=int, default=2_000)
+    parser.add_argument("--plain-seeds", type=int, default=4)
+    parser.add_argument("--plain-slots", type=int, default=5_000)
     args = parser.parse_args()
 
     config = yaml.safe_load(Path(args.config).read_text())
@@ -47,16 +49,16 @@ def main():
     print(f"setup (scenario + mean SNR, not timed below): {time.perf_counter() - t0:.1f} s", flush=True)
 
     q0 = np.zeros((scenario.grid.n_cells, 5))
-    learner = OnlineQLearner(q0, params, scenario.grid.transitions())
-    t0 = time.perf_counter()
-    simulate(learner, env, "rl")
-    vectorised = args.seeds * args.slots / (time.perf_counter() - t0)
+    warm_up = Environment(scenario, channel, np.arange(1), config["root_seed"], "paper", config["chunk_slots"])
+    simulate(OnlineQLearner(q0, params, scenario.grid.transitions()), warm_up, "rl")  # compile (or load) the loop
+    t0 = time.process_time()
+    simulate(OnlineQLearner(q0, params, scenario.grid.transitions()), env, "rl")
+    vectorised = args.seeds * args.slots / (time.process_time() - t0)
 
-    plain_env = Environment(scenario, channel, np.arange(args.plain_seeds), config["root_seed"], "paper",
-                            config["chunk_slots"])
-    t0 = time.perf_counter()
-    plain_online_q_learning(plain_env, q0, params, "rl", n_slots=args.plain_slots)
-    plain = args.plain_seeds * args.plain_slots / (time.perf_counter() - t0)
+    t0 = time.process_time()
+    plain_online_q_learning(scenario, channel, np.arange(args.plain_seeds), config["root_seed"], "paper", q0, params,
+                            "rl", n_slots=args.plain_slots)
+    plain = args.plain_seeds * args.plain_slots / (time.process_time() - t0)
 
     peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"seed_slots_per_s={vectorised:.0f} plain_loop_seed_slots_per_s={plain:.0f} "

@@ -106,16 +106,18 @@ def _learn_chunk(q, cells, prev, prev_penalty, mean_snr, los, factor_los, factor
             r = np.log2(1.0 + snr)
             rate_out[t, s] = r
             cell_out[t, s] = c
-            row = q[s, c]
+            best = _row_max(q, s, c)
             if prev[s, 0] >= 0:  # Bellman update of the previous action, reward r (eq. 6)
                 pc, pa = prev[s, 0], prev[s, 1]
-                q[s, pc, pa] += alpha * (r + prev_penalty[s] + gamma * row.max() - q[s, pc, pa])
-            best, ties = row.max(), 0
+                q[s, pc, pa] += alpha * (r + prev_penalty[s] + gamma * best - q[s, pc, pa])
+                if pc == c:  # hovered (or bumped into the edge): the updated entry is in this row
+                    best = _row_max(q, s, c)
+            ties = 0
             for a in range(n_actions):
-                ties += row[a] == best
+                ties += q[s, c, a] == best
             pick, greedy = int(tie_break[t, s] * ties), 0  # the pick-th of the tied greedy actions
             for a in range(n_actions):
-                if row[a] == best:
+                if q[s, c, a] == best:
                     if pick == 0:
                         greedy = a
                         break
@@ -124,6 +126,14 @@ def _learn_chunk(q, cells, prev, prev_penalty, mean_snr, los, factor_los, factor
             prev[s, 0], prev[s, 1] = c, a
             prev_penalty[s] = penalty[c, a]
             cells[s] = next_cell[c, a]
+
+
+@njit(cache=True)
+def _row_max(q, s, c):  # pragma: no cover (compiled)
+    best = q[s, c, 0]
+    for a in range(1, q.shape[2]):
+        best = max(best, q[s, c, a])
+    return best
 
 
 # --- expert pre-training (paper Section III-B) ---------------------------------------------------

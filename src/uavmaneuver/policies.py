@@ -5,6 +5,7 @@ measured; `simulate` feeds it the true channel and records what the figures need
 """
 
 import numpy as np
+from numba import njit
 
 from .environment import Environment
 from .geometry import Grid
@@ -160,5 +161,15 @@ def simulate(policy, env: Environment, policy_key, progress=None):
         cells = policy.run_chunk(chunk, cells, rate[window], cell[window])
         if progress is not None:
             progress(chunk.slot0 + chunk.n_slots, n_slots)
-    los_users = sc.los[np.arange(n_slots)[:, None, None], np.arange(sc.n_users)[None, None, :], cell[:, :, None]]
-    return {"rate": rate.T.copy(), "cell": cell.T.copy(), "los_users": los_users.sum(axis=2).T.astype(np.int8)}
+    return {"rate": rate.T.copy(), "cell": cell.T.copy(), "los_users": _count_los_users(sc.los, cell).T.copy()}
+
+
+@njit(cache=True)
+def _count_los_users(los, cell):  # pragma: no cover (compiled)
+    """Users in LoS of the UAV per (slot, seed): los (N, K, C) bool, cell (N, S) -> (N, S) int8."""
+    out = np.zeros(cell.shape, dtype=np.int8)
+    for n in range(cell.shape[0]):
+        for s in range(cell.shape[1]):
+            for k in range(los.shape[1]):
+                out[n, s] += los[n, k, cell[n, s]]
+    return out
