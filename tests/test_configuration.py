@@ -16,7 +16,6 @@ from uavmaneuver.configuration import (
     learning_params,
     scenario_section,
     seed_batches,
-    seeds_of,
     study_scenarios,
 )
 from uavmaneuver.learning import QLearningParams
@@ -134,9 +133,9 @@ def test_unknown_scenario_lists_the_allowed_names(tiny_config):
 def test_seed_batches_cover_every_seed_once(n, per_job, expected):
     batches = seed_batches(n, per_job)
     assert batches == expected
-    seeds = np.concatenate([seeds_of(b) for b in batches])
+    seeds = np.concatenate([np.arange(first, last + 1) for first, last in batches])
     np.testing.assert_array_equal(seeds, np.arange(n))
-    assert all(len(seeds_of(b)) <= per_job for b in batches)
+    assert all(last - first + 1 <= per_job for first, last in batches)
 
 
 # -- scenario config errors ----------------------------------------------------------------

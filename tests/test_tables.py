@@ -251,10 +251,3 @@ def test_params_latex_escapes_values():
     latex = tables.params_to_latex({"tag_x": "a_b & 5%"})
     assert r"a\_b \& 5\%" in latex
 
-
-def test_lookup_finds_nested_keys_and_paths():
-    assert tables.lookup(CONFIG, "uav_height_m") == 100
-    assert tables.lookup(CONFIG, "learning.alpha") == 0.3
-    assert tables.lookup(CONFIG, "missing", "horizon_slots") == 10000
-    assert tables.lookup(CONFIG, "users") == {"n": 3, "speed_mps": 0.5}
-    assert tables.lookup(CONFIG, "nope", default="d") == "d"

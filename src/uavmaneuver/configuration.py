@@ -118,11 +118,6 @@ def seed_batches(n_seeds, per_job):
     return [(lo, min(lo + per_job, n_seeds) - 1) for lo in range(0, n_seeds, per_job)]
 
 
-def seeds_of(batch):
-    first, last = batch
-    return np.arange(first, last + 1)
-
-
 def learning_section(config, set_name="paper"):
     """The resolved learning parameters of a named set, as a plain dict (for Snakemake params)."""
     p = learning_params(config, set_name)

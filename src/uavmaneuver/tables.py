@@ -23,7 +23,6 @@ __all__ = [
     "flatten_config",
     "format_number",
     "latex_escape",
-    "lookup",
     "macro_name",
     "numbers_to_latex",
     "params_to_latex",
@@ -374,44 +373,6 @@ def flatten_config(config: Mapping[str, Any], prefix: str = "") -> list[tuple[st
         else:
             pairs.append((path, value))
     return pairs
-
-
-def lookup(config: Mapping[str, Any], *names: str, default: Any = None) -> Any:
-    """Find the first value whose key (or dotted path suffix) matches a name.
-
-    The config schema is still settling; searching by key name anywhere in the
-    tree lets the report quote ``horizon_slots`` whether it sits at the top or
-    under ``scenario``.
-
-    Parameters
-    ----------
-    config : Mapping
-    *names : str
-        Candidate key names or dotted paths, tried in order.
-    default : Any
-        Returned when nothing matches.
-
-    Returns
-    -------
-    Any
-    """
-    pairs = flatten_config(config)
-    for name in names:
-        for path, value in pairs:
-            if path == name or path.endswith("." + name):
-                return value
-        for value in _walk_keys(config, name):
-            return value
-    return default
-
-
-def _walk_keys(config: Mapping[str, Any], name: str) -> Iterable[Any]:
-    # Non-leaf matches (e.g. a ``seeds`` mapping or list) for lookup().
-    for key, value in config.items():
-        if key == name:
-            yield value
-        if isinstance(value, Mapping):
-            yield from _walk_keys(value, name)
 
 
 def _unit_of(path: str) -> str:
