@@ -6,7 +6,7 @@ rule figure:
         unpack(figure_inputs),
     output:
         pdf="results/figures/{fig}.pdf",
-        png=report("results/figures/{fig}.png", caption="../report/{fig}.rst", category="Figures"),
+        png=report("results/figures/{fig}.png", caption="../report/figure.rst", category="Figures"),
         csv="results/figures/{fig}.csv",
     wildcard_constraints:
         fig="|".join(FIGURES),
