@@ -324,3 +324,14 @@ def test_reproducible_across_runs_and_cores(full_run, interrupted_run):
     assert sorted(first) == sorted(second), sorted(set(first) ^ set(second))
     differ = [f for f in first if first[f].read_bytes() != second[f].read_bytes()]
     assert not differ, f"differ between the two runs: {differ}"
+
+
+def test_html_report_shows_every_figure_with_its_caption(full_run, tmp_path):
+    """`snakemake --report` renders every figure tagged for the report, with its caption."""
+    report = tmp_path / "report.html"
+    proc = wh.run_snakemake(full_run.workdir, "--report", str(report))
+    wh.assert_ok(proc, "snakemake --report")
+    html = report.read_text(errors="replace")
+    missing = [fig for fig in FIGURES if f"{fig}.png" not in html]
+    assert not missing, f"figures missing from the report: {missing}"
+    assert "Simulation setup: the buildings" in html  # fig1's caption, rendered from the template
