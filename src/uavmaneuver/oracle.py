@@ -8,7 +8,7 @@ expectation from the same start cell, which makes it an upper bound for regret.
 import numpy as np
 
 
-def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=128):
+def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=128, progress=None):
     """Monte-Carlo estimate of E[sum rate] per (slot, cell) and its standard error.
 
     The same `n_samples` shadowing/fading draws are used for every (slot, cell), which keeps the
@@ -33,6 +33,8 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=128):
         rates = np.log2(1.0 + total)
         mean[slots] = rates.mean(axis=-1)
         stderr[slots] = rates.std(axis=-1, ddof=1) / np.sqrt(n_samples)
+        if progress is not None:
+            progress(slots[-1] + 1, scenario.n_slots)
     return mean, stderr
 
 

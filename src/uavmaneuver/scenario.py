@@ -79,14 +79,19 @@ class Scenario:
         return cls(grid, float(a["uav_height_m"]), int(a["start_cell"]), a["buildings"], a["users_xy"], a["los"])
 
 
-def compute_los(users_xy, grid, buildings, uav_height_m, chunk_slots=32):
-    """LoS flags of every (slot, user, cell) link, shape (N, K, C), computed in slot chunks."""
+def compute_los(users_xy, grid, buildings, uav_height_m, chunk_slots=32, progress=None):
+    """LoS flags of every (slot, user, cell) link, shape (N, K, C), computed in slot chunks.
+
+    `progress(slots_done, n_slots)`, if given, is called after each chunk.
+    """
     n = users_xy.shape[0]
     out = np.empty((n, users_xy.shape[1], grid.n_cells), dtype=bool)
     cells = grid.centres[None, None, :, :]
     for lo in range(0, n, chunk_slots):
         users = users_xy[lo : lo + chunk_slots, :, None, :]
         out[lo : lo + chunk_slots] = line_of_sight(users, cells, buildings, uav_height_m)
+        if progress is not None:
+            progress(min(lo + chunk_slots, n), n)
     return out
 
 
@@ -144,7 +149,7 @@ def build_users(cfg, area_m, buildings, n_slots, root_seed, name):
     return users
 
 
-def build_scenario(cfg, n_slots, root_seed, name):
+def build_scenario(cfg, n_slots, root_seed, name, progress=None):
     """Build a :class:`Scenario` from the ``scenario`` config section.
 
     Parameters
@@ -156,6 +161,7 @@ def build_scenario(cfg, n_slots, root_seed, name):
     root_seed : int
     name : str
         Scenario name; random layouts and walks are keyed by it.
+    progress : callable(slots_done, n_slots), optional
     """
     if int(n_slots) < 1:
         raise ValueError(f"horizon_slots must be >= 1, got {n_slots}")
@@ -168,7 +174,7 @@ def build_scenario(cfg, n_slots, root_seed, name):
     start = grid.cell_of(cfg["uav_start_m"], name="scenario.uav_start_m")
     buildings = build_buildings({**cfg["buildings"], "area_m": area}, root_seed, name)
     users = build_users(cfg["users"], area, buildings, int(n_slots), root_seed, name)
-    los = compute_los(users, grid, buildings, float(cfg["uav_height_m"]))
+    los = compute_los(users, grid, buildings, float(cfg["uav_height_m"]), progress=progress)
     return Scenario(grid, float(cfg["uav_height_m"]), start, buildings, users, los)
 
 

@@ -30,7 +30,7 @@ def log_to(path):
 class Progress:
     """Logs slots done, throughput and ETA at most every `every_s` seconds."""
 
-    def __init__(self, label, n_seeds, every_s=5.0):
+    def __init__(self, label, n_seeds=1, every_s=5.0):
         self.label, self.n_seeds, self.every_s = label, n_seeds, every_s
         self.start = self.last = time.perf_counter()
 
@@ -42,14 +42,15 @@ class Progress:
         elapsed = now - self.start
         rate = done * self.n_seeds / max(elapsed, 1e-9)
         eta = elapsed * (total - done) / max(done, 1)
-        log.info("%s: %d/%d slots (%.0f seed-slots/s, ETA %.1f s)", self.label, done, total, rate, eta)
+        unit = "seed-slots" if self.n_seeds > 1 else "slots"
+        log.info("%s: %d/%d slots (%.0f %s/s, ETA %.1f s)", self.label, done, total, rate, unit, eta)
 
 
 def scenario_step(section, horizon_slots, root_seed, name, output):
     from .scenario import build_scenario
 
     t0 = time.perf_counter()
-    sc = build_scenario(section, horizon_slots, root_seed, name)
+    sc = build_scenario(section, horizon_slots, root_seed, name, progress=Progress(f"LoS flags of {name}"))
     log.info("scenario %s: %d slots, %d users, %d buildings, LoS fraction %.3f (%.1f s)",
              name, sc.n_slots, sc.n_users, len(sc.buildings), sc.los_fraction(), time.perf_counter() - t0)
     sc.save(output, provenance({"scenario": section, "horizon_slots": horizon_slots, "root_seed": root_seed,
@@ -65,7 +66,8 @@ def expected_step(scenario_path, channel_cfg, mc_samples, root_seed, name, outpu
     sc = Scenario.load(scenario_path)
     t0 = time.perf_counter()
     mean, stderr = expected_rates(sc, SegmentedChannel.from_config(channel_cfg),
-                                  stream(root_seed, name, "expected_rate"), int(mc_samples))
+                                  stream(root_seed, name, "expected_rate"), int(mc_samples),
+                                  progress=Progress(f"expected rates of {name}"))
     log.info("expected rates %s: M=%d, standard error max %.4f, mean %.4f bps/Hz (%.1f s)",
              name, mc_samples, stderr.max(), stderr.mean(), time.perf_counter() - t0)
     save_npz(output, {"mean": mean, "stderr_max": np.float64(stderr.max()), "stderr_mean": np.float64(stderr.mean())},
