@@ -42,7 +42,8 @@ def built_report(pipeline_run, tmp_path_factory):
     assert set(wh.job_counts(proc.stdout)) <= {"paper_inputs", "paper"}, wh.job_counts(proc.stdout)
     pdf = work / "results" / "paper" / "report.pdf"
     assert pdf.is_file(), "snakemake succeeded but wrote no report.pdf"
-    text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True,
+    # -raw keeps each table cell together (the layout mode interleaves neighbouring columns)
+    text = subprocess.run(["pdftotext", "-raw", str(pdf), "-"], capture_output=True, text=True,
                           check=True).stdout
     claims = pd.read_csv(work / "results" / "claims" / "claims.csv")
     return text, claims
