@@ -66,15 +66,6 @@ set-resources:
 
 # Seconds to wait for output files to appear on the shared file system after
 # a job ends (NFS/Lustre attribute caching can delay them).
-# Bundle simulation and pre-training jobs, which take seconds each on the default
-# config, into cluster jobs of 16 (independent) jobs, so that a submission does
-# tens of seconds of work instead of queueing overhead.
-groups:
-  - simulate=simulations
-  - pretrain=simulations
-group-components:
-  - simulations=16
-
 latency-wait: 60
 # A failed job is a bug to look at, not something to paper over.
 retries: 0

@@ -27,15 +27,6 @@ set-resources:
     mem_mb: 1000
     runtime: 60
 
-# Bundle simulation and pre-training jobs, which take seconds each on the default
-# config, into cluster jobs of 4 (independent) jobs, so that a submission does
-# tens of seconds of work instead of queueing overhead.
-groups:
-  - simulate=simulations
-  - pretrain=simulations
-group-components:
-  - simulations=4
-
 latency-wait: 15
 retries: 0
 printshellcmds: true
