@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .artifacts import load_npz, provenance, save_npz
+from .artifacts import load_npz, save_npz
 from .geometry import Grid, check_buildings, inside_footprints, line_of_sight, manhattan_layout
 from .mobility import random_waypoint_walk, walk_polyline
 from .streams import stream
@@ -182,5 +182,3 @@ def users_in_buildings(scenario):
     """Fraction of (slot, user) positions inside a building footprint (should be 0 for a sane setup)."""
     return float(inside_footprints(scenario.users_xy, scenario.buildings).mean())
 
-
-__all__ = ["Scenario", "build_scenario", "compute_los", "provenance"]

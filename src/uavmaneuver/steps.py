@@ -186,14 +186,14 @@ def figure_step(kind, table_paths, params, outputs):
     if kind == "setup":
         fig = plotting.fig_setup(sc, params["los_slot"])
         k = np.arange(sc.n_users)
+        los_user, los_cell = np.nonzero(sc.los[params["los_slot"]])  # (user, cell) pairs in LoS
         data = pd.concat([
             pd.DataFrame({"item": "building", "x_m": sc.buildings[:, 0], "y_m": sc.buildings[:, 1],
                           "x2_m": sc.buildings[:, 2], "y2_m": sc.buildings[:, 3], "value": sc.buildings[:, 4]}),
             pd.DataFrame({"item": "user_start", "x_m": sc.users_xy[0, :, 0], "y_m": sc.users_xy[0, :, 1], "value": k}),
             pd.DataFrame({"item": "user_end", "x_m": sc.users_xy[-1, :, 0], "y_m": sc.users_xy[-1, :, 1], "value": k}),
-            pd.DataFrame({"item": "los_cell_user", "x_m": sc.grid.centres[np.nonzero(sc.los[params["los_slot"]])[1], 0],
-                          "y_m": sc.grid.centres[np.nonzero(sc.los[params["los_slot"]])[1], 1],
-                          "value": np.nonzero(sc.los[params["los_slot"]])[0]}),
+            pd.DataFrame({"item": "los_cell_user", "x_m": sc.grid.centres[los_cell, 0],
+                          "y_m": sc.grid.centres[los_cell, 1], "value": los_user}),
             pd.DataFrame({"item": "uav_start", "x_m": [sc.grid.centres[sc.start_cell, 0]],
                           "y_m": [sc.grid.centres[sc.start_cell, 1]], "value": [0]}),
         ], ignore_index=True)
