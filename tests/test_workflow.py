@@ -335,3 +335,10 @@ def test_html_report_shows_every_figure_with_its_caption(full_run, tmp_path):
     missing = [fig for fig in FIGURES if f"{fig}.png" not in html]
     assert not missing, f"figures missing from the report: {missing}"
     assert "Simulation setup: the buildings" in html  # fig1's caption, rendered from the template
+
+
+def test_editing_report_glue_reruns_no_simulation(full_run):
+    """The report-side step glue is tracked apart from the simulation side."""
+    run = dry_run_after_editing(full_run, "report_steps")
+    assert run.counts.get("figure") == full_run.counts["figure"], run.counts
+    assert not {"scenario", "expected_rate", "pretrain", "simulate"} & set(run.counts), run.counts

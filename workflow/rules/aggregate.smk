@@ -20,7 +20,7 @@ rule aggregate:
 rule aggregate_study:
     input:
         runs=lambda w: [f for _, _, files in study_groups(w.study) for f in files],
-        code=code("aggregate", "runs"),
+        code=report_code("aggregate", "runs"),
     output:
         "results/aggregates/study_{study}.csv",
     wildcard_constraints:

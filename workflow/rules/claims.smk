@@ -8,7 +8,7 @@ rule claims:
     input:
         runs=[f for files in main_runs(CLAIM_POLICIES).values() for f in files],
         sweep=[f for s in config["learning_sweep"] for f in run_files(MAIN, "enhanced_plos", s)],
-        code=code("claims", "tables", "runs"),
+        code=report_code("claims", "tables", "runs"),
     output:
         csv=report("results/claims/claims.csv", caption="../report/claims.rst", category="Claims"),
         md="results/claims/claims.md",

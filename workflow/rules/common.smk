@@ -37,10 +37,15 @@ STUDY_SCENARIOS = conf.study_scenarios(config)
 EXPERTS = conf.expert_sections(config)
 
 
-def code(*modules):
-    """The package source a step runs (its modules, what they import, and the step glue): a
-    tracked input, so editing a module reruns exactly the steps that use it."""
-    return module_sources("steps", *modules)
+def simulation_code(*modules):
+    """The package source a simulation-side step runs (the modules it uses, what they import, and
+    the step glue): a tracked input, so editing a module reruns exactly the steps that use it."""
+    return module_sources("simulation_steps", *modules)
+
+
+def report_code(*modules):
+    """The same for report-side steps: editing plotting or claims code reruns no simulation."""
+    return module_sources("report_steps", *modules)
 
 
 def run_files(scenario, policy, lset="paper", expert=None, n_seeds=None):
@@ -61,7 +66,7 @@ def main_runs(policies, lset="paper"):
 
 
 def simulate_inputs(w):
-    inputs = {"scenario": f"results/scenarios/{w.scenario}.npz", "code": code("runs", "scenario")}
+    inputs = {"scenario": f"results/scenarios/{w.scenario}.npz", "code": simulation_code("runs", "scenario")}
     if w.policy in LEARNERS and w.policy != "rl":
         inputs["q0"] = f"results/pretrain/{w.scenario}/{w.expert}/{w.lset}.npz"
     if w.policy in ("oracle", "static_best"):
@@ -96,7 +101,7 @@ def aggregate_inputs(w):
     inputs = dict(TABLES[w.table]["runs"]())
     if "scenario_path" in TABLES[w.table]["params"]:
         inputs["scenario"] = TABLES[w.table]["params"]["scenario_path"]
-    return {**inputs, "code": code("aggregate", "runs", "scenario")}
+    return {**inputs, "code": report_code("aggregate", "runs", "scenario")}
 
 
 def study_groups(study):
@@ -166,4 +171,4 @@ def figure_inputs(w):
     inputs = {name: f"results/aggregates/{table}.csv" for name, table in spec["tables"].items()}
     if spec.get("scenario"):
         inputs["scenario"] = f"results/scenarios/{MAIN}.npz"
-    return {**inputs, "code": code("plotting", "scenario")}
+    return {**inputs, "code": report_code("plotting", "scenario")}

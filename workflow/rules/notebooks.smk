@@ -14,7 +14,7 @@ rule notebook:
     input:
         notebook="notebooks/{notebook}.py",
         data=lambda w: NOTEBOOKS[w.notebook],
-        code=code("plotting", "runs", "scenario", "configuration", "learning", "channel", "stats"),
+        code=report_code("plotting", "runs", "scenario", "configuration", "learning", "channel", "stats"),
     output:
         html="results/notebooks/{notebook}.html",
     wildcard_constraints:

@@ -26,7 +26,7 @@ rule paper_inputs:
         scenario=f"results/scenarios/{MAIN}.npz",
         duration="results/aggregates/duration.csv",
         regret="results/aggregates/regret.csv",
-        code=code("tables", "scenario", "configuration"),
+        code=report_code("tables", "scenario", "configuration"),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},
     params:

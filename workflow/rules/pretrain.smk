@@ -4,7 +4,7 @@
 rule pretrain:
     input:
         scenario="results/scenarios/{scenario}.npz",
-        code=code("runs", "scenario"),
+        code=simulation_code("runs", "scenario"),
     output:
         "results/pretrain/{scenario}/{expert}/{lset}.npz",
     params:

@@ -3,7 +3,7 @@
 
 rule scenario:
     input:
-        code=code("scenario"),
+        code=simulation_code("scenario"),
     output:
         "results/scenarios/{scenario}.npz",
     params:
@@ -21,7 +21,7 @@ rule scenario:
 rule expected_rate:
     input:
         scenario="results/scenarios/{scenario}.npz",
-        code=code("oracle", "scenario", "channel"),
+        code=simulation_code("oracle", "scenario", "channel"),
     output:
         "results/expected/{scenario}.npz",
     params:

@@ -1,5 +1,6 @@
 """Build one sensitivity-study table (uavmaneuver.steps.study_step)."""
-from uavmaneuver.steps import log_to, study_step
+from uavmaneuver.report_steps import study_step
+from uavmaneuver.steps import log_to
 
 log_to(snakemake.log[0])
 p = snakemake.params

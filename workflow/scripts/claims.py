@@ -1,5 +1,6 @@
 """Measure the paper's claims (uavmaneuver.steps.claims_step)."""
-from uavmaneuver.steps import claims_step, log_to
+from uavmaneuver.report_steps import claims_step
+from uavmaneuver.steps import log_to
 
 log_to(snakemake.log[0])
 p = snakemake.params

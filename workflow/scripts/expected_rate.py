@@ -1,5 +1,6 @@
 """Expected rate of every (slot, cell) for the clairvoyant references (uavmaneuver.steps.expected_step)."""
-from uavmaneuver.steps import expected_step, log_to
+from uavmaneuver.simulation_steps import expected_step
+from uavmaneuver.steps import log_to
 
 log_to(snakemake.log[0])
 p = snakemake.params

@@ -1,5 +1,6 @@
 """Draw one figure and its CSV from aggregate tables (uavmaneuver.steps.figure_step)."""
-from uavmaneuver.steps import figure_step, log_to
+from uavmaneuver.report_steps import figure_step
+from uavmaneuver.steps import log_to
 
 log_to(snakemake.log[0])
 p = snakemake.params

@@ -1,5 +1,6 @@
 """Write the report's generated LaTeX inputs (uavmaneuver.steps.paper_inputs_step)."""
-from uavmaneuver.steps import log_to, paper_inputs_step
+from uavmaneuver.report_steps import paper_inputs_step
+from uavmaneuver.steps import log_to
 
 log_to(snakemake.log[0])
 i, p = snakemake.input, snakemake.params

@@ -1,5 +1,6 @@
 """Pre-train an enhanced learner's Q-table on an expert model (uavmaneuver.steps.pretrain_step)."""
-from uavmaneuver.steps import log_to, pretrain_step
+from uavmaneuver.simulation_steps import pretrain_step
+from uavmaneuver.steps import log_to
 
 log_to(snakemake.log[0])
 p, w = snakemake.params, snakemake.wildcards

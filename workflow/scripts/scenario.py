@@ -1,5 +1,6 @@
 """Build one scenario (uavmaneuver.steps.scenario_step)."""
-from uavmaneuver.steps import log_to, scenario_step
+from uavmaneuver.simulation_steps import scenario_step
+from uavmaneuver.steps import log_to
 
 log_to(snakemake.log[0])
 p = snakemake.params

@@ -1,5 +1,6 @@
 """Run one policy for one seed batch (uavmaneuver.steps.simulate_step)."""
-from uavmaneuver.steps import log_to, simulate_step
+from uavmaneuver.simulation_steps import simulate_step
+from uavmaneuver.steps import log_to
 
 log_to(snakemake.log[0])
 p, w = snakemake.params, snakemake.wildcards
