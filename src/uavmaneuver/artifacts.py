@@ -11,6 +11,7 @@ import os
 import tempfile
 import zipfile
 from contextlib import contextmanager
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -87,9 +88,13 @@ def _jsonable(value):
     raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
+@lru_cache(maxsize=None)
 def module_sources(*modules):
     """Source files of the package modules `modules` and of everything they import from the
-    package (followed through relative imports), so a rule can list exactly the code it runs."""
+    package (followed through relative imports), so a rule can list exactly the code it runs.
+
+    Cached: the workflow asks once per job while it builds the DAG.
+    """
     import ast
 
     here = Path(__file__).parent
@@ -107,4 +112,4 @@ def module_sources(*modules):
                 else:
                     todo.extend(alias.name for alias in node.names)
     seen.add("__init__")
-    return sorted(str(here / f"{m}.py") for m in seen)
+    return tuple(sorted(str(here / f"{m}.py") for m in seen))

@@ -40,12 +40,12 @@ EXPERTS = conf.expert_sections(config)
 def simulation_code(*modules):
     """The package source a simulation-side step runs (the modules it uses, what they import, and
     the step glue): a tracked input, so editing a module reruns exactly the steps that use it."""
-    return module_sources("simulation_steps", *modules)
+    return list(module_sources("simulation_steps", *modules))
 
 
 def report_code(*modules):
     """The same for report-side steps: editing plotting or claims code reruns no simulation."""
-    return module_sources("report_steps", *modules)
+    return list(module_sources("report_steps", *modules))
 
 
 def run_files(scenario, policy, lset="paper", expert=None, n_seeds=None):
