@@ -109,14 +109,9 @@ def occupancy_table(scenario, run, first_slot):
 def study_table(study, parameter, values_runs):
     """Average throughput per (parameter value, policy) for a sensitivity study.
 
-    values_runs : list of (value, policy, run dict); a run may pool several layouts (see pool_runs)
+    values_runs : list of (value, policy, run dict); a run may pool several layouts (runs.load_runs)
     """
     rows = [{"study": study, "parameter": parameter, "value": value, "policy": policy,
              **_scalar_ci(run["rate"].mean(axis=1))} for value, policy, run in values_runs]
     return pd.DataFrame(rows)
 
-
-def pool_runs(runs):
-    """Stack several runs of one policy (e.g. different layouts) along the seed axis."""
-    return {"rate": np.concatenate([r["rate"] for r in runs]), "cell": np.concatenate([r["cell"] for r in runs]),
-            "los_users": np.concatenate([r["los_users"] for r in runs])}

@@ -49,7 +49,7 @@ def study_step(study, groups, parameter, values_cd, output):
     from . import aggregate
     from .runs import load_runs
 
-    parts = [(value, policy, aggregate.pool_runs([load_runs([p]) for p in paths])) for value, policy, paths in groups]
+    parts = [(value, policy, load_runs(paths)) for value, policy, paths in groups]
     df = aggregate.study_table(study, parameter, parts)
     if study == "mismatch":
         df["C"], df["D"] = [c for c, _ in values_cd], [d for _, d in values_cd]
@@ -79,6 +79,7 @@ def figure_step(kind, table_paths, params, outputs):
 
     tables = {k: pd.read_csv(v) for k, v in table_paths.items()}
     sc = Scenario.load(params["scenario_path"]) if "scenario_path" in params else None
+    data = tables.get("table")  # what is plotted, written next to the figure (setup builds its own)
     if kind == "setup":
         fig = plotting.fig_setup(sc, params["los_slot"])
         k = np.arange(sc.n_users)
@@ -94,25 +95,18 @@ def figure_step(kind, table_paths, params, outputs):
                           "y_m": [sc.grid.centres[sc.start_cell, 1]], "value": [0]}),
         ], ignore_index=True)
     elif kind == "convergence":
-        data = tables["table"]
         fig = plotting.fig_convergence(data, params["policies"])
     elif kind == "locations":
-        data = tables["table"]
         fig = plotting.fig_locations(sc, data, tables["occupancy"], params["occupancy_policy"])
     elif kind == "duration":
-        data = tables["table"]
         fig = plotting.fig_duration(data, params["policies"])
     elif kind == "learning":
-        data = tables["table"]
         fig = plotting.fig_learning(data)
     elif kind == "regret":
-        data = tables["table"]
         fig = plotting.fig_regret(data)
     elif kind == "mismatch":
-        data = tables["table"]
         fig = plotting.fig_mismatch(data)
     elif kind == "study":
-        data = tables["table"]
         fig = plotting.fig_study(data, params["xlabel"])
     else:
         raise ValueError(f"unknown figure kind {kind!r}")
