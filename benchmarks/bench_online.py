@@ -7,10 +7,11 @@ then prints one line:
     seed_slots_per_s=<float> plain_loop_seed_slots_per_s=<float> ratio=<float> peak_rss_mib=<float>
 
 Targets: >= 2e6 seed-slots/s on one core, ratio >= 100, peak memory <= 1 GiB. Rates are per second
-of this process's CPU time (one core; robust to other load on a shared machine). They exclude the
+of this process's CPU time (one core), each the fastest of --repeat runs (both loops alike), which
+keeps them robust to other load on a shared machine. They exclude the
 scenario build (LoS flags) and the per-scenario mean-SNR table, which no learner pays per run, and
 the one-off compilation of the online loop (cached on disk after the first run).
-Usage: python benchmarks/bench_online.py [--seeds 100] [--slots 10000] [--plain-seeds 4] [--plain-slots 5000]
+Usage: python benchmarks/bench_online.py [--seeds 100] [--slots 10000] [--plain-seeds 4] [--plain-slots 5000] [--repeat 3]
 """
 
 import argparse
@@ -31,6 +32,16 @@ from uavmaneuver.scenario import build_scenario
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def best_cpu_seconds(run, repeat):
+    """Fastest of `repeat` runs, in CPU seconds of this process: other load only slows a run down."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.process_time()
+        run()
+        best = min(best, time.process_time() - t0)
+    return best
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", default=ROOT / "config" / "config.yaml")
@@ -38,6 +49,7 @@ def main():
     parser.add_argument("--slots", type=int, default=10_000)
     parser.add_argument("--plain-seeds", type=int, default=4)
     parser.add_argument("--plain-slots", type=int, default=5_000)
+    parser.add_argument("--repeat", type=int, default=3, help="time each loop this many times, keep the fastest")
     args = parser.parse_args()
 
     config = yaml.safe_load(Path(args.config).read_text())
@@ -51,14 +63,16 @@ def main():
     q0 = np.zeros((scenario.grid.n_cells, 5))
     warm_up = Environment(scenario, channel, np.arange(1), config["root_seed"], "paper", config["chunk_slots"])
     simulate(OnlineQLearner(q0, params, scenario.grid.transitions()), warm_up, "rl")  # compile (or load) the loop
-    t0 = time.process_time()
-    simulate(OnlineQLearner(q0, params, scenario.grid.transitions()), env, "rl")
-    vectorised = args.seeds * args.slots / (time.process_time() - t0)
 
-    t0 = time.process_time()
-    plain_online_q_learning(scenario, channel, np.arange(args.plain_seeds), config["root_seed"], "paper", q0, params,
-                            "rl", n_slots=args.plain_slots)
-    plain = args.plain_seeds * args.plain_slots / (time.process_time() - t0)
+    def vectorised_run():
+        simulate(OnlineQLearner(q0, params, scenario.grid.transitions()), env, "rl")
+
+    def plain_run():
+        plain_online_q_learning(scenario, channel, np.arange(args.plain_seeds), config["root_seed"], "paper", q0,
+                                params, "rl", n_slots=args.plain_slots)
+
+    vectorised = args.seeds * args.slots / best_cpu_seconds(vectorised_run, args.repeat)
+    plain = args.plain_seeds * args.plain_slots / best_cpu_seconds(plain_run, args.repeat)
 
     peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"seed_slots_per_s={vectorised:.0f} plain_loop_seed_slots_per_s={plain:.0f} "

@@ -16,6 +16,7 @@ from uavmaneuver.channel import (
     rician_power,
 )
 from uavmaneuver.environment import Environment
+from uavmaneuver.streams import stream
 from uavmaneuver.units import db_to_linear, dbm_to_watt
 
 K_VALUES = [0.0, 1.0, 10.0, 31.6]
@@ -159,16 +160,27 @@ def test_environment_mean_snr_and_rates_match_a_direct_computation(scenario, cha
             for s in range(3):
                 snr = sum(
                     chunk.mean_snr[t, k, cells[s]]
-                    * (chunk.factor_los[t, k, s] if chunk.los[t, k, cells[s]] else chunk.factor_nlos[t, k, s])
+                    * chunk.factors[int(chunk.los[t, k, cells[s]]), t, k, s]
                     for k in range(scenario.n_users)
                 )
                 assert rate[s] == pytest.approx(math.log2(1 + snr), rel=1e-12)
 
 
+def test_chunk_factors_are_the_link_states_random_factors(scenario, channel, root_seed, scenario_name):
+    """The chunk's draws turned into gains equal LinkState.random_factor on the same normals."""
+    env = Environment(scenario, channel, [0, 4], root_seed, scenario_name, chunk_slots=50)
+    chunk = next(env.chunks())
+    z = chunk.normals  # (T, K, 3, S)
+    for state, link in enumerate((channel.nlos, channel.los)):
+        expected = link.random_factor(z[:, :, 0], z[:, :, 1], z[:, :, 2])
+        np.testing.assert_allclose(chunk.factors[state], expected, rtol=1e-12)
+    np.testing.assert_array_equal(z[:, :, :, 1].ravel(), stream(root_seed, scenario_name, "channel", 4).standard_normal(50 * scenario.n_users * 3))
+
+
 def test_environment_draws_the_configured_shadowing_and_fading(scenario, channel, root_seed, scenario_name):
     env = Environment(scenario, channel, np.arange(40), root_seed, scenario_name, chunk_slots=128)
-    los = np.concatenate([c.factor_los for c in env.chunks()]).ravel()
-    nlos = np.concatenate([c.factor_nlos for c in env.chunks()]).ravel()
+    los = np.concatenate([c.factors[1] for c in env.chunks()]).ravel()
+    nlos = np.concatenate([c.factors[0] for c in env.chunks()]).ravel()
     assert los.size == nlos.size == scenario.n_slots * scenario.n_users * 40
     # NLoS: 10 log10 of shadowing x Rayleigh power has variance 5 + (Rayleigh in dB)
     assert np.var(10 * np.log10(nlos)) == pytest.approx(5.0 + RAYLEIGH_DB_VARIANCE, rel=0.03)

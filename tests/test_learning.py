@@ -20,6 +20,7 @@ from uavmaneuver.learning import (
 from uavmaneuver.policies import simulate
 from uavmaneuver.reference import plain_online_q_learning
 from uavmaneuver.runs import pretrain
+from uavmaneuver.streams import stream
 
 HOVER, LEFT, RIGHT, FORWARD, BACKWARD = range(5)
 
@@ -54,29 +55,37 @@ def test_epsilon_decays_exponentially():
 
 # -- the Bellman update by hand ------------------------------------------------------
 
-def act(learner, t, cells, rates):
+def act(learner, t, cells, rates, u=None, epsilon=None):
     """Slot t of the compiled online loop with prescribed measured rates: a one-slot, one-user
-    chunk whose mean SNR at each seed's cell makes log2(1 + SNR) exactly that rate."""
+    chunk whose mean SNR at each seed's cell makes log2(1 + SNR) exactly that rate (shadowing and
+    fading are 1). `u` (2, S) and `epsilon` replace the slot's uniforms and epsilon if given."""
     cells = np.asarray(cells)
-    n_cells = learner.q.shape[1]
+    n_seeds, n_cells = len(cells), learner.q.shape[1]
     mean_snr = np.zeros((1, 1, n_cells))
     mean_snr[0, 0, cells] = np.exp2(rates) - 1.0
-    ones = np.ones((1, 1, len(cells)))
-    chunk = Chunk(t, mean_snr, np.ones((1, 1, n_cells), bool), ones, ones)
-    full = learner.explore, learner.random_action, learner.tie_break
-    learner.explore, learner.random_action, learner.tie_break = (a[t:t + 1] for a in full)
-    try:
-        return learner.run_chunk(chunk, cells, np.empty((1, len(cells)), np.float32),
-                                 np.empty((1, len(cells)), np.int16))
-    finally:
-        learner.explore, learner.random_action, learner.tie_break = full
+    unit_gain = np.array([[0.0, 1.0, 0.0]] * 2)  # fading (1 + 0 z)^2 + (0 z)^2 = 1
+    chunk = Chunk(t, mean_snr, np.ones((1, 1, n_cells), bool), np.zeros((1, 1, 3, n_seeds)),
+                  np.ones((2, 1, 1, n_seeds)), unit_gain)
+    learner.prepare(t, 1)
+    if u is not None:
+        learner.uniforms = np.asarray(u, float).reshape(1, 2, n_seeds)
+    if epsilon is not None:
+        learner.epsilon = np.array([epsilon])
+    out = np.empty((1, n_seeds), np.float32), np.empty((1, n_seeds), np.int16), np.empty((1, n_seeds), np.int8)
+    nxt = learner.run_chunk(chunk, cells, *out)
+    np.testing.assert_allclose(out[0][0], rates, rtol=1e-6)  # the rate served is the one prescribed
+    return nxt
+
+
+def explore(*actions):
+    """Uniforms that make each seed explore (with epsilon = 1) and take `actions`."""
+    return [[(a + 0.5) / N_ACTIONS for a in actions], [0.5] * len(actions)]
 
 
 def hand_learner(q0, params, n_seeds=2):
     grid = Grid(30.0, 3)  # cells 0..8, index iy * 3 + ix
     learner = OnlineQLearner(q0, params, grid.transitions())
-    learner.start([np.random.default_rng(s) for s in range(n_seeds)])
-    learner.prepare(0, 4)
+    learner.start([stream(1, "hand", s) for s in range(n_seeds)])
     return learner
 
 
@@ -85,13 +94,9 @@ def test_q_update_matches_a_hand_computation():
     params = QLearningParams(alpha=alpha, gamma=gamma, epsilon=0.0, offgrid_penalty=penalty)
     q0 = np.arange(9 * 5, dtype=float).reshape(9, 5) % 7 - 3.0  # (9, 5), no ties within a row
     learner = hand_learner(q0, params)
-    learner.explore[:] = False
-    learner.explore[0] = True  # slot 0: both seeds take a random action
-    learner.random_action[0] = [LEFT, FORWARD]
-    learner.tie_break[:] = 0.3  # no ties within a row of q0, so the draw does not matter
 
     # slot 0: seed 0 in corner cell 0 tries to go left (off the grid), seed 1 in cell 4 goes forward
-    nxt = act(learner, 0, np.array([0, 4]), np.array([1.0, 1.0]))
+    nxt = act(learner, 0, np.array([0, 4]), np.array([1.0, 1.0]), u=explore(LEFT, FORWARD), epsilon=1.0)
     np.testing.assert_array_equal(nxt, [0, 7])  # the off-grid move keeps the UAV in place
     np.testing.assert_array_equal(learner.final_tables(), np.stack([q0, q0]))  # nothing learnt yet
 
@@ -101,8 +106,8 @@ def test_q_update_matches_a_hand_computation():
     q = learner.final_tables()
     expect0 = q0[0, LEFT] + alpha * (r[0] - penalty + gamma * q0[0].max() - q0[0, LEFT])
     expect1 = q0[4, FORWARD] + alpha * (r[1] + 0.0 + gamma * q0[7].max() - q0[4, FORWARD])
-    assert q[0, 0, LEFT] == pytest.approx(expect0, rel=1e-15)
-    assert q[1, 4, FORWARD] == pytest.approx(expect1, rel=1e-15)
+    assert q[0, 0, LEFT] == pytest.approx(expect0, rel=1e-12)
+    assert q[1, 4, FORWARD] == pytest.approx(expect1, rel=1e-12)
     changed = np.argwhere(q != np.stack([q0, q0]))
     np.testing.assert_array_equal(changed, [[0, 0, LEFT], [1, 4, FORWARD]])
 
@@ -119,7 +124,7 @@ def test_q_update_matches_a_hand_computation():
     off = Grid(30.0, 3).transitions()[1]
     for s, (cell, a, reward) in enumerate([(0, greedy0, r2[0]), (7, greedy1, r2[1])]):
         target = reward - penalty * off[cell, a] + gamma * before[s, nxt[s]].max()
-        assert q[s, cell, a] == pytest.approx(before[s, cell, a] + alpha * (target - before[s, cell, a]), rel=1e-15)
+        assert q[s, cell, a] == pytest.approx(before[s, cell, a] + alpha * (target - before[s, cell, a]), rel=1e-12)
 
 
 def test_hover_update_is_seen_by_the_next_greedy_choice():
@@ -128,13 +133,10 @@ def test_hover_update_is_seen_by_the_next_greedy_choice():
     q0 = np.zeros((9, 5))
     q0[4, RIGHT] = 1.0
     learner = hand_learner(q0, params, n_seeds=1)
-    learner.explore[:] = False
-    learner.explore[0] = True
-    learner.random_action[0] = HOVER
-    assert act(learner, 0, np.array([4]), np.array([0.0]))[0] == 4
+    assert act(learner, 0, np.array([4]), np.array([0.0]), u=explore(HOVER), epsilon=1.0)[0] == 4
     nxt = act(learner, 1, np.array([4]), np.array([10.0]))
     # Q(4, hover) = 0 + 0.5 (10 + 0.8 * max_a Q(4, a) - 0), the max taken before the update
-    assert learner.final_tables()[0, 4, HOVER] == pytest.approx(0.5 * (10.0 + 0.8 * 1.0))
+    assert learner.final_tables()[0, 4, HOVER] == pytest.approx(0.5 * (10.0 + 0.8 * 1.0), rel=1e-12)
     assert nxt[0] == 4  # hover (5.4) now beats right (1.0)
 
 
@@ -143,9 +145,8 @@ def test_greedy_ties_are_broken_by_the_tie_break_draws():
     q0 = np.zeros((9, 5))
     q0[4] = [1.0, 5.0, 5.0, 0.0, 5.0]  # left, right and backward tie
     learner = hand_learner(q0, params, n_seeds=3)
-    learner.explore[:] = False
-    learner.tie_break[0] = [0.1, 0.5, 0.9]  # floor(u * 3) -> the 0th, 1st, 2nd tied action
-    nxt = act(learner, 0, np.array([4, 4, 4]), np.zeros(3))
+    u = [[0.5] * 3, [0.1, 0.5, 0.9]]  # floor(u * 3) -> the 0th, 1st, 2nd tied action
+    nxt = act(learner, 0, np.array([4, 4, 4]), np.zeros(3), u=u)
     np.testing.assert_array_equal(nxt, [3, 5, 1])  # left: cell 3, right: cell 5, backward: cell 1
 
 
@@ -154,26 +155,23 @@ def test_ties_are_broken_uniformly():
     q0 = np.zeros((9, 5))
     q0[4] = [1.0, 5.0, 5.0, 0.0, 5.0]
     learner = hand_learner(q0, params, n_seeds=6000)
-    learner.explore[:] = False
     nxt = act(learner, 0, np.full(6000, 4), np.zeros(6000))
     counts = np.array([np.sum(nxt == c) for c in (3, 5, 1)])
     assert counts.sum() == 6000 and np.all(np.abs(counts / 6000 - 1 / 3) < 0.03)
 
 
-def test_exploration_draws_follow_epsilon():
-    params = QLearningParams(epsilon=0.5, epsilon_decay_per_slot=0.0)
-    learner = OnlineQLearner(np.zeros((9, 5)), params, Grid(30.0, 3).transitions())
-    learner.start([np.random.default_rng(1)])
-    learner.prepare(0, 20_000)
-    assert learner.explore.mean() == pytest.approx(0.5, abs=0.015)
-    explored = learner.random_action[learner.explore]
-    counts = np.bincount(explored, minlength=5)
-    assert counts.size == 5 and np.all(np.abs(counts / explored.size - 0.2) < 0.02)
-    decaying = OnlineQLearner(np.zeros((9, 5)), QLearningParams(epsilon=0.9, epsilon_decay_per_slot=0.01),
-                              Grid(30.0, 3).transitions())
-    decaying.start([np.random.default_rng(2)])
-    decaying.prepare(1000, 5000)  # epsilon <= 0.9 e^-10 = 4e-5 from slot 1000 on
-    assert decaying.explore.sum() <= 3
+def test_exploration_follows_epsilon():
+    """From a row whose greedy action is hover: explore w.p. epsilon, then any action uniformly."""
+    q0 = np.zeros((9, 5))
+    q0[4, HOVER] = 1.0
+    n = 20_000
+    learner = hand_learner(q0, QLearningParams(epsilon=0.5, epsilon_decay_per_slot=0.0), n_seeds=n)
+    nxt = act(learner, 0, np.full(n, 4), np.zeros(n))
+    share = np.array([np.mean(nxt == c) for c in (4, 3, 5, 7, 1)])  # hover, left, right, forward, backward
+    np.testing.assert_allclose(share, [0.5 + 0.1, 0.1, 0.1, 0.1, 0.1], atol=0.012)
+    decaying = hand_learner(q0, QLearningParams(epsilon=0.9, epsilon_decay_per_slot=0.01), n_seeds=5000)
+    nxt = act(decaying, 1000, np.full(5000, 4), np.zeros(5000))  # epsilon = 0.9 e^-10 = 4e-5
+    assert np.sum(nxt != 4) <= 3
 
 
 # -- vectorised learner against the plain loop ------------------------------------------

@@ -4,9 +4,11 @@ import hashlib
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy import stats
 
 from uavmaneuver.artifacts import save_npz
 from uavmaneuver.environment import Environment
@@ -14,7 +16,7 @@ from uavmaneuver.learning import OnlineQLearner
 from uavmaneuver.policies import simulate
 from uavmaneuver.runs import load_runs, pretrain, run_policy
 from uavmaneuver.scenario import build_scenario
-from uavmaneuver.streams import name_key, stream
+from uavmaneuver.streams import name_key, standard_normal_block, states, stream, uniform_block
 
 RANDOMISED = ("rl", "enhanced_plos", "random")
 KEYS = ("rate", "cell", "los_users")
@@ -31,7 +33,7 @@ def test_name_key_is_the_first_four_sha256_bytes():
 
 def test_stream_integers_are_used_as_they_are_and_strings_hashed():
     a = stream(7, "tiny", "channel", 3).random(4)
-    b = np.random.Generator(np.random.PCG64(np.random.SeedSequence(7, spawn_key=(name_key("tiny"), name_key("channel"), 3)))).random(4)
+    b = np.random.Generator(np.random.SFC64(np.random.SeedSequence(7, spawn_key=(name_key("tiny"), name_key("channel"), 3)))).random(4)
     np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(stream(7, "tiny", np.int64(3)).random(3), stream(7, "tiny", 3).random(3))
 
@@ -55,6 +57,57 @@ def test_stream_is_stable_across_processes():
         values.add(out.stdout.strip())
     here = f"{stream(20240607, 'tiny', 'channel', 5).random()!r} {name_key('enhanced_plos')}"
     assert values == {here}
+
+
+# -- compiled draws are numpy's draws ----------------------------------------------------------
+
+def test_compiled_block_draws_are_numpys_draws_in_the_same_order():
+    """Normals and uniforms interleaved, over enough draws to visit the ziggurat's wedges and tail."""
+    names = [(11, "x", i) for i in range(5)]
+    state = states(stream(*n) for n in names)
+    blocks = [standard_normal_block(state, 40_000), uniform_block(state, 3), standard_normal_block(state, 7)]
+    for i, n in enumerate(names):
+        g = stream(*n)
+        expected = [g.standard_normal(40_000), g.random(3), g.standard_normal(7)]
+        for block, want in zip(blocks, expected):
+            np.testing.assert_array_equal(block[:, i], want)
+    z = blocks[0]
+    assert np.abs(z).max() > 3.7  # ziggurat_nor_r = 3.654: the tail was drawn
+    assert np.array_equal(states(stream(*n) for n in names), states(stream(*n) for n in names))
+
+
+def test_compiled_draws_advance_the_state_copy_not_the_generator():
+    g = stream(3, "y")
+    state = states([g])
+    first = uniform_block(state, 4)[:, 0]
+    np.testing.assert_array_equal(uniform_block(state, 2)[:, 0], stream(3, "y").random(6)[4:])
+    np.testing.assert_array_equal(g.random(4), first)  # g itself did not move
+
+
+def test_compiled_draws_need_sfc64_generators():
+    with pytest.raises(ValueError, match="SFC64"):
+        states([np.random.default_rng(1)])
+
+
+def test_compiled_code_is_cached_under_a_hash_of_every_package_source():
+    """numba checks a cached function against its own file only; our loops inline helpers from
+    other modules, so the cache directory must change with any source."""
+    import numba
+
+    import uavmaneuver
+
+    package = Path(uavmaneuver.__file__).parent
+    digest = hashlib.sha256()
+    for path in sorted(package.glob("*.py")):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes())
+    assert Path(numba.config.CACHE_DIR).name == f"uavmaneuver-{digest.hexdigest()[:16]}"
+    assert {"streams.py", "environment.py", "learning.py"} <= {p.name for p in package.glob("*.py")}
+
+
+def test_compiled_normals_are_standard_normal():
+    z = standard_normal_block(states([stream(5, "z")]), 200_000)[:, 0]
+    assert stats.kstest(z, "norm").pvalue > 1e-3
+    assert abs(z.mean()) < 0.01 and abs(z.var() - 1) < 0.01
 
 
 # -- batching of seeds ----------------------------------------------------------------------

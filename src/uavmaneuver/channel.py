@@ -63,6 +63,12 @@ class LinkState:
         xi = db_to_linear(self.shadowing_std_db * z_shadow)
         return xi * fading_from_normals(z_real, z_imag, self.k_linear)
 
+    def factor_coefficients(self):
+        """``(c0, c1, c2)`` with ``random_factor = exp(c0 z0) ((c1 + c2 z1)^2 + (c2 z2)^2)``, for
+        compiled loops."""
+        k = self.k_linear
+        return np.log(10.0) / 10.0 * self.shadowing_std_db, np.sqrt(k / (k + 1.0)), np.sqrt(1.0 / (2.0 * (k + 1.0)))
+
 
 @dataclass(frozen=True)
 class SegmentedChannel:
@@ -77,6 +83,10 @@ class SegmentedChannel:
     def snr_scale(self):
         """P / sigma^2 (linear)."""
         return float(dbm_to_watt(self.tx_power_dbm) / dbm_to_watt(self.noise_dbm))
+
+    def factor_coefficients(self):
+        """Rows NLoS, LoS (index them by the LoS flag) of :meth:`LinkState.factor_coefficients`."""
+        return np.array([self.nlos.factor_coefficients(), self.los.factor_coefficients()])
 
     def mean_snr(self, los, distance_m):
         """Received SNR without shadowing and fading, given LoS flags and 3D distances."""

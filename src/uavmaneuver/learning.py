@@ -10,7 +10,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from .environment import fading
 from .noma import sum_rate
+from .streams import states, uniform_block
 
 N_ACTIONS = 5
 
@@ -47,9 +49,9 @@ class OnlineQLearner:
 
     Per slot, with the UAV at s_n and the rate r_n just measured there: update the entry of the
     previous action with reward r_n, then pick a_n epsilon-greedily (argmax ties broken at random).
-    The random numbers are drawn per seed and chunk in numpy; the slot loop itself, which is
-    sequential in time and only S wide, runs compiled (:func:`_learn_chunk`), since per-slot numpy
-    calls would cost more in dispatch than in arithmetic.
+    The slot loop, sequential in time and only S wide, runs compiled (:func:`_learn_chunk`) and
+    draws its own random numbers from each seed's streams: per-slot numpy calls would cost more in
+    dispatch than in arithmetic, and drawing in the loop needs no buffers.
     """
 
     def __init__(self, q0, params, transitions):
@@ -59,31 +61,26 @@ class OnlineQLearner:
         self.penalty = -params.offgrid_penalty * off
 
     def start(self, rngs):
-        self.rngs = rngs
+        self.streams = states(rngs)  # the compiled loop draws from these copies
         self.q = np.tile(self.q0, (len(rngs), 1, 1))  # (S, C, A)
         self.prev = np.full((len(rngs), 2), -1, dtype=np.int64)  # previous (cell, action), -1: none
         self.prev_penalty = np.zeros(len(rngs))
 
     def prepare(self, slot0, n_slots):
-        """Draw this chunk's two uniforms per slot, seed by seed, so batching cannot change them.
+        """Draw this chunk's two uniforms per slot and seed, (T, 2, S), each seed from its own stream.
 
         The first decides exploration (u < epsilon_n) and, rescaled, the random action; the
         second picks uniformly among the greedy actions that tie.
         """
-        u = np.stack([g.random((n_slots, 2)) for g in self.rngs], axis=1)  # (T, S, 2)
-        explore_u, self.tie_break = u[:, :, 0], np.ascontiguousarray(u[:, :, 1])
-        epsilon = self.params.epsilon_at(np.arange(slot0, slot0 + n_slots))[:, None]
-        self.explore = explore_u < epsilon
-        with np.errstate(divide="ignore", invalid="ignore"):
-            scaled = np.where(self.explore, explore_u / epsilon, 0.0)  # uniform in [0, 1) when exploring
-        self.random_action = np.minimum((scaled * N_ACTIONS).astype(np.int64), N_ACTIONS - 1)
+        self.uniforms = uniform_block(self.streams, 2 * n_slots).reshape(n_slots, 2, -1)
+        self.epsilon = self.params.epsilon_at(np.arange(slot0, slot0 + n_slots))
 
-    def run_chunk(self, chunk, cells, rate_out, cell_out):
-        """Serve every slot of `chunk`; fills rate_out, cell_out (T, S); returns the next cells."""
+    def run_chunk(self, chunk, cells, rate_out, cell_out, los_out):
+        """Serve every slot of `chunk`; fills rate_out, cell_out, los_out (T, S); returns the next cells."""
         cells = cells.astype(np.int64)
-        _learn_chunk(self.q, cells, self.prev, self.prev_penalty, chunk.mean_snr, chunk.los, chunk.factor_los,
-                     chunk.factor_nlos, self.explore, self.random_action, self.tie_break, self.next_cell,
-                     self.penalty, self.params.alpha, self.params.gamma, rate_out, cell_out)
+        _learn_chunk(self.q, cells, self.prev, self.prev_penalty, chunk.mean_snr, chunk.los, chunk.normals,
+                     chunk.shadowing, chunk.coefficients, self.uniforms, self.epsilon, self.next_cell, self.penalty,
+                     self.params.alpha, self.params.gamma, rate_out, cell_out, los_out)
         return cells
 
     def final_tables(self):
@@ -91,38 +88,46 @@ class OnlineQLearner:
 
 
 @njit(cache=True)
-def _learn_chunk(q, cells, prev, prev_penalty, mean_snr, los, factor_los, factor_nlos, explore, random_action,
-                 tie_break, next_cell, penalty, alpha, gamma, rate_out, cell_out):  # pragma: no cover (compiled)
-    """The online loop over T slots x S seeds (shapes as in :class:`~uavmaneuver.environment.Chunk`)."""
+def _learn_chunk(q, cells, prev, prev_penalty, mean_snr, los, normals, shadowing, coefficients, uniforms, epsilon,
+                 next_cell, penalty, alpha, gamma, rate_out, cell_out, los_out):  # pragma: no cover (compiled)
+    """The online loop over T slots x S seeds (shapes as in :class:`~uavmaneuver.environment.Chunk`).
+
+    Seeds are the inner loop: their slot chains are independent, so the processor overlaps them.
+    """
     n_slots, n_users = mean_snr.shape[0], mean_snr.shape[1]
     n_seeds, n_actions = cells.shape[0], q.shape[2]
     for t in range(n_slots):
+        eps = epsilon[t]
         for s in range(n_seeds):
             c = cells[s]
-            snr = 0.0
+            snr, in_los = 0.0, 0
             for k in range(n_users):  # measured sum rate at the UAV's cell
-                factor = factor_los[t, k, s] if los[t, k, c] else factor_nlos[t, k, s]
-                snr += mean_snr[t, k, c] * factor
+                state = int(los[t, k, c])
+                gain = shadowing[state, t, k, s] * fading(coefficients, state, normals[t, k, 1, s], normals[t, k, 2, s])
+                snr += mean_snr[t, k, c] * gain
+                in_los += state
             r = np.log2(1.0 + snr)
-            rate_out[t, s] = r
-            cell_out[t, s] = c
+            rate_out[t, s], cell_out[t, s], los_out[t, s] = r, c, in_los
             best = _row_max(q, s, c)
             if prev[s, 0] >= 0:  # Bellman update of the previous action, reward r (eq. 6)
                 pc, pa = prev[s, 0], prev[s, 1]
                 q[s, pc, pa] += alpha * (r + prev_penalty[s] + gamma * best - q[s, pc, pa])
                 if pc == c:  # hovered (or bumped into the edge): the updated entry is in this row
                     best = _row_max(q, s, c)
-            ties = 0
-            for a in range(n_actions):
-                ties += q[s, c, a] == best
-            pick, greedy = int(tie_break[t, s] * ties), 0  # the pick-th of the tied greedy actions
-            for a in range(n_actions):
-                if q[s, c, a] == best:
-                    if pick == 0:
-                        greedy = a
-                        break
-                    pick -= 1
-            a = random_action[t, s] if explore[t, s] else greedy
+            u = uniforms[t, 0, s]
+            if u < eps:  # explore: u / eps is uniform in [0, 1)
+                a = min(int(u / eps * n_actions), n_actions - 1)
+            else:  # the pick-th of the tied greedy actions
+                ties = 0
+                for b in range(n_actions):
+                    ties += q[s, c, b] == best
+                pick, a = int(uniforms[t, 1, s] * ties), 0
+                for b in range(n_actions):
+                    if q[s, c, b] == best:
+                        if pick == 0:
+                            a = b
+                            break
+                        pick -= 1
             prev[s, 0], prev[s, 1] = c, a
             prev_penalty[s] = penalty[c, a]
             cells[s] = next_cell[c, a]

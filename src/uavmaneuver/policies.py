@@ -5,7 +5,6 @@ measured; `simulate` feeds it the true channel and records what the figures need
 """
 
 import numpy as np
-from numba import njit
 
 from .environment import Environment
 from .geometry import Grid
@@ -35,10 +34,11 @@ def toward_table(grid: Grid):
 class SlotPolicy:
     """A policy that decides slot by slot in numpy (cheap enough: no learning state)."""
 
-    def run_chunk(self, chunk, cells, rate_out, cell_out):
+    def run_chunk(self, chunk, cells, rate_out, cell_out, los_out):
         for t in range(chunk.n_slots):
             rate_out[t] = chunk.rate(t, cells)
             cell_out[t] = cells
+            los_out[t] = np.take(chunk.los[t], cells, axis=1).sum(axis=0)
             cells = self.act(t, cells, rate_out[t])
         return cells
 
@@ -138,7 +138,7 @@ def simulate(policy, env: Environment, policy_key, progress=None):
 
     Parameters
     ----------
-    policy : object with start(rngs), prepare(slot0, n_slots), run_chunk(chunk, cells, rate_out, cell_out)
+    policy : object with start(rngs), prepare(slot0, n_slots), run_chunk(chunk, cells, rate_out, cell_out, los_out)
     env : Environment
     policy_key : str
         Names the policy's own random stream (with the scenario and seed).
@@ -154,22 +154,12 @@ def simulate(policy, env: Environment, policy_key, progress=None):
     policy.start(rngs)
     rate = np.empty((n_slots, n_seeds), dtype=np.float32)
     cell = np.empty((n_slots, n_seeds), dtype=np.int16)
+    los_users = np.empty((n_slots, n_seeds), dtype=np.int8)
     cells = np.full(n_seeds, sc.start_cell, dtype=np.intp)
     for chunk in env.chunks():
         policy.prepare(chunk.slot0, chunk.n_slots)
         window = slice(chunk.slot0, chunk.slot0 + chunk.n_slots)
-        cells = policy.run_chunk(chunk, cells, rate[window], cell[window])
+        cells = policy.run_chunk(chunk, cells, rate[window], cell[window], los_users[window])
         if progress is not None:
             progress(chunk.slot0 + chunk.n_slots, n_slots)
-    return {"rate": rate.T.copy(), "cell": cell.T.copy(), "los_users": _count_los_users(sc.los, cell).T.copy()}
-
-
-@njit(cache=True)
-def _count_los_users(los, cell):  # pragma: no cover (compiled)
-    """Users in LoS of the UAV per (slot, seed): los (N, K, C) bool, cell (N, S) -> (N, S) int8."""
-    out = np.zeros(cell.shape, dtype=np.int8)
-    for n in range(cell.shape[0]):
-        for s in range(cell.shape[1]):
-            for k in range(los.shape[1]):
-                out[n, s] += los[n, k, cell[n, s]]
-    return out
+    return {"rate": rate.T.copy(), "cell": cell.T.copy(), "los_users": los_users.T.copy()}
