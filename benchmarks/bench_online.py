@@ -7,8 +7,8 @@ then prints one line:
     seed_slots_per_s=<float> plain_loop_seed_slots_per_s=<float> ratio=<float> peak_rss_mib=<float>
 
 Targets: >= 2e6 seed-slots/s on one core, ratio >= 100, peak memory <= 1 GiB. Rates are per second
-of this process's CPU time (one core), each the fastest of --repeat runs (both loops alike), which
-keeps them robust to other load on a shared machine. They exclude the
+of this process's CPU time (one core), each the fastest of --repeat runs with the two loops taking
+turns, which keeps them robust to other load on a shared machine. They exclude the
 scenario build (LoS flags) and the per-scenario mean-SNR table, which no learner pays per run, and
 the one-off compilation of the online loop (cached on disk after the first run).
 Usage: python benchmarks/bench_online.py [--seeds 100] [--slots 10000] [--plain-seeds 4] [--plain-slots 5000] [--repeat 3]
@@ -32,13 +32,18 @@ from uavmaneuver.scenario import build_scenario
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def best_cpu_seconds(run, repeat):
-    """Fastest of `repeat` runs, in CPU seconds of this process: other load only slows a run down."""
-    best = float("inf")
+def best_cpu_seconds(runs, repeat):
+    """Fastest of `repeat` timings of each run, in CPU seconds of this process.
+
+    The runs take turns, so both loops meet the same spells of load on a shared machine, and
+    other load can only slow a run down, which the minimum discards.
+    """
+    best = [float("inf")] * len(runs)
     for _ in range(repeat):
-        t0 = time.process_time()
-        run()
-        best = min(best, time.process_time() - t0)
+        for i, run in enumerate(runs):
+            t0 = time.process_time()
+            run()
+            best[i] = min(best[i], time.process_time() - t0)
     return best
 
 
@@ -49,7 +54,7 @@ def main():
     parser.add_argument("--slots", type=int, default=10_000)
     parser.add_argument("--plain-seeds", type=int, default=4)
     parser.add_argument("--plain-slots", type=int, default=5_000)
-    parser.add_argument("--repeat", type=int, default=3, help="time each loop this many times, keep the fastest")
+    parser.add_argument("--repeat", type=int, default=3, help="time each loop this many times, in turns; keep the fastest")
     args = parser.parse_args()
 
     config = yaml.safe_load(Path(args.config).read_text())
@@ -71,8 +76,9 @@ def main():
         plain_online_q_learning(scenario, channel, np.arange(args.plain_seeds), config["root_seed"], "paper", q0,
                                 params, "rl", n_slots=args.plain_slots)
 
-    vectorised = args.seeds * args.slots / best_cpu_seconds(vectorised_run, args.repeat)
-    plain = args.plain_seeds * args.plain_slots / best_cpu_seconds(plain_run, args.repeat)
+    vectorised_s, plain_s = best_cpu_seconds([vectorised_run, plain_run], args.repeat)
+    vectorised = args.seeds * args.slots / vectorised_s
+    plain = args.plain_seeds * args.plain_slots / plain_s
 
     peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"seed_slots_per_s={vectorised:.0f} plain_loop_seed_slots_per_s={plain:.0f} "
