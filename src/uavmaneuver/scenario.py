@@ -45,15 +45,24 @@ class Scenario:
     def n_users(self):
         return self.users_xy.shape[1]
 
-    def horizontal_distances(self, slots):
-        """User-to-cell-centre horizontal distances, shape (len(slots), K, C), metres."""
+    def squared_horizontal_distances(self, slots):
+        """Squared user-to-cell-centre horizontal distances, shape (len(slots), K, C), m^2.
+
+        Plain squares rather than np.hypot, which is several times slower: at tens to hundreds of
+        metres nothing can overflow.
+        """
         users = self.users_xy[slots]
         cx, cy = self.grid.centres.T
-        return np.hypot(users[..., 0, None] - cx, users[..., 1, None] - cy)
+        dx, dy = users[..., 0, None] - cx, users[..., 1, None] - cy
+        return dx * dx + dy * dy
+
+    def horizontal_distances(self, slots):
+        """User-to-cell-centre horizontal distances, shape (len(slots), K, C), metres."""
+        return np.sqrt(self.squared_horizontal_distances(slots))
 
     def distances(self, slots):
         """3D user-UAV distances, shape (len(slots), K, C), metres."""
-        return np.hypot(self.horizontal_distances(slots), self.uav_height_m)
+        return np.sqrt(self.squared_horizontal_distances(slots) + self.uav_height_m**2)
 
     def los_fraction(self):
         """Share of (slot, user, cell) links that are LoS."""
