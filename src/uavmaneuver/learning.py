@@ -49,9 +49,10 @@ class OnlineQLearner:
 
     Per slot, with the UAV at s_n and the rate r_n just measured there: update the entry of the
     previous action with reward r_n, then pick a_n epsilon-greedily (argmax ties broken at random).
-    The slot loop, sequential in time and only S wide, runs compiled (:func:`_learn_chunk`) and
-    draws its own random numbers from each seed's streams: per-slot numpy calls would cost more in
-    dispatch than in arithmetic, and drawing in the loop needs no buffers.
+    The random numbers come in blocks per chunk (the channel's from the environment, the
+    exploration uniforms from :meth:`prepare`); the slot loop itself, sequential in time and only
+    S wide, runs compiled (:func:`_learn_chunk`), since per-slot numpy calls would cost more in
+    dispatch than in arithmetic.
     """
 
     def __init__(self, q0, params, transitions):
@@ -61,7 +62,7 @@ class OnlineQLearner:
         self.penalty = -params.offgrid_penalty * off
 
     def start(self, rngs):
-        self.streams = states(rngs)  # the compiled loop draws from these copies
+        self.streams = states(rngs)  # the compiled draws advance these copies
         self.q = np.tile(self.q0, (len(rngs), 1, 1))  # (S, C, A)
         self.prev = np.full((len(rngs), 2), -1, dtype=np.int64)  # previous (cell, action), -1: none
         self.prev_penalty = np.zeros(len(rngs))
