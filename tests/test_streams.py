@@ -89,19 +89,28 @@ def test_compiled_draws_need_sfc64_generators():
         states([np.random.default_rng(1)])
 
 
-def test_compiled_code_is_cached_under_a_hash_of_every_package_source():
-    """numba checks a cached function against its own file only; our loops inline helpers from
-    other modules, so the cache directory must change with any source."""
-    import numba
+def test_editing_any_module_moves_the_compiled_code_cache(tmp_path):
+    """numba checks a cached function against its own file only, and our loops inline helpers
+    from other modules: editing a helper must lead to a fresh cache, and nothing else may."""
+    import shutil
 
     import uavmaneuver
 
-    package = Path(uavmaneuver.__file__).parent
-    digest = hashlib.sha256()
-    for path in sorted(package.glob("*.py")):
-        digest.update(path.name.encode() + b"\0" + path.read_bytes())
-    assert Path(numba.config.CACHE_DIR).name == f"uavmaneuver-{digest.hexdigest()[:16]}"
-    assert {"streams.py", "environment.py", "learning.py"} <= {p.name for p in package.glob("*.py")}
+    copy = tmp_path / "uavmaneuver"
+    shutil.copytree(Path(uavmaneuver.__file__).parent, copy, ignore=shutil.ignore_patterns("__pycache__"))
+
+    def cache_dir():
+        code = "import numba, uavmaneuver; print(numba.config.CACHE_DIR)"
+        env = {**os.environ, "PYTHONPATH": str(tmp_path)}
+        env.pop("NUMBA_CACHE_DIR", None)
+        return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                              check=True).stdout.strip()
+
+    first = cache_dir()
+    assert first.startswith(str(copy / "__pycache__")) and cache_dir() == first
+    with open(copy / "streams.py", "a") as f:
+        f.write("\n# an edit to a helper module\n")
+    assert cache_dir() != first
 
 
 def test_compiled_normals_are_standard_normal():
