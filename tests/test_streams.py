@@ -100,7 +100,7 @@ def test_editing_any_module_moves_the_compiled_code_cache(tmp_path):
     shutil.copytree(Path(uavmaneuver.__file__).parent, copy, ignore=shutil.ignore_patterns("__pycache__"))
 
     def cache_dir():
-        code = "import numba, uavmaneuver; print(numba.config.CACHE_DIR)"
+        code = "import numba, uavmaneuver.jit; print(numba.config.CACHE_DIR)"
         env = {**os.environ, "PYTHONPATH": str(tmp_path)}
         env.pop("NUMBA_CACHE_DIR", None)
         return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,

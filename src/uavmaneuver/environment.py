@@ -11,8 +11,8 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from numba import njit
 
+from .jit import njit
 from .streams import standard_normal_block, states, stream
 
 

@@ -8,9 +8,9 @@ grid), Bellman update ``Q(s,a) += alpha (r + gamma max_a' Q(s',a') - Q(s,a))`` (
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from .environment import fading
+from .jit import njit
 from .noma import sum_rate
 from .streams import states, uniform_block
 

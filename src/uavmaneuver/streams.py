@@ -16,8 +16,10 @@ import hashlib
 import math
 
 import numpy as np
-from numba import int64, njit, uint64
+from numba import int64, uint64
 from numba.np.random._constants import fi_double, ki_double, wi_double, ziggurat_nor_inv_r, ziggurat_nor_r
+
+from .jit import njit
 
 _TO_UNIT = 1.0 / 9007199254740992.0  # 2^-53
 _MANTISSA = uint64(0x000FFFFFFFFFFFFF)
