@@ -156,7 +156,7 @@ def test_environment_mean_snr_and_rates_match_a_direct_computation(scenario, cha
     for chunk in env.chunks():
         cells = rng.integers(0, 36, size=3)
         for t in (0, chunk.n_slots - 1):
-            rate = chunk.rate(t, cells)
+            rate, _ = chunk.measure(t, cells)
             for s in range(3):
                 snr = sum(
                     chunk.mean_snr[t, k, cells[s]]

@@ -253,6 +253,6 @@ def test_expected_rates_match_the_environments_average(short_scenario, channel, 
     for chunk in env.chunks():
         for t in range(0, chunk.n_slots, 3):
             for c in cells:
-                r = chunk.rate(t, np.full(300, c))
+                r, _ = chunk.measure(t, np.full(300, c))
                 se = r.std(ddof=1) / math.sqrt(r.size)
                 assert abs(r.mean() - big_mean[chunk.slot0 + t, c]) < 5 * se + 1e-3, (chunk.slot0 + t, c)

@@ -12,15 +12,26 @@ import numpy as np
 from .units import db_to_linear, dbm_to_watt
 
 
+def rician_coefficients(k_factor):
+    """LoS amplitude ``sqrt(K / (K + 1))`` and per-component scatter ``sqrt(1 / (2 (K + 1)))`` of
+    unit-mean Rician fading with linear K-factor `k_factor`."""
+    k = np.asarray(k_factor, float)
+    return np.sqrt(k / (k + 1.0)), np.sqrt(1.0 / (2.0 * (k + 1.0)))
+
+
+def rician_gain(z_real, z_imag, amplitude, scatter):
+    """``|amplitude + scatter (z_real + j z_imag)|^2`` for standard normals z_real, z_imag."""
+    re, im = amplitude + scatter * z_real, scatter * z_imag
+    return re * re + im * im
+
+
 def fading_from_normals(z_real, z_imag, k_factor):
     """Unit-mean Rician power gain built from two standard normals per draw.
 
     g = sqrt(K / (K + 1)) + sqrt(1 / (K + 1)) * w with w ~ CN(0, 1); returns |g|^2.
     Building the gain from given normals lets LoS and NLoS share the same random numbers.
     """
-    k = np.asarray(k_factor, float)
-    scatter = np.sqrt(1.0 / (2.0 * (k + 1.0)))
-    return (np.sqrt(k / (k + 1.0)) + scatter * z_real) ** 2 + (scatter * z_imag) ** 2
+    return rician_gain(z_real, z_imag, *rician_coefficients(k_factor))
 
 
 def rician_power(rng, k_factor, size):
@@ -66,8 +77,7 @@ class LinkState:
     def factor_coefficients(self):
         """``(c0, c1, c2)`` with ``random_factor = exp(c0 z0) ((c1 + c2 z1)^2 + (c2 z2)^2)``, for
         compiled loops."""
-        k = self.k_linear
-        return np.log(10.0) / 10.0 * self.shadowing_std_db, np.sqrt(k / (k + 1.0)), np.sqrt(1.0 / (2.0 * (k + 1.0)))
+        return (np.log(10.0) / 10.0 * self.shadowing_std_db, *rician_coefficients(self.k_linear))
 
 
 @dataclass(frozen=True)

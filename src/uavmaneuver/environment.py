@@ -12,6 +12,7 @@ from functools import cached_property
 
 import numpy as np
 
+from .channel import rician_gain
 from .jit import njit
 from .streams import standard_normal_block, states, stream
 
@@ -40,15 +41,15 @@ class Chunk:
     @cached_property
     def factors(self):
         """Shadowing x fading of every (slot, user, seed) if the link were NLoS / LoS: (2, T, K, S)."""
-        c1, c2 = (self.coefficients[:, j, None, None, None] for j in (1, 2))
-        re, im = c1 + c2 * self.normals[:, :, 1], c2 * self.normals[:, :, 2]
-        return self.shadowing * (re * re + im * im)
+        amplitude, scatter = (self.coefficients[:, j, None, None, None] for j in (1, 2))
+        return self.shadowing * rician_gain(self.normals[:, :, 1], self.normals[:, :, 2], amplitude, scatter)
 
-    def rate(self, t, cells):
-        """Measured sum rate (bps/Hz) of every seed at slot ``slot0 + t`` with the UAV at `cells` (S,)."""
+    def measure(self, t, cells):
+        """Measured sum rate (bps/Hz) and number of users in LoS of every seed at slot ``slot0 + t``
+        with the UAV at `cells` (S,)."""
         los = np.take(self.los[t], cells, axis=1)  # (K, S)
         snr = np.take(self.mean_snr[t], cells, axis=1) * np.where(los, self.factors[1, t], self.factors[0, t])
-        return np.log2(1.0 + snr.sum(axis=0))
+        return np.log2(1.0 + snr.sum(axis=0)), los.sum(axis=0)
 
 
 class Environment:
@@ -87,6 +88,6 @@ class Environment:
 @njit(inline="always")
 def fading(coefficients, los, z_real, z_imag):  # pragma: no cover (compiled)
     """Rician power gain of a link in state `los` (0 or 1) from its two fading normals; the
-    compiled twin of :func:`~uavmaneuver.channel.fading_from_normals`."""
+    compiled twin of :func:`~uavmaneuver.channel.rician_gain`."""
     re, im = coefficients[los, 1] + coefficients[los, 2] * z_real, coefficients[los, 2] * z_imag
     return re * re + im * im

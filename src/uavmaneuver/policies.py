@@ -36,9 +36,8 @@ class SlotPolicy:
 
     def run_chunk(self, chunk, cells, rate_out, cell_out, los_out):
         for t in range(chunk.n_slots):
-            rate_out[t] = chunk.rate(t, cells)
+            rate_out[t], los_out[t] = chunk.measure(t, cells)
             cell_out[t] = cells
-            los_out[t] = np.take(chunk.los[t], cells, axis=1).sum(axis=0)
             cells = self.act(t, cells, rate_out[t])
         return cells
 
