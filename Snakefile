@@ -12,7 +12,6 @@ if not config:
     configfile: "config/config.yaml"
 
 
-
 include: "workflow/rules/common.smk"
 include: "workflow/rules/scenario.smk"
 include: "workflow/rules/pretrain.smk"
@@ -25,8 +24,8 @@ include: "workflow/rules/paper.smk"
 
 
 rule all:
+    default_target: True
     input:
         ALL_FIGURES,
         CLAIMS_OUTPUTS,
         NOTEBOOK_OUTPUTS,
-    default_target: True

@@ -24,7 +24,7 @@ import yaml
 
 from uavmaneuver.configuration import channel_model, learning_params, scenario_section
 from uavmaneuver.environment import Environment
-from uavmaneuver.learning import OnlineQLearner
+from uavmaneuver.online import OnlineQLearner
 from uavmaneuver.policies import simulate
 from uavmaneuver.reference import plain_online_q_learning
 from uavmaneuver.scenario import build_scenario

@@ -33,9 +33,8 @@ import yaml
 
 from uavmaneuver import plotting
 from uavmaneuver.artifacts import load_npz
-from uavmaneuver.channel import ExpertModel, SegmentedChannel
-from uavmaneuver.configuration import MAIN_SCENARIO
-from uavmaneuver.learning import expert_rates
+from uavmaneuver.channel import ExpertModel, SegmentedChannel, expert_rates
+from uavmaneuver.names import MAIN_SCENARIO
 from uavmaneuver.scenario import Scenario
 
 # %matplotlib inline
@@ -70,7 +69,7 @@ print(f"{n}x{n} cells of {grid.cell_m:g} m, UAV at {scenario.uav_height_m:g} m, 
 # LoS of each user at slot 0.
 
 # %%
-fig = plotting.fig_setup(scenario, los_slot=0)
+fig = plotting.fig1_setup(scenario, los_slot=0)
 
 # %% [markdown]
 # ## LoS map of each user at one slot

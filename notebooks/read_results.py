@@ -30,10 +30,9 @@ from matplotlib.collections import LineCollection
 from matplotlib.colors import ListedColormap
 
 from uavmaneuver import plotting
-from uavmaneuver.artifacts import load_npz
-from uavmaneuver.configuration import MAIN_SCENARIO
+from uavmaneuver.artifacts import load_npz, load_runs
 from uavmaneuver.geometry import ACTION_STEPS, ACTIONS
-from uavmaneuver.runs import load_runs
+from uavmaneuver.names import MAIN_SCENARIO
 from uavmaneuver.scenario import Scenario
 from uavmaneuver.stats import moving_average
 
@@ -53,7 +52,7 @@ duration = pd.read_csv(RESULTS / "aggregates" / "duration.csv")
 # `explore_scenario` notebook); the learners, which react to measured rates, do not follow it there.
 
 # %%
-fig = plotting.fig_convergence(convergence, list(convergence.policy.unique()))
+fig = plotting.fig2_convergence(convergence, list(convergence.policy.unique()))
 
 # %% [markdown]
 # ## Throughput against flight duration

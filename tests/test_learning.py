@@ -8,18 +8,18 @@ import pytest
 
 from uavmaneuver.environment import Chunk, Environment
 from uavmaneuver.geometry import Grid
+from uavmaneuver.channel import expert_rates
+from uavmaneuver.geometry import N_ACTIONS
 from uavmaneuver.learning import (
-    N_ACTIONS,
-    OnlineQLearner,
     QLearningParams,
     action_rewards,
-    expert_rates,
+    pretrain,
     pretrain_q_learning,
     pretrain_value_iteration,
 )
+from uavmaneuver.online import OnlineQLearner
 from uavmaneuver.policies import simulate
 from uavmaneuver.reference import plain_online_q_learning
-from uavmaneuver.runs import pretrain
 from uavmaneuver.streams import stream
 
 HOVER, LEFT, RIGHT, FORWARD, BACKWARD = range(5)

@@ -11,7 +11,8 @@ from uavmaneuver.environment import Environment
 from uavmaneuver.geometry import Grid
 from uavmaneuver.oracle import best_static_cell, expected_rates, plan_oracle
 from uavmaneuver.policies import POLICIES, Heuristic, check_policy, make_policy, simulate, toward_table
-from uavmaneuver.runs import pretrain, run_policy
+from uavmaneuver.learning import pretrain
+from uavmaneuver.runs import run_policy
 from uavmaneuver.scenario import Scenario, build_scenario
 
 

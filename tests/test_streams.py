@@ -10,13 +10,15 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from uavmaneuver.artifacts import save_npz
+from uavmaneuver.artifacts import load_runs, save_npz
+from uavmaneuver.draws import standard_normal_block, uniform_block
 from uavmaneuver.environment import Environment
-from uavmaneuver.learning import OnlineQLearner
+from uavmaneuver.learning import pretrain
+from uavmaneuver.online import OnlineQLearner
 from uavmaneuver.policies import simulate
-from uavmaneuver.runs import load_runs, pretrain, run_policy
+from uavmaneuver.runs import run_policy
 from uavmaneuver.scenario import build_scenario
-from uavmaneuver.streams import name_key, standard_normal_block, states, stream, uniform_block
+from uavmaneuver.streams import name_key, states, stream
 
 RANDOMISED = ("rl", "enhanced_plos", "random")
 KEYS = ("rate", "cell", "los_users")

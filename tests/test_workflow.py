@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import os
 import signal
-import subprocess
 import time
 from pathlib import Path
 
@@ -22,18 +21,18 @@ import pandas as pd
 import pytest
 
 import uavmaneuver
-from uavmaneuver.policies import LEARNERS
+from uavmaneuver import names
 
 import workflow_helpers as wh
 
 pytestmark = pytest.mark.workflow
 
-FIGURES = ["fig1_setup", "fig2_convergence", "fig3_locations", "fig4_duration", "fig5_learning", "fig6_regret",
-           "study_mismatch", "study_speed", "study_users", "study_density"]
-NOTEBOOKS = ["explore_scenario", "read_results"]
+FIGURES = list(names.FIGURES.values())
+FIGURE_RULES = set(names.FIGURES)
+TABLE_RULES = {f"aggregate_{t}" for t in names.TABLES} | {f"aggregate_study_{s}" for s in names.STUDIES}
+NOTEBOOKS = list(names.NOTEBOOKS)
 CLAIMS_COLUMNS = ["claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high", "n_seeds", "holds"]
-PIPELINE_RULES = {"scenario", "expected_rate", "pretrain", "simulate", "aggregate", "aggregate_study", "figure",
-                  "claims", "notebook", "all"}
+PIPELINE_RULES = {"scenario", "expected_rate", "pretrain", "simulate", "claims", "notebook", "all"} | FIGURE_RULES | TABLE_RULES
 #: Cores of the run that completes the interrupted one: the first run uses -j2, so the comparison
 #: also checks that results do not depend on how many jobs run at once.
 RESUME_JOBS = int(os.environ.get("UAVMANEUVER_WORKFLOW_RESUME_JOBS", 1))
@@ -63,7 +62,8 @@ def full_run(pipeline_run) -> Run:
 @pytest.fixture(scope="module")
 def interrupted_run(source, tmp_path_factory):
     """A full run on another fresh copy, interrupted (SIGINT to its process group, as Ctrl-C does)
-    once some jobs have finished and others are running, then completed with ``-j RESUME_JOBS``.
+    once some jobs have finished and a simulation job is known to be running (its log exists, its
+    output does not), then completed with ``-j RESUME_JOBS``.
 
     Returns (the completed run, exit code of the interrupted run, results/ files and leftover
     temporaries right after the interrupt, log of the interrupted run)."""
@@ -71,9 +71,9 @@ def interrupted_run(source, tmp_path_factory):
     log_path = workdir.parent / "interrupted.log"
     proc = wh.start_snakemake(workdir, log_path=log_path)
     try:
-        started = wh.wait_for(lambda: len(wh.result_files(workdir)) >= 2 or proc.poll() is not None, timeout=300)
+        started = wh.wait_for(lambda: (len(wh.result_files(workdir)) >= 2 and wh.running_simulations(workdir))
+                              or proc.poll() is not None, timeout=300, poll=0.05)
         assert started and proc.poll() is None, f"the run to interrupt did not get going:\n{log_path.read_text()}"
-        time.sleep(2.0)  # let the next jobs get well into their work
     finally:
         code = wh.interrupt(proc, signal.SIGINT)
     after = {"files": sorted(wh.result_files(workdir)), "temporaries": wh.leftover_temporaries(workdir)}
@@ -161,8 +161,21 @@ def test_dry_run_lists_jobs_and_writes_nothing(fresh_copy):
     wh.assert_ok(run.proc, "the dry run")
     assert PIPELINE_RULES <= set(run.counts), f"planned: {run.counts}"
     assert run.counts["all"] == 1
-    assert len(wh.outputs_of(run.jobs, "figure")) == 3 * len(FIGURES)
+    assert sum(len(wh.outputs_of(run.jobs, rule)) for rule in FIGURE_RULES) == 3 * len(FIGURES)
     assert not (workdir / "results").exists(), sorted(wh.result_files(workdir))
+
+
+def test_dry_run_needs_neither_numba_nor_matplotlib(fresh_copy, tmp_path):
+    """Planning imports no compiled or plotting code: a dry run works where neither can load."""
+    blocked = tmp_path / "blocked"
+    for module in ("numba", "matplotlib"):
+        (blocked / module).mkdir(parents=True)
+        (blocked / module / "__init__.py").write_text(f"raise ImportError('{module} is blocked by the test')\n")
+    env = wh.env_for(fresh_copy)
+    env["PYTHONPATH"] = os.pathsep.join([str(blocked), env["PYTHONPATH"]])
+    proc = wh.run_snakemake(fresh_copy, "-n", env=env)
+    wh.assert_ok(proc, "the dry run without numba and matplotlib")
+    assert "Job stats:" in proc.stdout
 
 
 def test_nothing_to_do_after_a_full_run(full_run):
@@ -193,9 +206,9 @@ def test_moving_average_reruns_convergence_figure_claims_and_notebook(full_run):
         config["figures"]["moving_average_slots"] += 10
 
     run = dry_run_with(full_run, "moving_average", edit)
-    assert run.counts == {"aggregate": 1, "figure": 1, "claims": 1, "notebook": 1, "all": 1}, run.counts
-    assert wh.outputs_of(run.jobs, "aggregate") == ["results/aggregates/convergence.csv"]
-    assert wh.outputs_of(run.jobs, "figure") == [f"results/figures/fig2_convergence.{e}" for e in ("csv", "pdf", "png")]
+    assert run.counts == {"aggregate_convergence": 1, "fig2": 1, "claims": 1, "notebook": 1, "all": 1}, run.counts
+    assert wh.outputs_of(run.jobs, "aggregate_convergence") == ["results/aggregates/convergence.csv"]
+    assert wh.outputs_of(run.jobs, "fig2") == [f"results/figures/fig2_convergence.{e}" for e in ("csv", "pdf", "png")]
     assert wh.outputs_of(run.jobs, "notebook") == ["results/notebooks/read_results.html"]
 
 
@@ -210,7 +223,7 @@ def test_mc_samples_reruns_expected_rates_and_references_only(full_run):
     references = {"oracle", "static_best"}
     planned = wh.outputs_of(run.jobs, "simulate")
     assert planned == full_run.simulate_outputs(references), planned
-    assert {"aggregate", "figure", "claims", "all"} <= set(run.counts), run.counts
+    assert {"aggregate_duration", "aggregate_regret", "fig4", "fig6", "claims", "all"} <= set(run.counts), run.counts
 
 
 # ----------------------------------------------------------------------------------------------
@@ -228,18 +241,26 @@ def dry_run_after_editing(full_run: Run, module: str) -> Run:
 
 def test_editing_plotting_reruns_figures_and_notebooks_only(full_run):
     run = dry_run_after_editing(full_run, "plotting")
-    assert run.counts == {"figure": full_run.counts["figure"], "notebook": full_run.counts["notebook"], "all": 1}, \
-        run.counts
+    expected = {rule: 1 for rule in FIGURE_RULES} | {"notebook": full_run.counts["notebook"], "all": 1}
+    assert run.counts == expected, run.counts
 
 
-def test_editing_learning_reruns_pretrain_and_learners_not_scenarios(full_run):
+def test_editing_the_online_learner_reruns_only_the_learners_jobs(full_run):
+    run = dry_run_after_editing(full_run, "online")
+    for rule in ("scenario", "expected_rate", "pretrain"):
+        assert rule not in run.counts, run.counts
+    planned = set(wh.outputs_of(run.jobs, "simulate"))
+    learners = set(full_run.simulate_outputs(names.LEARNERS))
+    assert learners and planned == learners, sorted(planned ^ learners)
+
+
+def test_editing_pretraining_reruns_pretrain_and_learners_not_references(full_run):
     run = dry_run_after_editing(full_run, "learning")
     for rule in ("scenario", "expected_rate"):
         assert rule not in run.counts, run.counts
     assert run.counts.get("pretrain") == full_run.counts["pretrain"], run.counts
     planned = set(wh.outputs_of(run.jobs, "simulate"))
-    learners = set(full_run.simulate_outputs(LEARNERS))
-    assert learners and learners <= planned, sorted(learners - planned)
+    assert planned == set(full_run.simulate_outputs(names.LEARNERS)), planned
 
 
 # ----------------------------------------------------------------------------------------------
@@ -273,22 +294,28 @@ BAD_CONFIGS = {
 }
 
 
-@pytest.mark.parametrize("case", BAD_CONFIGS)
-def test_bad_config_fails_before_any_job(fresh_copy, case):
+def _run_bad_config(workdir, case, *args):
     edit, keys = BAD_CONFIGS[case]
-    workdir = fresh_copy
     config = wh.load_test_config(workdir)
     edit(config)
-    rel = wh.write_config(workdir, case, config)
-    try:
-        proc = wh.run_snakemake(workdir, configfile=rel, timeout=120)
-    except subprocess.TimeoutExpired as err:
-        pytest.fail(f"{case}: the bad config was accepted and jobs ran:\n{wh.tail(err.output or '')}")
+    proc = wh.run_snakemake(workdir, *args, configfile=wh.write_config(workdir, case, config))
     assert proc.returncode != 0, f"{case}: accepted:\n{wh.tail(proc.stdout)}"
     for key in keys:
         assert key in proc.stdout, f"{case}: {key!r} not named in the error:\n{wh.tail(proc.stdout)}"
-    assert "Job stats:" not in proc.stdout, f"{case}: jobs were scheduled:\n{wh.tail(proc.stdout)}"
-    assert not (workdir / "results").exists(), f"{case}: wrote {sorted(wh.result_files(workdir))}"
+    assert "Job stats:" not in proc.stdout, f"{case}: jobs were planned:\n{wh.tail(proc.stdout)}"
+    return proc
+
+
+@pytest.mark.parametrize("case", BAD_CONFIGS)
+def test_bad_config_is_rejected_while_the_dag_is_built(fresh_copy, case):
+    """A dry run: the config is checked before Snakemake plans a single job."""
+    _run_bad_config(fresh_copy, case, "-n")
+
+
+def test_a_rejected_config_writes_nothing(fresh_copy):
+    """The same check in a real run: it stops before any job, so results/ is never created."""
+    _run_bad_config(fresh_copy, "out_of_range")
+    assert not (fresh_copy / "results").exists(), sorted(wh.result_files(fresh_copy))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -337,8 +364,7 @@ def test_html_report_shows_every_figure_with_its_caption(full_run, tmp_path):
     assert "Simulation setup: the buildings" in html  # fig1's caption, rendered from the template
 
 
-def test_editing_report_glue_reruns_no_simulation(full_run):
-    """The report-side step glue is tracked apart from the simulation side."""
-    run = dry_run_after_editing(full_run, "report_steps")
-    assert run.counts.get("figure") == full_run.counts["figure"], run.counts
-    assert not {"scenario", "expected_rate", "pretrain", "simulate"} & set(run.counts), run.counts
+def test_editing_claims_code_reruns_only_the_claims(full_run):
+    """Report-side code is tracked apart from the simulation side, module by module."""
+    run = dry_run_after_editing(full_run, "claims")
+    assert run.counts == {"claims": 1, "all": 1}, run.counts

@@ -9,7 +9,7 @@ that all runs of one test session see the same code even if the repository chang
 Each copy carries its own copy of the package source (``<copy>/pkg/uavmaneuver``), put first on
 ``PYTHONPATH`` for Snakemake and every job it starts (the installed package is an editable install
 through a ``.pth`` path entry, which ``PYTHONPATH`` precedes). The rules list the package's source
-files as tracked ``code`` inputs (absolute paths from ``uavmaneuver.artifacts.module_sources``), so
+files as tracked ``code`` inputs (absolute paths from ``uavmaneuver.sources``), so
 in a copy those are the copy's files, and a test can edit a module (:func:`edited_module`) without
 touching the repository's ``src/``: nothing outside the scratch folder changes, a crash cannot
 leave the repository edited, and other processes using the installed package are not disturbed.
@@ -184,6 +184,14 @@ def wait_for(predicate, timeout: float, poll: float = 0.2) -> bool:
             return True
         time.sleep(poll)
     return predicate()
+
+
+def running_simulations(workdir: Path) -> list[str]:
+    """Simulation jobs under way: their log exists, their output does not yet."""
+    root = Path(workdir)
+    logs = (root / "logs" / "simulate").rglob("*.log")
+    return [str(log) for log in logs
+            if not (root / "results" / "runs" / log.relative_to(root / "logs" / "simulate")).with_suffix(".npz").exists()]
 
 
 def assert_ok(proc: subprocess.CompletedProcess, what: str = "snakemake") -> None:

@@ -5,7 +5,7 @@
 #
 # (`--profile profiles/slurm` works as well.)  Nothing in the workflow has to
 # change: every rule is submitted with `sbatch`, except the cheap aggregation,
-# figure and report rules, which the workflow declares as `localrules` and
+# figure and report rules, which the workflow marks `localrule: True` and
 # which therefore run on the submitting (login) node.
 #
 # Requirements: `pip install "uavmaneuver[pipeline,slurm]"` (this pulls in

@@ -115,3 +115,20 @@ def study_table(study, parameter, values_runs):
              **_scalar_ci(run["rate"].mean(axis=1))} for value, policy, run in values_runs]
     return pd.DataFrame(rows)
 
+
+def setup_table(scenario, los_slot):
+    """What fig1 draws, one row per item: buildings, user starts and ends, the cells in LoS of
+    each user at `los_slot`, the UAV's start."""
+    sc = scenario
+    k = np.arange(sc.n_users)
+    los_user, los_cell = np.nonzero(sc.los[los_slot])  # (user, cell) pairs in LoS
+    return pd.concat([
+        pd.DataFrame({"item": "building", "x_m": sc.buildings[:, 0], "y_m": sc.buildings[:, 1],
+                      "x2_m": sc.buildings[:, 2], "y2_m": sc.buildings[:, 3], "value": sc.buildings[:, 4]}),
+        pd.DataFrame({"item": "user_start", "x_m": sc.users_xy[0, :, 0], "y_m": sc.users_xy[0, :, 1], "value": k}),
+        pd.DataFrame({"item": "user_end", "x_m": sc.users_xy[-1, :, 0], "y_m": sc.users_xy[-1, :, 1], "value": k}),
+        pd.DataFrame({"item": "los_cell_user", "x_m": sc.grid.centres[los_cell, 0],
+                      "y_m": sc.grid.centres[los_cell, 1], "value": los_user}),
+        pd.DataFrame({"item": "uav_start", "x_m": [sc.grid.centres[sc.start_cell, 0]],
+                      "y_m": [sc.grid.centres[sc.start_cell, 1]], "value": [0]}),
+    ], ignore_index=True)

@@ -11,7 +11,6 @@ import os
 import tempfile
 import zipfile
 from contextlib import contextmanager
-from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -88,28 +87,15 @@ def _jsonable(value):
     raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
-@lru_cache(maxsize=None)
-def module_sources(*modules):
-    """Source files of the package modules `modules` and of everything they import from the
-    package (followed through relative imports), so a rule can list exactly the code it runs.
+def write_table(df, path):
+    """Write a tidy table as CSV atomically, numbers to 6 significant digits."""
+    write_text(path, df.to_csv(index=False, float_format="%.6g"))
 
-    Cached: the workflow asks once per job while it builds the DAG.
-    """
-    import ast
 
-    here = Path(__file__).parent
-    seen, todo = set(), list(modules)
-    while todo:
-        name = todo.pop()
-        if name in seen or not (here / f"{name}.py").is_file():
-            continue  # already seen, or a package attribute (e.g. __version__), not a module
-        seen.add(name)
-        tree = ast.parse((here / f"{name}.py").read_text())
-        for node in tree.body:  # module-level imports only: function-local ones are the caller's choice
-            if isinstance(node, ast.ImportFrom) and node.level == 1:
-                if node.module:
-                    todo.append(node.module.split(".")[0])
-                else:
-                    todo.extend(alias.name for alias in node.names)
-    seen.add("__init__")
-    return tuple(sorted(str(here / f"{m}.py") for m in seen))
+def load_runs(paths):
+    """Concatenate run artifacts of one policy along the seed axis, sorted by seed."""
+    parts = [load_npz(p)[0] for p in paths]
+    seeds = np.concatenate([p["seeds"] for p in parts])
+    order = np.argsort(seeds, kind="stable")
+    keys = ("rate", "cell", "los_users")
+    return {"seeds": seeds[order], **{k: np.concatenate([p[k] for p in parts])[order] for k in keys}}

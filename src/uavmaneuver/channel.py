@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .noma import sum_rate
 from .units import db_to_linear, dbm_to_watt
 
 
@@ -157,3 +158,9 @@ class ExpertModel:
         if kind == "probabilistic_los":
             return cls(kind, float(cfg["beta_db"]), float(cfg["alpha"]), float(cfg["C"]), float(cfg["D"]), float(cfg["eta"]))
         raise ValueError(f"experts.*.kind must be 'probabilistic_los' or 'los', got {kind!r}")
+
+
+def expert_rates(scenario, snr_scale, expert, slots):
+    """Sum rate the expert model predicts for every cell, shape (len(slots), C)."""
+    gain = expert.mean_gain(scenario.horizontal_distances(slots), scenario.uav_height_m)  # (T, K, C)
+    return sum_rate(np.moveaxis(snr_scale * gain, 1, -1))

@@ -8,10 +8,8 @@ the channel draws of each seed, so per-seed differences are paired.
 import numpy as np
 import pandas as pd
 
+from .names import ENHANCED, LEARNERS as RL_DESIGNS, PAPER_LEARNING_SET, POLICIES
 from .stats import bootstrap, convergence_slot, mean_ci, moving_average, percentile_ci
-
-RL_DESIGNS = ("rl", "enhanced_plos", "enhanced_los")
-ENHANCED = ("enhanced_plos", "enhanced_los")
 
 
 def normalised_curve(runs, policy, seeds, window):
@@ -122,8 +120,8 @@ def evaluate_claims(runs, sweep_runs, durations, cfg, rng, n_users):
                      "per seed, difference of average throughputs over the whole horizon; t-based 95% CI; holds if above 0",
                      mean, low, high, n, low > 0))
 
-    paper = sweep_runs["paper"]["rate"].mean(axis=1)
-    others = {k: v["rate"].mean(axis=1) for k, v in sweep_runs.items() if k != "paper"}
+    paper = sweep_runs[PAPER_LEARNING_SET]["rate"].mean(axis=1)
+    others = {k: v["rate"].mean(axis=1) for k, v in sweep_runs.items() if k != PAPER_LEARNING_SET}
     if others:
         worst_set = min(others, key=lambda k: _paired(paper - others[k])[1])
         mean, low, high, n = _paired(paper - others[worst_set])
@@ -153,7 +151,7 @@ def evaluate_claims(runs, sweep_runs, durations, cfg, rng, n_users):
     cid = 11
     for ref in ("oracle", "static_best"):
         ref_avg = runs[ref]["rate"].mean(axis=1)
-        for p in [q for q in RL_DESIGNS + ("heuristic", "static_best", "random") if q != ref and q in runs]:
+        for p in [q for q in POLICIES if q not in (ref, "oracle") and q in runs]:
             mean, low, high, n = _paired(ref_avg - runs[p]["rate"].mean(axis=1))
             rows.append(_row(cid, f"Beyond the paper: {ref} does better than {p}.",
                              f"regret of {p} against {ref}, bps/Hz",

@@ -10,15 +10,14 @@ import numpy as np
 
 from .channel import ExpertModel, SegmentedChannel
 from .learning import QLearningParams
+from .names import MAIN_SCENARIO, PAPER_LEARNING_SET, POLICIES, REQUIRED_POLICIES
 
-MAIN_SCENARIO = "paper"
 
-
-def learning_params(config, set_name="paper"):
+def learning_params(config, set_name=PAPER_LEARNING_SET):
     """:class:`QLearningParams` of a named set in ``learning_sweep`` (``paper`` = ``learning``)."""
     sweep = config.get("learning_sweep", {})
-    if set_name != "paper" and set_name not in sweep:
-        allowed = ["paper", *(name for name in sweep if name != "paper")]
+    if set_name != PAPER_LEARNING_SET and set_name not in sweep:
+        allowed = [PAPER_LEARNING_SET, *(name for name in sweep if name != PAPER_LEARNING_SET)]
         raise ValueError(f"unknown learning set {set_name!r}; allowed: {', '.join(allowed)}")
     values = {**config["learning"], **(sweep.get(set_name) or {})}
     return QLearningParams(**values)
@@ -118,7 +117,7 @@ def seed_batches(n_seeds, per_job):
     return [(lo, min(lo + per_job, n_seeds) - 1) for lo in range(0, n_seeds, per_job)]
 
 
-def learning_section(config, set_name="paper"):
+def learning_section(config, set_name=PAPER_LEARNING_SET):
     """The resolved learning parameters of a named set, as a plain dict (for Snakemake params)."""
     p = learning_params(config, set_name)
     return {k: getattr(p, k) for k in ("alpha", "gamma", "epsilon", "epsilon_decay_per_slot", "offgrid_penalty")}
@@ -128,22 +127,21 @@ def check_config(config):
     """Semantic checks the schema cannot express, run before any job: cheap object construction
     that raises a ValueError naming the offending key."""
     from .geometry import Grid, check_buildings
-    from .policies import check_policy
 
-    for policy in config["policies"]:
-        check_policy(policy)
-    for policy in config.get("studies", {}).get("policies", []):
-        check_policy(policy)
-    for required in ("rl", "enhanced_plos", "enhanced_los", "heuristic", "oracle", "static_best"):
+    for key, policies in (("policies", config["policies"]), ("studies.policies", config.get("studies", {}).get("policies", []))):
+        for policy in policies:
+            if policy not in POLICIES:
+                raise ValueError(f"{key}: unknown policy {policy!r}; allowed: {', '.join(POLICIES)}")
+    for required in REQUIRED_POLICIES:
         if required not in config["policies"]:
             raise ValueError(f"policies: {required!r} is required by the figures and claims; got {config['policies']}")
     channel_model(config)
     for name in expert_sections(config):
         expert_model(config, name)
-    for set_name in ["paper", *config.get("learning_sweep", {})]:
+    for set_name in [PAPER_LEARNING_SET, *config.get("learning_sweep", {})]:
         learning_params(config, set_name)
-    if "paper" not in config.get("learning_sweep", {"paper": {}}):
-        raise ValueError("learning_sweep must contain the paper's set under the name 'paper'")
+    if PAPER_LEARNING_SET not in config.get("learning_sweep", {PAPER_LEARNING_SET: {}}):
+        raise ValueError(f"learning_sweep must contain the paper's set under the name {PAPER_LEARNING_SET!r}")
     sc = config["scenario"]
     grid = Grid(float(sc["area_m"]), int(sc["grid_cells"]))
     grid.cell_of(sc["uav_start_m"], name="scenario.uav_start_m")

@@ -14,7 +14,8 @@ import numpy as np
 
 from .channel import rician_gain
 from .jit import njit
-from .streams import standard_normal_block, states, stream
+from .draws import standard_normal_block
+from .streams import states, stream
 
 
 @dataclass

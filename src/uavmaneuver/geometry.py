@@ -11,6 +11,7 @@ import numpy as np
 #: Action order of the paper (Section II): hover, left, right, forward, backward.
 ACTIONS = ("hover", "left", "right", "forward", "backward")
 ACTION_STEPS = np.array([(0, 0), (-1, 0), (1, 0), (0, 1), (0, -1)])  # (A, 2) in cells
+N_ACTIONS = len(ACTIONS)
 
 
 def check_buildings(buildings):

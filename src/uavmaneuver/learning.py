@@ -1,20 +1,20 @@
-"""Tabular Q-learning over grid cells: the online learner and the expert pre-training.
+"""Q-learning's hyperparameters and the enhanced learners' pre-training on an expert model.
 
-Paper Section III: state = the UAV's cell, actions = hover/left/right/forward/backward, reward of
-action a_n = the sum rate measured at the cell it leads to (minus a penalty for trying to leave the
-grid), Bellman update ``Q(s,a) += alpha (r + gamma max_a' Q(s',a') - Q(s,a))`` (eq. 6).
+Paper Section III-B: before it flies, the enhanced learner trains a Q-table on the rates an expert
+channel model predicts at the users' initial positions, and starts online learning from it (the
+online learner itself is :mod:`uavmaneuver.online`). numpy only: the workflow checks learning
+parameters while it builds the DAG, and pre-training jobs need no compiler.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
 
-from .environment import fading
-from .jit import njit
-from .noma import sum_rate
-from .streams import states, uniform_block
+from .channel import expert_rates
+from .geometry import N_ACTIONS
+from .streams import stream
 
-N_ACTIONS = 5
+PRETRAIN_METHODS = ("q_learning", "value_iteration")
 
 
 @dataclass(frozen=True)
@@ -42,113 +42,6 @@ class QLearningParams:
 
     def epsilon_at(self, slots):
         return self.epsilon * np.exp(-self.epsilon_decay_per_slot * np.asarray(slots, float))
-
-
-class OnlineQLearner:
-    """Online epsilon-greedy Q-learning for S independent seeds at once (one Q-table per seed).
-
-    Per slot, with the UAV at s_n and the rate r_n just measured there: update the entry of the
-    previous action with reward r_n, then pick a_n epsilon-greedily (argmax ties broken at random).
-    The random numbers come in blocks per chunk (the channel's from the environment, the
-    exploration uniforms from :meth:`prepare`); the slot loop itself, sequential in time and only
-    S wide, runs compiled (:func:`_learn_chunk`), since per-slot numpy calls would cost more in
-    dispatch than in arithmetic.
-    """
-
-    def __init__(self, q0, params, transitions):
-        self.q0 = np.asarray(q0, float)  # (C, A)
-        self.params = params
-        self.next_cell, off = transitions  # (C, A)
-        self.penalty = -params.offgrid_penalty * off
-
-    def start(self, rngs):
-        self.streams = states(rngs)  # the compiled draws advance these copies
-        self.q = np.tile(self.q0, (len(rngs), 1, 1))  # (S, C, A)
-        self.prev = np.full((len(rngs), 2), -1, dtype=np.int64)  # previous (cell, action), -1: none
-        self.prev_penalty = np.zeros(len(rngs))
-
-    def prepare(self, slot0, n_slots):
-        """Draw this chunk's two uniforms per slot and seed, (T, 2, S), each seed from its own stream.
-
-        The first decides exploration (u < epsilon_n) and, rescaled, the random action; the
-        second picks uniformly among the greedy actions that tie.
-        """
-        self.uniforms = uniform_block(self.streams, 2 * n_slots).reshape(n_slots, 2, -1)
-        self.epsilon = self.params.epsilon_at(np.arange(slot0, slot0 + n_slots))
-
-    def run_chunk(self, chunk, cells, rate_out, cell_out, los_out):
-        """Serve every slot of `chunk`; fills rate_out, cell_out, los_out (T, S); returns the next cells."""
-        cells = cells.astype(np.int64)
-        _learn_chunk(self.q, cells, self.prev, self.prev_penalty, chunk.mean_snr, chunk.los, chunk.normals,
-                     chunk.shadowing, chunk.coefficients, self.uniforms, self.epsilon, self.next_cell, self.penalty,
-                     self.params.alpha, self.params.gamma, rate_out, cell_out, los_out)
-        return cells
-
-    def final_tables(self):
-        return self.q
-
-
-@njit(cache=True)
-def _learn_chunk(q, cells, prev, prev_penalty, mean_snr, los, normals, shadowing, coefficients, uniforms, epsilon,
-                 next_cell, penalty, alpha, gamma, rate_out, cell_out, los_out):  # pragma: no cover (compiled)
-    """The online loop over T slots x S seeds (shapes as in :class:`~uavmaneuver.environment.Chunk`).
-
-    Seeds are the inner loop: their slot chains are independent, so the processor overlaps them.
-    """
-    n_slots, n_users = mean_snr.shape[0], mean_snr.shape[1]
-    n_seeds, n_actions = cells.shape[0], q.shape[2]
-    for t in range(n_slots):
-        eps = epsilon[t]
-        for s in range(n_seeds):
-            c = cells[s]
-            snr, in_los = 0.0, 0
-            for k in range(n_users):  # measured sum rate at the UAV's cell
-                state = int(los[t, k, c])
-                gain = shadowing[state, t, k, s] * fading(coefficients, state, normals[t, k, 1, s], normals[t, k, 2, s])
-                snr += mean_snr[t, k, c] * gain
-                in_los += state
-            r = np.log2(1.0 + snr)
-            rate_out[t, s], cell_out[t, s], los_out[t, s] = r, c, in_los
-            best = _row_max(q, s, c)
-            if prev[s, 0] >= 0:  # Bellman update of the previous action, reward r (eq. 6)
-                pc, pa = prev[s, 0], prev[s, 1]
-                q[s, pc, pa] += alpha * (r + prev_penalty[s] + gamma * best - q[s, pc, pa])
-                if pc == c:  # hovered (or bumped into the edge): the updated entry is in this row
-                    best = _row_max(q, s, c)
-            u = uniforms[t, 0, s]
-            if u < eps:  # explore: u / eps is uniform in [0, 1)
-                a = min(int(u / eps * n_actions), n_actions - 1)
-            else:  # the pick-th of the tied greedy actions
-                ties = 0
-                for b in range(n_actions):
-                    ties += q[s, c, b] == best
-                pick, a = int(uniforms[t, 1, s] * ties), 0
-                for b in range(n_actions):
-                    if q[s, c, b] == best:
-                        if pick == 0:
-                            a = b
-                            break
-                        pick -= 1
-            prev[s, 0], prev[s, 1] = c, a
-            prev_penalty[s] = penalty[c, a]
-            cells[s] = next_cell[c, a]
-
-
-@njit(cache=True)
-def _row_max(q, s, c):  # pragma: no cover (compiled)
-    best = q[s, c, 0]
-    for a in range(1, q.shape[2]):
-        best = max(best, q[s, c, a])
-    return best
-
-
-# --- expert pre-training (paper Section III-B) ---------------------------------------------------
-
-
-def expert_rates(scenario, snr_scale, expert, slots):
-    """Sum rate the expert model predicts for every cell, shape (len(slots), C)."""
-    gain = expert.mean_gain(scenario.horizontal_distances(slots), scenario.uav_height_m)  # (T, K, C)
-    return sum_rate(np.moveaxis(snr_scale * gain, 1, -1))
 
 
 def action_rewards(cell_rates, transitions, offgrid_penalty):
@@ -203,3 +96,33 @@ def pretrain_q_learning(rewards, transitions, params, start_cell, rng, episode_s
     raise RuntimeError(
         f"pre-training did not converge to pretrain.tolerance={tolerance} within {max_episodes} episodes"
     )
+
+
+def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng):
+    """The enhanced learners' initial Q-table: trained on the expert's rates at the users' initial
+    positions (paper Section III-B), by Q-learning episodes or exactly by value iteration.
+
+    Returns
+    -------
+    q : ndarray, shape (C, A)
+    info : dict  (method, iterations or episodes)
+    """
+    if method not in PRETRAIN_METHODS:
+        raise ValueError(f"pretrain.method must be one of {PRETRAIN_METHODS}, got {method!r}")
+    transitions = scenario.grid.transitions()
+    rates = expert_rates(scenario, channel.snr_scale, expert, [0])[0]
+    rewards = action_rewards(rates, transitions, params.offgrid_penalty)
+    if method == "value_iteration":
+        q, iterations = pretrain_value_iteration(rewards, transitions, params.gamma)
+        return q, {"method": method, "iterations": iterations}
+    q, episodes = pretrain_q_learning(
+        rewards, transitions, params, scenario.start_cell, rng,
+        int(pretrain_cfg["episode_slots"]), float(pretrain_cfg["tolerance"]),
+        int(pretrain_cfg.get("check_every", 20)), int(pretrain_cfg.get("max_episodes", 200_000)),
+    )
+    return q, {"method": method, "episodes": episodes}
+
+
+def pretrain_rng(root_seed, scenario_name, expert_name, set_name):
+    """The pre-training's own stream, named by what it trains for."""
+    return stream(root_seed, scenario_name, "pretrain", expert_name, set_name)

@@ -8,6 +8,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 from .artifacts import atomic_path  # noqa: E402
+from .names import STUDIES  # noqa: E402
 
 # Okabe-Ito palette: distinguishable under the common colour-vision deficiencies.
 COLOURS = {
@@ -78,7 +79,7 @@ def draw_city(ax, scenario, grid_lines=True):
     ax.set_ylabel("y (m)")
 
 
-def fig_setup(scenario, los_slot):
+def fig1_setup(scenario, los_slot):
     """Setup: buildings, grid, user trajectories (start o, end s), UAV start, LoS cells at one slot."""
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(4.6, 4.2))
@@ -98,7 +99,7 @@ def fig_setup(scenario, los_slot):
     return fig
 
 
-def fig_convergence(table, policies):
+def fig2_convergence(table, policies):
     """Moving-average throughput vs slot with 95% CI bands."""
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(6.0, 3.6))
@@ -116,7 +117,7 @@ def fig_convergence(table, policies):
     return fig
 
 
-def fig_locations(scenario, locations, occupancy, occupancy_policy):
+def fig3_locations(scenario, locations, occupancy, occupancy_policy):
     """UAV positions of each learner at chosen slots (one panel per slot) and the UAV's occupancy."""
     slots = sorted(locations.slot.unique())
     with plt.rc_context(STYLE):
@@ -159,7 +160,7 @@ def _errorbar_lines(ax, table, x, policies):
     ax.set_ylabel("average throughput (bps/Hz)")
 
 
-def fig_duration(table, policies):
+def fig4_duration(table, policies):
     """Average throughput vs flight duration N with 95% CI."""
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(5.5, 3.6))
@@ -176,7 +177,7 @@ def _bars(ax, labels, mean, low, high, colours):
     ax.set_xticks(x, labels, rotation=30, ha="right")
 
 
-def fig_learning(table):
+def fig5_learning(table):
     """Average throughput of enhanced RL (prob.-LoS expert) per learning-parameter set."""
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(5.5, 3.4))
@@ -192,7 +193,7 @@ def fig_learning(table):
     return fig
 
 
-def fig_regret(table):
+def fig6_regret(table):
     """Average-throughput gap of each policy to the oracle and to the best static cell."""
     refs = list(table.reference.unique())
     with plt.rc_context(STYLE):
@@ -209,7 +210,7 @@ def fig_regret(table):
     return fig
 
 
-def fig_study(table, xlabel, xscale="linear"):
+def _study(table, xlabel, xscale="linear"):
     """Average throughput vs a study parameter, one line per policy."""
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(5.0, 3.4))
@@ -220,7 +221,19 @@ def fig_study(table, xlabel, xscale="linear"):
     return fig
 
 
-def fig_mismatch(table):
+def study_speed(table):
+    return _study(table, STUDIES["speed"])
+
+
+def study_users(table):
+    return _study(table, STUDIES["users"])
+
+
+def study_density(table):
+    return _study(table, STUDIES["density"])
+
+
+def study_mismatch(table):
     """Enhanced RL throughput over the expert's (C, D) grid, with the paper's values marked."""
     grid = table.pivot(index="D", columns="C", values="throughput_bps_hz_mean").sort_index()
     with plt.rc_context(STYLE):

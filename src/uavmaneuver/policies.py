@@ -6,15 +6,12 @@ measured; `simulate` feeds it the true channel and records what the figures need
 
 import numpy as np
 
+from .channel import expert_rates
 from .environment import Environment
-from .geometry import Grid
-from .learning import N_ACTIONS, OnlineQLearner, expert_rates
+from .geometry import N_ACTIONS, Grid
+from .names import LEARNERS, POLICIES, REFERENCES  # noqa: F401 (part of this module's interface)
 from .oracle import best_static_cell, plan_oracle
 from .streams import stream
-
-LEARNERS = ("rl", "enhanced_plos", "enhanced_los")
-REFERENCES = ("heuristic", "oracle", "static_best", "random")
-POLICIES = LEARNERS + REFERENCES
 
 
 def check_policy(name):
@@ -114,12 +111,18 @@ class RandomWalk(SlotPolicy):
 
 
 def make_policy(name, scenario, channel, *, params=None, q0=None, expert=None, expected=None):
-    """Build policy `name`; learners need `params` and `q0`, the heuristic an `expert`, the
-    clairvoyant references the `expected` rate table (N, C)."""
+    """Build policy `name`; learners need `params` (:class:`~uavmaneuver.learning.QLearningParams`
+    or the equivalent dict) and `q0`, the heuristic an `expert`, the clairvoyant references the
+    `expected` rate table (N, C)."""
     check_policy(name)
     if name in LEARNERS:
         if q0 is None or params is None:
             raise ValueError(f"policy {name!r} needs params and an initial Q-table q0")
+        from .learning import QLearningParams
+        from .online import OnlineQLearner  # compiled: only the learners' jobs load it
+
+        if not isinstance(params, QLearningParams):
+            params = QLearningParams(**params)  # the ``learning`` config section
         return OnlineQLearner(q0, params, scenario.grid.transitions())
     if name == "heuristic":
         if expert is None:

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from .learning import N_ACTIONS
+from .geometry import N_ACTIONS
 from .streams import stream
 
 

@@ -1,35 +1,170 @@
-# Tidy tables from the runs: one rule for the main-scenario tables, one for the studies.
+# Tidy tables from the runs, one rule each: results/aggregates/<table>.csv.
 
 
-rule aggregate:
+rule aggregate_convergence:
     input:
-        unpack(aggregate_inputs),
+        **main_runs(names.CONVERGENCE_POLICIES),
+        code=code("tables/convergence.py"),
     output:
-        "results/aggregates/{table}.csv",
-    wildcard_constraints:
-        table="|".join(TABLES),
-    params:
-        runs=lambda w: TABLES[w.table]["runs"](),
-        options=lambda w: TABLES[w.table]["params"],
+        "results/aggregates/convergence.csv",
     log:
-        "logs/aggregate/{table}.log",
+        "logs/aggregate/convergence.log",
+    localrule: True
+    params:
+        policies=names.CONVERGENCE_POLICIES,
+        window=FIG["moving_average_slots"],
+        stride=FIG["convergence_stride_slots"],
     script:
-        "../scripts/aggregate.py"
+        "../scripts/tables/convergence.py"
 
 
-rule aggregate_study:
+rule aggregate_duration:
     input:
-        runs=lambda w: [f for _, _, files in study_groups(w.study) for f in files],
-        code=report_code("aggregate", "runs"),
+        **main_runs(names.DURATION_POLICIES),
+        code=code("tables/duration.py"),
     output:
-        "results/aggregates/study_{study}.csv",
-    wildcard_constraints:
-        study="|".join(STUDY_PARAMETERS),
-    params:
-        groups=lambda w: study_groups(w.study),
-        parameter=lambda w: STUDY_PARAMETERS[w.study],
-        values_cd=lambda w: [(C, D) for C in STUDIES["mismatch"]["C"] for D in STUDIES["mismatch"]["D"]],
+        "results/aggregates/duration.csv",
     log:
-        "logs/aggregate/study_{study}.log",
+        "logs/aggregate/duration.log",
+    localrule: True
+    params:
+        policies=names.DURATION_POLICIES,
+        durations=FIG["durations"],
     script:
-        "../scripts/aggregate_study.py"
+        "../scripts/tables/duration.py"
+
+
+rule aggregate_regret:
+    input:
+        **main_runs(config["policies"]),
+        code=code("tables/regret.py"),
+    output:
+        "results/aggregates/regret.csv",
+    log:
+        "logs/aggregate/regret.log",
+    localrule: True
+    params:
+        policies=config["policies"],
+    script:
+        "../scripts/tables/regret.py"
+
+
+rule aggregate_learning:
+    input:
+        **{s: run_files(MAIN, names.SHOWCASE_LEARNER, s) for s in LEARNING_SETS},
+        code=code("tables/learning.py"),
+    output:
+        "results/aggregates/learning.csv",
+    log:
+        "logs/aggregate/learning.log",
+    localrule: True
+    params:
+        learning={s: conf.learning_section(config, s) for s in LEARNING_SETS},
+    script:
+        "../scripts/tables/learning.py"
+
+
+rule aggregate_locations:
+    input:
+        **main_runs(names.LEARNERS),
+        scenario=MAIN_SCENARIO_FILE,
+        code=code("tables/locations.py"),
+    output:
+        "results/aggregates/locations.csv",
+    log:
+        "logs/aggregate/locations.log",
+    localrule: True
+    params:
+        policies=names.LEARNERS,
+        slots=FIG["location_slots"],
+        seed=FIG["representative_seed"],
+    script:
+        "../scripts/tables/locations.py"
+
+
+rule aggregate_occupancy:
+    input:
+        runs=run_files(MAIN, names.SHOWCASE_LEARNER),
+        scenario=MAIN_SCENARIO_FILE,
+        code=code("tables/occupancy.py"),
+    output:
+        "results/aggregates/occupancy.csv",
+    log:
+        "logs/aggregate/occupancy.log",
+    localrule: True
+    params:
+        from_slot=FIG["occupancy_from_slot"],
+    script:
+        "../scripts/tables/occupancy.py"
+
+
+rule aggregate_study_mismatch:
+    input:
+        runs=study_files("mismatch"),
+        code=code("tables/study.py"),
+    output:
+        "results/aggregates/study_mismatch.csv",
+    log:
+        "logs/aggregate/study_mismatch.log",
+    localrule: True
+    params:
+        study="mismatch",
+        groups=study_groups("mismatch"),
+        parameter=names.STUDIES["mismatch"],
+        expert_cd=mismatch_grid(),
+    script:
+        "../scripts/tables/study.py"
+
+
+rule aggregate_study_speed:
+    input:
+        runs=study_files("speed"),
+        code=code("tables/study.py"),
+    output:
+        "results/aggregates/study_speed.csv",
+    log:
+        "logs/aggregate/study_speed.log",
+    localrule: True
+    params:
+        study="speed",
+        groups=study_groups("speed"),
+        parameter=names.STUDIES["speed"],
+        expert_cd=[],
+    script:
+        "../scripts/tables/study.py"
+
+
+rule aggregate_study_users:
+    input:
+        runs=study_files("users"),
+        code=code("tables/study.py"),
+    output:
+        "results/aggregates/study_users.csv",
+    log:
+        "logs/aggregate/study_users.log",
+    localrule: True
+    params:
+        study="users",
+        groups=study_groups("users"),
+        parameter=names.STUDIES["users"],
+        expert_cd=[],
+    script:
+        "../scripts/tables/study.py"
+
+
+rule aggregate_study_density:
+    input:
+        runs=study_files("density"),
+        code=code("tables/study.py"),
+    output:
+        "results/aggregates/study_density.csv",
+    log:
+        "logs/aggregate/study_density.log",
+    localrule: True
+    params:
+        study="density",
+        groups=study_groups("density"),
+        parameter=names.STUDIES["density"],
+        expert_cd=[],
+    script:
+        "../scripts/tables/study.py"

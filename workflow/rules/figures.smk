@@ -1,76 +1,151 @@
-# Figures: plots only, from the aggregate tables. Each also has a target rule (fig1 ... fig6,
-# study_mismatch ... ) so it can be rebuilt alone: `snakemake -j2 fig2`.
+# Figures, one rule each (`snakemake -j2 fig2`): plots only, from the aggregate tables. Each writes
+# its PDF, its PNG (in `snakemake --report`) and the CSV of exactly what it draws.
 
-rule figure:
-    input:
-        unpack(figure_inputs),
-    output:
-        pdf="results/figures/{fig}.pdf",
-        png=report("results/figures/{fig}.png", caption="../report/figure.rst", category="Figures"),
-        csv="results/figures/{fig}.csv",
-    wildcard_constraints:
-        fig="|".join(FIGURES),
-    params:
-        kind=lambda w: FIGURES[w.fig]["kind"],
-        tables=lambda w: {name: f"results/aggregates/{t}.csv" for name, t in FIGURES[w.fig]["tables"].items()},
-        options=lambda w: {**FIGURES[w.fig]["params"],
-                           **({"scenario_path": f"results/scenarios/{MAIN}.npz"} if FIGURES[w.fig].get("scenario") else {})},
-    log:
-        "logs/figure/{fig}.log",
-    script:
-        "../scripts/figure.py"
+ALL_FIGURES = figure_files(
+    t for t in names.FIGURES if STUDIES["in_all"] or not t.startswith("study")
+)
 
 
 rule fig1:
     input:
-        figure_files("fig1_setup"),
+        scenario=MAIN_SCENARIO_FILE,
+        code=code("figures/fig1_setup.py"),
+    output:
+        **figure_outputs("fig1"),
+    log:
+        "logs/figures/fig1_setup.log",
+    localrule: True
+    params:
+        los_slot=FIG["los_region_slot"],
+    script:
+        "../scripts/figures/fig1_setup.py"
 
 
 rule fig2:
     input:
-        figure_files("fig2_convergence"),
+        table="results/aggregates/convergence.csv",
+        code=code("figures/fig2_convergence.py"),
+    output:
+        **figure_outputs("fig2"),
+    log:
+        "logs/figures/fig2_convergence.log",
+    localrule: True
+    params:
+        policies=names.CONVERGENCE_POLICIES,
+    script:
+        "../scripts/figures/fig2_convergence.py"
 
 
 rule fig3:
     input:
-        figure_files("fig3_locations"),
+        table="results/aggregates/locations.csv",
+        occupancy="results/aggregates/occupancy.csv",
+        scenario=MAIN_SCENARIO_FILE,
+        code=code("figures/fig3_locations.py"),
+    output:
+        **figure_outputs("fig3"),
+    log:
+        "logs/figures/fig3_locations.log",
+    localrule: True
+    params:
+        occupancy_policy=names.SHOWCASE_LEARNER,
+    script:
+        "../scripts/figures/fig3_locations.py"
 
 
 rule fig4:
     input:
-        figure_files("fig4_duration"),
+        table="results/aggregates/duration.csv",
+        code=code("figures/fig4_duration.py"),
+    output:
+        **figure_outputs("fig4"),
+    log:
+        "logs/figures/fig4_duration.log",
+    localrule: True
+    params:
+        policies=names.DURATION_POLICIES,
+    script:
+        "../scripts/figures/fig4_duration.py"
 
 
 rule fig5:
     input:
-        figure_files("fig5_learning"),
+        table="results/aggregates/learning.csv",
+        code=code("figures/fig5_learning.py"),
+    output:
+        **figure_outputs("fig5"),
+    log:
+        "logs/figures/fig5_learning.log",
+    localrule: True
+    script:
+        "../scripts/figures/fig5_learning.py"
 
 
 rule fig6:
     input:
-        figure_files("fig6_regret"),
+        table="results/aggregates/regret.csv",
+        code=code("figures/fig6_regret.py"),
+    output:
+        **figure_outputs("fig6"),
+    log:
+        "logs/figures/fig6_regret.log",
+    localrule: True
+    script:
+        "../scripts/figures/fig6_regret.py"
 
 
 rule study_mismatch:
     input:
-        figure_files("study_mismatch"),
+        table="results/aggregates/study_mismatch.csv",
+        code=code("figures/study_mismatch.py"),
+    output:
+        **figure_outputs("study_mismatch"),
+    log:
+        "logs/figures/study_mismatch.log",
+    localrule: True
+    script:
+        "../scripts/figures/study_mismatch.py"
 
 
 rule study_speed:
     input:
-        figure_files("study_speed"),
+        table="results/aggregates/study_speed.csv",
+        code=code("figures/study_speed.py"),
+    output:
+        **figure_outputs("study_speed"),
+    log:
+        "logs/figures/study_speed.log",
+    localrule: True
+    script:
+        "../scripts/figures/study_speed.py"
 
 
 rule study_users:
     input:
-        figure_files("study_users"),
+        table="results/aggregates/study_users.csv",
+        code=code("figures/study_users.py"),
+    output:
+        **figure_outputs("study_users"),
+    log:
+        "logs/figures/study_users.log",
+    localrule: True
+    script:
+        "../scripts/figures/study_users.py"
 
 
 rule study_density:
     input:
-        figure_files("study_density"),
+        table="results/aggregates/study_density.csv",
+        code=code("figures/study_density.py"),
+    output:
+        **figure_outputs("study_density"),
+    log:
+        "logs/figures/study_density.log",
+    localrule: True
+    script:
+        "../scripts/figures/study_density.py"
 
 
 rule studies:
     input:
-        [f for fig in STUDY_FIGURES for f in figure_files(fig)],
+        figure_files(f for f in names.FIGURES if f.startswith("study")),

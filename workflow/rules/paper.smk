@@ -3,18 +3,7 @@
 
 import os
 
-PAPER_FIGURES = [
-    "fig1_setup",
-    "fig2_convergence",
-    "fig3_locations",
-    "fig4_duration",
-    "fig5_learning",
-    "fig6_regret",
-    "study_mismatch",
-    "study_speed",
-    "study_users",
-    "study_density",
-]
+PAPER_FIGURES = list(names.FIGURES.values())
 PAPER_GENERATED = ["params", "claims", "numbers", "paths"]
 PAPER_GENERATED_DIR = "results/paper/generated"
 
@@ -23,17 +12,17 @@ rule paper_inputs:
     input:
         claims="results/claims/claims.csv",
         figures=expand("results/figures/{name}.pdf", name=PAPER_FIGURES),
-        scenario=f"results/scenarios/{MAIN}.npz",
+        scenario=MAIN_SCENARIO_FILE,
         duration="results/aggregates/duration.csv",
         regret="results/aggregates/regret.csv",
-        code=report_code("tables", "scenario", "configuration"),
+        code=code("paper_inputs.py"),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},
-    params:
-        config=config,
-        figures_dir=lambda wildcards, input: os.path.dirname(input.figures[0]),
     log:
         "logs/paper/paper_inputs.log",
+    localrule: True
+    params:
+        config=config,
     script:
         "../scripts/paper_inputs.py"
 
@@ -45,14 +34,17 @@ rule paper:
         generated=expand(f"{PAPER_GENERATED_DIR}/{{name}}.tex", name=PAPER_GENERATED),
     output:
         pdf="results/paper/report.pdf",
+    log:
+        "logs/paper/latexmk.log",
+    localrule: True
     params:
-        build=lambda wildcards, output: os.path.join(os.path.dirname(output.pdf), "build"),
+        build=lambda wildcards, output: os.path.join(
+            os.path.dirname(output.pdf), "build"
+        ),
         # Generated inputs first, then the sources, then TeX's own tree (empty entry).
         texinputs=lambda wildcards, input: (
             f"{os.path.dirname(input.generated[0])}:{os.path.dirname(input.tex)}:"
         ),
-    log:
-        "logs/paper/latexmk.log",
     shell:
         "TEXINPUTS='{params.texinputs}' max_print_line=1000 "
         "latexmk -pdf -g -interaction=nonstopmode -halt-on-error -file-line-error "

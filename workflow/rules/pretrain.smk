@@ -4,18 +4,18 @@
 rule pretrain:
     input:
         scenario="results/scenarios/{scenario}.npz",
-        code=simulation_code("runs", "scenario"),
+        code=code("pretrain.py"),
     output:
         "results/pretrain/{scenario}/{expert}/{lset}.npz",
+    log:
+        "logs/pretrain/{scenario}/{expert}/{lset}.log",
+    benchmark:
+        "benchmarks/pretrain/{scenario}/{expert}/{lset}.tsv"
     params:
         channel=config["channel"],
         expert=lambda w: EXPERTS[w.expert],
         learning=lambda w: conf.learning_section(config, w.lset),
         pretrain=config["pretrain"],
         root_seed=config["root_seed"],
-    log:
-        "logs/pretrain/{scenario}/{expert}/{lset}.log",
-    benchmark:
-        "benchmarks/pretrain/{scenario}/{expert}/{lset}.tsv"
     script:
         "../scripts/pretrain.py"

@@ -3,17 +3,17 @@
 
 rule scenario:
     input:
-        code=simulation_code("scenario"),
+        code=code("scenario.py"),
     output:
         "results/scenarios/{scenario}.npz",
-    params:
-        section=lambda w: conf.scenario_section(config, w.scenario)[0],
-        horizon=lambda w: conf.scenario_section(config, w.scenario)[1],
-        root_seed=config["root_seed"],
     log:
         "logs/scenario/{scenario}.log",
     benchmark:
         "benchmarks/scenario/{scenario}.tsv"
+    params:
+        section=lambda w: conf.scenario_section(config, w.scenario)[0],
+        horizon=lambda w: conf.scenario_section(config, w.scenario)[1],
+        root_seed=config["root_seed"],
     script:
         "../scripts/scenario.py"
 
@@ -21,16 +21,16 @@ rule scenario:
 rule expected_rate:
     input:
         scenario="results/scenarios/{scenario}.npz",
-        code=simulation_code("oracle", "scenario", "channel"),
+        code=code("expected_rate.py"),
     output:
         "results/expected/{scenario}.npz",
-    params:
-        channel=config["channel"],
-        mc_samples=config["oracle"]["mc_samples"],
-        root_seed=config["root_seed"],
     log:
         "logs/expected_rate/{scenario}.log",
     benchmark:
         "benchmarks/expected_rate/{scenario}.tsv"
+    params:
+        channel=config["channel"],
+        mc_samples=config["oracle"]["mc_samples"],
+        root_seed=config["root_seed"],
     script:
         "../scripts/expected_rate.py"

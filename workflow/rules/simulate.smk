@@ -6,6 +6,10 @@ rule simulate:
         unpack(simulate_inputs),
     output:
         "results/runs/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.npz",
+    log:
+        "logs/simulate/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.log",
+    benchmark:
+        "benchmarks/simulate/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.tsv"
     params:
         seeds=lambda w: list(range(int(w.first), int(w.last) + 1)),
         channel=config["channel"],
@@ -13,9 +17,5 @@ rule simulate:
         expert=lambda w: EXPERTS.get(w.expert, {}),
         root_seed=config["root_seed"],
         chunk_slots=config["chunk_slots"],
-    log:
-        "logs/simulate/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.log",
-    benchmark:
-        "benchmarks/simulate/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.tsv"
     script:
         "../scripts/simulate.py"

@@ -40,7 +40,7 @@ $defs:
       offgrid_penalty: {type: number, minimum: 0}
   policy:
     type: string
-    enum: [rl, enhanced_plos, enhanced_los, heuristic, oracle, static_best, random]
+    description: "a policy name; the names are checked against uavmaneuver.names.POLICIES"
 required: [horizon_slots, seeds, scenario, channel, experts, learning, policies]
 properties:
   root_seed: {type: integer, minimum: 0, default: 20210, description: "root entropy of every random stream"}

@@ -1,7 +1,16 @@
-"""Measure the paper's claims (uavmaneuver.steps.claims_step)."""
-from uavmaneuver.report_steps import claims_step
-from uavmaneuver.steps import log_to
+"""Measure the paper's claims on the runs: value, CI and verdict of each, as CSV, Markdown, LaTeX."""
+from uavmaneuver.artifacts import load_runs, write_table, write_text
+from uavmaneuver.claims import evaluate_claims
+from uavmaneuver.progress import log, log_to
+from uavmaneuver.streams import stream
+from uavmaneuver.tables import claims_to_latex, claims_to_markdown
 
 log_to(snakemake.log[0])
-p = snakemake.params
-claims_step(p.runs, p.sweep, p.durations, p.claims, p.root_seed, p.n_users, dict(snakemake.output.items()))
+i, p, out = snakemake.input, snakemake.params, snakemake.output
+runs = {policy: load_runs(i[policy]) for policy in p.policies}
+sweep = {name: load_runs(i[f"sweep_{name}"]) for name in p.learning_sets}
+df = evaluate_claims(runs, sweep, p.durations, p.claims, stream(p.root_seed, "claims", "bootstrap"), p.n_users)
+write_table(df, out.csv)
+write_text(out.md, claims_to_markdown(df))
+write_text(out.tex, claims_to_latex(df))
+log.info("claims: %d of %d hold", int(df.holds.sum()), len(df))

@@ -1,8 +1,23 @@
-"""Expected rate of every (slot, cell) for the clairvoyant references (uavmaneuver.steps.expected_step)."""
-from uavmaneuver.simulation_steps import expected_step
-from uavmaneuver.steps import log_to
+"""Expected rate of every (slot, cell), the table the clairvoyant references plan on."""
+import time
+
+import numpy as np
+
+from uavmaneuver.artifacts import provenance, save_npz
+from uavmaneuver.channel import SegmentedChannel
+from uavmaneuver.oracle import expected_rates
+from uavmaneuver.progress import Progress, log, log_to
+from uavmaneuver.scenario import Scenario
+from uavmaneuver.streams import stream
 
 log_to(snakemake.log[0])
-p = snakemake.params
-expected_step(snakemake.input.scenario, p.channel, p.mc_samples, p.root_seed, snakemake.wildcards.scenario,
-              snakemake.output[0])
+p, name = snakemake.params, snakemake.wildcards.scenario
+sc = Scenario.load(snakemake.input.scenario)
+t0 = time.perf_counter()
+mean, stderr = expected_rates(sc, SegmentedChannel.from_config(p.channel), stream(p.root_seed, name, "expected_rate"),
+                              int(p.mc_samples), progress=Progress(f"expected rates of {name}"))
+log.info("expected rates %s: M=%d, standard error max %.4f, mean %.4f bps/Hz (%.1f s)",
+         name, p.mc_samples, stderr.max(), stderr.mean(), time.perf_counter() - t0)
+save_npz(snakemake.output[0],
+         {"mean": mean, "stderr_max": np.float64(stderr.max()), "stderr_mean": np.float64(stderr.mean())},
+         provenance({"channel": p.channel, "mc_samples": p.mc_samples, "root_seed": p.root_seed, "name": name}))

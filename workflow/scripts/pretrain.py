@@ -1,8 +1,19 @@
-"""Pre-train an enhanced learner's Q-table on an expert model (uavmaneuver.steps.pretrain_step)."""
-from uavmaneuver.simulation_steps import pretrain_step
-from uavmaneuver.steps import log_to
+"""Pre-train an enhanced learner's Q-table on an expert model (paper Section III-B)."""
+import time
+
+from uavmaneuver.artifacts import provenance, save_npz
+from uavmaneuver.channel import ExpertModel, SegmentedChannel
+from uavmaneuver.learning import QLearningParams, pretrain, pretrain_rng
+from uavmaneuver.progress import log, log_to
+from uavmaneuver.scenario import Scenario
 
 log_to(snakemake.log[0])
 p, w = snakemake.params, snakemake.wildcards
-pretrain_step(snakemake.input.scenario, p.channel, p.expert, p.learning, p.pretrain, p.root_seed, w.scenario,
-              w.expert, w.lset, snakemake.output[0])
+sc = Scenario.load(snakemake.input.scenario)
+t0 = time.perf_counter()
+q, info = pretrain(sc, SegmentedChannel.from_config(p.channel), ExpertModel.from_config(p.expert),
+                   QLearningParams(**p.learning), p.pretrain["method"], p.pretrain,
+                   pretrain_rng(p.root_seed, w.scenario, w.expert, w.lset))
+log.info("pre-trained %s/%s/%s: %s (%.1f s)", w.scenario, w.expert, w.lset, info, time.perf_counter() - t0)
+save_npz(snakemake.output[0], {"q": q}, provenance({"expert": p.expert, "learning": p.learning,
+                                                    "pretrain": p.pretrain, "info": info, "scenario": w.scenario}))

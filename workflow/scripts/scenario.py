@@ -1,7 +1,15 @@
-"""Build one scenario (uavmaneuver.steps.scenario_step)."""
-from uavmaneuver.simulation_steps import scenario_step
-from uavmaneuver.steps import log_to
+"""Build one scenario: city, grid, user walks and the exact LoS flags of every link."""
+import time
+
+from uavmaneuver.artifacts import provenance
+from uavmaneuver.progress import Progress, log, log_to
+from uavmaneuver.scenario import build_scenario
 
 log_to(snakemake.log[0])
-p = snakemake.params
-scenario_step(p.section, p.horizon, p.root_seed, snakemake.wildcards.scenario, snakemake.output[0])
+p, name = snakemake.params, snakemake.wildcards.scenario
+t0 = time.perf_counter()
+sc = build_scenario(p.section, p.horizon, p.root_seed, name, progress=Progress(f"LoS flags of {name}"))
+log.info("scenario %s: %d slots, %d users, %d buildings, LoS fraction %.3f (%.1f s)",
+         name, sc.n_slots, sc.n_users, len(sc.buildings), sc.los_fraction(), time.perf_counter() - t0)
+sc.save(snakemake.output[0], provenance({"scenario": p.section, "horizon_slots": p.horizon,
+                                          "root_seed": p.root_seed, "name": name}))

@@ -1,9 +1,24 @@
-"""Run one policy for one seed batch (uavmaneuver.steps.simulate_step)."""
-from uavmaneuver.simulation_steps import simulate_step
-from uavmaneuver.steps import log_to
+"""Run one policy for one batch of seeds, vectorised across the seeds."""
+import numpy as np
+
+from uavmaneuver.artifacts import load_npz, provenance, save_npz
+from uavmaneuver.channel import ExpertModel, SegmentedChannel
+from uavmaneuver.progress import Progress, log, log_to
+from uavmaneuver.runs import run_policy
+from uavmaneuver.scenario import Scenario
 
 log_to(snakemake.log[0])
-p, w = snakemake.params, snakemake.wildcards
-inputs = {k: v for k, v in snakemake.input.items() if k in ("scenario", "q0", "expected")}
-simulate_step(inputs, w.policy, p.seeds, p.channel, p.learning, p.expert, p.root_seed, w.scenario, p.chunk_slots,
-              snakemake.output[0])
+i, p, w = snakemake.input, snakemake.params, snakemake.wildcards
+sc = Scenario.load(i.scenario)
+q0 = load_npz(i.q0)[0]["q"] if "q0" in i.keys() else None
+expected = load_npz(i.expected)[0]["mean"] if "expected" in i.keys() else None
+expert = ExpertModel.from_config(p.expert) if p.expert else None
+seeds = np.asarray(p.seeds)
+out = run_policy(w.policy, sc, SegmentedChannel.from_config(p.channel), seeds, root_seed=p.root_seed,
+                 scenario_name=w.scenario, params=p.learning, q0=q0, expert=expert, expected=expected,
+                 chunk_slots=p.chunk_slots, progress=Progress(f"{w.policy} on {w.scenario}", len(seeds)))
+log.info("%s on %s, seeds %d-%d: mean throughput %.4f bps/Hz", w.policy, w.scenario, seeds[0], seeds[-1],
+         out["rate"].mean())
+save_npz(snakemake.output[0], out, provenance({
+    "policy": w.policy, "seeds": seeds.tolist(), "channel": p.channel, "learning": p.learning, "expert": p.expert,
+    "root_seed": p.root_seed, "scenario": w.scenario, "chunk_slots": p.chunk_slots}))

@@ -1,22 +1,14 @@
-"""Shared glue of the pipeline steps: logging to the step's log file, progress, table output.
-
-The work of each step lives in :mod:`uavmaneuver.simulation_steps` and
-:mod:`uavmaneuver.report_steps`; the Snakemake scripts only call those. A rule tracks the source of
-the step module it runs, so editing the report glue does not rerun simulations.
-"""
+"""What a pipeline job tells its log: records, warnings and progress of long loops."""
 
 import logging
+import sys
 import time
-
-from .artifacts import write_text
 
 log = logging.getLogger("uavmaneuver")
 
 
 def log_to(path):
-    """Send this process's stderr, log records and warnings to the step's log file."""
-    import sys
-
+    """Send this process's stderr, log records and warnings to the job's log file."""
     sys.stderr = open(path, "w", buffering=1)  # noqa: SIM115 (lives as long as the process)
     logging.basicConfig(stream=sys.stderr, level=logging.INFO, force=True,
                         format="%(asctime)s %(levelname)s %(message)s")
@@ -40,7 +32,3 @@ class Progress:
         eta = elapsed * (total - done) / max(done, 1)
         unit = "seed-slots" if self.n_seeds > 1 else "slots"
         log.info("%s: %d/%d slots (%.0f %s/s, ETA %.1f s)", self.label, done, total, rate, unit, eta)
-
-
-def write_table(df, path):
-    write_text(path, df.to_csv(index=False, float_format="%.6g"))

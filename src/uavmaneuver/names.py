@@ -1,0 +1,72 @@
+"""The one registry of names: policies, experts, figures, tables, studies, the main scenario.
+
+The workflow's rules, the package, the config checks and the tests all read their names from
+here, so a policy or figure is spelt out once. Plain Python, no numpy: building the workflow's DAG
+imports this without loading any numerical library.
+"""
+
+#: The scenario the paper's figures and claims are measured on.
+MAIN_SCENARIO = "paper"
+
+#: Online Q-learners (paper Section III): zero-initialised, and pre-trained on either expert.
+LEARNERS = ("rl", "enhanced_plos", "enhanced_los")
+ENHANCED = LEARNERS[1:]
+#: What the learners are compared with: the paper's heuristic, and our clairvoyant, static and
+#: random references.
+REFERENCES = ("heuristic", "oracle", "static_best", "random")
+POLICIES = LEARNERS + REFERENCES
+#: References that plan on the expected-rate table, which only hindsight provides.
+CLAIRVOYANT = ("oracle", "static_best")
+#: Policies every run needs, because the paper's figures and claims compare them.
+REQUIRED_POLICIES = POLICIES[:-1]
+
+#: The expert model each policy assumes ("none": it assumes none).
+DEFAULT_EXPERT = {
+    "rl": "none",
+    "enhanced_plos": "plos",
+    "enhanced_los": "los",
+    "heuristic": "plos",
+    "oracle": "none",
+    "static_best": "none",
+    "random": "none",
+}
+
+#: The learning-parameter set of the paper (Section IV) among the swept ones.
+PAPER_LEARNING_SET = "paper"
+
+#: Policies drawn in each figure, in drawing order.
+CONVERGENCE_POLICIES = ("rl", "enhanced_los", "enhanced_plos", "heuristic", "oracle")
+DURATION_POLICIES = CONVERGENCE_POLICIES + ("static_best",)
+#: The learner whose visits fig3 maps, and whose learning-parameter sweep fig5 shows.
+SHOWCASE_LEARNER = "enhanced_plos"
+
+#: Figures: the target that rebuilds one (`snakemake fig2`) -> its name, which is also the stem
+#: of its files, of its script under workflow/scripts/figures/ and of its plotting function.
+FIGURES = {
+    "fig1": "fig1_setup",
+    "fig2": "fig2_convergence",
+    "fig3": "fig3_locations",
+    "fig4": "fig4_duration",
+    "fig5": "fig5_learning",
+    "fig6": "fig6_regret",
+    "study_mismatch": "study_mismatch",
+    "study_speed": "study_speed",
+    "study_users": "study_users",
+    "study_density": "study_density",
+}
+PAPER_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("fig"))
+STUDY_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("study"))
+
+#: Aggregate tables of the main scenario (results/aggregates/<name>.csv), one rule each.
+TABLES = ("convergence", "duration", "regret", "learning", "locations", "occupancy")
+
+#: Sensitivity studies and the quantity each varies (axis label of its figure).
+STUDIES = {
+    "mismatch": "expert (C, D)",
+    "speed": "user speed (m per slot)",
+    "users": "number of users K",
+    "density": "share of blocks built",
+}
+
+#: Rendered notebooks (notebooks/<name>.py).
+NOTEBOOKS = ("explore_scenario", "read_results")

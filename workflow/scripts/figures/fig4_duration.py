@@ -1,0 +1,11 @@
+"""Fig. 4: average throughput against the flight duration N, with the references."""
+import pandas as pd
+
+from uavmaneuver import plotting
+from uavmaneuver.artifacts import write_table
+from uavmaneuver.progress import log_to
+
+log_to(snakemake.log[0])
+table, out = pd.read_csv(snakemake.input.table), snakemake.output
+write_table(table, out.csv)
+plotting.save_figure(plotting.fig4_duration(table, snakemake.params.policies), out.pdf, out.png)

@@ -1,0 +1,11 @@
+"""Study: throughput per policy against the share of blocks built."""
+import pandas as pd
+
+from uavmaneuver import plotting
+from uavmaneuver.artifacts import write_table
+from uavmaneuver.progress import log_to
+
+log_to(snakemake.log[0])
+table, out = pd.read_csv(snakemake.input.table), snakemake.output
+write_table(table, out.csv)
+plotting.save_figure(plotting.study_density(table), out.pdf, out.png)

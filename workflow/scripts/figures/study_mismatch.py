@@ -1,0 +1,11 @@
+"""Study: the enhanced learner's throughput over a grid of expert parameters (C, D)."""
+import pandas as pd
+
+from uavmaneuver import plotting
+from uavmaneuver.artifacts import write_table
+from uavmaneuver.progress import log_to
+
+log_to(snakemake.log[0])
+table, out = pd.read_csv(snakemake.input.table), snakemake.output
+write_table(table, out.csv)
+plotting.save_figure(plotting.study_mismatch(table), out.pdf, out.png)

@@ -1,0 +1,11 @@
+"""Average throughput of the showcase learner under each learning-parameter set (fig5)."""
+from uavmaneuver.aggregate import learning_table
+from uavmaneuver.artifacts import load_runs, write_table
+from uavmaneuver.learning import QLearningParams
+from uavmaneuver.progress import log_to
+
+log_to(snakemake.log[0])
+sets = snakemake.params.learning
+runs = {name: load_runs(snakemake.input[name]) for name in sets}
+write_table(learning_table(runs, {name: QLearningParams(**values) for name, values in sets.items()}),
+            snakemake.output[0])
