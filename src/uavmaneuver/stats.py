@@ -49,3 +49,115 @@ def bootstrap(statistic, n_seeds, n_resamples, rng):
 def percentile_ci(samples, level=0.95):
     lo, hi = np.percentile(samples, [50 * (1 - level), 50 * (1 + level)])
     return float(lo), float(hi)
+
+
+# -- the city ensemble ------------------------------------------------------------------------------
+
+NESTED_BOOTSTRAP_SEED = 20240607
+"""Seed of the stream :func:`nested_mean_ci` uses when given no generator (SFC64, as everywhere)."""
+
+_BLOCK_ELEMENTS = 1 << 22  # gathered values per block of resamples: bounds memory, fixes the draw order
+
+
+def _default_stream():
+    # Built here, not with streams.stream: that module imports numba, which table steps avoid.
+    return np.random.Generator(np.random.SFC64(np.random.SeedSequence(NESTED_BOOTSTRAP_SEED)))
+
+
+def nested_mean_ci(values, confidence=0.95, resamples=2000, rng=None):
+    """Grand mean over cities and seeds with a two-stage (cluster) percentile bootstrap CI.
+
+    Seeds of one city share its buildings, so they are not independent draws of the ensemble:
+    treating all ``cities * seeds`` values as one sample makes the CI far too narrow when cities
+    differ. Each resample therefore draws cities with replacement, then seeds with replacement
+    within every drawn city, and takes the mean; the CI is the percentile interval of those
+    means. With one city the first stage always draws that city, and this is a plain percentile
+    bootstrap over seeds.
+
+    Parameters
+    ----------
+    values : array_like, shape (cities, seeds)
+        One value per city and seed (e.g. a per-seed average throughput, bps/Hz); finite.
+    confidence : float
+        Two-sided level of the interval, in (0, 1).
+    resamples : int
+        Number of bootstrap resamples.
+    rng : numpy.random.Generator, optional
+        Source of the resampling indices. ``None`` uses a fresh SFC64 stream seeded with
+        :data:`NESTED_BOOTSTRAP_SEED`, so repeated calls give the same interval.
+
+    Returns
+    -------
+    mean, low, high : float
+        Mean of all values (equal to the mean of the city means, every city having as many
+        seeds) and the bounds of the interval.
+
+    Notes
+    -----
+    The percentile interval of a mean over ``C`` clusters is narrower than the t interval by a
+    factor of about ``sqrt((C - 1) / C)`` and uses a normal rather than a t quantile, so it
+    undercovers slightly when cities are few (about 0.93 at 95% with 20 cities); the second
+    stage adds back the seed noise once more, a small widening of order ``1 / seeds`` of the
+    seed variance.
+    """
+    values = np.asarray(values, dtype=float)
+    if values.ndim != 2 or 0 in values.shape:
+        raise ValueError(f"nested_mean_ci needs a non-empty (cities, seeds) array, got shape {values.shape}")
+    if not np.isfinite(values).all():
+        raise ValueError("nested_mean_ci: values must be finite (no NaN or inf)")
+    if not 0 < confidence < 1:
+        raise ValueError(f"nested_mean_ci: confidence must lie in (0, 1), got {confidence}")
+    if int(resamples) != resamples or resamples < 1:
+        raise ValueError(f"nested_mean_ci: resamples must be a positive integer, got {resamples}")
+    resamples = int(resamples)
+    rng = _default_stream() if rng is None else rng
+    n_cities, n_seeds = values.shape
+    means = np.empty(resamples)
+    block = max(1, _BLOCK_ELEMENTS // values.size)
+    for start in range(0, resamples, block):
+        r = min(block, resamples - start)
+        cities = rng.integers(0, n_cities, (r, n_cities))  # (resamples, cities)
+        seeds = rng.integers(0, n_seeds, (r, n_cities, n_seeds))  # (resamples, cities, seeds)
+        means[start:start + r] = values[cities[..., None], seeds].mean(axis=(1, 2))
+    low, high = percentile_ci(means, confidence)
+    return float(values.mean()), low, high
+
+
+def share_ci(successes, n, confidence=0.95):
+    """Share of cities in which a claim holds, with a Wilson score interval.
+
+    Wilson rather than Clopper-Pearson: with the few cities of an ensemble (a handful to a few
+    tens) Clopper-Pearson's guaranteed coverage costs a much wider interval (its actual coverage
+    is often near 0.99 at a nominal 0.95), while Wilson's coverage stays close to nominal on
+    average. Unlike the Wald interval it never collapses to a point at 0 or ``n`` successes, and
+    it is closed-form.
+
+    Parameters
+    ----------
+    successes : int
+        Number of cities in which the claim holds, ``0 <= successes <= n``.
+    n : int
+        Number of cities, at least 1.
+    confidence : float
+        Two-sided level of the interval, in (0, 1).
+
+    Returns
+    -------
+    share, low, high : float
+        ``successes / n`` and the interval bounds, inside [0, 1].
+    """
+    if int(n) != n or n < 1:
+        raise ValueError(f"share_ci: n must be a positive integer, got {n}")
+    if int(successes) != successes or not 0 <= successes <= n:
+        raise ValueError(f"share_ci: successes must be an integer in [0, {n}], got {successes}")
+    if not 0 < confidence < 1:
+        raise ValueError(f"share_ci: confidence must lie in (0, 1), got {confidence}")
+    k, n = int(successes), int(n)
+    z = float(_st.norm.ppf(0.5 + confidence / 2))
+    p = k / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z / denom * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    low = 0.0 if k == 0 else max(0.0, centre - half)
+    high = 1.0 if k == n else min(1.0, centre + half)
+    return p, float(low), float(high)
