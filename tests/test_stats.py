@@ -128,6 +128,17 @@ def test_bootstrap_spread_of_a_mean_matches_its_standard_error():
     assert samples.std() == pytest.approx(expected, rel=0.05)
 
 
+def test_bootstrap_and_percentile_ci_agree_with_scipy_paired_percentile_bootstrap():
+    # scipy draws the same (resamples, seeds) indices from the generator; its quantile differs
+    # from np.percentile only in the last bits
+    a = np.random.default_rng(8).normal(size=15)
+    b = a + np.random.default_rng(9).normal(0.0, 0.3, 15)
+    ours = percentile_ci(bootstrap(lambda s: a[s].mean() - b[s].mean(), 15, 999, np.random.default_rng(4)))
+    ref = st.bootstrap((a, b), lambda x, y, axis=-1: x.mean(axis) - y.mean(axis), paired=True, vectorized=True,
+                       n_resamples=999, method="percentile", rng=np.random.default_rng(4)).confidence_interval
+    np.testing.assert_allclose(ours, (ref.low, ref.high), rtol=1e-12)
+
+
 def test_percentile_ci_level():
     samples = np.arange(1001.0)  # percentile q of 0..1000 is 10 q
     assert percentile_ci(samples) == pytest.approx((25.0, 975.0))
@@ -211,8 +222,10 @@ def nested_coverage(n_cities, n_seeds, replications, seed, true_mean=3.0):
 
 def test_nested_mean_ci_covers_the_ensemble_mean():
     # 50 cities: the percentile interval's small-sample shortfall (factor sqrt((C-1)/C) on the
-    # width, a normal instead of a t quantile) predicts 0.943; binomial sd over 1000 runs 0.007
-    nested, naive = nested_coverage(50, 8, replications=1000, seed=20240607)
+    # width, a normal instead of a t quantile) predicts 0.943; 1500 runs have a binomial sd of
+    # 0.006 (other seeds measured 0.928 to 0.954). With 20 cities the prediction, 0.929, is too
+    # close to 0.92 for a stable test (next test).
+    nested, naive = nested_coverage(50, 8, replications=1500, seed=20240607)
     assert 0.92 <= nested <= 0.98
     assert naive < 0.7  # treating seeds of one city as independent: about 0.5
 
