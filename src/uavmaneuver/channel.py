@@ -9,7 +9,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .geometry import check_buildings, inside_footprints, line_of_sight
 from .units import db_to_linear, dbm_to_watt
+
+#: Bounds of the fitted S-curve's parameters (D per degree): wide enough for the ITU-R P.1410
+#: environments (Al-Hourani et al. 2014 fit C of about 5 to 27 and D of 0.08 to 0.43), and finite,
+#: so that a city without NLoS (LoS) links gets the flat curve (C_min, D_min) ~ 0.999
+#: ((C_max, D_min) ~ 4e-4) at every elevation.
+FIT_C_BOUNDS = (1e-3, 1e3)
+FIT_D_BOUNDS = (1e-3, 5.0)
 
 
 def rician_coefficients(k_factor):
@@ -50,6 +58,96 @@ def los_probability(elevation_deg, C, D):
 def elevation_deg(horizontal_m, height_m):
     """Elevation angle of the UAV seen from a ground user, in degrees."""
     return np.degrees(np.arctan2(height_m, np.asarray(horizontal_m, float)))
+
+
+def sample_los(buildings, uav_height_m, area_m, rng, n_samples=20000):
+    """Exact LoS and elevation at random (free ground point, UAV position) pairs over a city.
+
+    UAV positions are uniform in the square of side `area_m` centred at the origin, at
+    `uav_height_m`; ground points are uniform in its free ground (rejection outside footprints).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        Consumes ``2 n_samples`` uniforms (UAV positions), then ``2 n_samples`` per round of
+        ground candidates until `n_samples` are free.
+
+    Returns
+    -------
+    elevation : ndarray, shape (n_samples,)
+        Elevation angle of the UAV from the ground point, degrees.
+    los : ndarray of bool, shape (n_samples,)
+    """
+    boxes = check_buildings(buildings)
+    half = area_m / 2
+    uav = rng.uniform(-half, half, size=(n_samples, 2))
+    ground, found, max_rounds = [], 0, 100
+    for _ in range(max_rounds):
+        batch = rng.uniform(-half, half, size=(n_samples, 2))
+        ground.append(batch[~inside_footprints(batch, boxes)])
+        found += len(ground[-1])
+        if found >= n_samples:
+            break
+    else:
+        raise ValueError(f"sample_los: under 1% of the area is free ground ({found} of {max_rounds * n_samples} draws)")
+    ground = np.concatenate(ground)[:n_samples]
+    elevation = elevation_deg(np.linalg.norm(uav - ground, axis=1), uav_height_m)
+    return elevation, line_of_sight(ground, uav, boxes, uav_height_m)
+
+
+def fit_los_probability(buildings, uav_height_m, area_m, rng, n_samples=20000):
+    """Maximum-likelihood ``(C, D)`` of :func:`los_probability` for a building map.
+
+    Fits the S-curve to exact LoS outcomes at the :func:`sample_los` pairs, so an expert model
+    can be matched to the city it will fly over. In the logit ``D (theta - C) - ln C`` the
+    pair (ln C, D) is a smooth one-to-one map of (intercept, slope > 0) of a logistic regression
+    on the elevation, so the Bernoulli log-likelihood has a single optimum; L-BFGS-B finds it
+    within :data:`FIT_C_BOUNDS` and :data:`FIT_D_BOUNDS`, starting from the paper's C = 10 and a
+    slope of 0.1 per degree. At an interior optimum the fitted mean LoS probability equals the
+    sample's LoS share (the logistic score equations). When every sampled link is LoS (or every
+    one NLoS) there is no optimum, and the flat curve at the bounds is returned instead.
+
+    At n_samples = 20000 a 200 m city of 15 to 35 buildings takes 0.1 to 0.15 s, mostly in the
+    optimiser (drawing the sample and the exact LoS take about 15 ms).
+
+    Parameters
+    ----------
+    buildings : ndarray, shape (B, 5)
+    uav_height_m, area_m : float
+        UAV altitude and side of the square area centred at the origin, m.
+    rng : numpy.random.Generator
+        Passed to :func:`sample_los`.
+    n_samples : int
+
+    Returns
+    -------
+    C, D : float
+        D per degree.
+    """
+    # imported here: scipy.optimize would add 0.25 s to every pipeline step that imports this module
+    from scipy.optimize import minimize
+    from scipy.special import expit
+
+    theta, los = sample_los(buildings, uav_height_m, area_m, rng, n_samples)
+    if los.all() or not los.any():
+        return float(FIT_C_BOUNDS[0] if los.all() else FIT_C_BOUNDS[1]), float(FIT_D_BOUNDS[0])
+    y = los.astype(float)
+
+    def neg_log_likelihood(params):
+        log_c, d = params
+        c = np.exp(log_c)
+        z = d * (theta - c) - log_c  # logit of p_LoS
+        residual = expit(z) - y  # d(nll)/dz per sample
+        nll = np.mean(np.logaddexp(0.0, np.where(los, -z, z)))
+        grad = [np.mean(residual * (-d * c - 1.0)), np.mean(residual * (theta - c))]
+        return nll, np.array(grad)
+
+    bounds = [tuple(np.log(FIT_C_BOUNDS)), FIT_D_BOUNDS]
+    result = minimize(neg_log_likelihood, x0=[np.log(10.0), 0.1], jac=True, method="L-BFGS-B", bounds=bounds,
+                      options={"ftol": 1e-12, "gtol": 1e-9, "maxiter": 1000})
+    if not result.success:
+        raise RuntimeError(f"fit_los_probability: the optimiser failed ({result.message})")
+    return float(np.exp(result.x[0])), float(result.x[1])
 
 
 @dataclass(frozen=True)

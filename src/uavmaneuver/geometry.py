@@ -205,3 +205,82 @@ def manhattan_layout(rng, area_m, block_m, street_m, height_m, fill_probability=
     heights = np.maximum(1.0, height_m + height_std_m * rng.standard_normal(x0.size))
     boxes = np.stack([x0, y0, x0 + block_m, y0 + block_m, heights], axis=1)
     return boxes[keep]
+
+
+#: Pieces of border-crossing buildings thinner than this (m) are dropped after clipping.
+SLIVER_M = 1.0
+
+
+def itu_city(rng, area_m, alpha, beta_per_km2, height_m=None, gamma_m=None, *, jitter=0.5):
+    """A seeded ITU-R P.1410 built-up area: square buildings on a randomly shifted square lattice.
+
+    ITU-R P.1410 describes a built-up area by three numbers only: the share of land covered by
+    buildings (`alpha`), the number of buildings per km^2 (`beta_per_km2`) and the scale of their
+    Rayleigh-distributed heights (`gamma_m`). Its usual realisation puts square buildings of side
+    ``W = 1000 sqrt(alpha / beta)`` m on a square lattice of pitch ``P = 1000 / sqrt(beta)`` m, so
+    streets are ``S = P - W`` wide. That is a single city; to draw many different cities from one
+    parameter set we add two choices of our own, which the ITU text does not prescribe: a uniform
+    random lattice phase, and for each building a uniform random shift of at most
+    ``jitter * S / 2`` in x and in y from the centre of its lattice cell. Buildings stay inside their
+    cells, so they never overlap and every street between two neighbours is at least
+    ``(1 - jitter) S`` wide; the lines between cells are always free. Because of the random phase,
+    every ground point is built on with probability exactly alpha, whatever the jitter.
+
+    Buildings crossing the border of the area are clipped to it, and clipped pieces thinner than
+    :data:`SLIVER_M` (1 m) in x or y are dropped: they would be walls, not buildings. This lowers
+    the expected built-up share by about ``2 W SLIVER_M / (P^2 area_m)`` (1.2e-4 for dense urban
+    in 200 m).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        Consumes, in this order: 2 uniforms (phase), ``2 n^2`` uniforms (shifts) and, for Rayleigh
+        heights, ``n^2`` Rayleigh draws, with ``n = ceil(area_m / P) + 1`` lattice cells per axis
+        (cells are drawn before clipping, so the count does not depend on the outcome).
+    area_m : float
+        Side of the square area centred at the origin, m.
+    alpha : float
+        Built-up share of the land, in (0, 1).
+    beta_per_km2 : float
+        Buildings per km^2, > 0.
+    height_m, gamma_m : float, optional
+        Exactly one: a fixed building height (m, > 0), or the scale of Rayleigh heights (m, > 0;
+        mean ``gamma_m sqrt(pi / 2)``).
+    jitter : float, keyword-only
+        Shift range as a share of the street width, in [0, 1]; 0 is the regular lattice (random
+        phase only), 1 lets buildings reach the edges of their cells.
+
+    Returns
+    -------
+    ndarray, shape (B, 5)
+        ``xmin, ymin, xmax, ymax, height_m`` in metres, inside ``[-area_m / 2, area_m / 2]^2``.
+    """
+    if not area_m > 0:
+        raise ValueError(f"area_m must be > 0, got {area_m}")
+    if not 0 < alpha < 1:
+        raise ValueError(f"alpha (built-up share) must be in (0, 1), got {alpha}")
+    if not beta_per_km2 > 0:
+        raise ValueError(f"beta_per_km2 (buildings per km^2) must be > 0, got {beta_per_km2}")
+    if (height_m is None) == (gamma_m is None):
+        raise ValueError("give exactly one of height_m (fixed heights) and gamma_m (Rayleigh scale)")
+    if not (height_m if gamma_m is None else gamma_m) > 0:
+        name, value = ("height_m", height_m) if gamma_m is None else ("gamma_m", gamma_m)
+        raise ValueError(f"{name} must be > 0, got {value}")
+    if not 0 <= jitter <= 1:
+        raise ValueError(f"jitter must be in [0, 1], got {jitter}")
+    pitch = 1000.0 / np.sqrt(beta_per_km2)
+    side = np.sqrt(alpha) * pitch
+    street = pitch - side
+    half = area_m / 2
+    n = int(np.ceil(area_m / pitch)) + 1
+    phase = rng.uniform(0.0, pitch, size=2)
+    shift = rng.uniform(-1.0, 1.0, size=(n * n, 2))
+    heights = np.full(n * n, float(height_m)) if gamma_m is None else rng.rayleigh(gamma_m, size=n * n)
+    ix, iy = np.divmod(np.arange(n * n), n)
+    cells = -half - phase + pitch * np.stack([ix, iy], axis=1)  # (n^2, 2) lower cell corners
+    lo = cells + street / 2 * (1.0 + jitter * shift)
+    hi = lo + side
+    lo_clip, hi_clip = np.maximum(lo, -half), np.minimum(hi, half)
+    clipped = (lo < -half) | (hi > half)
+    keep = np.all(~clipped | (hi_clip - lo_clip >= SLIVER_M), axis=1)
+    return np.column_stack([lo_clip, hi_clip, heights])[keep]
