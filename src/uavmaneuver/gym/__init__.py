@@ -1,0 +1,20 @@
+"""Gymnasium environments over the paper's simulation (needs the ``gym`` extra).
+
+Importing this module registers ``uavmaneuver/UavNoma-v0`` (:data:`ENV_ID`): ``gymnasium.make``
+gives :class:`UavNomaEnv`, one seed per episode, and ``gymnasium.make_vec(...,
+vectorization_mode="vector_entry_point")`` gives :class:`UavNomaVectorEnv`, a batch of seeds
+stepped at once. Both fly the pipeline's channel draws: seed s here is seed s of every run.
+"""
+
+import gymnasium
+
+from .uav_noma import UavNomaEnv
+from .uav_noma_vector import UavNomaVectorEnv
+
+__all__ = ["ENV_ID", "UavNomaEnv", "UavNomaVectorEnv"]
+
+ENV_ID = "uavmaneuver/UavNoma-v0"
+
+if ENV_ID not in gymnasium.registry:
+    gymnasium.register(id=ENV_ID, entry_point="uavmaneuver.gym.uav_noma:UavNomaEnv",
+                       vector_entry_point="uavmaneuver.gym.uav_noma_vector:UavNomaVectorEnv")

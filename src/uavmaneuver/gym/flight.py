@@ -1,0 +1,189 @@
+"""The simulation core under both Gymnasium environments: S seeds flown in lockstep.
+
+A thin shell over :class:`~uavmaneuver.environment.Environment`: the channel of seed s is drawn
+from the stream (scenario, "channel", s), chunk by chunk, exactly as in the pipeline, so seed s here
+is seed s of every pipeline run, and a score here means what it means there.
+"""
+
+import copy
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import yaml
+from gymnasium import spaces
+
+from ..artifacts import load_npz
+from ..channel import rician_gain
+from ..configuration import MAIN_SCENARIO, channel_model, learning_params, scenario_section
+from ..environment import Environment
+from ..scenario import Scenario, build_scenario
+
+#: The paper's configuration, when the package runs from a clone of the repository.
+PAPER_CONFIG = Path(__file__).resolve().parents[3] / "config" / "config.yaml"
+OBSERVATIONS = ("cell", "rich")
+
+
+def load_config(config):
+    """A pipeline config dict from a dict, the path of a whole YAML config, or None (the paper's)."""
+    if config is None:
+        if not PAPER_CONFIG.is_file():
+            raise FileNotFoundError(
+                f"the paper's config/config.yaml is not at {PAPER_CONFIG} (package installed without "
+                "the repository?): pass config= a config dict or the path of a YAML config")
+        config = PAPER_CONFIG
+    if isinstance(config, (str, os.PathLike)):
+        if not Path(config).is_file():
+            raise FileNotFoundError(f"config={str(config)!r}: no such YAML file")
+        config = yaml.safe_load(Path(config).read_text())
+    if not isinstance(config, Mapping):
+        raise TypeError(f"config= must be a config dict, a YAML path or None, got {type(config).__name__}")
+    return config
+
+
+def load_scenario(scenario, config, scenario_name=None):
+    """(Scenario, its name) from a :class:`Scenario`, a cached scenario ``.npz``, or None.
+
+    None builds the named scenario (default ``"paper"``) from `config` as the pipeline does. The
+    name keys the channel streams, so a cached file's recorded name is the default, and a
+    different `scenario_name` is refused: it would silently give other channels than the pipeline.
+    """
+    if scenario is None:
+        name = scenario_name or MAIN_SCENARIO
+        section, horizon = scenario_section(config, name)
+        return build_scenario(section, horizon, config["root_seed"], name), name
+    if isinstance(scenario, Scenario):
+        return scenario, scenario_name or MAIN_SCENARIO
+    if not isinstance(scenario, (str, os.PathLike)):
+        raise TypeError(f"scenario= must be a Scenario, a cached scenario .npz path or None, got {type(scenario).__name__}")
+    if not Path(scenario).is_file():
+        raise FileNotFoundError(f"scenario={str(scenario)!r}: no such file")
+    recorded = load_npz(scenario)[1].get("config", {}).get("name")
+    if scenario_name is not None and recorded is not None and scenario_name != recorded:
+        raise ValueError(f"scenario_name={scenario_name!r}, but {str(scenario)!r} was built as {recorded!r}")
+    return Scenario.load(scenario), scenario_name or recorded or MAIN_SCENARIO
+
+
+def measure(chunk, t, cells):
+    """:meth:`Chunk.measure <uavmaneuver.environment.Chunk.measure>` with the per-user SNRs.
+
+    Each link's fading is computed only in the state it is in: ``Chunk.factors`` computes both
+    states of every link, which for a thousand seeds costs more than the step itself. Per link the
+    arithmetic is the same, so the rates are the same bits (the tests hold them to it).
+
+    Returns
+    -------
+    rate : ndarray, shape (S,)  sum rate, bps/Hz
+    los_users : ndarray of int, shape (S,)
+    snr : ndarray, shape (K, S)  received SNR per user, linear
+    """
+    los = np.take(chunk.los[t], cells, axis=1)  # (K, S)
+    (_, amp_nlos, scatter_nlos), (_, amp_los, scatter_los) = chunk.coefficients
+    shadowing = np.where(los, chunk.shadowing[1, t], chunk.shadowing[0, t])
+    fading = rician_gain(chunk.normals[t, :, 1], chunk.normals[t, :, 2],
+                         np.where(los, amp_los, amp_nlos), np.where(los, scatter_los, scatter_nlos))
+    snr = np.take(chunk.mean_snr[t], cells, axis=1) * (shadowing * fading)
+    return np.log2(1.0 + snr.sum(axis=0)), los.sum(axis=0), snr
+
+
+class Flight:
+    """One episode of S seeds at once: the UAV starts at the start cell at slot 0 and every step
+    moves it and measures the next slot, until slot N - 1.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    channel : SegmentedChannel
+    root_seed : int
+    scenario_name : str
+        Keys the channel streams (scenario, "channel", seed).
+    offgrid_penalty : float
+        bps/Hz subtracted from the reward of a move that tries to leave the grid.
+    chunk_slots : int
+        Slots of channel draws held at once; does not change any number.
+    """
+
+    def __init__(self, scenario, channel, root_seed, scenario_name, offgrid_penalty, chunk_slots=512):
+        if scenario.n_slots < 2:
+            raise ValueError(f"an episode needs a horizon of at least 2 slots, the scenario has {scenario.n_slots}")
+        self.scenario, self.channel, self.scenario_name = scenario, channel, scenario_name
+        self.root_seed, self.offgrid_penalty = root_seed, offgrid_penalty
+        # the per-scenario mean-SNR table, computed once; reset() only swaps the seeds
+        self._physics = Environment(scenario, channel, [], root_seed, scenario_name, chunk_slots)
+        self.next_cell, off = scenario.grid.transitions()  # (C, A)
+        self.penalty = offgrid_penalty * off  # (C, A), bps/Hz
+        self.slot = None
+
+    @property
+    def done(self):
+        """True once slot N - 1 is measured: the episode is over (truncated at the horizon)."""
+        return self.slot == self.scenario.n_slots - 1
+
+    def reset(self, seeds):
+        """Start the episode of `seeds` (S,) and measure slot 0: (rate, los_users, snr) as :func:`measure`."""
+        physics = copy.copy(self._physics)  # shares the mean-SNR table; chunks() reads .seeds
+        physics.seeds = np.asarray(seeds, dtype=int)
+        self._chunks = physics.chunks()
+        self._chunk = next(self._chunks)
+        self.slot = 0
+        self.cells = np.full(len(physics.seeds), self.scenario.start_cell, dtype=np.intp)
+        return measure(self._chunk, 0, self.cells)
+
+    def step(self, actions):
+        """Fly `actions` (S,) and measure the next slot.
+
+        Returns
+        -------
+        reward : ndarray, shape (S,)  rate minus the off-grid penalty of the action, bps/Hz
+        rate, los_users, snr : as :func:`measure`
+        """
+        if self.slot is None or self.done:
+            raise RuntimeError("the episode is over (or not started): call reset()")
+        penalty = self.penalty[self.cells, actions]
+        self.cells = self.next_cell[self.cells, actions]
+        self.slot += 1
+        if self.slot == self._chunk.slot0 + self._chunk.n_slots:
+            self._chunk = next(self._chunks)
+        rate, los_users, snr = measure(self._chunk, self.slot - self._chunk.slot0, self.cells)
+        return rate - penalty, rate, los_users, snr
+
+
+def flight_from(config=None, scenario=None, scenario_name=None):
+    """A :class:`Flight` built from a config (see :func:`load_config`) and a scenario (see
+    :func:`load_scenario`); the penalty is the config's ``learning.offgrid_penalty``."""
+    config = load_config(config)
+    scenario, scenario_name = load_scenario(scenario, config, scenario_name)
+    return Flight(scenario, channel_model(config), int(config["root_seed"]), scenario_name,
+                  learning_params(config).offgrid_penalty, int(config.get("chunk_slots", 512)))
+
+
+def draw_seed(rng):
+    """A channel seed for a reset without one: the next draw of the environment's own generator."""
+    return int(rng.integers(2**31))
+
+
+def observation_space(kind, scenario):
+    """``Discrete(C)`` (the UAV's cell) for ``"cell"``; for ``"rich"`` a ``Dict`` that adds the users'
+    current positions (K, 2) in metres and the rate just measured (1,) in bps/Hz."""
+    if kind not in OBSERVATIONS:
+        raise ValueError(f"observation must be one of {OBSERVATIONS}, got {kind!r}")
+    cell = spaces.Discrete(scenario.grid.n_cells)
+    if kind == "cell":
+        return cell
+    half = scenario.grid.area_m / 2
+    return spaces.Dict({
+        "cell": cell,
+        "users_xy": spaces.Box(-half, half, (scenario.n_users, 2), np.float32),
+        "rate": spaces.Box(0.0, np.inf, (1,), np.float32),
+    })
+
+
+def observe(kind, flight, rate):
+    """The batched observation of every seed: cells (S,), or the rich dict with (S, K, 2) and (S, 1)."""
+    cells = flight.cells.astype(np.int64)
+    if kind == "cell":
+        return cells
+    users = flight.scenario.users_xy[flight.slot].astype(np.float32)
+    return {"cell": cells, "users_xy": np.broadcast_to(users, (len(cells), *users.shape)).copy(),
+            "rate": rate.astype(np.float32)[:, None]}

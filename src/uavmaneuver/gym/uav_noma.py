@@ -1,0 +1,92 @@
+"""``uavmaneuver/UavNoma-v0``: one seed's flight as a Gymnasium environment."""
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+
+from ..geometry import inside_footprints
+from ..learning import N_ACTIONS
+from .flight import draw_seed, flight_from, observation_space, observe
+
+
+class UavNomaEnv(gymnasium.Env):
+    """The UAV of the paper over its grid, one channel seed per episode.
+
+    Actions ``Discrete(5)`` in the paper's order (:data:`uavmaneuver.geometry.ACTIONS`: hover,
+    left, right, forward, backward). The observation is the UAV's cell, ``Discrete(C)``, or with
+    ``observation="rich"`` a ``Dict`` with the cell, the users' current positions and the rate just
+    measured. The reward of an action is the sum rate (bps/Hz) measured at the cell it leads to,
+    minus ``learning.offgrid_penalty`` if it tried to leave the grid: what the paper's learners are
+    given. ``reset(seed=s)`` flies the channel of the pipeline's seed s; the episode starts at the
+    start cell at slot 0 (its rate is in reset's info) and is truncated after N - 1 steps, at the
+    horizon N. Info: ``slot``, ``rate`` (bps/Hz), ``los_users``, ``snr`` (K,) linear, and at reset
+    the ``seed``.
+
+    Parameters
+    ----------
+    config : dict, str or path, optional
+        Pipeline config (default: the repository's ``config/config.yaml``).
+    scenario : Scenario, str or path, optional
+        A scenario object or cached scenario ``.npz``; default: built from `config`.
+    scenario_name : str, optional
+        Keys the channel streams; default ``"paper"`` (or the name a cached file records).
+    observation : {"cell", "rich"}
+    render_mode : {None, "rgb_array"}
+        ``"rgb_array"``: the grid seen from above (buildings grey, users blue, UAV red).
+
+    Attributes
+    ----------
+    scenario : Scenario
+    flight : Flight
+        The simulation core (:class:`~uavmaneuver.gym.flight.Flight`): channel, stream names, cells.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
+
+    def __init__(self, config=None, scenario=None, scenario_name=None, observation="cell", render_mode=None):
+        self.flight = flight_from(config, scenario, scenario_name)
+        self.scenario = self.flight.scenario
+        self.observation_kind = observation
+        self.observation_space = observation_space(observation, self.scenario)
+        self.action_space = spaces.Discrete(N_ACTIONS)
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        self.render_mode = render_mode
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        if options:
+            raise ValueError(f"UavNoma takes no reset options, got {options!r}")
+        self.channel_seed = seed if seed is not None else draw_seed(self.np_random)
+        rate, los_users, snr = self.flight.reset([self.channel_seed])
+        return self._observation(rate), {**self._info(rate, los_users, snr), "seed": self.channel_seed}
+
+    def step(self, action):
+        if not self.action_space.contains(action):
+            raise ValueError(f"action must be an integer in 0..{N_ACTIONS - 1}, got {action!r}")
+        reward, rate, los_users, snr = self.flight.step(np.array([action], dtype=np.intp))
+        return (self._observation(rate), float(reward[0]), False, self.flight.done,
+                self._info(rate, los_users, snr))
+
+    def _observation(self, rate):
+        obs = observe(self.observation_kind, self.flight, rate)
+        if self.observation_kind == "cell":
+            return int(obs[0])
+        return {"cell": int(obs["cell"][0]), "users_xy": obs["users_xy"][0], "rate": obs["rate"][0]}
+
+    def _info(self, rate, los_users, snr):
+        return {"slot": self.flight.slot, "rate": float(rate[0]), "los_users": int(los_users[0]),
+                "snr": snr[:, 0].copy()}
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        grid, slot = self.scenario.grid, self.flight.slot or 0
+        colours = np.where(inside_footprints(grid.centres, self.scenario.buildings)[:, None], 160, 255)
+        colours = colours.repeat(3, axis=1).astype(np.uint8)  # (C, 3)
+        ixy = np.clip(((self.scenario.users_xy[slot] + grid.area_m / 2) // grid.cell_m).astype(int), 0, grid.n - 1)
+        colours[ixy[:, 1] * grid.n + ixy[:, 0]] = (40, 90, 200)
+        if self.flight.slot is not None:
+            colours[self.flight.cells[0]] = (220, 40, 40)
+        image = colours.reshape(grid.n, grid.n, 3)[::-1]  # north up: row iy = 0 at the bottom
+        return image.repeat(16, axis=0).repeat(16, axis=1)
