@@ -1,0 +1,1 @@
+"""Example plug-in agents and scripts (importable as ``examples.*`` from the repository root)."""
