@@ -1,6 +1,7 @@
 """The Gymnasium environments: API conformance, and the same physics as the pipeline's runs, bit
 for bit, on config/test.yaml (seed s of the environment is seed s of the pipeline)."""
 
+import re
 import subprocess
 import sys
 import warnings
@@ -196,3 +197,18 @@ def test_the_package_imports_without_gymnasium():
             "assert 'gymnasium' not in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
 
+
+def test_the_readme_examples_run():
+    from uavmaneuver.environment import Environment
+    from uavmaneuver.plugins import PluginPolicy
+    from uavmaneuver.policies import simulate
+
+    section = (ROOT / "README.md").read_text().split("## Bring your own agent")[1].split("\n## ")[0]
+    namespace = {}
+    for block in re.findall(r"```python\n(.*?)```", section, re.S):
+        exec(block, namespace)  # noqa: S102 (our own README)
+    assert not namespace["truncated"].any() and namespace["cells"].shape == (64,)
+    env = namespace["env"].unwrapped
+    policy = PluginPolicy(namespace["AlwaysForward"], env.scenario.grid.transitions(), 10.0)
+    out = simulate(policy, Environment(env.scenario, env.flight.channel, [0], 7, "paper"), "forward")
+    assert out["cell"][0, :3].tolist() == [0, env.scenario.grid.n, 2 * env.scenario.grid.n]
