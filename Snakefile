@@ -5,11 +5,9 @@ from snakemake.utils import min_version
 min_version("9.0")
 
 
-# The paper's setup, unless a whole other config is given (`--configfile config/test.yaml`):
-# Snakemake would otherwise merge the two, key by key.
-if not config:
-
-    configfile: "config/config.yaml"
+# The paper's setup is the base; `--configfile my.yaml` layers a (partial) config over it key by
+# key, and `--config key=value` overrides last (see README.md, "Changing the scenario").
+configfile: "config/config.yaml"
 
 
 include: "workflow/rules/common.smk"
@@ -29,3 +27,6 @@ rule all:
         ALL_FIGURES,
         CLAIMS_OUTPUTS,
         NOTEBOOK_OUTPUTS,
+
+
+check_targets()

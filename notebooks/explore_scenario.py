@@ -29,7 +29,6 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
-import yaml
 
 from uavmaneuver import plotting
 from uavmaneuver.artifacts import load_npz
@@ -39,19 +38,17 @@ from uavmaneuver.scenario import Scenario
 
 # %matplotlib inline
 plt.rcParams.update(plotting.STYLE)
-ROOT = Path(os.environ.get("UAVMANEUVER_ROOT", "..")).resolve()
-SCENARIO_FILE = ROOT / "results" / "scenarios" / f"{MAIN_SCENARIO}.npz"
+# The run's results folder: set by the pipeline; by hand, the paper's run next to this notebook.
+RESULTS = Path(os.environ.get("UAVMANEUVER_RESULTS", "../results/paper")).resolve()
+SCENARIO_FILE = RESULTS / "scenarios" / f"{MAIN_SCENARIO}.npz"
 scenario = Scenario.load(SCENARIO_FILE)
 scenario_cfg = load_npz(SCENARIO_FILE)[1]["config"]
 
 
 def run_config(policy, expert):
-    """Channel and expert sections stored in a run file's provenance (config file as fallback)."""
-    runs = sorted((ROOT / "results/runs" / MAIN_SCENARIO / "paper" / policy / expert).glob("seeds*.npz"))
-    if runs:
-        return load_npz(runs[0])[1]["config"]
-    cfg = yaml.safe_load((ROOT / os.environ.get("UAVMANEUVER_CONFIG", "config/config.yaml")).read_text())
-    return {"channel": cfg["channel"], "expert": cfg["experts"][expert]}
+    """Channel and expert sections stored in the provenance of the run's first seed batch."""
+    first = sorted((RESULTS / "runs" / MAIN_SCENARIO / "paper" / policy / expert).glob("seeds*.npz"))[0]
+    return load_npz(first)[1]["config"]
 
 
 plos_cfg, los_cfg = run_config("enhanced_plos", "plos"), run_config("enhanced_los", "los")

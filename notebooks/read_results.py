@@ -14,7 +14,7 @@
 # %% [markdown]
 # # Reading the results
 #
-# The figures are drawn from tidy tables in `results/aggregates/`; this notebook reads those
+# The figures are drawn from tidy tables in `results/<run>/aggregates/`; this notebook reads those
 # tables back, then opens one run of the enhanced learner (Q-learning pre-trained on the
 # probabilistic-LoS expert) to see what a single flight looks like and what policy it ends with.
 # Nothing is simulated here: every number comes from the pipeline's outputs.
@@ -38,8 +38,8 @@ from uavmaneuver.stats import moving_average
 
 # %matplotlib inline
 plt.rcParams.update(plotting.STYLE)
-ROOT = Path(os.environ.get("UAVMANEUVER_ROOT", "..")).resolve()
-RESULTS = ROOT / "results"
+# The run's results folder: set by the pipeline; by hand, the paper's run next to this notebook.
+RESULTS = Path(os.environ.get("UAVMANEUVER_RESULTS", "../results/paper")).resolve()
 convergence = pd.read_csv(RESULTS / "aggregates" / "convergence.csv")
 duration = pd.read_csv(RESULTS / "aggregates" / "duration.csv")
 
@@ -47,7 +47,7 @@ duration = pd.read_csv(RESULTS / "aggregates" / "duration.csv")
 # ## Convergence
 # Moving average of the measured sum rate per slot, mean over seeds with a 95% t-interval
 # (the band). This is the paper's convergence figure, redrawn from the CSV with the package's
-# colours and labels, so it should match `results/figures/fig2_convergence.png`. Sudden dips of
+# colours and labels, so it should match `results/<run>/figures/fig2_convergence.png`. Sudden dips of
 # the heuristic are slots where the average model's best cell leaves the users in NLoS (see the
 # `explore_scenario` notebook); the learners, which react to measured rates, do not follow it there.
 

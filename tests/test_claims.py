@@ -65,7 +65,7 @@ def test_table_columns_and_ids():
     table = evaluate_claims(make_runs(), {"paper": make_runs()["enhanced_plos"], "fast": {"rate": rate(-1)}},
                             DURATIONS, CFG, np.random.default_rng(0), N_USERS)
     assert list(table.columns) == ["claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high",
-                                   "n_seeds", "holds"]
+                                   "n_seeds", "holds", "source"]
     # 10 claims, then regrets against oracle (the 3 designs, heuristic, static_best, random) and
     # static_best (the 3 designs, heuristic, random)
     assert table.claim_id.tolist() == list(range(1, 22))

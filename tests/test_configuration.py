@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
+from uavmaneuver.validation import layered_config
 from uavmaneuver.channel import ExpertModel, SegmentedChannel
 from uavmaneuver.configuration import (
     channel_model,
@@ -222,7 +223,7 @@ def test_shipped_configs_pass_the_checks_and_every_scenario_resolves(name):
     path = ROOT / "config" / name
     if not path.is_file():
         pytest.skip(f"{path} not present")
-    config = yaml.safe_load(path.read_text())
+    config = layered_config(path)  # test.yaml layers over config.yaml, as in the pipeline
     check_config(config)
     names = ["paper"] + [n for group in study_scenarios(config).values() for n in group]
     for scenario_name in names:

@@ -9,12 +9,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 gymnasium = pytest.importorskip("gymnasium")
 
 import uavmaneuver.gym  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
+from uavmaneuver.validation import layered_config
 from uavmaneuver.artifacts import provenance  # noqa: E402
 from uavmaneuver.channel import ExpertModel, SegmentedChannel  # noqa: E402
 from uavmaneuver.geometry import ACTIONS  # noqa: E402
@@ -29,7 +29,7 @@ ENV_ID = uavmaneuver.gym.ENV_ID
 
 @pytest.fixture(scope="module")
 def config():
-    return yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
+    return layered_config(ROOT / "config" / "test.yaml")
 
 
 @pytest.fixture(scope="module")
@@ -174,7 +174,7 @@ def test_vector_env_equals_single_envs_bit_for_bit(config, scenario, observation
 
 
 def test_missing_default_config_names_the_argument(monkeypatch, tmp_path):
-    monkeypatch.setattr(flight, "PAPER_CONFIG", tmp_path / "config.yaml")
+    monkeypatch.setattr(uavmaneuver.validation, "PAPER_CONFIG", tmp_path / "config.yaml")
     with pytest.raises(FileNotFoundError, match="config="):
         uavmaneuver.gym.UavNomaEnv()
     with pytest.raises(FileNotFoundError, match=r"config='nowhere.yaml'"):

@@ -37,15 +37,15 @@ def built_report(pipeline_run, tmp_path_factory):
     proc = wh.run_snakemake(work, "paper", env=wh.env_for(work, package_of=pipeline_run.workdir))
     if proc.returncode != 0:
         logs = "".join(f"\n--- {p} ---\n{p.read_text(errors='replace')[-4000:]}"
-                       for p in sorted((work / "logs" / "paper").rglob("*.log")))
+                       for p in sorted((work / "logs" / "test" / "report").rglob("*.log")))
         pytest.fail(f"snakemake paper failed ({proc.returncode})\n{wh.tail(proc.stdout)}{logs}")
     assert set(wh.job_counts(proc.stdout)) <= {"paper_inputs", "paper"}, wh.job_counts(proc.stdout)
-    pdf = work / "results" / "paper" / "report.pdf"
+    pdf = work / wh.RESULTS / "report" / "report.pdf"
     assert pdf.is_file(), "snakemake succeeded but wrote no report.pdf"
     # -raw keeps each table cell together (the layout mode interleaves neighbouring columns)
     text = subprocess.run(["pdftotext", "-raw", str(pdf), "-"], capture_output=True, text=True,
                           check=True).stdout
-    claims = pd.read_csv(work / "results" / "claims" / "claims.csv")
+    claims = pd.read_csv(work / wh.RESULTS / "claims" / "claims.csv")
     return text, claims
 
 

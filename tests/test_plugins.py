@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
+from uavmaneuver.validation import layered_config
 from uavmaneuver.channel import ExpertModel, SegmentedChannel
 from uavmaneuver.environment import Environment
 from uavmaneuver.learning import QLearningParams
@@ -24,7 +24,7 @@ SEEDS = np.array([0, 1, 5])
 
 @pytest.fixture(scope="module")
 def config():
-    return yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
+    return layered_config(ROOT / "config" / "test.yaml")
 
 
 @pytest.fixture(scope="module")

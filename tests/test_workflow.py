@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import os
 import signal
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -31,7 +33,8 @@ FIGURES = list(names.FIGURES.values())
 FIGURE_RULES = set(names.FIGURES)
 TABLE_RULES = {f"aggregate_{t}" for t in names.TABLES} | {f"aggregate_study_{s}" for s in names.STUDIES}
 NOTEBOOKS = list(names.NOTEBOOKS)
-CLAIMS_COLUMNS = ["claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high", "n_seeds", "holds"]
+CLAIMS_COLUMNS = ["claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high", "n_seeds", "holds",
+                  "source"]
 PIPELINE_RULES = {"scenario", "expected_rate", "pretrain", "simulate", "claims", "notebook", "all"} | FIGURE_RULES | TABLE_RULES
 #: Cores of the run that completes the interrupted one: the first run uses -j2, so the comparison
 #: also checks that results do not depend on how many jobs run at once.
@@ -88,24 +91,26 @@ def interrupted_run(source, tmp_path_factory):
 
 def test_full_run_builds_every_target(full_run):
     files = wh.result_files(full_run.workdir)
-    expected = [f"results/figures/{fig}.{ext}" for fig in FIGURES for ext in ("pdf", "png", "csv")]
-    expected += [f"results/claims/claims.{ext}" for ext in ("csv", "md", "tex")]
-    expected += [f"results/notebooks/{nb}.html" for nb in NOTEBOOKS]
+    expected = [f"{wh.RESULTS}/figures/{fig}.{ext}" for fig in FIGURES for ext in ("pdf", "png", "csv")]
+    expected += [f"{wh.RESULTS}/claims/claims.{ext}" for ext in ("csv", "md", "tex")]
+    expected += [f"{wh.RESULTS}/notebooks/{nb}.html" for nb in NOTEBOOKS]
     missing = [f for f in expected if f not in files]
     assert not missing, f"missing outputs: {missing}"
     empty = [f for f in expected if files[f].stat().st_size == 0]
     assert not empty, f"empty outputs: {empty}"
     for fig in FIGURES:
-        assert files[f"results/figures/{fig}.pdf"].read_bytes()[:5] == b"%PDF-", fig
-        assert files[f"results/figures/{fig}.png"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", fig
+        assert files[f"{wh.RESULTS}/figures/{fig}.pdf"].read_bytes()[:5] == b"%PDF-", fig
+        assert files[f"{wh.RESULTS}/figures/{fig}.png"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", fig
     assert PIPELINE_RULES <= set(full_run.counts), f"rules run: {full_run.counts}"
     assert "(100%) done" in full_run.proc.stdout
     assert not wh.leftover_temporaries(full_run.workdir)
+    elsewhere = [f for f in files if not f.startswith(wh.RESULTS + "/")]
+    assert not elsewhere, f"the test run wrote outside its own results folder: {elsewhere[:5]}"
 
 
 @pytest.mark.parametrize("fig", FIGURES)
 def test_figure_csv_is_a_tidy_table(full_run, fig):
-    path = full_run.workdir / "results" / "figures" / f"{fig}.csv"
+    path = full_run.workdir / wh.RESULTS / "figures" / f"{fig}.csv"
     df = pd.read_csv(path)
     assert len(df) > 0 and len(df.columns) > 1, f"{path}: {df.shape}"
     columns = [str(c) for c in df.columns]
@@ -118,13 +123,14 @@ def test_figure_csv_is_a_tidy_table(full_run, fig):
 
 
 def test_claims_table(full_run):
-    results = full_run.workdir / "results" / "claims"
+    results = full_run.workdir / wh.RESULTS / "claims"
     df = pd.read_csv(results / "claims.csv")
     assert list(df.columns) == CLAIMS_COLUMNS
     # 8 claims of the paper, 2 summaries against our references, then one regret row per
     # (reference, other policy): oracle vs 6 policies, static_best vs 5
     assert sorted(df["claim_id"].tolist()) == list(range(1, 22)), df["claim_id"].tolist()
     assert df["claim_id"].is_unique
+    assert df["source"].tolist() == ["paper"] * 8 + ["ours"] * (len(df) - 8)  # the paper's claims first
     assert df["claim"].map(lambda s: isinstance(s, str) and s.strip() != "").all()
     assert df["definition"].map(lambda s: isinstance(s, str) and s.strip() != "").all()
     assert set(df["holds"].astype(str)) <= {"True", "False"}, df["holds"].tolist()
@@ -139,7 +145,7 @@ def test_claims_table(full_run):
 
 def test_artifacts_load_without_pickle_and_carry_provenance(full_run):
     artifacts = [p for f, p in wh.result_files(full_run.workdir).items() if f.endswith(".npz")]
-    kinds = {Path(f).parts[1] for f in wh.result_files(full_run.workdir) if f.endswith(".npz")}
+    kinds = {Path(f).parts[2] for f in wh.result_files(full_run.workdir) if f.endswith(".npz")}
     assert {"scenarios", "expected", "pretrain", "runs"} <= kinds, kinds
     source_sha256 = wh.package_source_hash(full_run.workdir)
     for path in artifacts:
@@ -186,6 +192,67 @@ def test_nothing_to_do_after_a_full_run(full_run):
 
 
 # ----------------------------------------------------------------------------------------------
+# 3b. Snakemake's own config semantics: layered files, overrides, one results folder per run
+# ----------------------------------------------------------------------------------------------
+
+
+def _dry_run(workdir, *args, configfile=None):
+    cmd = [sys.executable, "-m", "snakemake", "-n", *args] + (["--configfile", configfile] if configfile else [])
+    return subprocess.run(cmd, cwd=workdir, env=wh.env_for(workdir), capture_output=True, text=True, timeout=300)
+
+
+def test_a_partial_config_layers_over_the_default_and_gets_its_own_folder(fresh_copy):
+    (fresh_copy / "config" / "mine.yaml").write_text("seeds: 8\n")
+    proc = _dry_run(fresh_copy, configfile="config/mine.yaml")
+    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
+    out = proc.stdout + proc.stderr
+    planned = wh.outputs_of(wh.planned_jobs(out), "simulate")
+    assert planned and all(p.startswith("results/custom-") for p in planned), planned[:3]
+    assert any("seeds0-7.npz" in p for p in planned), planned[:3]  # seeds: 8, everything else inherited
+
+
+def test_the_default_config_writes_to_the_paper_folder(fresh_copy):
+    proc = _dry_run(fresh_copy)
+    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
+    planned = wh.outputs_of(wh.planned_jobs(proc.stdout + proc.stderr), "simulate")
+    assert planned and all(p.startswith("results/paper/") for p in planned), planned[:3]
+
+
+@pytest.mark.parametrize("override", [["horizon_slots=4000", "seeds=16"], ["learning={alpha: 0.5}"],
+                                      ["run=mine", "figures={durations: [100, 20000]}"]])
+def test_config_overrides_work_on_their_own(fresh_copy, override):
+    """A shorter horizon drops the durations and slots beyond it; nested values merge."""
+    proc = _dry_run(fresh_copy, "--config", *override)
+    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
+
+
+def test_keys_of_another_building_layout_are_an_error_naming_both(fresh_copy):
+    (fresh_copy / "config" / "grid.yaml").write_text(
+        "scenario:\n  buildings: {layout: manhattan, block_m: 40, street_m: 10, height_m: 40}\n")
+    proc = _dry_run(fresh_copy, configfile="config/grid.yaml")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "manhattan" in out and "'boxes'" in out and "null" in out, wh.tail(out)
+    (fresh_copy / "config" / "grid.yaml").write_text(
+        "scenario:\n  buildings: {layout: manhattan, block_m: 40, street_m: 10, height_m: 40, boxes: null}\n")
+    proc = _dry_run(fresh_copy, configfile="config/grid.yaml")
+    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
+
+
+def test_a_key_typo_names_the_key_and_the_closest_one_without_a_schema_dump(fresh_copy):
+    (fresh_copy / "config" / "typo.yaml").write_text("learning: {alpah: 0.5}\n")
+    proc = _dry_run(fresh_copy, configfile="config/typo.yaml")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "'learning.alpah'" in out and "'learning.alpha'" in out, wh.tail(out)
+    assert "Failed validating" not in out and len(out.splitlines()) < 12, out
+
+
+def test_an_unknown_target_lists_the_valid_ones(fresh_copy):
+    proc = _dry_run(fresh_copy, "fig7")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "unknown target 'fig7'" in out and "fig6" in out and "claims" in out, wh.tail(out)
+
+
+# ----------------------------------------------------------------------------------------------
 # 4. A changed parameter reruns exactly its dependants
 # ----------------------------------------------------------------------------------------------
 
@@ -207,9 +274,9 @@ def test_moving_average_reruns_convergence_figure_claims_and_notebook(full_run):
 
     run = dry_run_with(full_run, "moving_average", edit)
     assert run.counts == {"aggregate_convergence": 1, "fig2": 1, "claims": 1, "notebook": 1, "all": 1}, run.counts
-    assert wh.outputs_of(run.jobs, "aggregate_convergence") == ["results/aggregates/convergence.csv"]
-    assert wh.outputs_of(run.jobs, "fig2") == [f"results/figures/fig2_convergence.{e}" for e in ("csv", "pdf", "png")]
-    assert wh.outputs_of(run.jobs, "notebook") == ["results/notebooks/read_results.html"]
+    assert wh.outputs_of(run.jobs, "aggregate_convergence") == [f"{wh.RESULTS}/aggregates/convergence.csv"]
+    assert wh.outputs_of(run.jobs, "fig2") == [f"{wh.RESULTS}/figures/fig2_convergence.{e}" for e in ("csv", "pdf", "png")]
+    assert wh.outputs_of(run.jobs, "notebook") == [f"{wh.RESULTS}/notebooks/read_results.html"]
 
 
 def test_mc_samples_reruns_expected_rates_and_references_only(full_run):

@@ -37,6 +37,8 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 PACKAGE_SRC = REPO / "src" / "uavmaneuver"
 TEST_CONFIG = "config/test.yaml"
+#: Where the test config's run writes (its ``run`` key), relative to a copy.
+RESULTS = "results/test"
 
 #: What a workflow copy consists of (relative to the repository root).
 WORKFLOW_ITEMS = ("Snakefile", "workflow", "config", "profiles", "notebooks", "paper", "benchmarks/bench_online.py")
@@ -189,9 +191,9 @@ def wait_for(predicate, timeout: float, poll: float = 0.2) -> bool:
 def running_simulations(workdir: Path) -> list[str]:
     """Simulation jobs under way: their log exists, their output does not yet."""
     root = Path(workdir)
-    logs = (root / "logs" / "simulate").rglob("*.log")
-    return [str(log) for log in logs
-            if not (root / "results" / "runs" / log.relative_to(root / "logs" / "simulate")).with_suffix(".npz").exists()]
+    log_dir = root / "logs" / "test" / "simulate"
+    return [str(log) for log in log_dir.rglob("*.log")
+            if not (root / RESULTS / "runs" / log.relative_to(log_dir)).with_suffix(".npz").exists()]
 
 
 def assert_ok(proc: subprocess.CompletedProcess, what: str = "snakemake") -> None:

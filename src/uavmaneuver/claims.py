@@ -29,10 +29,14 @@ def _paired(values):
     return float(mean), float(low), float(high), int(n)
 
 
+#: Claims 1-8 are the paper's (Section IV); the rest are ours.
+N_PAPER_CLAIMS = 8
+
+
 def _row(cid, claim, metric, definition, value, low, high, n, holds):
     return {"claim_id": cid, "claim": claim, "metric": metric, "definition": definition,
             "value": float(value), "ci_low": float(low), "ci_high": float(high), "n_seeds": int(n),
-            "holds": bool(holds)}
+            "holds": bool(holds), "source": "paper" if cid <= N_PAPER_CLAIMS else "ours"}
 
 
 def evaluate_claims(runs, sweep_runs, durations, cfg, rng, n_users):

@@ -277,15 +277,16 @@ def claims_to_markdown(df: pd.DataFrame) -> str:
     def cell(text: Any) -> str:
         return str(text).replace("\\", "\\\\").replace("|", "\\|").replace("\n", " ")
 
+    sourced = "source" in rows.columns
     lines = [
-        "| id | claim | metric | value | 95% CI | seeds | verdict |",
-        "|---:|---|---|---:|---|---:|---|",
+        "| id | claim | metric | value | 95% CI | seeds | verdict |" + (" source |" if sourced else ""),
+        "|---:|---|---|---:|---|---:|---|" + ("---|" if sourced else ""),
     ]
     for r in rows.itertuples(index=False):
         lines.append(
             f"| {int(r.claim_id)} | {cell(r.claim)} | {cell(r.metric)} "
             f"| {format_number(r.value)} | {_ci_text(r.ci_low, r.ci_high)} "
-            f"| {format_number(r.n_seeds)} | {_verdict(r.holds)} |"
+            f"| {format_number(r.n_seeds)} | {_verdict(r.holds)} |" + (f" {r.source} |" if sourced else "")
         )
     return "\n".join(lines) + "\n"
 
@@ -510,6 +511,13 @@ def numbers_to_latex(df: pd.DataFrame, extra: Mapping[str, Any] | None = None) -
     define("NClaimsFail", str(len(failed)))
     define("ClaimIdsHold", ", ".join(held) if held else "none")
     define("ClaimIdsFail", ", ".join(failed) if failed else "none")
+    if "source" in rows.columns:  # the paper's own claims, apart from the checks we added
+        paper = rows[rows.source == "paper"]
+        paper_held = [to_roman(c) for c, h in zip(paper.claim_id, paper.holds) if parse_bool(h) is True]
+        define("NPaperClaims", str(len(paper)))
+        define("NPaperClaimsHold", str(len(paper_held)))
+        define("PaperClaimIdsHold", ", ".join(paper_held) if paper_held else "none")
+        define("NOurClaims", str(len(rows) - len(paper)))
     for name, value in (extra or {}).items():
         define(name, _macro_value(value))
     return "\n".join(lines) + "\n"

@@ -1,4 +1,4 @@
-# Tidy tables from the runs, one rule each: results/aggregates/<table>.csv.
+# Tidy tables from the runs, one rule each: results/<run>/aggregates/<table>.csv.
 
 
 rule aggregate_convergence:
@@ -6,9 +6,9 @@ rule aggregate_convergence:
         **main_runs(names.CONVERGENCE_POLICIES),
         code=code("tables/convergence.py"),
     output:
-        "results/aggregates/convergence.csv",
+        results("aggregates/convergence.csv"),
     log:
-        "logs/aggregate/convergence.log",
+        logs("aggregate/convergence.log"),
     localrule: True
     params:
         policies=names.CONVERGENCE_POLICIES,
@@ -23,9 +23,9 @@ rule aggregate_duration:
         **main_runs(names.DURATION_POLICIES),
         code=code("tables/duration.py"),
     output:
-        "results/aggregates/duration.csv",
+        results("aggregates/duration.csv"),
     log:
-        "logs/aggregate/duration.log",
+        logs("aggregate/duration.log"),
     localrule: True
     params:
         policies=names.DURATION_POLICIES,
@@ -39,9 +39,9 @@ rule aggregate_regret:
         **main_runs(config["policies"]),
         code=code("tables/regret.py"),
     output:
-        "results/aggregates/regret.csv",
+        results("aggregates/regret.csv"),
     log:
-        "logs/aggregate/regret.log",
+        logs("aggregate/regret.log"),
     localrule: True
     params:
         policies=config["policies"],
@@ -54,9 +54,9 @@ rule aggregate_learning:
         **{s: run_files(MAIN, names.SHOWCASE_LEARNER, s) for s in LEARNING_SETS},
         code=code("tables/learning.py"),
     output:
-        "results/aggregates/learning.csv",
+        results("aggregates/learning.csv"),
     log:
-        "logs/aggregate/learning.log",
+        logs("aggregate/learning.log"),
     localrule: True
     params:
         learning={s: conf.learning_section(config, s) for s in LEARNING_SETS},
@@ -70,9 +70,9 @@ rule aggregate_locations:
         scenario=MAIN_SCENARIO_FILE,
         code=code("tables/locations.py"),
     output:
-        "results/aggregates/locations.csv",
+        results("aggregates/locations.csv"),
     log:
-        "logs/aggregate/locations.log",
+        logs("aggregate/locations.log"),
     localrule: True
     params:
         policies=names.LEARNERS,
@@ -88,9 +88,9 @@ rule aggregate_occupancy:
         scenario=MAIN_SCENARIO_FILE,
         code=code("tables/occupancy.py"),
     output:
-        "results/aggregates/occupancy.csv",
+        results("aggregates/occupancy.csv"),
     log:
-        "logs/aggregate/occupancy.log",
+        logs("aggregate/occupancy.log"),
     localrule: True
     params:
         from_slot=FIG["occupancy_from_slot"],
@@ -103,9 +103,9 @@ rule aggregate_study_mismatch:
         runs=study_files("mismatch"),
         code=code("tables/study.py"),
     output:
-        "results/aggregates/study_mismatch.csv",
+        results("aggregates/study_mismatch.csv"),
     log:
-        "logs/aggregate/study_mismatch.log",
+        logs("aggregate/study_mismatch.log"),
     localrule: True
     params:
         study="mismatch",
@@ -121,9 +121,9 @@ rule aggregate_study_speed:
         runs=study_files("speed"),
         code=code("tables/study.py"),
     output:
-        "results/aggregates/study_speed.csv",
+        results("aggregates/study_speed.csv"),
     log:
-        "logs/aggregate/study_speed.log",
+        logs("aggregate/study_speed.log"),
     localrule: True
     params:
         study="speed",
@@ -139,9 +139,9 @@ rule aggregate_study_users:
         runs=study_files("users"),
         code=code("tables/study.py"),
     output:
-        "results/aggregates/study_users.csv",
+        results("aggregates/study_users.csv"),
     log:
-        "logs/aggregate/study_users.log",
+        logs("aggregate/study_users.log"),
     localrule: True
     params:
         study="users",
@@ -157,9 +157,9 @@ rule aggregate_study_density:
         runs=study_files("density"),
         code=code("tables/study.py"),
     output:
-        "results/aggregates/study_density.csv",
+        results("aggregates/study_density.csv"),
     log:
-        "logs/aggregate/study_density.log",
+        logs("aggregate/study_density.log"),
     localrule: True
     params:
         study="density",

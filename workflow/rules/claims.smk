@@ -1,6 +1,6 @@
-# The paper's claims, measured: results/claims/claims.{csv,md,tex}.
+# The paper's claims, measured: results/<run>/claims/claims.{csv,md,tex}.
 
-CLAIMS_OUTPUTS = [f"results/claims/claims.{ext}" for ext in ("csv", "md", "tex")]
+CLAIMS_OUTPUTS = [results(f"claims/claims.{ext}") for ext in ("csv", "md", "tex")]
 
 
 rule claims:
@@ -13,14 +13,14 @@ rule claims:
         code=code("claims.py"),
     output:
         csv=report(
-            "results/claims/claims.csv",
+            results("claims/claims.csv"),
             caption="../report/claims.rst",
             category="Claims",
         ),
-        md="results/claims/claims.md",
-        tex="results/claims/claims.tex",
+        md=results("claims/claims.md"),
+        tex=results("claims/claims.tex"),
     log:
-        "logs/claims/claims.log",
+        logs("claims/claims.log"),
     localrule: True
     params:
         policies=names.POLICIES,

@@ -1,15 +1,71 @@
-# Config validation, wildcard constraints, result paths and the helpers every rule uses.
+# Config checks, wildcard constraints, result paths and the helpers every rule uses.
 
+import copy
+
+import yaml
 from snakemake.utils import validate
 
 from uavmaneuver import configuration as conf
 from uavmaneuver import names
+from uavmaneuver import validation
 from uavmaneuver.sources import script_sources
 
+# config/config.yaml is the base (Snakefile); --configfile files and --config values layer over it.
+BASE_CONFIG = yaml.safe_load(open(f"{workflow.basedir}/config/config.yaml"))
+SCHEMA = yaml.safe_load(open(f"{workflow.basedir}/workflow/schemas/config.schema.yaml"))
+validation.coerce_strings(config, SCHEMA)
+RUN = validation.run_name(copy.deepcopy(config), BASE_CONFIG)
+validation.drop_removed_entries(config)
+if (problem := validation.schema_error(config, SCHEMA)) is not None:
+    raise ValueError(problem)
+validation.check_alternatives(config)
 validate(config, schema="../schemas/config.schema.yaml", set_default=True)
+for note in validation.fit_to_horizon(config):
+    logger.info(f"config: {note}")
 conf.check_config(
     config
 )  # semantic checks (cells, files, names): ValueError naming the key
+logger.info(f"run '{RUN}': results in results/{RUN}/")
+
+
+def check_targets():
+    """Stop at an unknown rule-like target with the valid ones (Snakemake's own error lists none).
+    Called by the Snakefile once every rule exists; file targets are left to Snakemake.
+    """
+    import difflib
+    import sys
+
+    from snakemake.cli import get_argument_parser
+
+    try:
+        args, _ = get_argument_parser().parse_known_args(sys.argv[1:])
+    except (
+        Exception,
+        SystemExit,
+    ):  # not a command line of ours (e.g. the API): nothing to check
+        return
+    known = sorted(r.name for r in workflow.rules)
+    for target in args.targets or []:
+        if "/" not in target and "." not in target and target not in known:
+            close = difflib.get_close_matches(target, known, n=3)
+            hint = f" (did you mean {' or '.join(close)}?)" if close else ""
+            raise ValueError(
+                f"unknown target {target!r}{hint}; targets: {', '.join(known)}, "
+                f"or a file under results/{RUN}/"
+            )
+
+
+def results(path):
+    """Where this run's artifacts go: results/<run>/..., so two configs never overwrite each other."""
+    return f"results/{RUN}/{path}"
+
+
+def logs(path):
+    return f"logs/{RUN}/{path}"
+
+
+def benchmarks(path):
+    return f"benchmarks/{RUN}/{path}"
 
 
 wildcard_constraints:
@@ -22,7 +78,7 @@ wildcard_constraints:
 
 
 MAIN = names.MAIN_SCENARIO
-MAIN_SCENARIO_FILE = f"results/scenarios/{MAIN}.npz"
+MAIN_SCENARIO_FILE = results(f"scenarios/{MAIN}.npz")
 STUDIES = config["studies"]
 FIG = config["figures"]
 EXPERTS = conf.expert_sections(config)
@@ -45,7 +101,7 @@ def run_files(
     expert = expert or names.DEFAULT_EXPERT[policy]
     n_seeds = n_seeds or (config["seeds"] if scenario == MAIN else STUDIES["seeds"])
     return [
-        f"results/runs/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.npz"
+        results(f"runs/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.npz")
         for first, last in conf.seed_batches(n_seeds, config["seeds_per_job"])
     ]
 
@@ -60,19 +116,19 @@ def figure_outputs(target):
     exactly what is drawn."""
     name = names.FIGURES[target]
     return {
-        "pdf": f"results/figures/{name}.pdf",
+        "pdf": results(f"figures/{name}.pdf"),
         "png": report(
-            f"results/figures/{name}.png",
+            results(f"figures/{name}.png"),
             caption=f"../report/{name}.rst",
             category="Figures",
         ),
-        "csv": f"results/figures/{name}.csv",
+        "csv": results(f"figures/{name}.csv"),
     }
 
 
 def figure_files(targets):
     return [
-        f"results/figures/{names.FIGURES[t]}.{ext}"
+        results(f"figures/{names.FIGURES[t]}.{ext}")
         for t in targets
         for ext in ("pdf", "png", "csv")
     ]
@@ -86,13 +142,13 @@ def simulate_inputs(w):
     loaded only for learners, so editing it reruns only their jobs."""
     learner = w.policy in names.LEARNERS
     inputs = {
-        "scenario": f"results/scenarios/{w.scenario}.npz",
+        "scenario": results(f"scenarios/{w.scenario}.npz"),
         "code": code("simulate.py", *(["online", "learning"] if learner else [])),
     }
     if learner and w.policy != "rl":
-        inputs["q0"] = f"results/pretrain/{w.scenario}/{w.expert}/{w.lset}.npz"
+        inputs["q0"] = results(f"pretrain/{w.scenario}/{w.expert}/{w.lset}.npz")
     if w.policy in names.CLAIRVOYANT:
-        inputs["expected"] = f"results/expected/{w.scenario}.npz"
+        inputs["expected"] = results(f"expected/{w.scenario}.npz")
     return inputs
 
 

@@ -13,7 +13,7 @@ rule fig1:
     output:
         **figure_outputs("fig1"),
     log:
-        "logs/figures/fig1_setup.log",
+        logs("figures/fig1_setup.log"),
     localrule: True
     params:
         los_slot=FIG["los_region_slot"],
@@ -23,12 +23,12 @@ rule fig1:
 
 rule fig2:
     input:
-        table="results/aggregates/convergence.csv",
+        table=results("aggregates/convergence.csv"),
         code=code("figures/fig2_convergence.py"),
     output:
         **figure_outputs("fig2"),
     log:
-        "logs/figures/fig2_convergence.log",
+        logs("figures/fig2_convergence.log"),
     localrule: True
     params:
         policies=names.CONVERGENCE_POLICIES,
@@ -38,14 +38,14 @@ rule fig2:
 
 rule fig3:
     input:
-        table="results/aggregates/locations.csv",
-        occupancy="results/aggregates/occupancy.csv",
+        table=results("aggregates/locations.csv"),
+        occupancy=results("aggregates/occupancy.csv"),
         scenario=MAIN_SCENARIO_FILE,
         code=code("figures/fig3_locations.py"),
     output:
         **figure_outputs("fig3"),
     log:
-        "logs/figures/fig3_locations.log",
+        logs("figures/fig3_locations.log"),
     localrule: True
     params:
         occupancy_policy=names.SHOWCASE_LEARNER,
@@ -55,12 +55,12 @@ rule fig3:
 
 rule fig4:
     input:
-        table="results/aggregates/duration.csv",
+        table=results("aggregates/duration.csv"),
         code=code("figures/fig4_duration.py"),
     output:
         **figure_outputs("fig4"),
     log:
-        "logs/figures/fig4_duration.log",
+        logs("figures/fig4_duration.log"),
     localrule: True
     params:
         policies=names.DURATION_POLICIES,
@@ -70,12 +70,12 @@ rule fig4:
 
 rule fig5:
     input:
-        table="results/aggregates/learning.csv",
+        table=results("aggregates/learning.csv"),
         code=code("figures/fig5_learning.py"),
     output:
         **figure_outputs("fig5"),
     log:
-        "logs/figures/fig5_learning.log",
+        logs("figures/fig5_learning.log"),
     localrule: True
     script:
         "../scripts/figures/fig5_learning.py"
@@ -83,12 +83,12 @@ rule fig5:
 
 rule fig6:
     input:
-        table="results/aggregates/regret.csv",
+        table=results("aggregates/regret.csv"),
         code=code("figures/fig6_regret.py"),
     output:
         **figure_outputs("fig6"),
     log:
-        "logs/figures/fig6_regret.log",
+        logs("figures/fig6_regret.log"),
     localrule: True
     script:
         "../scripts/figures/fig6_regret.py"
@@ -96,12 +96,12 @@ rule fig6:
 
 rule study_mismatch:
     input:
-        table="results/aggregates/study_mismatch.csv",
+        table=results("aggregates/study_mismatch.csv"),
         code=code("figures/study_mismatch.py"),
     output:
         **figure_outputs("study_mismatch"),
     log:
-        "logs/figures/study_mismatch.log",
+        logs("figures/study_mismatch.log"),
     localrule: True
     script:
         "../scripts/figures/study_mismatch.py"
@@ -109,12 +109,12 @@ rule study_mismatch:
 
 rule study_speed:
     input:
-        table="results/aggregates/study_speed.csv",
+        table=results("aggregates/study_speed.csv"),
         code=code("figures/study_speed.py"),
     output:
         **figure_outputs("study_speed"),
     log:
-        "logs/figures/study_speed.log",
+        logs("figures/study_speed.log"),
     localrule: True
     script:
         "../scripts/figures/study_speed.py"
@@ -122,12 +122,12 @@ rule study_speed:
 
 rule study_users:
     input:
-        table="results/aggregates/study_users.csv",
+        table=results("aggregates/study_users.csv"),
         code=code("figures/study_users.py"),
     output:
         **figure_outputs("study_users"),
     log:
-        "logs/figures/study_users.log",
+        logs("figures/study_users.log"),
     localrule: True
     script:
         "../scripts/figures/study_users.py"
@@ -135,12 +135,12 @@ rule study_users:
 
 rule study_density:
     input:
-        table="results/aggregates/study_density.csv",
+        table=results("aggregates/study_density.csv"),
         code=code("figures/study_density.py"),
     output:
         **figure_outputs("study_density"),
     log:
-        "logs/figures/study_density.log",
+        logs("figures/study_density.log"),
     localrule: True
     script:
         "../scripts/figures/study_density.py"

@@ -6,12 +6,12 @@ NOTEBOOK_DATA = {
     + run_files(MAIN, "enhanced_los"),
     "read_results": [
         MAIN_SCENARIO_FILE,
-        "results/aggregates/convergence.csv",
-        "results/aggregates/duration.csv",
+        results("aggregates/convergence.csv"),
+        results("aggregates/duration.csv"),
     ]
     + run_files(MAIN, "enhanced_plos"),
 }
-NOTEBOOK_OUTPUTS = [f"results/notebooks/{name}.html" for name in names.NOTEBOOKS]
+NOTEBOOK_OUTPUTS = [results(f"notebooks/{name}.html") for name in names.NOTEBOOKS]
 
 
 rule notebook:
@@ -20,14 +20,15 @@ rule notebook:
         data=lambda w: NOTEBOOK_DATA[w.notebook],
         code=notebook_code,
     output:
-        html="results/notebooks/{notebook}.html",
+        html=results("notebooks/{notebook}.html"),
     log:
-        "logs/notebooks/{notebook}.log",
+        logs("notebooks/{notebook}.log"),
     wildcard_constraints:
         notebook="|".join(names.NOTEBOOKS),
     localrule: True
     params:
         timeout_s=600,
+        results=results(""),
     script:
         "../scripts/render_notebook.py"
 

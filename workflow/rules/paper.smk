@@ -1,25 +1,25 @@
-# The reproduction report: generated LaTeX inputs, then latexmk -> results/paper/report.pdf.
+# The reproduction report: generated LaTeX inputs, then latexmk -> results/<run>/report/report.pdf.
 # Needs only the global `config`; every figure and number arrives as a tracked file.
 
 import os
 
 PAPER_FIGURES = list(names.FIGURES.values())
 PAPER_GENERATED = ["params", "claims", "numbers", "paths"]
-PAPER_GENERATED_DIR = "results/paper/generated"
+PAPER_GENERATED_DIR = results("report/generated")
 
 
 rule paper_inputs:
     input:
-        claims="results/claims/claims.csv",
-        figures=expand("results/figures/{name}.pdf", name=PAPER_FIGURES),
+        claims=results("claims/claims.csv"),
+        figures=expand(results("figures/{name}.pdf"), name=PAPER_FIGURES),
         scenario=MAIN_SCENARIO_FILE,
-        duration="results/aggregates/duration.csv",
-        regret="results/aggregates/regret.csv",
+        duration=results("aggregates/duration.csv"),
+        regret=results("aggregates/regret.csv"),
         code=code("paper_inputs.py"),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},
     log:
-        "logs/paper/paper_inputs.log",
+        logs("report/paper_inputs.log"),
     localrule: True
     params:
         config=config,
@@ -30,12 +30,12 @@ rule paper_inputs:
 rule paper:
     input:
         tex="paper/report.tex",
-        figures=expand("results/figures/{name}.pdf", name=PAPER_FIGURES),
+        figures=expand(results("figures/{name}.pdf"), name=PAPER_FIGURES),
         generated=expand(f"{PAPER_GENERATED_DIR}/{{name}}.tex", name=PAPER_GENERATED),
     output:
-        pdf="results/paper/report.pdf",
+        pdf=results("report/report.pdf"),
     log:
-        "logs/paper/latexmk.log",
+        logs("report/latexmk.log"),
     localrule: True
     params:
         build=lambda wildcards, output: os.path.join(

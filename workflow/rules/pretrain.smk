@@ -3,14 +3,14 @@
 
 rule pretrain:
     input:
-        scenario="results/scenarios/{scenario}.npz",
+        scenario=results("scenarios/{scenario}.npz"),
         code=code("pretrain.py"),
     output:
-        "results/pretrain/{scenario}/{expert}/{lset}.npz",
+        results("pretrain/{scenario}/{expert}/{lset}.npz"),
     log:
-        "logs/pretrain/{scenario}/{expert}/{lset}.log",
+        logs("pretrain/{scenario}/{expert}/{lset}.log"),
     benchmark:
-        "benchmarks/pretrain/{scenario}/{expert}/{lset}.tsv"
+        benchmarks("pretrain/{scenario}/{expert}/{lset}.tsv")
     params:
         channel=config["channel"],
         expert=lambda w: EXPERTS[w.expert],

@@ -5,11 +5,11 @@ rule scenario:
     input:
         code=code("scenario.py"),
     output:
-        "results/scenarios/{scenario}.npz",
+        results("scenarios/{scenario}.npz"),
     log:
-        "logs/scenario/{scenario}.log",
+        logs("scenario/{scenario}.log"),
     benchmark:
-        "benchmarks/scenario/{scenario}.tsv"
+        benchmarks("scenario/{scenario}.tsv")
     params:
         section=lambda w: conf.scenario_section(config, w.scenario)[0],
         horizon=lambda w: conf.scenario_section(config, w.scenario)[1],
@@ -20,14 +20,14 @@ rule scenario:
 
 rule expected_rate:
     input:
-        scenario="results/scenarios/{scenario}.npz",
+        scenario=results("scenarios/{scenario}.npz"),
         code=code("expected_rate.py"),
     output:
-        "results/expected/{scenario}.npz",
+        results("expected/{scenario}.npz"),
     log:
-        "logs/expected_rate/{scenario}.log",
+        logs("expected_rate/{scenario}.log"),
     benchmark:
-        "benchmarks/expected_rate/{scenario}.tsv"
+        benchmarks("expected_rate/{scenario}.tsv")
     params:
         channel=config["channel"],
         mc_samples=config["oracle"]["mc_samples"],

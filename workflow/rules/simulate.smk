@@ -5,11 +5,13 @@ rule simulate:
     input:
         unpack(simulate_inputs),
     output:
-        "results/runs/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.npz",
+        results("runs/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.npz"),
     log:
-        "logs/simulate/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.log",
+        logs("simulate/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.log"),
     benchmark:
-        "benchmarks/simulate/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.tsv"
+        benchmarks(
+            "simulate/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.tsv"
+        )
     params:
         seeds=lambda w: list(range(int(w.first), int(w.last) + 1)),
         channel=config["channel"],

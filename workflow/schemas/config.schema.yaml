@@ -43,6 +43,7 @@ $defs:
     description: "a policy name; the names are checked against uavmaneuver.names.POLICIES"
 required: [horizon_slots, seeds, scenario, channel, experts, learning, policies]
 properties:
+  run: {type: string, pattern: "^[A-Za-z0-9._-]+$", description: "name of this run's results folder, results/<run>/ (default: paper for config/config.yaml itself, else derived from the config)"}
   root_seed: {type: integer, minimum: 0, default: 20210, description: "root entropy of every random stream"}
   horizon_slots: {type: integer, minimum: 10, description: "number of time slots N of the main scenario"}
   seeds: {type: integer, minimum: 2, description: "independent seeds per curve (channel draws and exploration)"}
@@ -65,16 +66,16 @@ properties:
         properties:
           layout: {type: string, enum: [explicit, manhattan, file], description: "explicit boxes, a seeded Manhattan generator, or a CSV file"}
           boxes:
-            type: array
+            type: [array, "null"]
             description: "explicit: [xmin, ymin, xmax, ymax, height_m] per building"
             items: {type: array, items: {type: number}, minItems: 5, maxItems: 5}
-          path: {type: string, description: "file: CSV with columns xmin,ymin,xmax,ymax,height_m"}
-          block_m: {type: number, exclusiveMinimum: 0}
-          street_m: {type: number, minimum: 0}
-          height_m: {type: number, minimum: 0}
-          height_std_m: {type: number, minimum: 0, default: 0}
-          fill_probability: {type: number, minimum: 0, maximum: 1, default: 1}
-          layout_seed: {type: integer, minimum: 0, default: 0}
+          path: {type: [string, "null"], description: "file: CSV with columns xmin,ymin,xmax,ymax,height_m"}
+          block_m: {type: [number, "null"], exclusiveMinimum: 0, description: "manhattan: block side, m"}
+          street_m: {type: [number, "null"], minimum: 0, description: "manhattan: street width, m"}
+          height_m: {type: [number, "null"], minimum: 0, description: "manhattan: mean building height, m"}
+          height_std_m: {type: [number, "null"], minimum: 0, description: "manhattan: height spread, m (default 0)"}
+          fill_probability: {type: [number, "null"], minimum: 0, maximum: 1, description: "manhattan: share of blocks built (default 1)"}
+          layout_seed: {type: [integer, "null"], minimum: 0, description: "manhattan: which seeded layout (default 0)"}
       users:
         type: object
         additionalProperties: false
@@ -82,13 +83,13 @@ properties:
         properties:
           mobility: {type: string, enum: [waypoints, random_waypoint], description: "how users walk"}
           speed_m_per_slot: {type: number, minimum: 0, description: "walking speed, m per slot"}
-          at_end: {type: string, enum: [reverse, stop, loop], default: reverse, description: "waypoints: what a walker does at its last waypoint"}
+          at_end: {enum: [reverse, stop, loop, null], description: "waypoints: what a walker does at its last waypoint (default reverse)"}
           waypoints:
-            type: array
+            type: [array, "null"]
             description: "waypoints: one polyline of [x, y] points (m) per user"
             items: {type: array, minItems: 1, items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}}
-          n_users: {type: integer, minimum: 1, description: "random_waypoint: number of users K"}
-          users_seed: {type: integer, minimum: 0, default: 0}
+          n_users: {type: [integer, "null"], minimum: 1, description: "random_waypoint: number of users K"}
+          users_seed: {type: [integer, "null"], minimum: 0, description: "random_waypoint: which seeded walks (default 0)"}
   channel:
     type: object
     additionalProperties: false
@@ -102,7 +103,7 @@ properties:
   experts:
     type: object
     required: [plos, los]
-    additionalProperties: {$ref: "#/$defs/expert"}
+    additionalProperties: {anyOf: [{$ref: "#/$defs/expert"}, {type: "null"}]}
   learning:
     type: object
     additionalProperties: false

@@ -11,33 +11,29 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
-import yaml
 from gymnasium import spaces
 
 from ..artifacts import load_npz
 from ..channel import rician_gain
 from ..configuration import channel_model, learning_params, scenario_section
-from ..names import MAIN_SCENARIO
 from ..environment import Environment
+from ..names import MAIN_SCENARIO
 from ..scenario import Scenario, build_scenario
+from ..validation import layered_config
 
-#: The paper's configuration, when the package runs from a clone of the repository.
-PAPER_CONFIG = Path(__file__).resolve().parents[3] / "config" / "config.yaml"
 OBSERVATIONS = ("cell", "rich")
 
 
 def load_config(config):
-    """A pipeline config dict from a dict, the path of a whole YAML config, or None (the paper's)."""
-    if config is None:
-        if not PAPER_CONFIG.is_file():
-            raise FileNotFoundError(
-                f"the paper's config/config.yaml is not at {PAPER_CONFIG} (package installed without "
-                "the repository?): pass config= a config dict or the path of a YAML config")
-        config = PAPER_CONFIG
-    if isinstance(config, (str, os.PathLike)):
-        if not Path(config).is_file():
+    """A pipeline config from a dict (taken whole), the path of a YAML config (layered over the
+    paper's, as the pipeline layers ``--configfile``), or None (the paper's)."""
+    if config is None or isinstance(config, (str, os.PathLike)):
+        if config is not None and not Path(config).is_file():
             raise FileNotFoundError(f"config={str(config)!r}: no such YAML file")
-        config = yaml.safe_load(Path(config).read_text())
+        try:
+            return layered_config(*([] if config is None else [config]))
+        except FileNotFoundError as err:
+            raise FileNotFoundError(f"{err}; or pass config= a config dict") from None
     if not isinstance(config, Mapping):
         raise TypeError(f"config= must be a config dict, a YAML path or None, got {type(config).__name__}")
     return config

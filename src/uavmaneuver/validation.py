@@ -1,0 +1,188 @@
+"""What a layered config means, checked before any job: schema errors in one line, keys that
+contradict each other, entries removed with null, slots beyond the horizon, and the run's name.
+
+Snakemake layers configs: ``config/config.yaml`` is the base, each ``--configfile`` merges over it
+key by key (nested mappings merge, lists and scalars replace) and ``--config`` overrides last. A
+partial file therefore inherits everything it does not say, which is what users expect, but it
+also inherits keys that belong to an alternative it did not choose (the explicit city's boxes
+under a generator layout): those are errors here, and null removes an inherited key or entry.
+"""
+
+import copy
+import difflib
+import hashlib
+import json
+from pathlib import Path
+
+#: The paper's configuration, the base every other config layers over (in a clone of the repository).
+PAPER_CONFIG = Path(__file__).resolve().parents[2] / "config" / "config.yaml"
+
+#: Keys each building layout and each mobility model takes (besides ``layout`` / ``mobility``).
+LAYOUT_KEYS = {
+    "explicit": ("boxes",),
+    "manhattan": ("block_m", "street_m", "height_m", "height_std_m", "fill_probability", "layout_seed"),
+    "file": ("path",),
+}
+MOBILITY_KEYS = {"waypoints": ("waypoints", "at_end"), "random_waypoint": ("n_users", "users_seed")}
+#: Name-keyed mappings whose entries a layered config may remove with null.
+NAMED_ENTRIES = ("learning_sweep", "experts")
+
+
+def merge(base, overlay):
+    """`overlay` layered over `base` as Snakemake layers config files: mappings merge key by key,
+    everything else (lists included) replaces. Returns a new dict."""
+    out = copy.deepcopy(base)
+    for key, value in overlay.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def layered_config(*overlays, base=None):
+    """The config the pipeline would see for ``--configfile`` `overlays` (YAML paths or dicts)
+    over the paper's: for using a run's config from Python (notebooks, the Gymnasium env)."""
+    import yaml
+
+    def read(source):
+        if isinstance(source, dict):
+            return source
+        if not Path(source).is_file():
+            raise FileNotFoundError(f"config file {str(source)!r} does not exist")
+        return yaml.safe_load(Path(source).read_text()) or {}
+
+    base = PAPER_CONFIG if base is None else base
+    if not Path(base).is_file():
+        raise FileNotFoundError(f"the paper's config is not at {base} (package installed without the "
+                                "repository?): pass a whole config as a dict")
+    config = read(base)
+    for overlay in overlays:
+        config = merge(config, read(overlay))
+    drop_removed_entries(config)
+    return config
+
+
+def coerce_strings(config, schema):
+    """Read strings where the schema wants a number or a boolean, in place.
+
+    ``--config learning='{alpha: 0.5}'`` reaches the workflow with 0.5 as the string '0.5'
+    (Snakemake parses nested values without types); the schema says what it should be.
+    """
+    import yaml
+
+    wanted = {"number": (int, float), "integer": (int,), "boolean": (bool,)}
+
+    def resolve(node):
+        while "$ref" in node:
+            node = schema["$defs"][node["$ref"].split("/")[-1]]
+        return node
+
+    def walk(value, node):
+        node = resolve(node)
+        if isinstance(value, dict):
+            props, extra = node.get("properties", {}), node.get("additionalProperties")
+            for key, item in value.items():
+                sub = props.get(key, extra if isinstance(extra, dict) else None)
+                if sub is not None:
+                    value[key] = walk(item, sub)
+        elif isinstance(value, list) and isinstance(node.get("items"), dict):
+            return [walk(item, node["items"]) for item in value]
+        elif isinstance(value, str):
+            types = node.get("type", [])
+            allowed = tuple(t for name in ([types] if isinstance(types, str) else types) for t in wanted.get(name, ()))
+            parsed = yaml.safe_load(value) if allowed else value
+            if allowed and isinstance(parsed, allowed) and not (isinstance(parsed, bool) and bool not in allowed):
+                return parsed
+        return value
+
+    walk(config, schema)
+
+
+def schema_error(config, schema):
+    """The first violation of `schema` as one sentence naming the key path and what is allowed,
+    with the closest valid names for an unknown key; None if the config is valid."""
+    from jsonschema import Draft202012Validator
+    from jsonschema.exceptions import best_match
+
+    error = best_match(Draft202012Validator(schema).iter_errors(config))
+    if error is None:
+        return None
+    path = ".".join(str(p) for p in error.absolute_path)
+    where = f"config key '{path}'" if path else "the config"
+    if error.validator == "additionalProperties":
+        allowed = sorted(error.schema.get("properties", {}))
+        unknown = sorted(set(error.instance) - set(allowed))
+        hints = []
+        for key in unknown:
+            close = difflib.get_close_matches(key, allowed, n=3)
+            hints.append(f"'{_join(path, key)}' is not a known key" + (f" (did you mean {_names(path, close)}?)" if close else ""))
+        return f"{'; '.join(hints)}; allowed under {path or 'the top level'}: {', '.join(allowed)}"
+    if error.validator == "enum":
+        return f"{where}: {error.instance!r} is not one of {', '.join(map(repr, error.validator_value))}"
+    return f"{where}: {error.message}"
+
+
+def _join(path, key):
+    return f"{path}.{key}" if path else key
+
+
+def _names(path, keys):
+    return " or ".join(f"'{_join(path, k)}'" for k in keys)
+
+
+def check_alternatives(config):
+    """Raise a ValueError for keys of a building layout or mobility model other than the chosen
+    one (typically inherited from the base config), naming both; keys set to null are removed."""
+    for section, choice, table in (("buildings", "layout", LAYOUT_KEYS), ("users", "mobility", MOBILITY_KEYS)):
+        node = config["scenario"][section]
+        for key in [k for k, v in node.items() if v is None]:
+            del node[key]
+        chosen = node[choice]
+        for other, keys in table.items():
+            stray = [k for k in keys if k in node and other != chosen and k not in table[chosen]]
+            if stray:
+                raise ValueError(
+                    f"scenario.{section}: {choice} '{chosen}' does not take {', '.join(map(repr, stray))} "
+                    f"(keys of {choice} '{other}', e.g. inherited from config/config.yaml); "
+                    f"set scenario.{section}.{stray[0]}: null in your config to drop it")
+
+
+def drop_removed_entries(config):
+    """Entries of name-keyed mappings (learning sets, experts) set to null in a layered config."""
+    for section in NAMED_ENTRIES:
+        entries = config.get(section) or {}
+        for name in [n for n, v in entries.items() if v is None and not (section == "learning_sweep" and n == "paper")]:
+            del entries[name]
+
+
+def fit_to_horizon(config):
+    """Drop figure durations and slots beyond the horizon (the horizon itself is always a
+    duration); returns what was changed, one sentence each, for the log."""
+    horizon, fig, notes = int(config["horizon_slots"]), config["figures"], []
+    durations = [n for n in fig["durations"] if 1 <= n <= horizon]
+    if horizon not in durations:
+        durations.append(horizon)
+    if durations != fig["durations"]:
+        notes.append(f"figures.durations {fig['durations']} -> {durations} (horizon_slots {horizon})")
+        fig["durations"] = durations
+    slots = [n for n in fig["location_slots"] if n < horizon] or [horizon - 1]
+    if slots != fig["location_slots"]:
+        notes.append(f"figures.location_slots {fig['location_slots']} -> {slots}")
+        fig["location_slots"] = slots
+    if fig["occupancy_from_slot"] >= horizon:
+        notes.append(f"figures.occupancy_from_slot {fig['occupancy_from_slot']} -> {horizon // 2}")
+        fig["occupancy_from_slot"] = horizon // 2
+    return notes
+
+
+def run_name(config, base):
+    """The results folder's name: ``run`` if the config sets it, the paper's run for the base
+    config itself, else a name derived from the config's content, so that no other config can
+    overwrite the paper's results."""
+    if config.get("run"):
+        return str(config["run"])
+    if config == base:
+        return "paper"
+    digest = hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode()).hexdigest()
+    return f"custom-{digest[:8]}"
