@@ -111,6 +111,21 @@ claims:
   rl_convergence_band_slots: [2000, 6000]   # "about 4,000": within a factor 1.5 either way
   bootstrap_resamples: 1000
 
+cities:                     # ours: the paper's claims decided on a population of cities (config/README.md)
+  families:
+    dense_urban_40m: {alpha: 0.5, beta_per_km2: 300, height_m: 40}   # the paper's kind of city
+  headline: dense_urban_40m # the family the claims table is decided on
+  count: 32                 # cities of the headline family
+  seeds: 16                 # seeds per city
+  cities_per_job: 8         # cities simulated one after the other in one job
+  mc_samples: 16            # Monte-Carlo draws of the expected-rate table per city
+  pretrain_method: value_iteration   # the exact limit of the pre-training, 20x cheaper per city
+  block_slots: 10           # resolution of the stored per-seed curves
+  map:                      # the regime map: the headline family with other built-up shares
+    built_share: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
+    count: 6
+    seeds: 8
+
 studies:
   in_all: true
   seeds: 16

@@ -41,6 +41,13 @@ claims:
   rl_convergence_band_slots: [100, 500]
   bootstrap_resamples: 50
 
+cities:
+  count: 3
+  seeds: 3
+  cities_per_job: 2
+  mc_samples: 4
+  map: {built_share: [0.3, 0.5], count: 2, seeds: 2}
+
 studies:
   seeds: 2
   horizon_slots: 300

@@ -260,11 +260,11 @@ def test_an_unknown_target_lists_the_valid_ones(fresh_copy):
 def dry_run_with(full_run: Run, name: str, edit) -> Run:
     config = wh.load_test_config(full_run.workdir)
     edit(config)
-    rel = wh.write_config(full_run.workdir, name, config)
+    files = wh.write_config(full_run.workdir, name, config)
     t0 = time.monotonic()
-    proc = wh.run_snakemake(full_run.workdir, "-n", configfile=rel)
+    proc = wh.run_snakemake(full_run.workdir, "-n", configfile=files)
     run = Run(full_run.workdir, proc, time.monotonic() - t0)
-    wh.assert_ok(run.proc, f"the dry run with {rel}")
+    wh.assert_ok(run.proc, f"the dry run with {files}")
     return run
 
 

@@ -34,6 +34,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from uavmaneuver.validation import layered_config
+
 REPO = Path(__file__).resolve().parents[1]
 PACKAGE_SRC = REPO / "src" / "uavmaneuver"
 TEST_CONFIG = "config/test.yaml"
@@ -107,8 +109,9 @@ def env_for(workdir: Path, package_of: Path | None = None, base: dict[str, str] 
     return env
 
 
-def snakemake_cmd(*args: str, configfile: str = TEST_CONFIG, jobs: int = 2) -> list[str]:
-    return [sys.executable, "-m", "snakemake", f"-j{jobs}", *args, "--configfile", configfile]  # targets first
+def snakemake_cmd(*args: str, configfile: str | list[str] = TEST_CONFIG, jobs: int = 2) -> list[str]:
+    files = [configfile] if isinstance(configfile, str) else list(configfile)
+    return [sys.executable, "-m", "snakemake", f"-j{jobs}", *args, "--configfile", *files]  # targets first
 
 
 class Run:
@@ -137,7 +140,7 @@ def copy_finished_run(run_dir: Path, dest: Path) -> Path:
     return dest
 
 
-def run_snakemake(workdir: Path, *args: str, configfile: str = TEST_CONFIG, jobs: int = 2,
+def run_snakemake(workdir: Path, *args: str, configfile: str | list[str] = TEST_CONFIG, jobs: int = 2,
                   timeout: float = RUN_TIMEOUT_S, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
     """Run Snakemake in ``workdir``; stdout and stderr are merged into ``.stdout``. On a timeout the
     whole process group (Snakemake and its jobs) is killed and ``TimeoutExpired`` raised."""
@@ -253,14 +256,28 @@ def outputs_of(jobs: list[dict[str, str]], rule: str) -> list[str]:
 
 
 def load_test_config(workdir: Path) -> dict:
-    return yaml.safe_load((Path(workdir) / TEST_CONFIG).read_text())
+    """The test run's whole config: config/test.yaml layered over config/config.yaml."""
+    return layered_config(Path(workdir) / TEST_CONFIG, base=Path(workdir) / "config" / "config.yaml")
 
 
-def write_config(workdir: Path, name: str, config: dict) -> str:
-    """Write ``config`` as ``config/<name>.yaml`` in the copy; return its relative path."""
+def write_config(workdir: Path, name: str, config: dict) -> list[str]:
+    """Write what an edited :func:`load_test_config` changes as ``config/<name>.yaml``, a layer
+    over the test config; return the config files to pass, in order."""
     rel = f"config/{name}.yaml"
-    (Path(workdir) / rel).write_text(yaml.safe_dump(config, sort_keys=False))
-    return rel
+    (Path(workdir) / rel).write_text(yaml.safe_dump(changes(load_test_config(workdir), config), sort_keys=False))
+    return [TEST_CONFIG, rel]
+
+
+def changes(old: dict, new: dict) -> dict:
+    """The layer that turns ``old`` into ``new``: changed leaves, whole lists, null for removed keys."""
+    out = {k: None for k in old if k not in new}
+    for key, value in new.items():
+        if isinstance(value, dict) and isinstance(old.get(key), dict):
+            if sub := changes(old[key], value):
+                out[key] = sub
+        elif key not in old or old[key] != value:
+            out[key] = value
+    return out
 
 
 def result_files(workdir: Path) -> dict[str, Path]:

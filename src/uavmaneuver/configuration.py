@@ -196,3 +196,33 @@ def n_users(config):
     """K of the main scenario."""
     users = config["scenario"]["users"]
     return len(users["waypoints"]) if users["mobility"] == "waypoints" else int(users["n_users"])
+
+
+def map_family(config, built_share):
+    """Name of the regime map's family at `built_share`: the headline family itself at its own
+    share, else the headline family with alpha replaced."""
+    cities = config["cities"]
+    head = cities["families"][cities["headline"]]
+    return cities["headline"] if built_share == head["alpha"] else f"built{_fmt(built_share)}"
+
+
+def city_families(config):
+    """Every family the ensemble runs: name -> (generator parameters, number of cities, seeds)."""
+    cities = config["cities"]
+    head = cities["families"][cities["headline"]]
+    families = {cities["headline"]: (head, cities["count"], cities["seeds"])}
+    for share in cities["map"]["built_share"]:
+        name = map_family(config, share)
+        if name not in families:
+            families[name] = ({**head, "alpha": share}, cities["map"]["count"], cities["map"]["seeds"])
+    return families
+
+
+def city_config(config, family):
+    """What a city batch of `family` depends on, as the config dict the ensemble reads: a changed
+    city count or an unrelated key reruns no batch."""
+    keys = ("root_seed", "horizon_slots", "chunk_slots", "scenario", "channel", "experts", "learning",
+            "learning_sweep", "pretrain")
+    cities = {k: v for k, v in config["cities"].items() if k in ("mc_samples", "pretrain_method", "block_slots")}
+    return {**{k: config[k] for k in keys}, "figures": {"durations": config["figures"]["durations"]},
+            "cities": {**cities, "families": {family: city_families(config)[family][0]}}}

@@ -1,6 +1,8 @@
 # The paper's claims, measured: results/<run>/claims/claims.{csv,md,tex}.
 
-CLAIMS_OUTPUTS = [results(f"claims/claims.{ext}") for ext in ("csv", "md", "tex")]
+CLAIMS_OUTPUTS = [results(f"claims/claims.{ext}") for ext in ("csv", "md", "tex")] + [
+    results("claims/glance.md")
+]
 
 
 rule claims:
@@ -31,3 +33,32 @@ rule claims:
         n_users=conf.n_users(config),
     script:
         "../scripts/claims.py"
+
+
+rule glance:
+    input:
+        claims=results("claims/claims.csv"),
+        code=code("glance.py"),
+    output:
+        results("claims/glance.md"),
+    log:
+        logs("claims/glance.log"),
+    localrule: True
+    script:
+        "../scripts/glance.py"
+
+
+rule check:
+    input:
+        claims=results("claims/claims.csv"),
+        code=code("check.py"),
+    output:
+        results("check.txt"),
+    log:
+        logs("check.log"),
+    localrule: True
+    params:
+        expected=f"expected/{RUN}.csv",
+        tolerance=0.5,
+    script:
+        "../scripts/check.py"

@@ -163,6 +163,45 @@ properties:
       final_window_slots: {type: integer, minimum: 1, default: 1000}
       rl_convergence_band_slots: {type: array, items: {type: integer, minimum: 0}, minItems: 2, maxItems: 2, default: [2000, 6000]}
       bootstrap_resamples: {type: integer, minimum: 10, default: 1000}
+  cities:
+    type: object
+    additionalProperties: false
+    required: [families, headline, count, seeds]
+    description: "the city ensemble: generated cities on which the paper's claims are decided"
+    properties:
+      families:
+        type: object
+        description: "named ITU-R P.1410 families: alpha, beta_per_km2 and height_m (fixed) or gamma_m (Rayleigh)"
+        additionalProperties:
+          anyOf:
+            - type: "null"
+            - type: object
+              additionalProperties: false
+              required: [alpha, beta_per_km2]
+              properties:
+                alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "share of land built"}
+                beta_per_km2: {type: number, exclusiveMinimum: 0, description: "buildings per km^2"}
+                height_m: {type: number, exclusiveMinimum: 0, description: "fixed building height, m"}
+                gamma_m: {type: number, exclusiveMinimum: 0, description: "scale of Rayleigh heights, m"}
+                jitter: {type: number, minimum: 0, maximum: 1, description: "building shift within its lattice cell (default 0.5)"}
+                n_users: {type: integer, minimum: 1, description: "users K (default 3)"}
+                speed_m_per_slot: {type: number, minimum: 0, description: "walking speed (default: the main scenario's)"}
+      headline: {type: string, description: "the family the claims table is decided on"}
+      count: {type: integer, minimum: 2, description: "cities of the headline family"}
+      seeds: {type: integer, minimum: 2, description: "seeds per city"}
+      cities_per_job: {type: integer, minimum: 1, default: 8, description: "cities one job runs one after the other"}
+      mc_samples: {type: integer, minimum: 2, default: 16, description: "Monte-Carlo draws of each city's expected-rate table"}
+      pretrain_method: {type: string, enum: [q_learning, value_iteration], default: value_iteration}
+      block_slots: {type: integer, minimum: 1, default: 10, description: "resolution of the stored per-seed curves, slots"}
+      map:
+        type: object
+        additionalProperties: false
+        required: [built_share, count, seeds]
+        description: "the regime map: the headline family at other built-up shares (beta and heights kept)"
+        properties:
+          built_share: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
+          count: {type: integer, minimum: 2}
+          seeds: {type: integer, minimum: 2}
   studies:
     type: object
     additionalProperties: false

@@ -1,0 +1,95 @@
+"""A run's headline numbers, the README's "Results at a glance", and how a fresh run compares
+with the numbers committed in ``expected/<run>.csv``.
+
+On the same machine a rerun gives the same bytes. Elsewhere, vectorised math libraries may round
+the last bit of a transcendental function differently; a learner's argmax can then take another
+branch and its flight drifts apart, so values change at the level of the seed-to-seed noise. A
+fresh run is therefore *identical* (every number as written), *consistent* (every verdict the
+same and every value within `tolerance` half-widths of the committed CI) or *different*.
+"""
+
+import numpy as np
+import pandas as pd
+
+COLUMNS = ("claim_id", "source", "claim", "value", "ci_low", "ci_high", "holds")
+OPTIONAL = ("n_cities", "n_seeds", "share_of_cities_holding", "share_ci_low", "share_ci_high", "holds_at")
+MARKERS = ("<!-- results-at-a-glance:start -->", "<!-- results-at-a-glance:end -->")
+
+
+def digest(claims):
+    """The claims table's headline columns, one row per claim."""
+    return claims[[c for c in COLUMNS + OPTIONAL if c in claims.columns]].sort_values("claim_id")
+
+
+def compare(fresh, expected, tolerance=0.5):
+    """('identical' | 'consistent' | 'different', list of one-line differences)."""
+    fresh, expected = digest(fresh).set_index("claim_id"), digest(expected).set_index("claim_id")
+    if list(fresh.index) != list(expected.index):
+        return "different", [f"claim ids {list(fresh.index)} differ from the expected {list(expected.index)}"]
+    numbers = [c for c in ("value", "ci_low", "ci_high", "share_of_cities_holding") if c in expected.columns]
+    same = all(np.array_equal(fresh[c].to_numpy(float), expected[c].to_numpy(float), equal_nan=True) for c in numbers)
+    flips = [f"claim {i}: holds {expected.holds[i]} expected, {fresh.holds[i]} now"
+             for i in expected.index if str(fresh.holds[i]) != str(expected.holds[i])]
+    if same and not flips:
+        return "identical", []
+    half = (expected.ci_high - expected.ci_low) / 2
+    off = [f"claim {i}: value {fresh.value[i]:.6g}, expected {expected.value[i]:.6g} "
+           f"(allowed +- {tolerance * half[i]:.3g})" for i in expected.index
+           if not abs(fresh.value[i] - expected.value[i]) <= tolerance * half[i] + 1e-12]
+    return ("consistent" if not flips and not off else "different"), flips + off
+
+
+def glance_markdown(claims):
+    """One line per paper claim: verdict, effect with its CI and, over cities, where it holds."""
+    rows = digest(claims)
+    paper = rows[rows.source == "paper"]
+    over_cities = "n_cities" in paper.columns and int(paper.n_cities.max()) > 1
+    lines = ["| # | the paper's claim | verdict | effect [95% CI] |" + (" cities where it holds |" if over_cities else ""),
+             "|---:|---|---|---|" + ("---|" if over_cities else "")]
+    for r in paper.itertuples(index=False):
+        verdict = "holds" if str(r.holds) == "True" else "does not hold"
+        if over_cities and isinstance(getattr(r, "holds_at", ""), str) and r.holds_at:
+            verdict += f" (at {r.holds_at})"
+        line = f"| {r.claim_id} | {r.claim} | {verdict} | {r.value:.3g} [{r.ci_low:.3g}, {r.ci_high:.3g}] |"
+        if over_cities:
+            line += (f" {r.share_of_cities_holding:.0%} of {int(r.n_cities)} "
+                     f"[{r.share_ci_low:.0%}, {r.share_ci_high:.0%}] |")
+        lines.append(line)
+    return "\n".join(lines) + "\n"
+
+
+def with_glance(readme, block):
+    """`readme` with the text between the glance markers replaced by `block`."""
+    start, end = readme.index(MARKERS[0]) + len(MARKERS[0]), readme.index(MARKERS[1])
+    return readme[:start] + "\n" + block + readme[end:]
+
+
+def glance_of(readme):
+    start, end = readme.index(MARKERS[0]) + len(MARKERS[0]), readme.index(MARKERS[1])
+    return readme[start:end].lstrip("\n")
+
+
+def main(argv=None):
+    """``python -m uavmaneuver.digest update results/paper``: commit a finished run's headline
+    numbers as ``expected/paper.csv`` and its glance into the README (maintainers, after a run)."""
+    import argparse
+    from pathlib import Path
+
+    parser = argparse.ArgumentParser(prog="python -m uavmaneuver.digest", description=main.__doc__)
+    parser.add_argument("action", choices=["update"])
+    parser.add_argument("run_folder", help="a finished run's folder, e.g. results/paper")
+    parser.add_argument("--expected", default=None, help="default: expected/<run>.csv")
+    parser.add_argument("--readme", default="README.md")
+    args = parser.parse_args(argv)
+    folder = Path(args.run_folder)
+    claims = pd.read_csv(folder / "claims" / "claims.csv")
+    expected = Path(args.expected or f"expected/{folder.name}.csv")
+    expected.parent.mkdir(parents=True, exist_ok=True)
+    digest(claims).to_csv(expected, index=False, float_format="%.6g")
+    readme = Path(args.readme)
+    readme.write_text(with_glance(readme.read_text(), glance_markdown(claims)))
+    print(f"wrote {expected} and the glance in {readme}")
+
+
+if __name__ == "__main__":
+    main()
