@@ -30,14 +30,19 @@ def convergence_slot(curve, tolerance, final_window):
     """First slot after which `curve` stays within ``tolerance * |final|`` of its final level.
 
     The final level is the mean of the last `final_window` entries. This is the definition used
-    for every convergence claim (config ``claims``).
+    for every convergence claim (config ``claims``). `curve` may carry leading axes (e.g. cities,
+    bootstrap resamples), the slots being the last: many curves are then judged at once.
+
+    Returns
+    -------
+    int for a 1-D curve, else an int array of the leading shape
     """
     curve = np.asarray(curve, float)
-    final = curve[-int(final_window):].mean()
-    outside = np.abs(curve - final) > tolerance * abs(final)
-    if not outside.any():
-        return 0
-    return int(np.flatnonzero(outside)[-1] + 1)
+    final = curve[..., -int(final_window):].mean(axis=-1, keepdims=True)
+    outside = np.abs(curve - final) > tolerance * np.abs(final)
+    after_last_exit = curve.shape[-1] - np.argmax(outside[..., ::-1], axis=-1)
+    slot = np.where(outside.any(axis=-1), after_last_exit, 0)
+    return int(slot) if curve.ndim == 1 else slot
 
 
 def bootstrap(statistic, n_seeds, n_resamples, rng):

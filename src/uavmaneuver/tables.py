@@ -256,6 +256,16 @@ def _ci_text(low: Any, high: Any) -> str:
     return f"[{format_number(low)}, {format_number(high)}]"
 
 
+def _pools_cities(df: pd.DataFrame) -> bool:
+    """True for a table over a city ensemble, which also shows the share of cities holding."""
+    return "share_of_cities_holding" in df.columns
+
+
+def _share_text(r: Any) -> str:
+    return (f"{format_number(r.share_of_cities_holding)} {_ci_text(r.share_ci_low, r.share_ci_high)}"
+            f" of {format_number(r.n_cities)}")
+
+
 def claims_to_markdown(df: pd.DataFrame) -> str:
     """Render the claims as a GitHub-flavoured Markdown table.
 
@@ -265,7 +275,9 @@ def claims_to_markdown(df: pd.DataFrame) -> str:
     Parameters
     ----------
     df : pandas.DataFrame
-        Columns :data:`CLAIM_COLUMNS`.
+        Columns :data:`CLAIM_COLUMNS`; with ``n_cities``, ``share_of_cities_holding``,
+        ``share_ci_low`` and ``share_ci_high`` (a city ensemble) a last column shows the share
+        of cities in which the claim holds, with its CI.
 
     Returns
     -------
@@ -273,19 +285,21 @@ def claims_to_markdown(df: pd.DataFrame) -> str:
         Header, separator and one line per claim, newline-terminated.
     """
     rows = _sorted_claims(df)
+    cities = _pools_cities(rows)
 
     def cell(text: Any) -> str:
         return str(text).replace("\\", "\\\\").replace("|", "\\|").replace("\n", " ")
 
     lines = [
-        "| id | claim | metric | value | 95% CI | seeds | verdict |",
-        "|---:|---|---|---:|---|---:|---|",
+        "| id | claim | metric | value | 95% CI | seeds | verdict |" + (" cities holding (95% CI) |" if cities else ""),
+        "|---:|---|---|---:|---|---:|---|" + ("---|" if cities else ""),
     ]
     for r in rows.itertuples(index=False):
         lines.append(
             f"| {int(r.claim_id)} | {cell(r.claim)} | {cell(r.metric)} "
             f"| {format_number(r.value)} | {_ci_text(r.ci_low, r.ci_high)} "
             f"| {format_number(r.n_seeds)} | {_verdict(r.holds)} |"
+            + (f" {_share_text(r)} |" if cities else "")
         )
     return "\n".join(lines) + "\n"
 
@@ -302,7 +316,8 @@ def claims_to_latex(df: pd.DataFrame, caption: str | None = None,
     Parameters
     ----------
     df : pandas.DataFrame
-        Columns :data:`CLAIM_COLUMNS`.
+        Columns :data:`CLAIM_COLUMNS`; a city ensemble's table (see :func:`claims_to_markdown`)
+        gets a last column with the share of cities holding, and narrower text columns.
     caption : str, optional
         LaTeX caption text (inserted as is, not escaped).
     label : str, optional
@@ -317,11 +332,14 @@ def claims_to_latex(df: pd.DataFrame, caption: str | None = None,
         and ``array`` in the preamble.
     """
     rows = _sorted_claims(df)
+    cities = _pools_cities(rows)
     wrap = r">{\raggedright\arraybackslash\hyphenpenalty=10000\exhyphenpenalty=10000}"
-    spec = (f"@{{}}r{wrap}p{{0.30\\linewidth}}{wrap}p{{0.26\\linewidth}}"
-            f"r{wrap}p{{0.12\\linewidth}}r{wrap}p{{0.08\\linewidth}}@{{}}")
+    claim_w, metric_w = ("0.24", "0.20") if cities else ("0.30", "0.26")
+    spec = (f"@{{}}r{wrap}p{{{claim_w}\\linewidth}}{wrap}p{{{metric_w}\\linewidth}}"
+            f"r{wrap}p{{0.12\\linewidth}}r{wrap}p{{0.08\\linewidth}}"
+            + (f"{wrap}p{{0.10\\linewidth}}" if cities else "") + "@{}")
     header = (f"\\# & Claim & Metric & Value & {latex_escape(format_number(ci_level_pct))}\\,\\% CI"
-              r" & $n$ & Verdict \\")
+              r" & $n$ & Verdict" + (r" & Cities holding" if cities else "") + r" \\")
     out = [r"\begingroup\setlength{\tabcolsep}{4pt}",
            f"\\begin{{longtable}}{{{spec}}}", *_caption_lines(caption, label)]
     out += [r"\toprule", header, r"\midrule", r"\endfirsthead",
@@ -336,7 +354,8 @@ def claims_to_latex(df: pd.DataFrame, caption: str | None = None,
             f"{to_roman(r.claim_id)} & {latex_escape(r.claim)} & {metric} & "
             f"{latex_escape(format_number(r.value))} & "
             f"{latex_escape(_ci_text(r.ci_low, r.ci_high))} & "
-            f"{latex_escape(format_number(r.n_seeds))} & {_verdict(r.holds)} \\\\"
+            f"{latex_escape(format_number(r.n_seeds))} & {_verdict(r.holds)}"
+            + (f" & {latex_escape(_share_text(r))}" if cities else "") + " \\\\"
         )
         if i < len(rows) - 1:
             out.append(r"\addlinespace")
