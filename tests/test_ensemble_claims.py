@@ -231,7 +231,7 @@ def test_tables_render_the_share_of_cities_holding():
 
     df = table(ensemble(enhanced_plos=blocks(0.25, wobble=1)))
     markdown = claims_to_markdown(df).splitlines()
-    assert markdown[0].endswith("| verdict | cities holding (95% CI) |")
-    assert markdown[2 + 6].endswith("| holds | 1 [0.676, 1] of 8 |")  # claim 7
+    assert markdown[0].endswith("| verdict | source | cities holding (95% CI) |")
+    assert markdown[2 + 6].endswith("| holds | paper | 1 [0.676, 1] of 8 |")  # claim 7
     body = claims_to_latex(df).split(r"\endlastfoot", 1)[1]
     assert all(line.count(" & ") == 7 for line in body.splitlines() if line.endswith("\\\\"))
