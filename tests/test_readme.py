@@ -1,9 +1,15 @@
 """The README's promises: its Python example runs, and CI runs the README's own commands."""
 
 import re
+import shlex
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
+
+import workflow_helpers as wh
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
@@ -26,3 +32,35 @@ def test_ci_runs_the_readme_commands():
     install = commands[0].split(" && snakemake")[0].split(" && ", 2)[-1]  # pip install -e ".[pipeline]"
     assert install in ci
     assert commands[1].split(" && ", 1)[1] in ci  # the test command, verbatim
+
+
+def readme_snakemake_commands():
+    """Every `snakemake ...` command the README shows, in code blocks or inline."""
+    inline = re.findall(r"`(snakemake [^`]+)`", README)
+    blocks = [line.strip() for block in re.findall(r"```bash\n(.*?)```", README, re.S)
+              for line in block.splitlines() if line.strip().startswith("snakemake")]
+    commands = []
+    for command in inline + blocks:
+        for part in command.split(" && "):  # `pip install ... && snakemake -j2`
+            part = part.split(" #")[0].strip()
+            if part.startswith("snakemake") and part not in commands:
+                commands.append(part)
+    return commands
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("command", readme_snakemake_commands())
+def test_every_readme_snakemake_command_works_as_a_dry_run(command, workflow_snapshot, tmp_path):
+    """Each command as written, with -n added: the config it names, the targets it asks for."""
+    if "--report" in command:
+        pytest.skip("needs a finished run; the HTML report is built in test_workflow")
+    workdir = wh.copy_workflow(tmp_path / "wf", workflow_snapshot)
+    args = shlex.split(command)[1:]
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", *args], cwd=workdir, env=wh.env_for(workdir),
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, f"{command}:\n{wh.tail(proc.stdout + proc.stderr)}"
+
+
+def test_readme_lists_commands_to_test():
+    commands = readme_snakemake_commands()
+    assert "snakemake -j2" in commands and any("--configfile" in c for c in commands), commands

@@ -35,6 +35,7 @@ TABLE_RULES = {f"aggregate_{t}" for t in names.TABLES} | {f"aggregate_study_{s}"
 NOTEBOOKS = list(names.NOTEBOOKS)
 CLAIMS_COLUMNS = ["claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high", "n_seeds", "holds",
                   "source"]
+ENSEMBLE_COLUMNS = ["n_cities", "share_of_cities_holding", "share_ci_low", "share_ci_high", "holds_at"]
 PIPELINE_RULES = {"scenario", "expected_rate", "pretrain", "simulate", "claims", "notebook", "all"} | FIGURE_RULES | TABLE_RULES
 #: Cores of the run that completes the interrupted one: the first run uses -j2, so the comparison
 #: also checks that results do not depend on how many jobs run at once.
@@ -122,25 +123,44 @@ def test_figure_csv_is_a_tidy_table(full_run, fig):
     assert not df.duplicated().any(), f"{path}: repeated rows (not one row per observation)"
 
 
-def test_claims_table(full_run):
+@pytest.mark.parametrize("table", ["claims", "illustrative"])
+def test_claims_tables(full_run, table):
+    """claims: decided over the headline family of cities; illustrative: the hand-drawn city."""
     results = full_run.workdir / wh.RESULTS / "claims"
-    df = pd.read_csv(results / "claims.csv")
-    assert list(df.columns) == CLAIMS_COLUMNS
-    # 8 claims of the paper, 2 summaries against our references, then one regret row per
-    # (reference, other policy): oracle vs 6 policies, static_best vs 5
-    assert sorted(df["claim_id"].tolist()) == list(range(1, 22)), df["claim_id"].tolist()
+    df = pd.read_csv(results / f"{table}.csv")
+    config = wh.load_test_config(full_run.workdir)
+    if table == "claims":
+        assert list(df.columns) == CLAIMS_COLUMNS + ENSEMBLE_COLUMNS
+        assert (df["n_cities"] == config["cities"]["count"]).all(), df["n_cities"].tolist()
+        assert (df["n_seeds"] == config["cities"]["seeds"]).all(), df["n_seeds"].tolist()
+        shares = df[["share_ci_low", "share_of_cities_holding", "share_ci_high"]].to_numpy()
+        assert ((shares[:, 0] <= shares[:, 1]) & (shares[:, 1] <= shares[:, 2])).all(), shares
+        # the fitted expert against the paper's two experts: our test of the paper's thesis
+        assert df["claim"].str.contains("fitted", case=False).sum() >= 2, df["claim"].tolist()
+    else:
+        assert list(df.columns) == CLAIMS_COLUMNS
+        # 8 claims of the paper, 2 summaries against our references, then one regret row per
+        # (reference, other policy): oracle vs 6 policies, static_best vs 5
+        assert sorted(df["claim_id"].tolist()) == list(range(1, 22)), df["claim_id"].tolist()
+        assert (df["n_seeds"] == config["seeds"]).all(), df["n_seeds"].tolist()
     assert df["claim_id"].is_unique
     assert df["source"].tolist() == ["paper"] * 8 + ["ours"] * (len(df) - 8)  # the paper's claims first
     assert df["claim"].map(lambda s: isinstance(s, str) and s.strip() != "").all()
     assert df["definition"].map(lambda s: isinstance(s, str) and s.strip() != "").all()
     assert set(df["holds"].astype(str)) <= {"True", "False"}, df["holds"].tolist()
-    assert (df["n_seeds"] == wh.load_test_config(full_run.workdir)["seeds"]).all(), df["n_seeds"].tolist()
     for col in ("value", "ci_low", "ci_high"):
         assert pd.api.types.is_numeric_dtype(df[col]), f"{col}: {df[col].tolist()}"
     both = df.dropna(subset=["ci_low", "ci_high"])
     assert (both["ci_low"] <= both["ci_high"]).all(), both[["claim_id", "ci_low", "ci_high"]]
     for ext in ("md", "tex"):
-        assert (results / f"claims.{ext}").read_text().strip(), f"claims.{ext} is empty"
+        assert (results / f"{table}.{ext}").read_text().strip(), f"{table}.{ext} is empty"
+
+
+def test_the_glance_is_the_claims_tables_paper_rows(full_run):
+    from uavmaneuver.digest import glance_markdown
+
+    results = full_run.workdir / wh.RESULTS / "claims"
+    assert (results / "glance.md").read_text() == glance_markdown(pd.read_csv(results / "claims.csv"))
 
 
 def test_artifacts_load_without_pickle_and_carry_provenance(full_run):
@@ -273,7 +293,8 @@ def test_moving_average_reruns_convergence_figure_claims_and_notebook(full_run):
         config["figures"]["moving_average_slots"] += 10
 
     run = dry_run_with(full_run, "moving_average", edit)
-    assert run.counts == {"aggregate_convergence": 1, "fig2": 1, "claims": 1, "notebook": 1, "all": 1}, run.counts
+    claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1}
+    assert run.counts == {"aggregate_convergence": 1, "fig2": 1, "notebook": 1, "all": 1, **claims}, run.counts
     assert wh.outputs_of(run.jobs, "aggregate_convergence") == [f"{wh.RESULTS}/aggregates/convergence.csv"]
     assert wh.outputs_of(run.jobs, "fig2") == [f"{wh.RESULTS}/figures/fig2_convergence.{e}" for e in ("csv", "pdf", "png")]
     assert wh.outputs_of(run.jobs, "notebook") == [f"{wh.RESULTS}/notebooks/read_results.html"]
@@ -434,4 +455,5 @@ def test_html_report_shows_every_figure_with_its_caption(full_run, tmp_path):
 def test_editing_claims_code_reruns_only_the_claims(full_run):
     """Report-side code is tracked apart from the simulation side, module by module."""
     run = dry_run_after_editing(full_run, "claims")
-    assert run.counts == {"claims": 1, "all": 1}, run.counts
+    claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1}
+    assert run.counts == {**claims, "all": 1}, run.counts

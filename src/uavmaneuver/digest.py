@@ -48,8 +48,9 @@ def glance_markdown(claims):
              "|---:|---|---|---|" + ("---|" if over_cities else "")]
     for r in paper.itertuples(index=False):
         verdict = "holds" if str(r.holds) == "True" else "does not hold"
-        if over_cities and isinstance(getattr(r, "holds_at", ""), str) and r.holds_at:
-            verdict += f" (at {r.holds_at})"
+        holds_at = getattr(r, "holds_at", "")
+        if isinstance(holds_at, str) and holds_at and holds_at != "none" and verdict == "does not hold":
+            verdict += f"; holds at N = {holds_at}"
         line = f"| {r.claim_id} | {r.claim} | {verdict} | {r.value:.3g} [{r.ci_low:.3g}, {r.ci_high:.3g}] |"
         if over_cities:
             line += (f" {r.share_of_cities_holding:.0%} of {int(r.n_cities)} "

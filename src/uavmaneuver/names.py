@@ -61,12 +61,15 @@ FIGURES = {
     "study_speed": "study_speed",
     "study_users": "study_users",
     "study_density": "study_density",
+    "regime_map": "regime_map",
 }
 PAPER_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("fig"))
+#: Figures of the city ensemble.
+CITY_FIGURES = ("regime_map",)
 STUDY_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("study"))
 
 #: Aggregate tables of the main scenario (results/aggregates/<name>.csv), one rule each.
-TABLES = ("convergence", "duration", "regret", "learning", "locations", "occupancy")
+TABLES = ("convergence", "duration", "regret", "learning", "locations", "occupancy", "regime_map")
 
 #: Sensitivity studies and the quantity each varies (axis label of its figure).
 STUDIES = {

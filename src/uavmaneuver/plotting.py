@@ -250,3 +250,37 @@ def study_mismatch(table):
         fig.colorbar(im, ax=ax, label="average throughput (bps/Hz)")
         ax.set_title(f"Enhanced RL under expert mismatch (n={int(table.n_seeds.iloc[0])} seeds)", fontsize=8)
     return fig
+
+
+# --- the city ensemble -------------------------------------------------------------------------
+
+
+def regime_map(table, cities):
+    """Where each of the paper's claims holds: the share of cities holding it (Wilson 95% CI)
+    against the built-up share, and the heuristic claim's per-city effect against how often the
+    heuristic's target sees no user in LoS."""
+    claims = sorted(table.claim_id.unique())
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(1, 3, figsize=(7.2, 2.8), gridspec_kw={"width_ratios": [1, 1, 1]})
+        markers = "osD^vP*X"
+        for ax, group in zip(axes[:2], (claims[:4], claims[4:])):
+            for cid, marker in zip(group, markers):
+                d = table[table.claim_id == cid].sort_values("built_share")
+                err = [d.share_of_cities_holding - d.share_ci_low, d.share_ci_high - d.share_of_cities_holding]
+                ax.errorbar(d.built_share, d.share_of_cities_holding, yerr=err, marker=marker, capsize=2,
+                            linewidth=1, markersize=4, label=f"claim {cid}")
+            ax.set_ylim(-0.05, 1.05)
+            ax.set_xlabel("built-up share alpha")
+            ax.legend(loc="best", fontsize=7)
+        axes[0].set_ylabel("share of cities holding")
+        n_cities, n_seeds = int(table.n_cities.min()), int(table.n_seeds.min())
+        axes[0].set_title(f">= {n_cities} cities x {n_seeds} seeds per level", fontsize=8)
+        five = cities[cities.claim_id == 5]
+        colour = np.where(five.holds.astype(str) == "True", COLOURS["enhanced_plos"], COLOURS["heuristic"])
+        axes[2].scatter(five.heuristic_no_los_share, five.effect, c=colour, s=10)
+        axes[2].axhline(0, color="k", linewidth=0.6)
+        axes[2].set_xlabel("slots without LoS at the heuristic's target")
+        axes[2].set_ylabel("claim 5: worst RL - heuristic (bps/Hz)")
+        axes[2].set_title("one point per city (green: holds)", fontsize=8)
+        fig.tight_layout()
+    return fig

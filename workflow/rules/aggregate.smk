@@ -168,3 +168,27 @@ rule aggregate_study_density:
         expert_cd=[],
     script:
         "../scripts/tables/study.py"
+
+
+rule aggregate_regime_map:
+    input:
+        **{
+            f"level{i}": city_batches(conf.map_family(config, share))
+            for i, share in enumerate(CITIES["map"]["built_share"])
+        },
+        code=code("tables/regime_map.py"),
+    output:
+        map=results("aggregates/regime_map.csv"),
+        cities=results("aggregates/city_effects.csv"),
+    log:
+        logs("aggregate/regime_map.log"),
+    localrule: True
+    params:
+        built_share=CITIES["map"]["built_share"],
+        families=[conf.map_family(config, s) for s in CITIES["map"]["built_share"]],
+        durations=FIG["durations"],
+        block_slots=CITIES["block_slots"],
+        claims={**config["claims"], "moving_average_slots": FIG["moving_average_slots"]},
+        root_seed=config["root_seed"],
+    script:
+        "../scripts/tables/regime_map.py"

@@ -4,15 +4,6 @@ CITIES = config["cities"]
 FAMILIES = conf.city_families(config)
 
 
-def city_batches(family):
-    """Batch artifacts of one family: cities first..last of it."""
-    count = FAMILIES[family][1]
-    return [
-        results(f"cities/{family}/cities{first}-{last}.npz")
-        for first, last in conf.seed_batches(count, CITIES["cities_per_job"])
-    ]
-
-
 rule city_batch:
     input:
         code=code("city_batch.py", "online"),

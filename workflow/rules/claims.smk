@@ -1,17 +1,16 @@
-# The paper's claims, measured: results/<run>/claims/claims.{csv,md,tex}.
+# The paper's claims, measured over the city ensemble (claims.*) and on the illustrative city
+# (illustrative.*): results/<run>/claims/.
 
-CLAIMS_OUTPUTS = [results(f"claims/claims.{ext}") for ext in ("csv", "md", "tex")] + [
-    results("claims/glance.md")
-]
+CLAIMS_OUTPUTS = [
+    results(f"claims/{table}.{ext}")
+    for table in ("claims", "illustrative")
+    for ext in ("csv", "md", "tex")
+] + [results("claims/glance.md")]
 
 
 rule claims:
     input:
-        **main_runs(names.POLICIES),
-        **{
-            f"sweep_{s}": run_files(MAIN, names.SHOWCASE_LEARNER, s)
-            for s in LEARNING_SETS
-        },
+        batches=city_batches(CITIES["headline"]),
         code=code("claims.py"),
     output:
         csv=report(
@@ -25,6 +24,30 @@ rule claims:
         logs("claims/claims.log"),
     localrule: True
     params:
+        durations=FIG["durations"],
+        block_slots=CITIES["block_slots"],
+        claims={**config["claims"], "moving_average_slots": FIG["moving_average_slots"]},
+        root_seed=config["root_seed"],
+    script:
+        "../scripts/claims.py"
+
+
+rule claims_illustrative:
+    input:
+        **main_runs(names.POLICIES),
+        **{
+            f"sweep_{s}": run_files(MAIN, names.SHOWCASE_LEARNER, s)
+            for s in LEARNING_SETS
+        },
+        code=code("claims_illustrative.py"),
+    output:
+        csv=results("claims/illustrative.csv"),
+        md=results("claims/illustrative.md"),
+        tex=results("claims/illustrative.tex"),
+    log:
+        logs("claims/illustrative.log"),
+    localrule: True
+    params:
         policies=names.POLICIES,
         learning_sets=LEARNING_SETS,
         durations=FIG["durations"],
@@ -32,7 +55,7 @@ rule claims:
         root_seed=config["root_seed"],
         n_users=conf.n_users(config),
     script:
-        "../scripts/claims.py"
+        "../scripts/claims_illustrative.py"
 
 
 rule glance:

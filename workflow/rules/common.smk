@@ -1,6 +1,7 @@
 # Config checks, wildcard constraints, result paths and the helpers every rule uses.
 
 import copy
+import os
 
 import yaml
 from snakemake.utils import validate
@@ -46,7 +47,7 @@ def check_targets():
         return
     known = sorted(r.name for r in workflow.rules)
     for target in args.targets or []:
-        if "/" not in target and "." not in target and target not in known:
+        if not os.path.dirname(target) and "." not in target and target not in known:
             close = difflib.get_close_matches(target, known, n=3)
             hint = f" (did you mean {' or '.join(close)}?)" if close else ""
             raise ValueError(
@@ -211,3 +212,15 @@ def notebook_code(w):
     """What a notebook runs: the package modules it imports, and the renderer's."""
     notebook = script_sources(f"{workflow.basedir}/notebooks/{w.notebook}.py")
     return sorted({*notebook, *code("render_notebook.py")})
+
+
+# --- cities ---------------------------------------------------------------------------------------
+
+
+def city_batches(family):
+    """Batch artifacts of one family of cities: cities first..last of it, several per job."""
+    count = conf.city_families(config)[family][1]
+    return [
+        results(f"cities/{family}/cities{first}-{last}.npz")
+        for first, last in conf.seed_batches(count, config["cities"]["cities_per_job"])
+    ]

@@ -146,6 +146,20 @@ rule study_density:
         "../scripts/figures/study_density.py"
 
 
+rule regime_map:
+    input:
+        table=results("aggregates/regime_map.csv"),
+        cities=results("aggregates/city_effects.csv"),
+        code=code("figures/regime_map.py"),
+    output:
+        **figure_outputs("regime_map"),
+    log:
+        logs("figures/regime_map.log"),
+    localrule: True
+    script:
+        "../scripts/figures/regime_map.py"
+
+
 rule studies:
     input:
         figure_files(f for f in names.FIGURES if f.startswith("study")),

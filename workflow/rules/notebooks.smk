@@ -28,7 +28,6 @@ rule notebook:
     localrule: True
     params:
         timeout_s=600,
-        results=results(""),
     script:
         "../scripts/render_notebook.py"
 

@@ -1,16 +1,19 @@
-"""Measure the paper's claims on the runs: value, CI and verdict of each, as CSV, Markdown, LaTeX."""
-from uavmaneuver.artifacts import load_runs, write_table, write_text
-from uavmaneuver.claims import evaluate_claims
+"""Decide the paper's claims on the headline family of cities: pooled effect with a CI over
+cities and seeds, the share of cities holding, and where in flight duration a claim holds."""
+from uavmaneuver.artifacts import load_npz, write_table, write_text
+from uavmaneuver.ensemble import merge_batches
+from uavmaneuver.ensemble_claims import evaluate_ensemble_claims
 from uavmaneuver.progress import log, log_to
 from uavmaneuver.streams import stream
 from uavmaneuver.tables import claims_to_latex, claims_to_markdown
 
 log_to(snakemake.log[0])
-i, p, out = snakemake.input, snakemake.params, snakemake.output
-runs = {policy: load_runs(i[policy]) for policy in p.policies}
-sweep = {name: load_runs(i[f"sweep_{name}"]) for name in p.learning_sets}
-df = evaluate_claims(runs, sweep, p.durations, p.claims, stream(p.root_seed, "claims", "bootstrap"), p.n_users)
+p, out = snakemake.params, snakemake.output
+summaries = merge_batches([load_npz(path)[0] for path in snakemake.input.batches])
+df = evaluate_ensemble_claims(summaries, p.durations, p.block_slots, p.claims,
+                              stream(p.root_seed, "claims", "ensemble bootstrap"))
 write_table(df, out.csv)
 write_text(out.md, claims_to_markdown(df))
 write_text(out.tex, claims_to_latex(df))
-log.info("claims: %d of %d hold", int(df.holds.sum()), len(df))
+log.info("claims over %d cities: %d of %d hold (paper's: %d of %d)", int(df.n_cities.max()), int(df.holds.sum()),
+         len(df), int(df[df.source == "paper"].holds.sum()), int((df.source == "paper").sum()))

@@ -18,7 +18,7 @@ source = snakemake.input.notebook
 nb = jupytext.read(source)
 for n, cell in enumerate(nb.cells):
     cell["id"] = f"cell-{n}"
-os.environ["UAVMANEUVER_RESULTS"] = str(Path(snakemake.params.results).resolve())
+os.environ["UAVMANEUVER_RESULTS"] = str(Path(snakemake.output.html).resolve().parents[1])  # results/<run>/
 t0 = time.perf_counter()
 NotebookClient(nb, timeout=snakemake.params.timeout_s, kernel_name="python3", record_timing=False,
                resources={"metadata": {"path": str(Path(source).parent)}}).execute()

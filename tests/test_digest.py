@@ -1,0 +1,64 @@
+"""The headline digest: comparing a run with committed numbers, and the README's glance."""
+
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from uavmaneuver.digest import compare, glance_markdown, glance_of, main, with_glance
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def claims(values=(1.0, -2.0, 3.0), halves=(0.5, 0.5, 0.5), holds=(True, False, True)):
+    return pd.DataFrame({
+        "claim_id": [1, 2, 9], "source": ["paper", "paper", "ours"], "claim": ["A holds.", "B holds.", "Ours."],
+        "value": values, "ci_low": [v - h for v, h in zip(values, halves)],
+        "ci_high": [v + h for v, h in zip(values, halves)], "holds": holds, "n_seeds": 4})
+
+
+def test_same_numbers_are_identical():
+    assert compare(claims(), claims()) == ("identical", [])
+
+
+def test_small_drift_with_the_same_verdicts_is_consistent():
+    status, notes = compare(claims(values=(1.2, -2.0, 3.0)), claims(), tolerance=0.5)
+    assert status == "consistent" and len(notes) == 0
+
+
+def test_a_flipped_verdict_or_a_large_drift_is_different():
+    status, notes = compare(claims(holds=(False, False, True)), claims())
+    assert status == "different" and "claim 1" in notes[0]
+    status, notes = compare(claims(values=(1.3, -2.0, 3.0)), claims(), tolerance=0.5)
+    assert status == "different" and "claim 1" in notes[0]
+    status, _ = compare(claims().iloc[:2], claims())
+    assert status == "different"
+
+
+def test_glance_lists_only_the_papers_claims_with_verdict_and_ci():
+    text = glance_markdown(claims())
+    assert "A holds." in text and "B holds." in text and "Ours." not in text
+    assert "| 1 | A holds. | holds | 1 [0.5, 1.5] |" in text and "does not hold" in text
+
+
+def test_update_writes_the_expected_numbers_and_the_readme_glance(tmp_path):
+    run = tmp_path / "results" / "paper"
+    (run / "claims").mkdir(parents=True)
+    claims().to_csv(run / "claims" / "claims.csv", index=False)
+    readme = tmp_path / "README.md"
+    readme.write_text("# x\n<!-- results-at-a-glance:start -->\nold\n<!-- results-at-a-glance:end -->\nrest\n")
+    main(["update", str(run), "--expected", str(tmp_path / "expected" / "paper.csv"), "--readme", str(readme)])
+    assert glance_of(readme.read_text()) == glance_markdown(claims())
+    assert readme.read_text().endswith("<!-- results-at-a-glance:end -->\nrest\n")
+    assert compare(pd.read_csv(tmp_path / "expected" / "paper.csv"), claims())[0] == "identical"
+
+
+def test_the_readme_glance_matches_the_committed_numbers():
+    """The README's "Results at a glance" is generated from expected/paper.csv, never typed."""
+    expected = REPO / "expected" / "paper.csv"
+    if not expected.is_file():
+        pytest.fail("expected/paper.csv is missing: run the default pipeline, then "
+                    "python -m uavmaneuver.digest update results/paper")
+    readme = (REPO / "README.md").read_text()
+    assert glance_of(readme) == glance_markdown(pd.read_csv(expected))
+    assert with_glance(readme, glance_of(readme)) == readme

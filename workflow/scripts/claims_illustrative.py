@@ -1,0 +1,16 @@
+"""The paper's claims measured on the illustrative (hand-drawn) city alone: value, CI, verdict."""
+from uavmaneuver.artifacts import load_runs, write_table, write_text
+from uavmaneuver.claims import evaluate_claims
+from uavmaneuver.progress import log, log_to
+from uavmaneuver.streams import stream
+from uavmaneuver.tables import claims_to_latex, claims_to_markdown
+
+log_to(snakemake.log[0])
+i, p, out = snakemake.input, snakemake.params, snakemake.output
+runs = {policy: load_runs(i[policy]) for policy in p.policies}
+sweep = {name: load_runs(i[f"sweep_{name}"]) for name in p.learning_sets}
+df = evaluate_claims(runs, sweep, p.durations, p.claims, stream(p.root_seed, "claims", "bootstrap"), p.n_users)
+write_table(df, out.csv)
+write_text(out.md, claims_to_markdown(df))
+write_text(out.tex, claims_to_latex(df))
+log.info("claims: %d of %d hold", int(df.holds.sum()), len(df))
