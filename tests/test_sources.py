@@ -11,7 +11,7 @@ from uavmaneuver.sources import module_sources, script_sources
 
 REPO = Path(__file__).resolve().parents[1]
 SCRIPTS = REPO / "workflow" / "scripts"
-COMPILED = {"jit", "draws", "environment", "online"}  # the modules that load numba
+COMPILED = {"jit", "draws", "environment", "online", "sightlines"}  # the modules that load numba
 
 
 def modules(paths):

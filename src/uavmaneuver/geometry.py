@@ -33,6 +33,13 @@ def check_buildings(buildings):
     return arr
 
 
+def check_uav_height(uav_height_m):
+    """Return `uav_height_m` as a float or raise a ValueError if it is not > 0."""
+    if not uav_height_m > 0:
+        raise ValueError(f"uav_height_m must be > 0, got {uav_height_m}")
+    return float(uav_height_m)
+
+
 def _axis_interval(s, d, lo, hi):
     """Parameter interval [near, far] where s + t d lies in [lo, hi] (whole line if d == 0 inside)."""
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -103,8 +110,7 @@ def line_of_sight(users_xy, uav_xy, buildings, uav_height_m):
     uav_height_m : float
         UAV altitude, > 0.
     """
-    if not uav_height_m > 0:
-        raise ValueError(f"uav_height_m must be > 0, got {uav_height_m}")
+    uav_height_m = check_uav_height(uav_height_m)
     boxes = check_buildings(buildings)
     users_xy = np.asarray(users_xy, float)
     delta = np.asarray(uav_xy, float) - users_xy

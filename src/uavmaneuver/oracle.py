@@ -8,11 +8,13 @@ expectation from the same start cell, which makes it an upper bound for regret.
 import numpy as np
 
 
-def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=128, progress=None):
+def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress=None):
     """Monte-Carlo estimate of E[sum rate] per (slot, cell) and its standard error.
 
     The same `n_samples` shadowing/fading draws are used for every (slot, cell), which keeps the
-    estimate smooth in space and time (common random numbers).
+    estimate smooth in space and time (common random numbers). Every (slot, cell) is computed the
+    same way whatever `chunk_slots`; small chunks keep the (slots, cells, samples) temporaries in
+    the processor's cache, which makes the table about twice as fast as chunks of 128 slots.
 
     Returns
     -------
@@ -29,10 +31,13 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=128, progre
         los = np.moveaxis(scenario.los[slots], 1, -1)  # (T, C, K)
         snr0 = np.moveaxis(channel.mean_snr(scenario.los[slots], scenario.distances(slots)), 1, -1)
         # sum_k snr0 * (f_los if LoS else f_nlos) as two matrix products over k: (T, C, M)
-        total = np.where(los, snr0, 0.0) @ f_los.T + np.where(los, 0.0, snr0) @ f_nlos.T
-        rates = np.log2(1.0 + total)
-        mean[slots] = rates.mean(axis=-1)
-        stderr[slots] = rates.std(axis=-1, ddof=1) / np.sqrt(n_samples)
+        total = np.where(los, snr0, 0.0) @ f_los.T
+        total += np.where(los, 0.0, snr0) @ f_nlos.T
+        total += 1.0
+        rates = np.log2(total, out=total)  # in place: the (T, C, M) arrays are the bulk of the work
+        rate_mean = rates.mean(axis=-1, keepdims=True)  # std would compute it again, the same way
+        mean[slots] = rate_mean[..., 0]
+        stderr[slots] = rates.std(axis=-1, ddof=1, mean=rate_mean) / np.sqrt(n_samples)
         if progress is not None:
             progress(slots[-1] + 1, scenario.n_slots)
     return mean, stderr
@@ -52,10 +57,11 @@ def plan_oracle(expected, transitions):
     n_slots, n_cells = expected.shape
     policy = np.empty((n_slots, n_cells), dtype=np.int8)
     value = np.zeros(n_cells)
+    cells = np.arange(n_cells)
     for n in range(n_slots - 1, -1, -1):
         ahead = value[nxt]  # (C, A)
-        policy[n] = ahead.argmax(axis=1)
-        value = expected[n] + ahead.max(axis=1)
+        policy[n] = best = ahead.argmax(axis=1)
+        value = expected[n] + ahead[cells, best]  # the maximum, without a second pass over `ahead`
     return policy, value
 
 

@@ -39,7 +39,61 @@ class SlotPolicy:
         return cells
 
 
-class TargetFollower(SlotPolicy):
+def measure_path(chunk, path):
+    """:meth:`~uavmaneuver.environment.Chunk.measure` of every slot of `chunk` at once, with the
+    UAV of seed s at cell ``path[t, s]`` in slot t: rates (T, S) and users in LoS (T, S).
+
+    The same operations on the same numbers in the same order (the sum over users runs along an
+    axis that is not the last, as in ``measure``), so the results are equal bit for bit.
+    """
+    slots = np.arange(path.shape[0])[:, None, None]
+    users = np.arange(chunk.los.shape[1])[None, :, None]
+    cells = path[:, None, :]
+    los = chunk.los[slots, users, cells]  # (T, K, S)
+    snr = chunk.mean_snr[slots, users, cells] * np.where(los, chunk.factors[1], chunk.factors[0])
+    return np.log2(1.0 + snr.sum(axis=1)), los.sum(axis=1)
+
+
+class OpenLoopPolicy(SlotPolicy):
+    """A slot policy whose moves never depend on the rates it measures.
+
+    It flies a chunk's whole path first and measures every slot of it in one vectorised
+    expression (:func:`measure_path`) rather than slot by slot: the same records, several times
+    faster, since the slot loop is left with nothing but a table look-up per slot.
+    """
+
+    def run_chunk(self, chunk, cells, rate_out, cell_out, los_out):
+        path, cells = self.fly(cells, chunk.n_slots)
+        rate_out[:], los_out[:] = measure_path(chunk, path)
+        cell_out[:] = path
+        return cells
+
+    def fly(self, cells, n_slots):
+        """Cells (T, S) of the next `n_slots` slots from `cells` (S,), and the cells after them."""
+        path = np.empty((n_slots, len(cells)), dtype=np.intp)
+        for t in range(n_slots):
+            path[t] = cells
+            cells = self.act(t, cells, None)
+        return path, cells
+
+
+class DeterministicPolicy(OpenLoopPolicy):
+    """An open-loop policy without randomness: seeds that start in the same cell fly the same path,
+    so each distinct start is flown once, in scalar steps (numpy calls on a few seeds would cost
+    more in dispatch than the look-ups themselves)."""
+
+    def fly(self, cells, n_slots):
+        starts, seed_start = np.unique(cells, return_inverse=True)
+        paths, ends = np.empty((n_slots, len(starts)), dtype=np.intp), np.empty_like(starts)
+        for j, cell in enumerate(starts.tolist()):
+            for t in range(n_slots):
+                paths[t, j] = cell
+                cell = int(self.act(t, cell, None))
+            ends[j] = cell
+        return paths[:, seed_start], ends[seed_start]
+
+
+class TargetFollower(DeterministicPolicy):
     """Flies toward a per-slot target cell (the heuristic, and static_best with a fixed target)."""
 
     def __init__(self, grid, targets):
@@ -60,9 +114,13 @@ class TargetFollower(SlotPolicy):
 
 class Heuristic(TargetFollower):
     """Paper Section IV: each slot, maximise the probabilistic-LoS sum rate over the grid (P2.n)
-    for the current user positions, then take the action that moves toward that cell."""
+    for the current user positions, then take the action that moves toward that cell.
 
-    def __init__(self, scenario, snr_scale, expert, chunk_slots=512):
+    The targets are computed `chunk_slots` slots at a time; they do not depend on the chunk size,
+    and small chunks keep the temporaries in the processor's cache.
+    """
+
+    def __init__(self, scenario, snr_scale, expert, chunk_slots=64):
         targets = np.concatenate([
             expert_rates(scenario, snr_scale, expert, np.arange(lo, min(lo + chunk_slots, scenario.n_slots))).argmax(axis=1)
             for lo in range(0, scenario.n_slots, chunk_slots)
@@ -77,7 +135,7 @@ class StaticBest(TargetFollower):
         super().__init__(scenario.grid, np.full(scenario.n_slots, best_static_cell(expected)))
 
 
-class Oracle(SlotPolicy):
+class Oracle(DeterministicPolicy):
     """Reference: the clairvoyant DP plan on expected rates (see :mod:`uavmaneuver.oracle`)."""
 
     def __init__(self, scenario, expected):
@@ -94,7 +152,7 @@ class Oracle(SlotPolicy):
         return self.transitions[0][cells, self.plan[self.slot0 + t, cells]]
 
 
-class RandomWalk(SlotPolicy):
+class RandomWalk(OpenLoopPolicy):
     """Reference: a uniformly random action every slot (moves off the grid keep it in place)."""
 
     def __init__(self, grid):

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .artifacts import load_npz, save_npz
-from .geometry import Grid, check_buildings, inside_footprints, line_of_sight, manhattan_layout
+from .geometry import Grid, check_buildings, check_uav_height, inside_footprints, manhattan_layout
 from .mobility import random_waypoint_walk, walk_polyline
 from .streams import stream
 
@@ -91,14 +91,20 @@ class Scenario:
 def compute_los(users_xy, grid, buildings, uav_height_m, chunk_slots=32, progress=None):
     """LoS flags of every (slot, user, cell) link, shape (N, K, C), computed in slot chunks.
 
+    The flags are exactly :func:`~uavmaneuver.geometry.line_of_sight`'s, decided link by link by
+    compiled code (:mod:`uavmaneuver.sightlines`), about ten times faster than numpy's batches.
     `progress(slots_done, n_slots)`, if given, is called after each chunk.
     """
+    from .sightlines import los_flags  # compiled: importing this module needs no numba
+
+    uav_height_m = check_uav_height(uav_height_m)
+    boxes = np.ascontiguousarray(check_buildings(buildings))
+    users_xy = np.ascontiguousarray(users_xy, dtype=float)
+    cells = np.ascontiguousarray(grid.centres)
     n = users_xy.shape[0]
     out = np.empty((n, users_xy.shape[1], grid.n_cells), dtype=bool)
-    cells = grid.centres[None, None, :, :]
     for lo in range(0, n, chunk_slots):
-        users = users_xy[lo : lo + chunk_slots, :, None, :]
-        out[lo : lo + chunk_slots] = line_of_sight(users, cells, buildings, uav_height_m)
+        los_flags(users_xy[lo : lo + chunk_slots], cells, boxes, uav_height_m, out[lo : lo + chunk_slots])
         if progress is not None:
             progress(min(lo + chunk_slots, n), n)
     return out

@@ -3,7 +3,7 @@
 
 rule scenario:
     input:
-        code=code("scenario.py"),
+        code=code("scenario.py", "sightlines"),
     output:
         "results/scenarios/{scenario}.npz",
     log:
