@@ -14,7 +14,7 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
     The same `n_samples` shadowing/fading draws are used for every (slot, cell), which keeps the
     estimate smooth in space and time (common random numbers). Every (slot, cell) is computed the
     same way whatever `chunk_slots`; small chunks keep the (slots, cells, samples) temporaries in
-    the processor's cache, which makes the table about twice as fast as chunks of 128 slots.
+    the processor's cache (8 slots take about two thirds of the time of 128).
 
     Returns
     -------
