@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
+from uavmaneuver.validation import layered_config
 from uavmaneuver.channel import ExpertModel
 from uavmaneuver.configuration import channel_model, scenario_section
 from uavmaneuver.environment import Chunk, Environment
@@ -57,7 +57,7 @@ def test_measure_path_equals_measure_slot_by_slot(n_users, n_seeds):
 
 @pytest.fixture(scope="module")
 def test_config():
-    return yaml.safe_load(TEST_CONFIG.read_text())
+    return layered_config(TEST_CONFIG)
 
 
 @pytest.fixture(scope="module")

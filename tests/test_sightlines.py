@@ -6,10 +6,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from uavmaneuver.validation import layered_config
 from uavmaneuver.configuration import scenario_section
 from uavmaneuver.geometry import line_of_sight
 from uavmaneuver.names import MAIN_SCENARIO
@@ -117,7 +117,7 @@ def test_no_buildings_means_line_of_sight_everywhere():
 @pytest.fixture(scope="module")
 def test_config_scenario():
     """The main scenario of config/test.yaml (600 slots, 15 buildings, a 20 x 20 grid)."""
-    config = yaml.safe_load(TEST_CONFIG.read_text())
+    config = layered_config(TEST_CONFIG)
     section, horizon = scenario_section(config, MAIN_SCENARIO)
     return build_scenario(section, horizon, config["root_seed"], MAIN_SCENARIO)
 
