@@ -26,6 +26,18 @@ learning_sweep:             # null drops a set inherited from config/config.yaml
 pretrain:
   tolerance: 1.0e-3
 
+policies:                   # the built-in ones, and examples/sarsa.py as a plug-in (README: Bring your own agent)
+  - rl
+  - enhanced_plos
+  - enhanced_los
+  - heuristic
+  - oracle
+  - static_best
+  - random
+  - name: sarsa
+    entry: "examples.sarsa:Sarsa"
+    params: {alpha: 0.3, gamma: 0.9, epsilon: 0.9, epsilon_decay_per_slot: 0.01}
+
 oracle:
   mc_samples: 4
 

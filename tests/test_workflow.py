@@ -156,6 +156,16 @@ def test_claims_tables(full_run, table):
         assert (results / f"{table}.{ext}").read_text().strip(), f"{table}.{ext} is empty"
 
 
+def test_a_plugin_agent_shows_up_in_the_figures_and_claims(full_run):
+    """config/test.yaml runs examples/sarsa.py as the plug-in policy 'sarsa'."""
+    results = full_run.workdir / wh.RESULTS
+    for fig in ("fig2_convergence", "fig4_duration", "fig6_regret"):
+        assert "sarsa" in set(pd.read_csv(results / "figures" / f"{fig}.csv").policy), fig
+    for table in ("claims", "illustrative"):
+        claims = pd.read_csv(results / "claims" / f"{table}.csv")
+        assert claims.claim.str.contains("sarsa").sum() == 2, (table, claims.claim.tolist())  # regret vs both refs
+
+
 def test_the_glance_is_the_claims_tables_paper_rows(full_run):
     from uavmaneuver.digest import glance_markdown
 
@@ -369,10 +379,15 @@ def _add_policy(config):
     config["policies"].append("teleport")
 
 
+def _add_broken_plugin(config):
+    config["policies"].append({"name": "mine", "entry": "examples.nowhere:Agent"})
+
+
 BAD_CONFIGS = {
     "wrong_type": (_set(["horizon_slots"], "abc"), ["horizon_slots"]),
     "out_of_range": (_set(["learning", "alpha"], 1.5), ["learning", "alpha"]),
     "unknown_policy": (_add_policy, ["policies", "teleport"]),
+    "broken_plugin": (_add_broken_plugin, ["plug-in 'mine'", "examples.nowhere:Agent"]),
     "unknown_top_level_key": (_set(["colour"], "red"), ["colour"]),
     "unknown_nested_key": (_set(["channel", "bandwidth_hz"], 1.0e6), ["bandwidth_hz"]),
     "missing_buildings_file": (_set(["scenario", "buildings"], {"layout": "file", "path": "does/not/exist.csv"}),

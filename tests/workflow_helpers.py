@@ -43,7 +43,8 @@ TEST_CONFIG = "config/test.yaml"
 RESULTS = "results/test"
 
 #: What a workflow copy consists of (relative to the repository root).
-WORKFLOW_ITEMS = ("Snakefile", "workflow", "config", "profiles", "notebooks", "paper", "benchmarks/bench_online.py")
+WORKFLOW_ITEMS = ("Snakefile", "workflow", "config", "profiles", "notebooks", "paper", "examples",
+                  "expected", "README.md", "benchmarks/bench_online.py")
 _IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints", ".snakemake", "results", "logs")
 
 #: Seconds one Snakemake invocation may take before the test gives up on it.
@@ -65,6 +66,8 @@ def _copy(root: Path, package: Path, dest: Path) -> Path:
     dest.mkdir(parents=True, exist_ok=True)
     for item in WORKFLOW_ITEMS:
         src, dst = root / item, dest / item
+        if not src.exists():
+            continue
         dst.parent.mkdir(parents=True, exist_ok=True)
         if src.is_dir():
             shutil.copytree(src, dst, ignore=_IGNORE)

@@ -8,7 +8,7 @@ the channel draws of each seed, so per-seed differences are paired.
 import numpy as np
 import pandas as pd
 
-from .names import ENHANCED, LEARNERS as RL_DESIGNS, PAPER_LEARNING_SET, POLICIES
+from .names import ENHANCED, LEARNERS as RL_DESIGNS, PAPER_LEARNING_SET
 from .stats import bootstrap, convergence_slot, mean_ci, moving_average, percentile_ci
 
 
@@ -178,7 +178,7 @@ def evaluate_claims(runs, sweep_runs, durations, cfg, rng, n_users):
     cid = 11
     for ref in ("oracle", "static_best"):
         ref_avg = runs[ref]["rate"].mean(axis=1)
-        for p in [q for q in POLICIES if q not in (ref, "oracle") and q in runs]:
+        for p in [q for q in runs if q not in (ref, "oracle")]:  # the registry's order, then plug-ins
             mean, low, high, n = _paired(ref_avg - runs[p]["rate"].mean(axis=1))
             rows.append(_row(cid, *describe(TEXT["regret"], t_ci, ref=ref, p=p), mean, low, high, n, low > 0))
             cid += 1

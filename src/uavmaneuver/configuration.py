@@ -128,13 +128,16 @@ def check_config(config):
     that raises a ValueError naming the offending key."""
     from .geometry import Grid, check_buildings
 
-    for key, policies in (("policies", config["policies"]), ("studies.policies", config.get("studies", {}).get("policies", []))):
+    builtin = [p for p in config["policies"] if not isinstance(p, dict)]
+    for key, policies in (("policies", builtin), ("studies.policies", config.get("studies", {}).get("policies", []))):
         for policy in policies:
             if policy not in POLICIES:
-                raise ValueError(f"{key}: unknown policy {policy!r}; allowed: {', '.join(POLICIES)}")
+                raise ValueError(f"{key}: unknown policy {policy!r}; allowed: {', '.join(POLICIES)}, "
+                                 "or a plug-in {name: ..., entry: 'module:Class', params: {...}}")
     for required in REQUIRED_POLICIES:
-        if required not in config["policies"]:
-            raise ValueError(f"policies: {required!r} is required by the figures and claims; got {config['policies']}")
+        if required not in builtin:
+            raise ValueError(f"policies: {required!r} is required by the figures and claims; got {builtin}")
+    check_plugins(config)
     channel_model(config)
     for name in expert_sections(config):
         expert_model(config, name)
@@ -222,7 +225,41 @@ def city_config(config, family):
     """What a city batch of `family` depends on, as the config dict the ensemble reads: a changed
     city count or an unrelated key reruns no batch."""
     keys = ("root_seed", "horizon_slots", "chunk_slots", "scenario", "channel", "experts", "learning",
-            "learning_sweep", "pretrain")
+            "learning_sweep", "pretrain", "policies")
     cities = {k: v for k, v in config["cities"].items() if k in ("mc_samples", "pretrain_method", "block_slots")}
     return {**{k: config[k] for k in keys}, "figures": {"durations": config["figures"]["durations"]},
             "cities": {**cities, "families": {family: city_families(config)[family][0]}}}
+
+
+def plugin_policies(config):
+    """The plug-in agents of ``policies``, in config order: name -> {"entry", "params"}."""
+    return {p["name"]: {"entry": p["entry"], "params": dict(p.get("params") or {})}
+            for p in config["policies"] if isinstance(p, dict)}
+
+
+def policy_names(config):
+    """Every policy of ``policies`` by name, built-in and plug-in, in config order."""
+    return [p["name"] if isinstance(p, dict) else p for p in config["policies"]]
+
+
+def check_plugins(config):
+    """Each plug-in imports and has the agent interface, under a name of its own (a built-in's
+    name would share that policy's random stream); a ValueError naming the entry otherwise."""
+    from .names import CITY_POLICIES
+    from .plugins import check_entry
+
+    names = policy_names(config)
+    for name, spec in plugin_policies(config).items():
+        if name in CITY_POLICIES or names.count(name) > 1:
+            raise ValueError(f"policies: plug-in name {name!r} is taken (built-in: {', '.join(CITY_POLICIES)})")
+        try:
+            check_entry(spec["entry"], spec["params"])
+        except ValueError as err:
+            raise ValueError(f"policies: plug-in {name!r}: {err}") from None
+
+
+def plugin_source(entry):
+    """The file of a plug-in's module (a tracked input: editing the agent reruns its jobs)."""
+    import importlib.util
+
+    return importlib.util.find_spec(entry.partition(":")[0]).origin

@@ -38,13 +38,14 @@ import numpy as np
 
 from .channel import fit_los_probability
 from .cities import build_city, city_name, city_properties
-from .configuration import channel_model, expert_model, learning_params, learning_section
+from .configuration import channel_model, expert_model, learning_params, learning_section, plugin_policies
 from .environment import Environment
 from .geometry import N_ACTIONS
 from .learning import pretrain, pretrain_rng
 from .names import (CITY_LEARNERS, DEFAULT_EXPERT, FITTED_EXPERT, LEARNERS, PAPER_LEARNING_SET, REFERENCES,
                     SHOWCASE_LEARNER)
 from .oracle import expected_rates
+from .plugins import PluginPolicy, load_agent
 from .policies import make_policy, simulate
 from .progress import log
 from .streams import stream
@@ -57,6 +58,8 @@ CITY_KEYS = ("cities", "built_share", "n_boxes", "los_share", "heuristic_no_los_
 SHARED_KEYS = ("family", "seeds", "policies", "durations", "block_slots")
 #: The expert whose (C, D) the fitted expert replaces.
 FITTED_BASE = "plos"
+#: What a plug-in's run builds: the agent named by its config entry.
+PLUGIN = "plugin"
 
 
 def sweep_key(set_name):
@@ -71,6 +74,7 @@ def _runs(config):
     showcase learner started from the fitted expert's table, on its own stream."""
     builds = {CITY_LEARNERS[-1]: SHOWCASE_LEARNER}
     runs = [(p, builds.get(p, p), p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in CITY_LEARNERS + REFERENCES]
+    runs += [(name, PLUGIN, name, "none", PAPER_LEARNING_SET) for name in plugin_policies(config)]
     return runs + [(sweep_key(s), SHOWCASE_LEARNER, SHOWCASE_LEARNER, DEFAULT_EXPERT[SHOWCASE_LEARNER], s)
                    for s in config["learning_sweep"] if s != PAPER_LEARNING_SET]
 
@@ -148,9 +152,14 @@ def run_city(config, family, index, seeds):
 
     out = {}
     for key, policy, stream_key, expert, set_name in _runs(config):
-        q0 = learner_table(expert, set_name) if policy in LEARNERS else None
-        agent = make_policy(policy, sc, channel, params=learning_section(config, set_name), q0=q0,
-                            expert=experts.get(expert), expected=expected)
+        if policy == PLUGIN:  # a user's agent, on the same cities, seeds and channel draws
+            spec = plugin_policies(config)[key]
+            agent = PluginPolicy(load_agent(spec["entry"]), sc.grid.transitions(),
+                                 float(config["learning"]["offgrid_penalty"]), spec["params"])
+        else:
+            q0 = learner_table(expert, set_name) if policy in LEARNERS else None
+            agent = make_policy(policy, sc, channel, params=learning_section(config, set_name), q0=q0,
+                                expert=experts.get(expert), expected=expected)
         run = simulate(agent, env, stream_key)
         for summary, values in summarise(run["rate"], run["los_users"], durations, block, sc.n_users).items():
             out[f"{summary}__{key}"] = values

@@ -132,7 +132,8 @@ def _records(summaries, durations, block_slots, cfg, rng):
                f"({resamples} resamples each)")
     pooled_ci = (f"pooled: 95% CI by a two-stage bootstrap (cities, then seeds within each; {resamples} resamples); "
                  "per city: t-based 95% CI over its seeds")
-    present = [p for p in POLICIES if f"prefix__{p}" in s]
+    plugins = [str(p) for p in s.get("policies", []) if str(p) not in POLICIES and not str(p).startswith(SWEEP_PREFIX)]
+    present = [p for p in POLICIES if f"prefix__{p}" in s] + plugins  # the registry's, then plug-ins
     horizon = {p: s[f"prefix__{p}"][..., -1] for p in present}  # (B, S) each
     rows = []
 

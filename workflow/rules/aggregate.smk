@@ -3,7 +3,7 @@
 
 rule aggregate_convergence:
     input:
-        **main_runs(names.CONVERGENCE_POLICIES),
+        **main_runs(CONVERGENCE_POLICIES),
         code=code("tables/convergence.py"),
     output:
         results("aggregates/convergence.csv"),
@@ -11,7 +11,7 @@ rule aggregate_convergence:
         logs("aggregate/convergence.log"),
     localrule: True
     params:
-        policies=names.CONVERGENCE_POLICIES,
+        policies=CONVERGENCE_POLICIES,
         window=FIG["moving_average_slots"],
         stride=FIG["convergence_stride_slots"],
     script:
@@ -20,7 +20,7 @@ rule aggregate_convergence:
 
 rule aggregate_duration:
     input:
-        **main_runs(names.DURATION_POLICIES),
+        **main_runs(DURATION_POLICIES),
         code=code("tables/duration.py"),
     output:
         results("aggregates/duration.csv"),
@@ -28,7 +28,7 @@ rule aggregate_duration:
         logs("aggregate/duration.log"),
     localrule: True
     params:
-        policies=names.DURATION_POLICIES,
+        policies=DURATION_POLICIES,
         durations=FIG["durations"],
     script:
         "../scripts/tables/duration.py"
@@ -36,7 +36,7 @@ rule aggregate_duration:
 
 rule aggregate_regret:
     input:
-        **main_runs(config["policies"]),
+        **main_runs(conf.policy_names(config)),
         code=code("tables/regret.py"),
     output:
         results("aggregates/regret.csv"),
@@ -44,7 +44,7 @@ rule aggregate_regret:
         logs("aggregate/regret.log"),
     localrule: True
     params:
-        policies=config["policies"],
+        policies=conf.policy_names(config),
     script:
         "../scripts/tables/regret.py"
 

@@ -34,7 +34,7 @@ rule claims:
 
 rule claims_illustrative:
     input:
-        **main_runs(names.POLICIES),
+        **main_runs(ALL_POLICIES),
         **{
             f"sweep_{s}": run_files(MAIN, names.SHOWCASE_LEARNER, s)
             for s in LEARNING_SETS
@@ -48,7 +48,7 @@ rule claims_illustrative:
         logs("claims/illustrative.log"),
     localrule: True
     params:
-        policies=names.POLICIES,
+        policies=ALL_POLICIES,
         learning_sets=LEARNING_SETS,
         durations=FIG["durations"],
         claims={**config["claims"], "moving_average_slots": FIG["moving_average_slots"]},

@@ -2,6 +2,7 @@
 
 import copy
 import os
+import sys
 
 import yaml
 from snakemake.utils import validate
@@ -20,6 +21,9 @@ validation.drop_removed_entries(config)
 if (problem := validation.schema_error(config, SCHEMA)) is not None:
     raise ValueError(problem)
 validation.check_alternatives(config)
+sys.path.insert(
+    0, workflow.basedir
+)  # plug-in agents import from the repository root, like examples/
 validate(config, schema="../schemas/config.schema.yaml", set_default=True)
 for note in validation.fit_to_horizon(config):
     logger.info(f"config: {note}")
@@ -73,12 +77,19 @@ wildcard_constraints:
     scenario=r"[A-Za-z0-9.]+",
     expert=r"[A-Za-z0-9.]+",
     lset=r"[A-Za-z0-9.]+",
-    policy="|".join(names.POLICIES),
+    policy="|".join([*names.POLICIES, *conf.plugin_policies(config)]),
     first=r"\d+",
     last=r"\d+",
 
 
 MAIN = names.MAIN_SCENARIO
+PLUGINS = conf.plugin_policies(
+    config
+)  # name -> {"entry", "params"}: user agents, run like any policy
+# Policies each figure and table shows: the registry's, then the plug-ins.
+CONVERGENCE_POLICIES = names.CONVERGENCE_POLICIES + tuple(PLUGINS)
+DURATION_POLICIES = names.DURATION_POLICIES + tuple(PLUGINS)
+ALL_POLICIES = names.POLICIES + tuple(PLUGINS)
 MAIN_SCENARIO_FILE = results(f"scenarios/{MAIN}.npz")
 STUDIES = config["studies"]
 FIG = config["figures"]
@@ -99,7 +110,7 @@ def run_files(
     scenario, policy, lset=names.PAPER_LEARNING_SET, expert=None, n_seeds=None
 ):
     """All seed-batch artifacts of one (scenario, learning set, policy, expert) run."""
-    expert = expert or names.DEFAULT_EXPERT[policy]
+    expert = expert or names.DEFAULT_EXPERT.get(policy, "none")
     n_seeds = n_seeds or (config["seeds"] if scenario == MAIN else STUDIES["seeds"])
     return [
         results(f"runs/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.npz")
@@ -140,12 +151,20 @@ def figure_files(targets):
 
 def simulate_inputs(w):
     """The scenario, what the policy starts from, and the code it runs: the online learner is
-    loaded only for learners, so editing it reruns only their jobs."""
+    loaded only for learners, a plug-in's module only for that plug-in, so editing either reruns
+    only their jobs."""
     learner = w.policy in names.LEARNERS
+    run_time = (
+        ["online", "learning"]
+        if learner
+        else ["plugins"] if w.policy in PLUGINS else []
+    )
     inputs = {
         "scenario": results(f"scenarios/{w.scenario}.npz"),
-        "code": code("simulate.py", *(["online", "learning"] if learner else [])),
+        "code": code("simulate.py", *run_time),
     }
+    if w.policy in PLUGINS:
+        inputs["agent"] = conf.plugin_source(PLUGINS[w.policy]["entry"])
     if learner and w.policy != "rl":
         inputs["q0"] = results(f"pretrain/{w.scenario}/{w.expert}/{w.lset}.npz")
     if w.policy in names.CLAIRVOYANT:

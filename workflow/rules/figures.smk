@@ -31,7 +31,7 @@ rule fig2:
         logs("figures/fig2_convergence.log"),
     localrule: True
     params:
-        policies=names.CONVERGENCE_POLICIES,
+        policies=CONVERGENCE_POLICIES,
     script:
         "../scripts/figures/fig2_convergence.py"
 
@@ -63,7 +63,7 @@ rule fig4:
         logs("figures/fig4_duration.log"),
     localrule: True
     params:
-        policies=names.DURATION_POLICIES,
+        policies=DURATION_POLICIES,
     script:
         "../scripts/figures/fig4_duration.py"
 

@@ -19,5 +19,6 @@ rule simulate:
         expert=lambda w: EXPERTS.get(w.expert, {}),
         root_seed=config["root_seed"],
         chunk_slots=config["chunk_slots"],
+        plugin=lambda w: PLUGINS.get(w.policy, {}),
     script:
         "../scripts/simulate.py"

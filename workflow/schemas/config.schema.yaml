@@ -138,7 +138,17 @@ properties:
       mc_samples: {type: integer, minimum: 2, default: 32, description: "Monte-Carlo draws per (slot, cell)"}
   policies:
     type: array
-    items: {$ref: "#/$defs/policy"}
+    items:
+      anyOf:
+        - {$ref: "#/$defs/policy"}
+        - type: object
+          additionalProperties: false
+          required: [name, entry]
+          description: "a plug-in agent (README, Bring your own agent)"
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "the policy's name in every table and figure"}
+            entry: {type: string, description: "module.path:ClassName, importable from the repository root"}
+            params: {type: object, description: "keyword arguments of the agent's constructor"}
     minItems: 1
     uniqueItems: true
     description: "policies to run on the main scenario"

@@ -14,11 +14,23 @@ q0 = load_npz(i.q0)[0]["q"] if "q0" in i.keys() else None
 expected = load_npz(i.expected)[0]["mean"] if "expected" in i.keys() else None
 expert = ExpertModel.from_config(p.expert) if p.expert else None
 seeds = np.asarray(p.seeds)
-out = run_policy(w.policy, sc, SegmentedChannel.from_config(p.channel), seeds, root_seed=p.root_seed,
-                 scenario_name=w.scenario, params=p.learning, q0=q0, expert=expert, expected=expected,
-                 chunk_slots=p.chunk_slots, progress=Progress(f"{w.policy} on {w.scenario}", len(seeds)))
+channel, progress = SegmentedChannel.from_config(p.channel), Progress(f"{w.policy} on {w.scenario}", len(seeds))
+if p.plugin:  # a user's agent (README, "Bring your own agent"), on the same seeds and channel draws
+    import sys
+
+    from uavmaneuver.plugins import run_plugin
+
+    sys.path.insert(0, ".")  # plug-ins import from the repository root, like examples/
+    out = run_plugin(p.plugin["entry"], p.plugin["params"], sc, channel, seeds, root_seed=p.root_seed,
+                     scenario_name=w.scenario, name=w.policy, offgrid_penalty=p.learning["offgrid_penalty"],
+                     chunk_slots=p.chunk_slots, progress=progress)
+else:
+    out = run_policy(w.policy, sc, channel, seeds, root_seed=p.root_seed, scenario_name=w.scenario,
+                     params=p.learning, q0=q0, expert=expert, expected=expected, chunk_slots=p.chunk_slots,
+                     progress=progress)
 log.info("%s on %s, seeds %d-%d: mean throughput %.4f bps/Hz", w.policy, w.scenario, seeds[0], seeds[-1],
          out["rate"].mean())
 save_npz(snakemake.output[0], out, provenance({
     "policy": w.policy, "seeds": seeds.tolist(), "channel": p.channel, "learning": p.learning, "expert": p.expert,
-    "root_seed": p.root_seed, "scenario": w.scenario, "chunk_slots": p.chunk_slots}))
+    "root_seed": p.root_seed, "scenario": w.scenario, "chunk_slots": p.chunk_slots,
+    **({"plugin": p.plugin} if p.plugin else {})}))
