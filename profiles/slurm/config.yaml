@@ -44,7 +44,7 @@ default-resources:
   cpus_per_task: 1
 
 # The compute-heavy rules: simulation of a seed batch, Q-learning pre-training,
-# scenario (LoS flags) and expected rates.  On the default config none needs
+# scenario (LoS flags), expected rates and batches of generated cities.  On the default config none needs
 # more than a few hundred MB or a minute (see benchmarks/<rule>/*.tsv of a
 # local run); raise these for much longer horizons or larger grids, or if
 # jobs hit TIMEOUT or OUT_OF_MEMORY (see .snakemake/slurm_logs/).  With many
@@ -61,6 +61,9 @@ set-resources:
     mem_mb: 2000
     runtime: 30
   expected_rate:
+    mem_mb: 2000
+    runtime: 30
+  city_batch:              # cities_per_job cities, every policy: about 2 s of CPU per city
     mem_mb: 2000
     runtime: 30
 

@@ -477,7 +477,7 @@ def _macro_value(value: Any) -> str:
     return latex_escape(format_number(value))
 
 
-def numbers_to_latex(df: pd.DataFrame, extra: Mapping[str, Any] | None = None) -> str:
+def numbers_to_latex(df: pd.DataFrame, extra: Mapping[str, Any] | None = None, prefix: str = "") -> str:
     """Define one macro per quoted number, so the text never types a number.
 
     Per claim ``k`` (suffix ``R`` = Roman numeral of ``k``) this defines
@@ -505,6 +505,7 @@ def numbers_to_latex(df: pd.DataFrame, extra: Mapping[str, Any] | None = None) -
     lines = ["% Generated from the claims table and the config; do not edit."]
 
     def define(name: str, body: str, nargs: int = 0) -> None:
+        name = prefix + name if not (extra and name in extra) else name
         if not re.fullmatch(r"[A-Za-z]+", name):
             raise ValueError(f"TeX macro names must be letters only: {name!r}")
         arg = f"[{nargs}]" if nargs else ""
@@ -526,6 +527,13 @@ def numbers_to_latex(df: pd.DataFrame, extra: Mapping[str, Any] | None = None) -
         define(f"ClaimNSeeds{suffix}", latex_escape(format_number(r.n_seeds)))
         define(f"ClaimHolds{suffix}", _verdict(r.holds))
         define(f"ClaimIfHolds{suffix}", "#1" if flag else "#2", nargs=2)
+        if "share_of_cities_holding" in rows.columns:  # decided over cities: where it holds
+            define(f"ClaimShare{suffix}", latex_escape(format_number(100 * r.share_of_cities_holding)))
+            define(f"ClaimShareLow{suffix}", latex_escape(format_number(100 * r.share_ci_low)))
+            define(f"ClaimShareHigh{suffix}", latex_escape(format_number(100 * r.share_ci_high)))
+            define(f"ClaimNCities{suffix}", latex_escape(format_number(r.n_cities)))
+            at = r.holds_at if isinstance(r.holds_at, str) and r.holds_at else "none"
+            define(f"ClaimHoldsAt{suffix}", latex_escape(at))
     define("NClaims", str(len(rows)))
     define("NClaimsHold", str(len(held)))
     define("NClaimsFail", str(len(failed)))

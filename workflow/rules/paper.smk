@@ -4,7 +4,7 @@
 import os
 
 PAPER_FIGURES = list(names.FIGURES.values())
-PAPER_GENERATED = ["params", "claims", "numbers", "paths"]
+PAPER_GENERATED = ["params", "claims", "illustrative", "numbers", "paths"]
 PAPER_GENERATED_DIR = results("report/generated")
 
 
@@ -15,6 +15,9 @@ rule paper_inputs:
         scenario=MAIN_SCENARIO_FILE,
         duration=results("aggregates/duration.csv"),
         regret=results("aggregates/regret.csv"),
+        illustrative=results("claims/illustrative.csv"),
+        regime_map=results("aggregates/regime_map.csv"),
+        cities=results("aggregates/city_effects.csv"),
         code=code("paper_inputs.py"),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},
