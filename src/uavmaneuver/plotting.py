@@ -1,252 +1,292 @@
-"""Figures: one consistent, colour-blind-safe style; plots only what the aggregate tables hold."""
+"""Figures: one consistent, colour-blind-safe style; plots only what the aggregate tables hold.
 
-import matplotlib
+Every figure is drawn at the size it prints at in the report (plotting_style.FIGURE_BOX) and
+states its number of seeds n and its horizon. Points with CI whiskers where differences are
+small; bars only for quantities measured from zero (regret).
+"""
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Rectangle  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.lines import Line2D
+from matplotlib.patches import Rectangle
 
-from .artifacts import atomic_path  # noqa: E402
-from .names import STUDIES  # noqa: E402
-
-# Okabe-Ito palette: distinguishable under the common colour-vision deficiencies.
-COLOURS = {
-    "rl": "#0072B2",
-    "enhanced_plos": "#009E73",
-    "enhanced_los": "#E69F00",
-    "heuristic": "#D55E00",
-    "oracle": "#000000",
-    "static_best": "#CC79A7",
-    "random": "#999999",
-}
-LABELS = {
-    "rl": "RL (zero Q-table)",
-    "enhanced_plos": "Enhanced RL, prob.-LoS expert",
-    "enhanced_los": "Enhanced RL, LoS expert",
-    "heuristic": "Heuristic (prob.-LoS)",
-    "oracle": "Oracle (clairvoyant DP)",
-    "static_best": "Best static cell",
-    "random": "Random walk",
-}
-USER_COLOURS = ["#56B4E9", "#E69F00", "#009E73", "#CC79A7", "#D55E00", "#0072B2"]
-LINESTYLES = {"oracle": "--", "static_best": ":", "heuristic": "-.", "random": ":"}
-
-STYLE = {
-    "figure.dpi": 100,
-    "savefig.dpi": 150,
-    "font.size": 9,
-    "axes.grid": True,
-    "grid.alpha": 0.3,
-    "axes.spines.top": False,
-    "axes.spines.right": False,
-    "legend.fontsize": 7.5,
-    "legend.frameon": False,
-}
+from .names import PAPER_LEARNING_SET, STUDIES
+from .plotting_style import (  # noqa: F401  (re-exported: notebooks use plotting.<name>)
+    COLOURS, LABELS, LINESTYLES, SHORT_LABELS, STYLE, UAV_MARKERS, USER_COLOURS, building_patch, draw_city,
+    figsize, label, learning_labels, n_text, run_note, save_figure, seeds_per_curve,
+)
 
 
-def save_figure(fig, pdf_path, png_path):
-    """Write PDF and PNG atomically without timestamps, so identical inputs give identical bytes."""
-    with atomic_path(pdf_path) as tmp:
-        fig.savefig(tmp, format="pdf", metadata={"CreationDate": None, "ModDate": None}, bbox_inches="tight")
-    with atomic_path(png_path) as tmp:
-        fig.savefig(tmp, format="png", metadata={"Software": None}, bbox_inches="tight")
-    plt.close(fig)
-
-
-def _label(policy, n=None):
-    text = LABELS.get(policy, policy)
-    return f"{text} (n={n})" if n is not None else text
-
-
-def draw_city(ax, scenario, grid_lines=True):
-    """Buildings (shaded by height), optional cell grid, square area."""
-    half = scenario.grid.area_m / 2
-    heights = scenario.buildings[:, 4] if len(scenario.buildings) else np.array([1.0])
-    norm = plt.Normalize(0, max(heights.max(), 1.0))
-    for xmin, ymin, xmax, ymax, h in scenario.buildings:
-        ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, facecolor=plt.cm.Blues(0.3 + 0.4 * norm(h)),
-                               edgecolor="#08306B", linewidth=0.5, zorder=1))
-    if grid_lines:
-        ticks = np.linspace(-half, half, scenario.grid.n + 1)
-        ax.vlines(ticks, -half, half, colors="0.85", linewidth=0.3, zorder=0)
-        ax.hlines(ticks, -half, half, colors="0.85", linewidth=0.3, zorder=0)
-    ax.set_xlim(-half, half)
-    ax.set_ylim(-half, half)
-    ax.set_aspect("equal")
-    ax.grid(False)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-
-
-def fig1_setup(scenario, los_slot):
-    """Setup: buildings, grid, user trajectories (start o, end s), UAV start, LoS cells at one slot."""
+def fig1_setup(scenario, los_slot, horizon_slots=None, n_seeds=None):
+    """Setup: buildings, grid, user paths (start o, end s), UAV start, LoS cells at one slot."""
+    horizon_slots = scenario.n_slots if horizon_slots is None else horizon_slots
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(4.6, 4.2))
+        fig, ax = plt.subplots(figsize=figsize("fig1_setup"))
         draw_city(ax, scenario)
         centres, cell = scenario.grid.centres, scenario.grid.cell_m
+        handles = []
         for k in range(scenario.n_users):
             colour = USER_COLOURS[k % len(USER_COLOURS)]
             for c in np.flatnonzero(scenario.los[los_slot, k]):
-                ax.add_patch(Rectangle(centres[c] - cell / 2, cell, cell, facecolor=colour, alpha=0.35, linewidth=0, zorder=2))
+                ax.add_patch(Rectangle(centres[c] - cell / 2, cell, cell, facecolor=colour, alpha=0.35, linewidth=0,
+                                       zorder=2))
             path = scenario.users_xy[:, k]
-            ax.plot(path[:, 0], path[:, 1], color=colour, linewidth=1.4, zorder=3, label=f"user {k + 1}")
+            handles += ax.plot(path[:, 0], path[:, 1], color=colour, linewidth=1.4, zorder=3, label=f"user {k + 1}")
             ax.plot(*path[0], "o", color=colour, markersize=5, zorder=4)
             ax.plot(*path[-1], "s", color=colour, markersize=5, zorder=4)
-        ax.plot(*centres[scenario.start_cell], "*", color="black", markersize=11, zorder=5, label="UAV start")
-        ax.set_title(f"Setup (shaded: cells in LoS of each user at slot {los_slot})", fontsize=8)
-        ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0))
+        ax.plot(*centres[scenario.start_cell], "*", color="black", markersize=10, zorder=5)
+        marker = dict(linestyle="none", color="0.35", markersize=5)
+        handles += [
+            Line2D([], [], marker="o", label="user start", **marker),
+            Line2D([], [], marker="s", label="user end", **marker),
+            Line2D([], [], marker="*", linestyle="none", color="black", markersize=9, label="UAV start"),
+            building_patch(label="building"),
+            Rectangle((0, 0), 1, 1, facecolor=USER_COLOURS[0], alpha=0.35, linewidth=0,
+                      label=f"cell in LoS of a user\nat slot {los_slot}\n(in the user's colour)"),
+        ]
+        fig.legend(handles=handles, loc="outside right upper")
+        ax.set_title(f"City and user paths of every run\n({run_note(n_seeds, horizon_slots)})")
     return fig
 
 
-def fig2_convergence(table, policies):
+def fig2_convergence(table, policies, horizon_slots=None):
     """Moving-average throughput vs slot with 95% CI bands."""
+    per_curve = seeds_per_curve(table, policies)
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(6.0, 3.6))
+        fig, ax = plt.subplots(figsize=figsize("fig2_convergence"))
         for policy in policies:
             d = table[table.policy == policy]
             if d.empty:
                 continue
             ax.plot(d.slot, d.throughput_bps_hz_mean, color=COLOURS[policy], linestyle=LINESTYLES.get(policy, "-"),
-                    linewidth=1.2, label=_label(policy, int(d.n_seeds.iloc[0])))
+                    linewidth=1.2, label=label(policy, per_curve and per_curve[policy]))
             ax.fill_between(d.slot, d.throughput_bps_hz_ci_low, d.throughput_bps_hz_ci_high, color=COLOURS[policy],
                             alpha=0.2, linewidth=0)
         ax.set_xlabel("slot n")
-        ax.set_ylabel("throughput, moving average (bps/Hz)")
-        ax.legend(loc="lower right")
+        ax.set_ylabel("throughput, moving avg. (bps/Hz)")
+        drawn = table[table.policy.isin(policies)]
+        ax.set_title(f"Mean and 95% CI over seeds ({run_note(drawn.n_seeds, horizon_slots)})")
+        fig.legend(loc="outside lower center", ncols=2)
     return fig
 
 
-def fig3_locations(scenario, locations, occupancy, occupancy_policy):
-    """UAV positions of each learner at chosen slots (one panel per slot) and the UAV's occupancy."""
+def locations_drawn(locations, occupancy, occupancy_policy, representative_seed):
+    """What fig3 draws, one table: the positions at the chosen slots (of the representative seed)
+    and the occupancy share per cell (who = "occupancy", index = cell)."""
+    occ = occupancy.rename(columns={"cell": "index"}).assign(policy=occupancy_policy, who="occupancy")
+    return pd.concat([locations.assign(seed=representative_seed), occ], ignore_index=True)
+
+
+def fig3_locations(scenario, locations, occupancy, occupancy_policy, representative_seed=None, n_seeds=None,
+                   horizon_slots=None, occupancy_from_slot=None):
+    """UAV positions of each learner at chosen slots (one panel per slot, one seed) and the
+    occupancy of one learner over all seeds."""
     slots = sorted(locations.slot.unique())
+    ncols = 3
+    nrows = -(-(len(slots) + 1) // ncols)
+    last = nrows * ncols - 1  # the occupancy map: last cell, so its colour bar shifts no column
+    used = set(range(len(slots))) | {last}
+    legend_cell = len(slots) if len(slots) < last else None  # else the legend goes below
+    width, height = figsize("fig3_locations")
+    height = min(height, 2.3 * nrows + 0.35 + (0 if legend_cell is not None else 0.45))
     with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(1, len(slots) + 1, figsize=(2.5 * (len(slots) + 1), 2.9))
-        markers = {"rl": "^", "enhanced_plos": "D", "enhanced_los": "v"}
-        for ax, n in zip(axes, slots):
-            draw_city(ax, scenario, grid_lines=False)
+        fig, axes = plt.subplots(nrows, ncols, figsize=(width, height), sharex=True, sharey=True, squeeze=False,
+                                 layout="compressed")  # for equal-aspect panels
+        flat = axes.ravel()
+        for ax, n in zip(flat, slots):
+            draw_city(ax, scenario, grid_lines=False, axis_labels=False)
             d = locations[locations.slot == n]
             for _, u in d[d.who == "user"].iterrows():
-                ax.plot(u.x_m, u.y_m, "o", color=USER_COLOURS[int(u["index"]) % 6], markersize=5, zorder=4)
+                ax.plot(u.x_m, u.y_m, "o", markerfacecolor="white", markeredgecolor="black", markersize=5, zorder=4)
+                ax.annotate(f"{int(u['index']) + 1}", (u.x_m, u.y_m), xytext=(3, 3), textcoords="offset points",
+                            fontsize=7, zorder=6)
             for _, u in d[d.who == "uav"].iterrows():
-                ax.plot(u.x_m, u.y_m, markers.get(u.policy, "x"), color=COLOURS.get(u.policy, "k"), markersize=6,
-                        markeredgecolor="white", markeredgewidth=0.5, zorder=5, label=_label(u.policy))
-            ax.set_title(f"slot {n}", fontsize=8)
-        axes[0].legend(loc="upper left", bbox_to_anchor=(0, -0.25), ncol=1)
-        ax = axes[-1]
-        n_side = scenario.grid.n
+                ax.plot(u.x_m, u.y_m, UAV_MARKERS.get(u.policy, "X"), color=COLOURS.get(u.policy, "k"), markersize=6,
+                        markeredgecolor="black", markeredgewidth=0.5, zorder=5)
+            ax.set_title(f"slot {n}")
+        ax = flat[last]
         half = scenario.grid.area_m / 2
-        share = occupancy.share.to_numpy().reshape(n_side, n_side)
+        share = occupancy.share.to_numpy().reshape(scenario.grid.n, scenario.grid.n)
         im = ax.imshow(share, origin="lower", extent=(-half, half, -half, half), cmap="viridis")
         for xmin, ymin, xmax, ymax, _ in scenario.buildings:
             ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, edgecolor="white", linewidth=0.4))
-        ax.set_title(f"occupancy, {LABELS[occupancy_policy]}", fontsize=7)
+        since = f", slots \u2265 {occupancy_from_slot}" if occupancy_from_slot is not None else ""
+        ax.set_title(f"time share per cell, {SHORT_LABELS.get(occupancy_policy, occupancy_policy)}\n"
+                     f"(all {n_text(n_seeds) if n_seeds is not None else 'seeds'}{since})", fontsize=7)
         ax.grid(False)
-        fig.colorbar(im, ax=ax, fraction=0.046, label="share of seed-slots")
-        fig.tight_layout()
+        fig.colorbar(im, ax=ax, label="share of seed-slots")
+        for i, ax in enumerate(flat):
+            if i not in used:
+                ax.axis("off")
+                continue
+            if i + ncols not in used:  # nothing drawn below: this panel carries the x axis
+                ax.xaxis.set_tick_params(labelbottom=True)
+                ax.set_xlabel("x (m)")
+            if i % ncols == 0:
+                ax.set_ylabel("y (m)")
+        handles = [Line2D([], [], marker="o", linestyle="none", markerfacecolor="white", markeredgecolor="black",
+                          markersize=5, label="user (its number)")]
+        handles += [Line2D([], [], marker=UAV_MARKERS[p], linestyle="none", color=COLOURS[p], markeredgecolor="black",
+                           markeredgewidth=0.5, markersize=6, label=f"UAV, {label(p, short=True)}")
+                    for p in locations[locations.who == "uav"].policy.unique()]
+        handles.append(building_patch(label="building"))
+        if legend_cell is not None:
+            flat[legend_cell].legend(handles=handles, loc="center").set_in_layout(False)  # fits the cell
+        else:
+            fig.legend(handles=handles, loc="outside lower center", ncols=3)
+        seed = f"seed {representative_seed}" if representative_seed is not None else "one seed"
+        of = f" of {n_text(n_seeds)}" if n_seeds is not None else ""
+        horizon = f", horizon {horizon_slots} slots" if horizon_slots is not None else ""
+        fig.suptitle(f"The learners' UAVs and the users at selected slots: {seed}{of}{horizon}")
     return fig
 
 
-def _errorbar_lines(ax, table, x, policies):
+def _errorbar_lines(ax, table, x, policies, short=False):
     """One line with 95% CI whiskers per policy, mean throughput against column `x`."""
+    per_curve = seeds_per_curve(table, policies)
     for policy in policies:
         d = table[table.policy == policy].sort_values(x)
         if d.empty:
             continue
-        yerr = [d.throughput_bps_hz_mean - d.throughput_bps_hz_ci_low, d.throughput_bps_hz_ci_high - d.throughput_bps_hz_mean]
+        mean = d.throughput_bps_hz_mean
+        yerr = [mean - d.throughput_bps_hz_ci_low, d.throughput_bps_hz_ci_high - mean]
         ax.errorbar(d[x], d.throughput_bps_hz_mean, yerr=yerr, color=COLOURS.get(policy, "k"), marker="o",
                     markersize=3, capsize=2, linewidth=1.1, linestyle=LINESTYLES.get(policy, "-"),
-                    label=_label(policy, int(d.n_seeds.iloc[0])))
+                    label=label(policy, per_curve and per_curve[policy], short=short))
     ax.set_ylabel("average throughput (bps/Hz)")
 
 
-def fig4_duration(table, policies):
+def fig4_duration(table, policies, horizon_slots=None):
     """Average throughput vs flight duration N with 95% CI."""
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        fig, ax = plt.subplots(figsize=figsize("fig4_duration"))
         _errorbar_lines(ax, table, "duration_slots", policies)
         ax.set_xscale("log")
-        ax.set_xlabel("flight duration N (slots)")
-        ax.legend(loc="lower right")
+        ax.set_xlabel("flight duration N (slots): the first N slots of each run")
+        drawn = table[table.policy.isin(policies)]
+        ax.set_title(f"Mean and 95% CI over seeds ({run_note(drawn.n_seeds, horizon_slots)})")
+        fig.legend(loc="outside lower center", ncols=2)
     return fig
 
 
-def _bars(ax, labels, mean, low, high, colours):
-    x = np.arange(len(labels))
-    ax.bar(x, mean, color=colours, yerr=[mean - low, high - mean], capsize=3, width=0.7)
-    ax.set_xticks(x, labels, rotation=30, ha="right")
-
-
-def fig5_learning(table):
-    """Average throughput of enhanced RL (prob.-LoS expert) per learning-parameter set."""
+def fig5_learning(table, horizon_slots=None):
+    """Average throughput of enhanced RL (prob.-LoS expert) per learning-parameter set: points
+    with 95% CI whiskers, the paper's set highlighted (filled, with its CI as a band)."""
+    t = table.reset_index(drop=True)
+    paper = (t.learning_set == PAPER_LEARNING_SET).to_numpy()
+    y = np.arange(len(t))
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(5.5, 3.4))
-        labels = [f"α={a:g}, γ={g:g}, ε={e:g}" for a, g, e in zip(table.alpha, table.gamma, table.epsilon)]
-        colours = [COLOURS["enhanced_plos"] if s == "paper" else "#A6D9C7" for s in table.learning_set]
-        _bars(ax, labels, table.throughput_bps_hz_mean.to_numpy(), table.throughput_bps_hz_ci_low.to_numpy(),
-              table.throughput_bps_hz_ci_high.to_numpy(), colours)
-        lo = (table.throughput_bps_hz_ci_low.min())
-        hi = (table.throughput_bps_hz_ci_high.max())
-        ax.set_ylim(lo - 0.15 * (hi - lo) - 0.05, hi + 0.1 * (hi - lo) + 0.05)
-        ax.set_ylabel("average throughput (bps/Hz)")
-        ax.set_title(f"Enhanced RL, prob.-LoS expert (n={int(table.n_seeds.iloc[0])} seeds; dark: paper's set)", fontsize=8)
+        fig, ax = plt.subplots(figsize=figsize("fig5_learning", 0.85))
+        colour = COLOURS["enhanced_plos"]
+        for row in t[paper].itertuples():
+            ax.axvspan(row.throughput_bps_hz_ci_low, row.throughput_bps_hz_ci_high, color=colour, alpha=0.12,
+                       linewidth=0)
+        for mask, face, name in ((paper, colour, "paper's set"), (~paper, "white", "other sets")):
+            d = t[mask]
+            ax.errorbar(d.throughput_bps_hz_mean, y[mask],
+                        xerr=[d.throughput_bps_hz_mean - d.throughput_bps_hz_ci_low,
+                              d.throughput_bps_hz_ci_high - d.throughput_bps_hz_mean],
+                        fmt="o", color=colour, markerfacecolor=face, markersize=5, capsize=2, linewidth=1.1,
+                        label=name)
+        ax.set_yticks(y, learning_labels(t, paper))
+        for tick, is_paper in zip(ax.get_yticklabels(), paper):
+            tick.set_fontweight("bold" if is_paper else "normal")
+        ax.invert_yaxis()
+        ax.set_xlabel("average throughput\n(bps/Hz)")
+        fig.suptitle(f"Enhanced RL, prob.-LoS expert\n{run_note(t.n_seeds, horizon_slots)}")
+        fig.legend(loc="outside lower center", ncols=2)
     return fig
 
 
-def fig6_regret(table):
-    """Average-throughput gap of each policy to the oracle and to the best static cell."""
+def fig6_regret(table, horizon_slots=None):
+    """Average-throughput gap of each policy to the oracle and to the best static cell: bars from
+    zero with 95% CI whiskers, one panel per reference, policies on a shared axis."""
     refs = list(table.reference.unique())
+    policies = list(dict.fromkeys(table.policy))
+    y = np.arange(len(policies))
     with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(1, len(refs), figsize=(4.0 * len(refs), 3.4), squeeze=False)
+        fig, axes = plt.subplots(1, len(refs), figsize=figsize("fig6_regret", 0.85), sharey=True, squeeze=False)
         for ax, ref in zip(axes[0], refs):
-            d = table[table.reference == ref]
-            _bars(ax, [LABELS.get(p, p) for p in d.policy], d.regret_bps_hz_mean.to_numpy(),
-                  d.regret_bps_hz_ci_low.to_numpy(), d.regret_bps_hz_ci_high.to_numpy(),
-                  [COLOURS.get(p, "k") for p in d.policy])
-            ax.axhline(0, color="k", linewidth=0.6)
-            ax.set_ylabel("regret (bps/Hz)")
-            ax.set_title(f"against {LABELS[ref]} (n={int(d.n_seeds.iloc[0])} seeds)", fontsize=8)
-        fig.tight_layout()
+            d = table[table.reference == ref].set_index("policy").reindex(policies)
+            ok = d.regret_bps_hz_mean.notna().to_numpy()
+            d = d[ok]
+            ax.barh(y[ok], d.regret_bps_hz_mean, height=0.7, color=[COLOURS.get(p, "k") for p in d.index],
+                    xerr=[d.regret_bps_hz_mean - d.regret_bps_hz_ci_low, d.regret_bps_hz_ci_high - d.regret_bps_hz_mean],
+                    capsize=2, error_kw={"linewidth": 0.8})
+            ax.axvline(0, color="k", linewidth=0.6)
+            ax.set_xlabel("regret (bps/Hz)")
+            ax.set_title(f"vs {SHORT_LABELS.get(ref, ref)}")
+        axes[0, 0].set_yticks(y, [SHORT_LABELS.get(p, p) for p in policies])
+        axes[0, 0].invert_yaxis()
+        fig.suptitle(run_note(table.n_seeds, horizon_slots))
     return fig
 
 
-def _study(table, xlabel, xscale="linear"):
+def _study(name, table, xlabel, horizon_slots, xscale="linear", unit="seeds"):
     """Average throughput vs a study parameter, one line per policy."""
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(5.0, 3.4))
-        _errorbar_lines(ax, table, "value", table.policy.unique())
+        fig, ax = plt.subplots(figsize=figsize(name))
+        _errorbar_lines(ax, table, "value", table.policy.unique(), short=True)
         ax.set_xscale(xscale)
         ax.set_xlabel(xlabel)
-        ax.legend(loc="best")
+        fig.suptitle(f"Mean and 95% CI\n{run_note(table.n_seeds, horizon_slots, unit)}")
+        fig.legend(loc="outside lower center", ncols=2)
     return fig
 
 
-def study_speed(table):
-    return _study(table, STUDIES["speed"])
+def study_speed(table, horizon_slots=None):
+    return _study("study_speed", table, STUDIES["speed"], horizon_slots)
 
 
-def study_users(table):
-    return _study(table, STUDIES["users"])
+def study_users(table, horizon_slots=None):
+    return _study("study_users", table, STUDIES["users"], horizon_slots)
 
 
-def study_density(table):
-    return _study(table, STUDIES["density"])
+def study_density(table, horizon_slots=None):
+    """Each point pools several layouts, so n counts (seed, layout) runs."""
+    return _study("study_density", table, STUDIES["density"], horizon_slots, unit="runs (seeds \u00d7 layouts)")
 
 
-def study_mismatch(table):
-    """Enhanced RL throughput over the expert's (C, D) grid, with the paper's values marked."""
-    grid = table.pivot(index="D", columns="C", values="throughput_bps_hz_mean").sort_index()
+def mismatch_cells(table, paper_C=None, paper_D=None):
+    """What the mismatch heat map draws: each (C, D) cell's mean, CI and CI half-width, and
+    whether it is the paper's expert."""
+    half = (table.throughput_bps_hz_ci_high - table.throughput_bps_hz_ci_low) / 2
+    paper = np.isclose(table.C, np.nan if paper_C is None else paper_C) & np.isclose(
+        table.D, np.nan if paper_D is None else paper_D)
+    return table.assign(throughput_bps_hz_ci_half=half, paper=paper)
+
+
+def study_mismatch(table, horizon_slots=None, paper_C=None, paper_D=None):
+    """Enhanced RL throughput over the expert's (C, D) grid: each cell annotated mean ± CI
+    half-width; the colour scale spans the lowest to the highest CI bound, so that colour
+    differences are never larger than the uncertainty; the paper's (C, D) outlined."""
+    cells = mismatch_cells(table, paper_C, paper_D)
+    mean = cells.pivot(index="D", columns="C", values="throughput_bps_hz_mean").sort_index()
+    half = cells.pivot(index="D", columns="C", values="throughput_bps_hz_ci_half").loc[mean.index, mean.columns]
+    norm = plt.Normalize(cells.throughput_bps_hz_ci_low.min(), cells.throughput_bps_hz_ci_high.max())
+    cmap = plt.get_cmap("viridis")
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(4.6, 3.4))
-        im = ax.imshow(grid.to_numpy(), origin="lower", aspect="auto", cmap="viridis")
-        ax.set_xticks(range(grid.shape[1]), [f"{c:g}" for c in grid.columns])
-        ax.set_yticks(range(grid.shape[0]), [f"{d:g}" for d in grid.index])
-        for i in range(grid.shape[0]):
-            for j in range(grid.shape[1]):
-                ax.text(j, i, f"{grid.iat[i, j]:.2f}", ha="center", va="center", fontsize=7, color="white")
+        fig, ax = plt.subplots(figsize=figsize("study_mismatch", 0.9))
+        im = ax.imshow(mean.to_numpy(), origin="lower", aspect="auto", cmap=cmap, norm=norm)
+        ax.set_xticks(range(mean.shape[1]), [f"{c:g}" for c in mean.columns])
+        ax.set_yticks(range(mean.shape[0]), [f"{d:g}" for d in mean.index])
+        for i in range(mean.shape[0]):
+            for j in range(mean.shape[1]):
+                r, g, b, _ = cmap(norm(mean.iat[i, j]))
+                ink = "black" if 0.299 * r + 0.587 * g + 0.114 * b > 0.5 else "white"
+                ax.text(j, i, f"{mean.iat[i, j]:.2f}\n\u00b1{half.iat[i, j]:.2f}", ha="center", va="center",
+                        fontsize=7, color=ink)
+        marked = ""
+        if None not in (paper_C, paper_D):
+            marked = f"\nthe paper's C = {paper_C:g}, D = {paper_D:g} is not on this grid"
+        for row in cells[cells.paper].itertuples():
+            j, i = list(mean.columns).index(row.C), list(mean.index).index(row.D)
+            ax.add_patch(Rectangle((j - 0.46, i - 0.46), 0.92, 0.92, fill=False, edgecolor="#D55E00", linewidth=2.2))
+            marked = f"\noutlined: the paper's C = {row.C:g}, D = {row.D:g}"
         ax.set_xlabel("expert C")
         ax.set_ylabel("expert D")
         ax.grid(False)
-        fig.colorbar(im, ax=ax, label="average throughput (bps/Hz)")
-        ax.set_title(f"Enhanced RL under expert mismatch (n={int(table.n_seeds.iloc[0])} seeds)", fontsize=8)
+        fig.colorbar(im, ax=ax, label="avg. throughput (bps/Hz)")
+        fig.suptitle(f"Enhanced RL: mean \u00b1 95% CI half-width\n{run_note(cells.n_seeds, horizon_slots)}{marked}")
     return fig

@@ -17,6 +17,8 @@ rule fig1:
     localrule: True
     params:
         los_slot=FIG["los_region_slot"],
+        horizon_slots=config["horizon_slots"],
+        n_seeds=config["seeds"],
     script:
         "../scripts/figures/fig1_setup.py"
 
@@ -32,6 +34,7 @@ rule fig2:
     localrule: True
     params:
         policies=names.CONVERGENCE_POLICIES,
+        horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/fig2_convergence.py"
 
@@ -49,6 +52,10 @@ rule fig3:
     localrule: True
     params:
         occupancy_policy=names.SHOWCASE_LEARNER,
+        horizon_slots=config["horizon_slots"],
+        n_seeds=config["seeds"],
+        representative_seed=FIG["representative_seed"],
+        occupancy_from_slot=FIG["occupancy_from_slot"],
     script:
         "../scripts/figures/fig3_locations.py"
 
@@ -64,6 +71,7 @@ rule fig4:
     localrule: True
     params:
         policies=names.DURATION_POLICIES,
+        horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/fig4_duration.py"
 
@@ -77,6 +85,8 @@ rule fig5:
     log:
         "logs/figures/fig5_learning.log",
     localrule: True
+    params:
+        horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/fig5_learning.py"
 
@@ -90,6 +100,8 @@ rule fig6:
     log:
         "logs/figures/fig6_regret.log",
     localrule: True
+    params:
+        horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/fig6_regret.py"
 
@@ -103,6 +115,11 @@ rule study_mismatch:
     log:
         "logs/figures/study_mismatch.log",
     localrule: True
+    params:
+        # on the main scenario: its flights last the main horizon, not studies.horizon_slots
+        horizon_slots=config["horizon_slots"],
+        paper_C=config["experts"]["plos"].get("C"),
+        paper_D=config["experts"]["plos"].get("D"),
     script:
         "../scripts/figures/study_mismatch.py"
 
@@ -116,6 +133,8 @@ rule study_speed:
     log:
         "logs/figures/study_speed.log",
     localrule: True
+    params:
+        horizon_slots=STUDIES["horizon_slots"],
     script:
         "../scripts/figures/study_speed.py"
 
@@ -129,6 +148,8 @@ rule study_users:
     log:
         "logs/figures/study_users.log",
     localrule: True
+    params:
+        horizon_slots=STUDIES["horizon_slots"],
     script:
         "../scripts/figures/study_users.py"
 
@@ -142,6 +163,8 @@ rule study_density:
     log:
         "logs/figures/study_density.log",
     localrule: True
+    params:
+        horizon_slots=STUDIES["horizon_slots"],
     script:
         "../scripts/figures/study_density.py"
 

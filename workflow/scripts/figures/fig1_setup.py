@@ -6,6 +6,7 @@ from uavmaneuver.progress import log_to
 from uavmaneuver.scenario import Scenario
 
 log_to(snakemake.log[0])
-sc, slot, out = Scenario.load(snakemake.input.scenario), snakemake.params.los_slot, snakemake.output
-write_table(setup_table(sc, slot), out.csv)
-plotting.save_figure(plotting.fig1_setup(sc, slot), out.pdf, out.png)
+sc, p, out = Scenario.load(snakemake.input.scenario), snakemake.params, snakemake.output
+write_table(setup_table(sc, p.los_slot), out.csv)
+fig = plotting.fig1_setup(sc, p.los_slot, horizon_slots=p.horizon_slots, n_seeds=p.n_seeds)
+plotting.save_figure(fig, out.pdf, out.png)

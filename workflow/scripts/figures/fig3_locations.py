@@ -1,4 +1,4 @@
-"""Fig. 3: the learners' UAV positions at chosen slots, and one learner's cell occupancy."""
+"""Fig. 3: the learners' UAV positions at chosen slots (one seed), and one learner's cell occupancy."""
 import pandas as pd
 
 from uavmaneuver import plotting
@@ -7,8 +7,10 @@ from uavmaneuver.progress import log_to
 from uavmaneuver.scenario import Scenario
 
 log_to(snakemake.log[0])
-i, out = snakemake.input, snakemake.output
-table = pd.read_csv(i.table)
-write_table(table, out.csv)
-fig = plotting.fig3_locations(Scenario.load(i.scenario), table, pd.read_csv(i.occupancy), snakemake.params.occupancy_policy)
+i, out, p = snakemake.input, snakemake.output, snakemake.params
+table, occupancy = pd.read_csv(i.table), pd.read_csv(i.occupancy)
+write_table(plotting.locations_drawn(table, occupancy, p.occupancy_policy, p.representative_seed), out.csv)
+fig = plotting.fig3_locations(Scenario.load(i.scenario), table, occupancy, p.occupancy_policy,
+                              representative_seed=p.representative_seed, n_seeds=p.n_seeds,
+                              horizon_slots=p.horizon_slots, occupancy_from_slot=p.occupancy_from_slot)
 plotting.save_figure(fig, out.pdf, out.png)

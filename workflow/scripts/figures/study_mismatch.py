@@ -6,6 +6,7 @@ from uavmaneuver.artifacts import write_table
 from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
-table, out = pd.read_csv(snakemake.input.table), snakemake.output
-write_table(table, out.csv)
-plotting.save_figure(plotting.study_mismatch(table), out.pdf, out.png)
+table, out, p = pd.read_csv(snakemake.input.table), snakemake.output, snakemake.params
+write_table(plotting.mismatch_cells(table, p.paper_C, p.paper_D), out.csv)
+fig = plotting.study_mismatch(table, horizon_slots=p.horizon_slots, paper_C=p.paper_C, paper_D=p.paper_D)
+plotting.save_figure(fig, out.pdf, out.png)

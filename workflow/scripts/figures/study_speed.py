@@ -6,6 +6,6 @@ from uavmaneuver.artifacts import write_table
 from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
-table, out = pd.read_csv(snakemake.input.table), snakemake.output
+table, out, p = pd.read_csv(snakemake.input.table), snakemake.output, snakemake.params
 write_table(table, out.csv)
-plotting.save_figure(plotting.study_speed(table), out.pdf, out.png)
+plotting.save_figure(plotting.study_speed(table, horizon_slots=p.horizon_slots), out.pdf, out.png)

@@ -1,0 +1,277 @@
+"""Figures from small synthetic tables (no pipeline): legible at the report's print size, state
+n and the horizon, no bars on truncated axes, and the figure-specific fixes (legends, CIs, marks).
+
+Print size: report.tex scales each figure into the box of the macro it is included with
+(width and height, aspect ratio kept). plotting_style.PRINT_BOXES and FIGURE_BOX mirror report.tex;
+the first test checks that they agree, the others measure every drawn text at that scale.
+"""
+
+import io
+import re
+from pathlib import Path
+
+import matplotlib.image
+import matplotlib.text
+import numpy as np
+import pandas as pd
+import pytest
+from matplotlib.container import BarContainer
+from matplotlib.patches import Rectangle
+
+from uavmaneuver import names, plotting, plotting_style
+from uavmaneuver.aggregate import locations_table, occupancy_table
+from uavmaneuver.geometry import Grid
+from uavmaneuver.scenario import Scenario
+
+REPORT_TEX = Path(__file__).parents[1] / "paper" / "report.tex"
+N_SEEDS, HORIZON = 5, 60  # main scenario
+STUDY_SEEDS, STUDY_HORIZON = 3, 40
+SEED_SHOWN = 2
+PAPER_C, PAPER_D = 10.0, 0.6
+rng = np.random.default_rng(7)
+
+
+def ci(mean, half=0.3):
+    mean = np.asarray(mean, float)
+    return {"throughput_bps_hz_mean": mean, "throughput_bps_hz_ci_low": mean - half,
+            "throughput_bps_hz_ci_high": mean + half}
+
+
+def scenario():
+    grid = Grid(area_m=100.0, n=10)
+    t = np.linspace(0, 1, HORIZON)[:, None]
+    users = np.stack([np.hstack([-40 + 80 * t, 0 * t - 30]), np.hstack([0 * t + 20, -40 + 80 * t]),
+                      np.hstack([30 - 60 * t, 0 * t + 35])], axis=1)  # (N, K, 2)
+    boxes = np.array([[-45, -20, -10, 10, 20.0], [5, 5, 40, 30, 30.0], [-30, 15, -5, 45, 25.0]])
+    los = rng.random((HORIZON, 3, grid.n_cells)) < 0.3
+    return Scenario(grid=grid, uav_height_m=30.0, start_cell=0, buildings=boxes, users_xy=users, los=los)
+
+
+def policy_curves(policies, x_name, xs, n):
+    rows = [pd.DataFrame({"policy": p, x_name: xs, **ci(5 + i + np.log1p(xs)), "n_seeds": n})
+            for i, p in enumerate(policies)]
+    return pd.concat(rows, ignore_index=True)
+
+
+def study(name, values, n=STUDY_SEEDS):
+    t = policy_curves(["rl", "enhanced_plos", "heuristic", "oracle"], "value", np.asarray(values, float), n)
+    return t.assign(study=name, parameter=names.STUDIES[name])
+
+
+def learning():
+    sets = {"paper": (0.3, 0.9, 0.9), "alpha0.6": (0.6, 0.9, 0.9), "gamma0.5": (0.3, 0.5, 0.9),
+            "epsilon0.1": (0.3, 0.9, 0.1)}
+    t = pd.DataFrame([(k, *v) for k, v in sets.items()], columns=["learning_set", "alpha", "gamma", "epsilon"])
+    return t.assign(**ci(10 + 0.2 * np.arange(len(t))), n_seeds=N_SEEDS)
+
+
+def regret():
+    rows = []
+    for ref in ("oracle", "static_best"):
+        for i, p in enumerate(q for q in names.POLICIES if q != ref):
+            m = -0.3 if (ref, p) == ("static_best", "oracle") else 0.5 + i
+            rows.append({"policy": p, "reference": ref, "regret_bps_hz_mean": m, "regret_bps_hz_ci_low": m - 0.2,
+                         "regret_bps_hz_ci_high": m + 0.2, "n_seeds": N_SEEDS, "regret_pct_mean": 10.0 * m})
+    return pd.DataFrame(rows)
+
+
+def mismatch():
+    C, D = np.meshgrid([5.0, 10.0, 15.0, 20.0], [0.2, 0.6, 1.0])
+    t = pd.DataFrame({"C": C.ravel(), "D": D.ravel()})
+    return t.assign(study="mismatch", parameter=names.STUDIES["mismatch"], policy="enhanced_plos",
+                    value=[f"plosC{c:g}D{d:g}" for c, d in zip(t.C, t.D)],
+                    **ci(10.7 + 0.05 * rng.standard_normal(len(t)), 0.28), n_seeds=STUDY_SEEDS)
+
+
+def locations_inputs(sc):
+    runs = {p: {"cell": rng.integers(0, sc.grid.n_cells, (N_SEEDS, HORIZON)),
+                "los_users": rng.integers(0, 3, (N_SEEDS, HORIZON))} for p in names.LEARNERS}
+    return locations_table(sc, runs, [30, 45, 52, 59], SEED_SHOWN), occupancy_table(sc, runs["enhanced_plos"], 30)
+
+
+def build(name):
+    sc = scenario()
+    main = {"horizon_slots": HORIZON}
+    studies = {"horizon_slots": STUDY_HORIZON}
+    if name == "fig1_setup":
+        return plotting.fig1_setup(sc, 0, n_seeds=N_SEEDS, **main)
+    if name == "fig2_convergence":
+        t = policy_curves(names.CONVERGENCE_POLICIES, "slot", np.arange(0, HORIZON, 5), N_SEEDS)
+        return plotting.fig2_convergence(t, names.CONVERGENCE_POLICIES, **main)
+    if name == "fig3_locations":
+        loc, occ = locations_inputs(sc)
+        return plotting.fig3_locations(sc, loc, occ, names.SHOWCASE_LEARNER, representative_seed=SEED_SHOWN,
+                                       n_seeds=N_SEEDS, occupancy_from_slot=30, **main)
+    if name == "fig4_duration":
+        t = policy_curves(names.DURATION_POLICIES, "duration_slots", np.array([10, 20, 40, 60]), N_SEEDS)
+        return plotting.fig4_duration(t, names.DURATION_POLICIES, **main)
+    if name == "fig5_learning":
+        return plotting.fig5_learning(learning(), **main)
+    if name == "fig6_regret":
+        return plotting.fig6_regret(regret(), **main)
+    if name == "study_mismatch":
+        return plotting.study_mismatch(mismatch(), paper_C=PAPER_C, paper_D=PAPER_D, **main)
+    if name == "study_speed":
+        return plotting.study_speed(study("speed", [0, 0.02, 0.05, 0.1]), **studies)
+    if name == "study_users":
+        return plotting.study_users(study("users", [1, 2, 3, 4, 5, 6]), **studies)
+    if name == "study_density":
+        return plotting.study_density(study("density", [0.25, 0.5, 1.0], n=2 * STUDY_SEEDS), **studies)
+    raise KeyError(f"no synthetic inputs for figure {name}: add them to tests/test_plotting.py")
+
+
+def render(fig):
+    """Draw `fig` as save_figure does; return the texts drawn (artist, string, size in pt) and
+    the saved size in inches."""
+    drawn, original = {}, matplotlib.text.Text.draw
+
+    def recording(self, renderer):
+        if self.get_visible() and self.get_text().strip():
+            drawn[id(self)] = (self, self.get_text(), self.get_fontsize())
+        return original(self, renderer)
+
+    matplotlib.text.Text.draw = recording
+    try:
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=100, bbox_inches="tight", pad_inches=0.02)
+    finally:
+        matplotlib.text.Text.draw = original
+    height_px, width_px = matplotlib.image.imread(io.BytesIO(buf.getvalue())).shape[:2]
+    return list(drawn.values()), (width_px / 100, height_px / 100)
+
+
+@pytest.fixture(scope="module")
+def figures():
+    built = {name: build(name) for name in names.FIGURES.values()}
+    yield {name: (fig, *render(fig)) for name, fig in built.items()}
+    for fig in built.values():
+        plotting_style.plt.close(fig)
+
+
+def report_boxes():
+    """figure name -> (width, height) in inches of its box in report.tex, read from its macros."""
+    tex = re.sub(r"(?<!\\)%.*", "", REPORT_TEX.read_text())  # without comments
+    macros = {}
+    for m in re.finditer(r"\\newcommand\{\\(fig\w+)\}\[1\]\{\s*\\includegraphics\[width=([\d.]*)\\linewidth,"
+                         r"height=([\d.]+)\\textheight,keepaspectratio\]\{#1\}\}", tex):
+        macros[m[1]] = [float(m[2] or 1), float(m[3])]
+    pair = re.search(r"\\begin\{minipage\}\[t\]\{([\d.]+)\\linewidth\}\s*\\centering\\fighalf", tex)
+    macros["fighalf"][0] *= float(pair[1])
+    used = {m[2]: m[1] for m in re.finditer(r"\\(figfull|figwide)\{(\w+)\}", tex)}
+    used |= {m[1]: "fighalf" for m in re.finditer(r"\\figpair\{(\w+)\}", tex)}
+    used |= {m[1]: "fighalf" for m in re.finditer(r"\}\{fig:\w+\}\s*\{(\w+)\}", tex)}
+    return macros, used
+
+
+def test_print_boxes_match_report_tex():
+    macros, used = report_boxes()
+    assert used == plotting_style.FIGURE_BOX
+    assert set(names.FIGURES.values()) == set(used)
+    for macro, share in plotting_style.PRINT_BOXES.items():
+        assert macros[macro] == pytest.approx(list(share)), macro
+    assert "margin=25mm" in REPORT_TEX.read_text() and "a4paper" in REPORT_TEX.read_text()
+
+
+@pytest.mark.parametrize("name", names.FIGURES.values())
+def test_text_at_least_7pt_at_print_size(figures, name):
+    _, drawn, (w, h) = figures[name]
+    box_w, box_h = plotting_style.print_box_in(name)
+    scale = min(box_w / w, box_h / h)
+    small = sorted({(round(size * scale, 2), text) for _, text, size in drawn if size * scale < 7.0})
+    assert not small, f"{name}: {w:.2f} x {h:.2f} in printed at {scale:.2f}: text below 7 pt: {small[:5]}"
+
+
+@pytest.mark.parametrize("name", names.FIGURES.values())
+def test_states_n_and_horizon(figures, name):
+    _, drawn, _ = figures[name]
+    text = " ".join(t for _, t, _ in drawn)
+    n, horizon = (N_SEEDS, HORIZON) if name.startswith("fig") else (STUDY_SEEDS, STUDY_HORIZON)
+    if name == "study_mismatch":
+        horizon = HORIZON  # study seeds, but flown on the main scenario
+    if name == "study_density":
+        n = 2 * STUDY_SEEDS  # seeds x layouts, from the table's n_seeds
+    assert re.search(rf"\bn = {n}\b", text), f"{name} does not state n = {n}: {text[:300]}"
+    assert re.search(rf"\bhorizon {horizon} slots\b", text), f"{name} does not state the horizon {horizon}"
+
+
+@pytest.mark.parametrize("name", names.FIGURES.values())
+def test_no_bars_on_truncated_axes(figures, name):
+    fig = figures[name][0]
+    for ax in fig.axes:
+        for bars in (c for c in ax.containers if isinstance(c, BarContainer)):
+            low, high = ax.get_xlim() if bars.orientation == "horizontal" else ax.get_ylim()
+            assert min(low, high) <= 0 <= max(low, high), f"{name}: bars on an axis that does not reach 0"
+
+
+def test_fig5_points_not_bars(figures):
+    fig = figures["fig5_learning"][0]
+    assert not any(isinstance(c, BarContainer) for ax in fig.axes for c in ax.containers)
+    ax = fig.axes[0]
+    bold = [t.get_text() for t in ax.get_yticklabels() if t.get_fontweight() == "bold"]
+    assert bold == ["paper: \u03b1=0.3, \u03b3=0.9, \u03b5=0.9"]  # the paper's set is highlighted
+
+
+def _legend_texts(fig):
+    return [t.get_text() for leg in fig.legends + [ax.get_legend() for ax in fig.axes if ax.get_legend()]
+            for t in leg.get_texts()]
+
+
+def test_fig2_legend_outside_the_axes(figures):
+    fig = figures["fig2_convergence"][0]
+    renderer = fig.canvas.get_renderer()
+    (ax,) = fig.axes
+    legends = fig.legends + ([ax.get_legend()] if ax.get_legend() else [])
+    assert legends
+    for legend in legends:
+        assert not legend.get_window_extent(renderer).overlaps(ax.get_window_extent(renderer))
+
+
+def test_fig1_legend_explains_markers(figures):
+    texts = " ".join(_legend_texts(figures["fig1_setup"][0]))
+    for item in ("user start", "user end", "UAV start", "building", "LoS", "user 1"):
+        assert item in texts
+
+
+def test_fig3_users_distinct_from_uavs_and_seed_stated(figures):
+    fig, drawn, _ = figures["fig3_locations"]
+    entries = {t.get_text(): h for leg in fig.legends + [a.get_legend() for a in fig.axes if a.get_legend()]
+               for t, h in zip(leg.get_texts(), leg.legend_handles)}
+    user = [h for text, h in entries.items() if text.startswith("user")]
+    uavs = [h for text, h in entries.items() if text.startswith("UAV")]
+    assert len(user) == 1 and len(uavs) == len(names.LEARNERS)
+    for uav in uavs:
+        assert uav.get_marker() != user[0].get_marker()
+        assert uav.get_markerfacecolor() != user[0].get_markerfacecolor()
+    assert f"seed {SEED_SHOWN}" in " ".join(t for _, t, _ in drawn)
+
+
+def test_fig3_csv_holds_what_is_drawn():
+    loc, occ = locations_inputs(scenario())
+    drawn = plotting.locations_drawn(loc, occ, names.SHOWCASE_LEARNER, SEED_SHOWN)
+    assert set(drawn.who) == {"uav", "user", "occupancy"}
+    assert (drawn[drawn.who != "occupancy"].seed == SEED_SHOWN).all()
+    assert drawn[drawn.who == "occupancy"].share.sum() == pytest.approx(1.0)
+
+
+def test_mismatch_shows_ci_and_marks_the_paper(figures):
+    fig, drawn, _ = figures["study_mismatch"]
+    ax = fig.axes[0]
+    cells = [t for a, t, _ in drawn if a.axes is ax and "\u00b1" in t]
+    assert len(cells) == 12 and all("\u00b10.28" in t for t in cells)
+    outlined = [p for p in ax.patches if isinstance(p, Rectangle) and not p.get_fill()]
+    centres = [(p.get_x() + p.get_width() / 2, p.get_y() + p.get_height() / 2) for p in outlined]
+    assert centres == [pytest.approx((1.0, 1.0))]  # column C = 10, row D = 0.6
+    low, high = ax.images[0].norm.vmin, ax.images[0].norm.vmax
+    assert high - low >= 2 * 0.28  # the colour range spans at least one whole CI
+    table = plotting.mismatch_cells(mismatch(), PAPER_C, PAPER_D)
+    assert table.throughput_bps_hz_ci_half.to_numpy() == pytest.approx(0.28)
+    assert table.paper.sum() == 1 and table[table.paper].C.item() == PAPER_C
+
+
+def test_save_figure_is_byte_reproducible(tmp_path):
+    out = []
+    for i in range(2):
+        pdf, png = tmp_path / f"{i}.pdf", tmp_path / f"{i}.png"
+        plotting.save_figure(plotting.fig5_learning(learning(), horizon_slots=HORIZON), pdf, png)
+        out.append((pdf.read_bytes(), png.read_bytes()))
+    assert out[0] == out[1]
