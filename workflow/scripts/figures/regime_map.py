@@ -8,4 +8,5 @@ from uavmaneuver.progress import log_to
 log_to(snakemake.log[0])
 table, out = pd.read_csv(snakemake.input.table), snakemake.output
 write_table(table, out.csv)
-plotting.save_figure(plotting.regime_map(table, pd.read_csv(snakemake.input.cities)), out.pdf, out.png)
+fig = plotting.regime_map(table, pd.read_csv(snakemake.input.cities), horizon_slots=snakemake.params.horizon_slots)
+plotting.save_figure(fig, out.pdf, out.png)
