@@ -166,6 +166,14 @@ def test_a_plugin_agent_shows_up_in_the_figures_and_claims(full_run):
         assert claims.claim.str.contains("sarsa").sum() == 2, (table, claims.claim.tolist())  # regret vs both refs
 
 
+def test_check_finds_the_committed_numbers_identical(full_run, tmp_path):
+    """`snakemake check` against expected/test.csv: the same code on this machine gives the same bytes."""
+    copy = wh.copy_finished_run(full_run.workdir, tmp_path / "copy")
+    proc = wh.run_snakemake(copy, "check", env=wh.env_for(copy, package_of=full_run.workdir))
+    wh.assert_ok(proc, "snakemake check")
+    assert (copy / wh.RESULTS / "check.txt").read_text().startswith("identical"), wh.tail(proc.stdout)
+
+
 def test_the_glance_is_the_claims_tables_paper_rows(full_run):
     from uavmaneuver.digest import glance_markdown
 

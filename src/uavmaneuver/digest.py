@@ -80,16 +80,18 @@ def main(argv=None):
     parser.add_argument("action", choices=["update"])
     parser.add_argument("run_folder", help="a finished run's folder, e.g. results/paper")
     parser.add_argument("--expected", default=None, help="default: expected/<run>.csv")
-    parser.add_argument("--readme", default="README.md")
+    parser.add_argument("--readme", default="README.md", help="the README whose glance to rewrite; 'none' skips it")
     args = parser.parse_args(argv)
     folder = Path(args.run_folder)
     claims = pd.read_csv(folder / "claims" / "claims.csv")
     expected = Path(args.expected or f"expected/{folder.name}.csv")
     expected.parent.mkdir(parents=True, exist_ok=True)
     digest(claims).to_csv(expected, index=False, float_format="%.6g")
-    readme = Path(args.readme)
-    readme.write_text(with_glance(readme.read_text(), glance_markdown(claims)))
-    print(f"wrote {expected} and the glance in {readme}")
+    print(f"wrote {expected}")
+    if args.readme != "none":
+        readme = Path(args.readme)
+        readme.write_text(with_glance(readme.read_text(), glance_markdown(claims)))
+        print(f"wrote the glance in {readme}")
 
 
 if __name__ == "__main__":
