@@ -50,7 +50,7 @@ def glance_markdown(claims):
         verdict = "holds" if str(r.holds) == "True" else "does not hold"
         holds_at = getattr(r, "holds_at", "")
         if isinstance(holds_at, str) and holds_at and holds_at != "none" and verdict == "does not hold":
-            verdict += f"; holds at N = {holds_at}"
+            verdict += "; holds at " + (holds_at if holds_at.startswith("N") else f"N = {holds_at}")
         line = f"| {r.claim_id} | {r.claim} | {verdict} | {r.value:.3g} [{r.ci_low:.3g}, {r.ci_high:.3g}] |"
         if over_cities:
             line += (f" {r.share_of_cities_holding:.0%} of {int(r.n_cities)} "
