@@ -16,6 +16,11 @@ Environment variables:
     Snakemake target(s) to build instead of ``TARGETS`` (space separated), e.g. ``all``.
 ``UAVMANEUVER_SLURM_TIMEOUT``
     Time limit in seconds for the Snakemake run (default 900).
+``UAVMANEUVER_SLURM_START_TIMEOUT``
+    Deadline in seconds of each step of the cluster's start (default 300; polled, so a quiet
+    machine starts the cluster in seconds).
+``UAVMANEUVER_SLURM_LOCK_TIMEOUT``
+    How long to wait for another run's test cluster on this machine to stop (default 1800).
 """
 
 from __future__ import annotations
@@ -23,7 +28,6 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
-import subprocess
 import sys
 from pathlib import Path
 
@@ -100,8 +104,8 @@ def test_slurm_run_matches_local_run(pipeline_run, workflow_snapshot, tmp_path):
     with cluster.slurm_cluster(tmp_path / "cluster") as info:
         proc = wh.run_snakemake(workdir, *targets(), "--workflow-profile", str(TEST_PROFILE),
                                 env=wh.env_for(workdir, base=slurm_env(info.env())), timeout=SNAKEMAKE_TIMEOUT)
-        queue = subprocess.run(["squeue", "-h", "-t", "all", "-o", "%i %j %T"],
-                               capture_output=True, text=True, env=info.env(), timeout=30).stdout
+        # retried with a generous timeout: a loaded controller answers slowly
+        queue = info.run("squeue", "-h", "-t", "all", "-o", "%i %j %T").stdout
     wh.assert_ok(proc, "the SLURM run")
 
     # at least one job really went through the scheduler

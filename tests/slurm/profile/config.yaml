@@ -27,7 +27,9 @@ set-resources:
     mem_mb: 1000
     runtime: 60
 
-latency-wait: 15
+# Outputs are on the local disk, so this only bounds how long Snakemake
+# waits before it reports a missing output; generous, for a loaded machine.
+latency-wait: 60
 retries: 0
 printshellcmds: true
 rerun-incomplete: true
