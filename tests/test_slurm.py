@@ -15,7 +15,8 @@ Environment variables:
 ``UAVMANEUVER_SLURM_TARGET``
     Snakemake target(s) to build instead of ``TARGETS`` (space separated), e.g. ``all``.
 ``UAVMANEUVER_SLURM_TIMEOUT``
-    Time limit in seconds for the Snakemake run (default 900).
+    Time limit in seconds for the Snakemake run (default 1800; it takes about 2-5 min, but on a
+    saturated machine every job and every status poll of the executor plugin is slower).
 ``UAVMANEUVER_SLURM_START_TIMEOUT``
     Deadline in seconds of each step of the cluster's start (default 300; polled, so a quiet
     machine starts the cluster in seconds).
@@ -28,10 +29,12 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
+import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 import workflow_helpers as wh
 
@@ -43,7 +46,12 @@ TEST_PROFILE = REPO / "tests" / "slurm" / "profile"
 #: (scenario, expected rates, pre-training, simulations of six policies in two seed batches).
 TARGETS = ("fig2", "fig4")
 #: Seconds the Snakemake run may take before it is stopped.
-SNAKEMAKE_TIMEOUT = float(os.environ.get("UAVMANEUVER_SLURM_TIMEOUT", 15 * 60))
+SNAKEMAKE_TIMEOUT = float(os.environ.get("UAVMANEUVER_SLURM_TIMEOUT", 30 * 60))
+#: Jobs queued at once, as the profile says (the helpers' -j2 would override it). More jobs than
+#: the node's cores keep a job pending in SLURM, so it starts the moment a core frees instead of
+#: after the plugin's next status poll (whose interval grows by 10 s per poll that finds no job
+#: finished).
+PROFILE_JOBS = int(yaml.safe_load((TEST_PROFILE / "config.yaml").read_text())["jobs"])
 
 pytestmark = pytest.mark.slurm
 
@@ -89,6 +97,19 @@ def describe_difference(a: Path, b: Path) -> str:
     return text
 
 
+def diagnostics(info, workdir: Path, queue: str | None = None) -> str:
+    """What to look at when the SLURM run failed: the queue, the daemons' logs, the last job logs."""
+    if queue is None:
+        try:
+            queue = info.run("squeue", "-h", "-t", "all", "-o", "%i %j %T %r", deadline=120).stdout
+        except cluster.SlurmCommandError as exc:
+            queue = str(exc)
+    parts = [f"----- squeue -t all -----\n{queue}", info.read_logs()]
+    job_logs = sorted((workdir / ".snakemake" / "slurm_logs").rglob("*.log"), key=lambda p: p.stat().st_mtime)
+    for log in job_logs[-3:]:
+        parts.append(f"----- {log.relative_to(workdir)} -----\n{wh.tail(log.read_text(errors='replace'), 30)}")
+    return "\n".join(parts)
+
 
 def test_slurm_run_matches_local_run(pipeline_run, workflow_snapshot, tmp_path):
     try:
@@ -102,11 +123,17 @@ def test_slurm_run_matches_local_run(pipeline_run, workflow_snapshot, tmp_path):
     workdir = wh.copy_workflow(tmp_path / "wf", workflow_snapshot)
     # The context manager stops every daemon it started, also when Snakemake fails.
     with cluster.slurm_cluster(tmp_path / "cluster") as info:
-        proc = wh.run_snakemake(workdir, *targets(), "--workflow-profile", str(TEST_PROFILE),
-                                env=wh.env_for(workdir, base=slurm_env(info.env())), timeout=SNAKEMAKE_TIMEOUT)
+        try:
+            proc = wh.run_snakemake(workdir, *targets(), "--workflow-profile", str(TEST_PROFILE), jobs=PROFILE_JOBS,
+                                    env=wh.env_for(workdir, base=slurm_env(info.env())), timeout=SNAKEMAKE_TIMEOUT)
+        except subprocess.TimeoutExpired as exc:
+            pytest.fail(f"the SLURM run took more than {SNAKEMAKE_TIMEOUT:.0f} s (UAVMANEUVER_SLURM_TIMEOUT):\n"
+                        f"{wh.tail(exc.output or '')}\n{diagnostics(info, workdir)}")
         # retried with a generous timeout: a loaded controller answers slowly
         queue = info.run("squeue", "-h", "-t", "all", "-o", "%i %j %T").stdout
-    wh.assert_ok(proc, "the SLURM run")
+        details = diagnostics(info, workdir, queue) if proc.returncode != 0 else ""
+    assert proc.returncode == 0, (f"the SLURM run failed with exit code {proc.returncode}:\n"
+                                  f"{wh.tail(proc.stdout)}\n{details}")
 
     # at least one job really went through the scheduler
     submitted = re.findall(r"submitted with SLURM jobid (\d+)", proc.stdout)
