@@ -35,11 +35,13 @@ if ! command -v apt-get >/dev/null 2>&1; then
 fi
 
 export DEBIAN_FRONTEND=noninteractive
-"${SUDO[@]}" apt-get update -qq
+# Wait for a concurrent apt/dpkg run to release its lock instead of failing at once.
+APT_WAIT=(-o DPkg::Lock::Timeout=300)
+"${SUDO[@]}" apt-get "${APT_WAIT[@]}" update -qq
 # slurm-wlm pulls in slurmctld, slurmd and slurm-client; munge provides the
 # munged daemon and the munge/unmunge clients.  The packages' service units
 # are never started here: the test runs its own daemons.
-"${SUDO[@]}" apt-get install -y -qq --no-install-recommends slurm-wlm munge
+"${SUDO[@]}" apt-get "${APT_WAIT[@]}" install -y -qq --no-install-recommends slurm-wlm munge
 
 for tool in "${need[@]}"; do
     if ! PATH="$PATH:/usr/sbin:/sbin" command -v "$tool" >/dev/null 2>&1; then
