@@ -83,7 +83,6 @@ for k, ax in enumerate(np.atleast_1d(axes)):
               cmap="Greens", vmin=0, vmax=1.5, alpha=0.6, zorder=2)
     ax.plot(*scenario.users_xy[SLOT, k], "o", color=plotting.USER_COLOURS[k], markeredgecolor="k", zorder=4)
     ax.set_title(f"user {k + 1}: {scenario.los[SLOT, k].mean():.0%} of cells LoS (slot {SLOT})")
-fig.tight_layout()
 
 # %% [markdown]
 # ## How the LoS share changes as the users walk

@@ -54,6 +54,8 @@ def test_every_readme_snakemake_command_works_as_a_dry_run(command, workflow_sna
     """Each command as written, with -n added: the config it names, the targets it asks for."""
     if "--report" in command:
         pytest.skip("needs a finished run; the HTML report is built in test_workflow")
+    if "--lint" in command:
+        pytest.skip("exits non-zero on the expected conda/container lint; test_lint checks what it finds")
     workdir = wh.copy_workflow(tmp_path / "wf", workflow_snapshot)
     args = shlex.split(command)[1:]
     proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", *args], cwd=workdir, env=wh.env_for(workdir),

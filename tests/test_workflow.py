@@ -140,8 +140,9 @@ def test_claims_tables(full_run, table):
     else:
         assert list(df.columns) == CLAIMS_COLUMNS
         # 8 claims of the paper, 2 summaries against our references, then one regret row per
-        # (reference, other policy): oracle vs 6 policies, static_best vs 5
-        assert sorted(df["claim_id"].tolist()) == list(range(1, 22)), df["claim_id"].tolist()
+        # (reference, other policy): oracle vs 6 policies, static_best vs 5, and each plug-in vs both
+        n_plugins = sum(isinstance(p, dict) for p in config["policies"])
+        assert sorted(df["claim_id"].tolist()) == list(range(1, 22 + 2 * n_plugins)), df["claim_id"].tolist()
         assert (df["n_seeds"] == config["seeds"]).all(), df["n_seeds"].tolist()
     assert df["claim_id"].is_unique
     assert df["source"].tolist() == ["paper"] * 8 + ["ours"] * (len(df) - 8)  # the paper's claims first
@@ -329,7 +330,9 @@ def test_mc_samples_reruns_expected_rates_and_references_only(full_run):
     references = {"oracle", "static_best"}
     planned = wh.outputs_of(run.jobs, "simulate")
     assert planned == full_run.simulate_outputs(references), planned
-    assert {"aggregate_duration", "aggregate_regret", "fig4", "fig6", "claims", "all"} <= set(run.counts), run.counts
+    assert {"aggregate_duration", "aggregate_regret", "fig4", "fig6", "claims_illustrative", "all"} <= set(run.counts), \
+        run.counts
+    assert "claims" not in run.counts and "city_batch" not in run.counts, run.counts  # cities: cities.mc_samples
 
 
 # ----------------------------------------------------------------------------------------------

@@ -259,7 +259,11 @@ def check_plugins(config):
 
 
 def plugin_source(entry):
-    """The file of a plug-in's module (a tracked input: editing the agent reruns its jobs)."""
+    """The file of a plug-in's module (a tracked input: editing the agent reruns its jobs),
+    relative to the working directory when it lies in it, so a copied workflow tracks its own."""
     import importlib.util
+    import os
 
-    return importlib.util.find_spec(entry.partition(":")[0]).origin
+    origin = importlib.util.find_spec(entry.partition(":")[0]).origin
+    relative = os.path.relpath(origin)
+    return origin if relative.startswith("..") else relative

@@ -323,5 +323,4 @@ def regime_map(table, cities, horizon_slots=None):
         axes[2].set_xlabel("share of slots: no LoS\nat the heuristic's target")
         axes[2].set_ylabel("claim 5 per city (bps/Hz)")
         axes[2].set_title("green: holds on the city")
-        fig.tight_layout()
     return fig
