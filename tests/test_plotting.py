@@ -275,3 +275,16 @@ def test_save_figure_is_byte_reproducible(tmp_path):
         plotting.save_figure(plotting.fig5_learning(learning(), horizon_slots=HORIZON), pdf, png)
         out.append((pdf.read_bytes(), png.read_bytes()))
     assert out[0] == out[1]
+
+
+def test_style_leaves_layout_to_the_figure():
+    """Notebooks apply STYLE globally and call tight_layout on their own figures: STYLE must not
+    switch a layout engine on, or each such call warns (and the warning text, which names a
+    temporary file, would make the rendered notebook differ between runs)."""
+    import warnings
+
+    with plotting_style.plt.rc_context(plotting.STYLE), warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fig, _ = plotting_style.plt.subplots()
+        fig.tight_layout()
+        plotting_style.plt.close(fig)

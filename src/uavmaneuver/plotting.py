@@ -13,7 +13,7 @@ from matplotlib.patches import Rectangle
 
 from .names import PAPER_LEARNING_SET, STUDIES
 from .plotting_style import (  # noqa: F401  (re-exported: notebooks use plotting.<name>)
-    COLOURS, LABELS, LINESTYLES, SHORT_LABELS, STYLE, UAV_MARKERS, USER_COLOURS, building_patch, draw_city,
+    COLOURS, LABELS, LAYOUT, LINESTYLES, SHORT_LABELS, STYLE, UAV_MARKERS, USER_COLOURS, building_patch, draw_city,
     figsize, label, learning_labels, n_text, run_note, save_figure, seeds_per_curve,
 )
 
@@ -22,7 +22,7 @@ def fig1_setup(scenario, los_slot, horizon_slots=None, n_seeds=None):
     """Setup: buildings, grid, user paths (start o, end s), UAV start, LoS cells at one slot."""
     horizon_slots = scenario.n_slots if horizon_slots is None else horizon_slots
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=figsize("fig1_setup"))
+        fig, ax = plt.subplots(figsize=figsize("fig1_setup"), layout=LAYOUT)
         draw_city(ax, scenario)
         centres, cell = scenario.grid.centres, scenario.grid.cell_m
         handles = []
@@ -54,7 +54,7 @@ def fig2_convergence(table, policies, horizon_slots=None):
     """Moving-average throughput vs slot with 95% CI bands."""
     per_curve = seeds_per_curve(table, policies)
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=figsize("fig2_convergence"))
+        fig, ax = plt.subplots(figsize=figsize("fig2_convergence"), layout=LAYOUT)
         for policy in policies:
             d = table[table.policy == policy]
             if d.empty:
@@ -160,7 +160,7 @@ def _errorbar_lines(ax, table, x, policies, short=False):
 def fig4_duration(table, policies, horizon_slots=None):
     """Average throughput vs flight duration N with 95% CI."""
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=figsize("fig4_duration"))
+        fig, ax = plt.subplots(figsize=figsize("fig4_duration"), layout=LAYOUT)
         _errorbar_lines(ax, table, "duration_slots", policies)
         ax.set_xscale("log")
         ax.set_xlabel("flight duration N (slots): the first N slots of each run")
@@ -177,7 +177,7 @@ def fig5_learning(table, horizon_slots=None):
     paper = (t.learning_set == PAPER_LEARNING_SET).to_numpy()
     y = np.arange(len(t))
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=figsize("fig5_learning", 0.85))
+        fig, ax = plt.subplots(figsize=figsize("fig5_learning", 0.85), layout=LAYOUT)
         colour = COLOURS["enhanced_plos"]
         for row in t[paper].itertuples():
             ax.axvspan(row.throughput_bps_hz_ci_low, row.throughput_bps_hz_ci_high, color=colour, alpha=0.12,
@@ -206,7 +206,8 @@ def fig6_regret(table, horizon_slots=None):
     policies = list(dict.fromkeys(table.policy))
     y = np.arange(len(policies))
     with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(1, len(refs), figsize=figsize("fig6_regret", 0.85), sharey=True, squeeze=False)
+        fig, axes = plt.subplots(1, len(refs), figsize=figsize("fig6_regret", 0.85), sharey=True, squeeze=False,
+                                 layout=LAYOUT)
         for ax, ref in zip(axes[0], refs):
             d = table[table.reference == ref].set_index("policy").reindex(policies)
             ok = d.regret_bps_hz_mean.notna().to_numpy()
@@ -226,7 +227,7 @@ def fig6_regret(table, horizon_slots=None):
 def _study(name, table, xlabel, horizon_slots, xscale="linear", unit="seeds"):
     """Average throughput vs a study parameter, one line per policy."""
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=figsize(name))
+        fig, ax = plt.subplots(figsize=figsize(name), layout=LAYOUT)
         _errorbar_lines(ax, table, "value", table.policy.unique(), short=True)
         ax.set_xscale(xscale)
         ax.set_xlabel(xlabel)
@@ -267,7 +268,7 @@ def study_mismatch(table, horizon_slots=None, paper_C=None, paper_D=None):
     norm = plt.Normalize(cells.throughput_bps_hz_ci_low.min(), cells.throughput_bps_hz_ci_high.max())
     cmap = plt.get_cmap("viridis")
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=figsize("study_mismatch", 0.9))
+        fig, ax = plt.subplots(figsize=figsize("study_mismatch", 0.9), layout=LAYOUT)
         im = ax.imshow(mean.to_numpy(), origin="lower", aspect="auto", cmap=cmap, norm=norm)
         ax.set_xticks(range(mean.shape[1]), [f"{c:g}" for c in mean.columns])
         ax.set_yticks(range(mean.shape[0]), [f"{d:g}" for d in mean.index])

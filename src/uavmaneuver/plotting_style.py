@@ -69,8 +69,10 @@ STYLE = {
     "axes.spines.top": False,
     "axes.spines.right": False,
     "legend.frameon": False,
-    "figure.constrained_layout.use": True,
 }
+#: Every figure function lays out with this (not part of STYLE: notebooks apply STYLE globally and
+#: lay out their own figures).
+LAYOUT = "constrained"
 
 # A4 with 25 mm margins (report.tex: \usepackage[margin=25mm]{geometry}), inches.
 TEXT_WIDTH_IN = (210 - 2 * 25) / 25.4
