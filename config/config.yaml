@@ -138,7 +138,7 @@ studies:
   n_users: [1, 2, 3, 4, 5, 6]
   density:
     fill_probability: [0.25, 0.5, 0.75, 1.0]
-    layouts: 2
+    layouts: 1               # ours: one seeded layout per density (the regime map pools cities properly)
     block_m: 40
     street_m: 10
     height_m: 40
