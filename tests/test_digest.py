@@ -5,7 +5,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from uavmaneuver.digest import compare, glance_markdown, glance_of, main, with_glance
+from uavmaneuver.digest import compare, glance_markdown, glance_of, main, map_path, with_glance
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -60,5 +60,6 @@ def test_the_readme_glance_matches_the_committed_numbers():
         pytest.fail("expected/paper.csv is missing: run the default pipeline, then "
                     "python -m uavmaneuver.digest update results/paper")
     readme = (REPO / "README.md").read_text()
-    assert glance_of(readme) == glance_markdown(pd.read_csv(expected))
+    regime = pd.read_csv(map_path(expected))
+    assert glance_of(readme) == glance_markdown(pd.read_csv(expected), regime)
     assert with_glance(readme, glance_of(readme)) == readme

@@ -39,13 +39,24 @@ def compare(fresh, expected, tolerance=0.5):
     return ("consistent" if not flips and not off else "different"), flips + off
 
 
-def glance_markdown(claims):
-    """One line per paper claim: verdict, effect with its CI and, over cities, where it holds."""
+MAP_COLUMNS = ("built_share", "claim_id", "holds", "share_of_cities_holding", "n_cities")
+
+
+def map_digest(regime):
+    """The regime map's verdicts: one row per (built-up share, claim)."""
+    return regime[list(MAP_COLUMNS)].sort_values(["claim_id", "built_share"])
+
+
+def glance_markdown(claims, regime=None):
+    """One line per paper claim: verdict, effect with its CI and, over cities, the share of cities
+    where it holds; with the regime map, the built-up shares at which it holds over their cities."""
     rows = digest(claims)
     paper = rows[rows.source == "paper"]
     over_cities = "n_cities" in paper.columns and int(paper.n_cities.max()) > 1
-    lines = ["| # | the paper's claim | verdict | effect [95% CI] |" + (" cities where it holds |" if over_cities else ""),
-             "|---:|---|---|---|" + ("---|" if over_cities else "")]
+    mapped = regime is not None
+    lines = ["| # | the paper's claim | verdict | effect [95% CI] |" + (" cities where it holds |" if over_cities else "")
+             + (" holds at built-up share |" if mapped else ""),
+             "|---:|---|---|---|" + ("---|" if over_cities else "") + ("---|" if mapped else "")]
     for r in paper.itertuples(index=False):
         verdict = "holds" if str(r.holds) == "True" else "does not hold"
         holds_at = getattr(r, "holds_at", "")
@@ -55,6 +66,9 @@ def glance_markdown(claims):
         if over_cities:
             line += (f" {r.share_of_cities_holding:.0%} of {int(r.n_cities)} "
                      f"[{r.share_ci_low:.0%}, {r.share_ci_high:.0%}] |")
+        if mapped:
+            levels = regime[(regime.claim_id == r.claim_id) & (regime.holds.astype(str) == "True")].built_share
+            line += f" {', '.join(f'{a:g}' for a in sorted(levels)) or 'none'} |"
         lines.append(line)
     return "\n".join(lines) + "\n"
 
@@ -87,11 +101,20 @@ def main(argv=None):
     expected = Path(args.expected or f"expected/{folder.name}.csv")
     expected.parent.mkdir(parents=True, exist_ok=True)
     digest(claims).to_csv(expected, index=False, float_format="%.6g")
+    regime = None
+    if (folder / "aggregates" / "regime_map.csv").is_file():
+        regime = map_digest(pd.read_csv(folder / "aggregates" / "regime_map.csv"))
+        regime.to_csv(map_path(expected), index=False, float_format="%.6g")
     print(f"wrote {expected}")
     if args.readme != "none":
         readme = Path(args.readme)
-        readme.write_text(with_glance(readme.read_text(), glance_markdown(claims)))
+        readme.write_text(with_glance(readme.read_text(), glance_markdown(claims, regime)))
         print(f"wrote the glance in {readme}")
+
+
+def map_path(expected):
+    """Where the regime map's committed verdicts sit next to a run's committed numbers."""
+    return expected.with_name(expected.stem + "-map.csv")
 
 
 if __name__ == "__main__":
