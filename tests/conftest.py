@@ -6,6 +6,7 @@ enough that a test runs in well under a second. The channel numbers are the pape
 """
 
 import copy
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,6 +14,7 @@ import pytest
 from uavmaneuver.channel import ExpertModel, SegmentedChannel
 from uavmaneuver.learning import QLearningParams
 from uavmaneuver.scenario import build_scenario
+from uavmaneuver.validation import layered_config
 
 ROOT_SEED = 20240607
 SCENARIO_NAME = "tiny"
@@ -168,3 +170,16 @@ def pipeline_run(workflow_snapshot, tmp_path_factory):
     run = wh.run_in(workdir)
     wh.assert_ok(run.proc, "the full run on config/test.yaml")
     return run
+
+
+@pytest.fixture(scope="session")
+def test_yaml_config():
+    """config/test.yaml layered over config/config.yaml, as the pipeline reads it."""
+    return layered_config(Path(__file__).resolve().parents[1] / "config" / "test.yaml")
+
+
+@pytest.fixture(scope="session")
+def test_yaml_scenario(test_yaml_config):
+    """The main scenario of the test config, built as its scenario job builds it."""
+    c = test_yaml_config
+    return build_scenario(c["scenario"], c["horizon_slots"], c["root_seed"], "paper")

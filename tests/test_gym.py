@@ -14,27 +14,25 @@ gymnasium = pytest.importorskip("gymnasium")
 
 import uavmaneuver.gym  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
-from uavmaneuver.validation import layered_config
 from uavmaneuver.artifacts import provenance  # noqa: E402
 from uavmaneuver.channel import ExpertModel, SegmentedChannel  # noqa: E402
 from uavmaneuver.geometry import ACTIONS  # noqa: E402
 from uavmaneuver.gym import flight  # noqa: E402
 from uavmaneuver.learning import QLearningParams  # noqa: E402
 from uavmaneuver.runs import run_policy  # noqa: E402
-from uavmaneuver.scenario import build_scenario  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV_ID = uavmaneuver.gym.ENV_ID
 
 
 @pytest.fixture(scope="module")
-def config():
-    return layered_config(ROOT / "config" / "test.yaml")
+def config(test_yaml_config):
+    return test_yaml_config
 
 
 @pytest.fixture(scope="module")
-def scenario(config):
-    return build_scenario(config["scenario"], config["horizon_slots"], config["root_seed"], "paper")
+def scenario(test_yaml_scenario):
+    return test_yaml_scenario
 
 
 def pipeline_run(policy, config, scenario, seeds):

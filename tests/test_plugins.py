@@ -9,27 +9,25 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uavmaneuver.validation import layered_config
 from uavmaneuver.channel import ExpertModel, SegmentedChannel
 from uavmaneuver.environment import Environment
 from uavmaneuver.learning import QLearningParams
 from uavmaneuver.plugins import PluginPolicy, agent_streams, check_entry, load_agent
 from uavmaneuver.policies import Heuristic, simulate
 from uavmaneuver.runs import run_policy
-from uavmaneuver.scenario import build_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 SEEDS = np.array([0, 1, 5])
 
 
 @pytest.fixture(scope="module")
-def config():
-    return layered_config(ROOT / "config" / "test.yaml")
+def config(test_yaml_config):
+    return test_yaml_config
 
 
 @pytest.fixture(scope="module")
-def scenario(config):
-    return build_scenario(config["scenario"], config["horizon_slots"], config["root_seed"], "paper")
+def scenario(test_yaml_scenario):
+    return test_yaml_scenario
 
 
 @pytest.fixture(scope="module")
