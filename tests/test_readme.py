@@ -4,6 +4,7 @@ import re
 import shlex
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -48,18 +49,37 @@ def readme_snakemake_commands():
     return commands
 
 
+SKIPPED_COMMANDS = {
+    "--report": "needs a finished run; the HTML report is built in test_workflow",
+    "--lint": "exits non-zero on the expected conda/container lint; test_lint checks what it finds",
+}
+
+
+def skip_reason(command):
+    return next((why for flag, why in SKIPPED_COMMANDS.items() if flag in command), None)
+
+
+@pytest.fixture(scope="module")
+def readme_dry_runs(workflow_snapshot, tmp_path_factory):
+    """Every README command as written, with -n added, each in its own copy of the workflow; two
+    at a time, since each mostly waits on one core while Snakemake builds its DAG."""
+    def dry_run(i, command):
+        workdir = wh.copy_workflow(tmp_path_factory.mktemp(f"readme{i}") / "wf", workflow_snapshot)
+        return subprocess.run([sys.executable, "-m", "snakemake", "-n", *shlex.split(command)[1:]], cwd=workdir,
+                              env=wh.env_for(workdir), capture_output=True, text=True, timeout=300)
+
+    commands = [c for c in readme_snakemake_commands() if skip_reason(c) is None]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return dict(zip(commands, pool.map(dry_run, range(len(commands)), commands)))
+
+
 @pytest.mark.workflow
 @pytest.mark.parametrize("command", readme_snakemake_commands())
-def test_every_readme_snakemake_command_works_as_a_dry_run(command, workflow_snapshot, tmp_path):
+def test_every_readme_snakemake_command_works_as_a_dry_run(command, readme_dry_runs):
     """Each command as written, with -n added: the config it names, the targets it asks for."""
-    if "--report" in command:
-        pytest.skip("needs a finished run; the HTML report is built in test_workflow")
-    if "--lint" in command:
-        pytest.skip("exits non-zero on the expected conda/container lint; test_lint checks what it finds")
-    workdir = wh.copy_workflow(tmp_path / "wf", workflow_snapshot)
-    args = shlex.split(command)[1:]
-    proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", *args], cwd=workdir, env=wh.env_for(workdir),
-                          capture_output=True, text=True, timeout=300)
+    if skip_reason(command):
+        pytest.skip(skip_reason(command))
+    proc = readme_dry_runs[command]
     assert proc.returncode == 0, f"{command}:\n{wh.tail(proc.stdout + proc.stderr)}"
 
 

@@ -17,6 +17,7 @@ import signal
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pandas as pd
@@ -409,26 +410,38 @@ BAD_CONFIGS = {
 
 
 def _run_bad_config(workdir, case, *args):
-    edit, keys = BAD_CONFIGS[case]
+    edit, _ = BAD_CONFIGS[case]
     config = wh.load_test_config(workdir)
     edit(config)
-    proc = wh.run_snakemake(workdir, *args, configfile=wh.write_config(workdir, case, config))
+    return wh.run_snakemake(workdir, *args, configfile=wh.write_config(workdir, case, config))
+
+
+def _assert_rejected(case, proc):
     assert proc.returncode != 0, f"{case}: accepted:\n{wh.tail(proc.stdout)}"
-    for key in keys:
+    for key in BAD_CONFIGS[case][1]:
         assert key in proc.stdout, f"{case}: {key!r} not named in the error:\n{wh.tail(proc.stdout)}"
     assert "Job stats:" not in proc.stdout, f"{case}: jobs were planned:\n{wh.tail(proc.stdout)}"
-    return proc
+
+
+@pytest.fixture(scope="module")
+def bad_config_dry_runs(source, tmp_path_factory):
+    """Every bad config as a dry run, each in its own copy, two at a time."""
+    def dry_run(case):
+        return _run_bad_config(wh.copy_workflow(tmp_path_factory.mktemp(f"bad_{case}") / "wf", source), case, "-n")
+
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return dict(zip(BAD_CONFIGS, pool.map(dry_run, BAD_CONFIGS)))
 
 
 @pytest.mark.parametrize("case", BAD_CONFIGS)
-def test_bad_config_is_rejected_while_the_dag_is_built(fresh_copy, case):
+def test_bad_config_is_rejected_while_the_dag_is_built(bad_config_dry_runs, case):
     """A dry run: the config is checked before Snakemake plans a single job."""
-    _run_bad_config(fresh_copy, case, "-n")
+    _assert_rejected(case, bad_config_dry_runs[case])
 
 
 def test_a_rejected_config_writes_nothing(fresh_copy):
     """The same check in a real run: it stops before any job, so results/ is never created."""
-    _run_bad_config(fresh_copy, "out_of_range")
+    _assert_rejected("out_of_range", _run_bad_config(fresh_copy, "out_of_range"))
     assert not (fresh_copy / "results").exists(), sorted(wh.result_files(fresh_copy))
 
 
