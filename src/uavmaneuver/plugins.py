@@ -154,13 +154,8 @@ def run_plugin(entry, params, scenario, channel, seeds, *, root_seed, scenario_n
                chunk_slots=512, progress=None):
     """Simulate the plug-in agent `entry` as policy `name` for `seeds`: the arrays a run artifact
     holds, exactly as :func:`uavmaneuver.runs.run_policy` returns them for a built-in policy."""
-    from .environment import Environment
-    from .policies import simulate
+    from .runs import run_agent
 
     policy = PluginPolicy(load_agent(entry), scenario.grid.transitions(), offgrid_penalty, params)
-    env = Environment(scenario, channel, seeds, root_seed, scenario_name, chunk_slots)
-    out = simulate(policy, env, name, progress=progress)
-    out["seeds"] = np.asarray(seeds)
-    if (tables := policy.final_tables()) is not None:
-        out["q_final"] = np.asarray(tables, dtype=np.float32)
-    return out
+    return run_agent(policy, name, scenario, channel, seeds, root_seed=root_seed, scenario_name=scenario_name,
+                     chunk_slots=chunk_slots, progress=progress)

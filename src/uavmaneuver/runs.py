@@ -4,7 +4,6 @@ import numpy as np
 
 from .environment import Environment
 from .geometry import N_ACTIONS
-from .names import LEARNERS
 from .policies import check_policy, make_policy, simulate
 
 
@@ -14,10 +13,20 @@ def run_policy(policy, scenario, channel, seeds, *, root_seed, scenario_name, pa
     check_policy(policy)
     if policy == "rl":
         q0 = np.zeros((scenario.grid.n_cells, N_ACTIONS))
-    env = Environment(scenario, channel, seeds, root_seed, scenario_name, chunk_slots)
     agent = make_policy(policy, scenario, channel, params=params, q0=q0, expert=expert, expected=expected)
-    out = simulate(agent, env, policy, progress=progress)
+    return run_agent(agent, policy, scenario, channel, seeds, root_seed=root_seed, scenario_name=scenario_name,
+                     chunk_slots=chunk_slots, progress=progress)
+
+
+def run_agent(agent, policy_key, scenario, channel, seeds, *, root_seed, scenario_name, chunk_slots=512,
+              progress=None):
+    """Simulate a built policy object (built-in or plug-in) for `seeds`, its own draws from the
+    stream `policy_key`; the arrays a run artifact holds, with ``q_final`` when the agent has
+    final tables."""
+    env = Environment(scenario, channel, seeds, root_seed, scenario_name, chunk_slots)
+    out = simulate(agent, env, policy_key, progress=progress)
     out["seeds"] = np.asarray(seeds)
-    if policy in LEARNERS:
-        out["q_final"] = agent.final_tables().astype(np.float32)
+    final = getattr(agent, "final_tables", None)
+    if final is not None and (tables := final()) is not None:
+        out["q_final"] = np.asarray(tables, dtype=np.float32)
     return out
