@@ -17,8 +17,8 @@ at once to summaries small enough to keep for every city, and dropped:
   in LoS of the UAV.
 
 Config read (besides the main sections ``scenario``, ``channel``, ``experts``, ``learning``,
-``learning_sweep``, ``pretrain``, ``figures.durations``, ``horizon_slots``, ``root_seed`` and
-``chunk_slots``)::
+``learning_sweep``, ``pretrain``, ``policies`` (for its plug-ins), ``figures.durations``,
+``horizon_slots``, ``root_seed`` and ``chunk_slots``)::
 
     cities:
       families:                      # name -> build_city parameters
@@ -42,8 +42,8 @@ from .configuration import channel_model, expert_model, learning_params, learnin
 from .environment import Environment
 from .geometry import N_ACTIONS
 from .learning import pretrain, pretrain_rng
-from .names import (CITY_LEARNERS, DEFAULT_EXPERT, FITTED_EXPERT, LEARNERS, PAPER_LEARNING_SET, REFERENCES,
-                    SHOWCASE_LEARNER)
+from .names import (CITY_LEARNERS, DEFAULT_EXPERT, FITTED_EXPERT, FITTED_LEARNER, LEARNERS, PAPER_LEARNING_SET,
+                    REFERENCES, SHOWCASE_LEARNER, SWEEP_PREFIX)
 from .oracle import expected_rates
 from .plugins import PluginPolicy, load_agent
 from .policies import make_policy, simulate
@@ -65,14 +65,14 @@ PLUGIN = "plugin"
 def sweep_key(set_name):
     """Run key of the showcase learner under learning set `set_name`: the paper's set is the
     learner's own run, the others ``sweep.<set>``."""
-    return SHOWCASE_LEARNER if set_name == PAPER_LEARNING_SET else f"sweep.{set_name}"
+    return SHOWCASE_LEARNER if set_name == PAPER_LEARNING_SET else f"{SWEEP_PREFIX}{set_name}"
 
 
 def _runs(config):
     """(run key, policy to build, key of its stream, expert, learning set) of every run of a city:
     the policies, then the learning sweep without the paper's set. ``enhanced_fitted`` is the
     showcase learner started from the fitted expert's table, on its own stream."""
-    builds = {CITY_LEARNERS[-1]: SHOWCASE_LEARNER}
+    builds = {FITTED_LEARNER: SHOWCASE_LEARNER}
     runs = [(p, builds.get(p, p), p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in CITY_LEARNERS + REFERENCES]
     runs += [(name, PLUGIN, name, "none", PAPER_LEARNING_SET) for name in plugin_policies(config)]
     return runs + [(sweep_key(s), SHOWCASE_LEARNER, SHOWCASE_LEARNER, DEFAULT_EXPERT[SHOWCASE_LEARNER], s)

@@ -20,13 +20,9 @@ import numpy as np
 import pandas as pd
 
 from .claims import TEXT, describe
-from .names import ENHANCED, LEARNERS, PAPER_LEARNING_SET, REFERENCES
+from .names import CITY_POLICIES as POLICIES, ENHANCED, FITTED_LEARNER as FITTED, LEARNERS, PAPER_LEARNING_SET
+from .names import SWEEP_PREFIX
 from .stats import bootstrap, convergence_slot, mean_ci, moving_average, nested_mean_ci, share_ci
-
-#: The learner pre-trained on the expert fitted to its own city (channel.fit_los_probability).
-FITTED = "enhanced_fitted"
-POLICIES = LEARNERS + (FITTED,) + REFERENCES
-SWEEP_PREFIX = "sweep."
 CITY_PROPERTIES = ("los_share", "heuristic_no_los_share", "built_share")
 COLUMNS = ("claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high", "n_seeds", "holds", "source",
            "n_cities", "share_of_cities_holding", "share_ci_low", "share_ci_high", "holds_at")

@@ -33,11 +33,14 @@ DEFAULT_EXPERT = {
 
 #: Learners of the city ensemble: the paper's three and ``enhanced_fitted``, pre-trained on the
 #: plos expert with (C, D) fitted to each city's building map (the main pipeline does not run it).
-CITY_LEARNERS = LEARNERS + ("enhanced_fitted",)
+FITTED_LEARNER = "enhanced_fitted"
+CITY_LEARNERS = LEARNERS + (FITTED_LEARNER,)
 CITY_POLICIES = CITY_LEARNERS + REFERENCES
 #: The expert of ``enhanced_fitted``: ``plos`` with its (C, D) fitted to the city.
 FITTED_EXPERT = "fitted"
-DEFAULT_EXPERT[CITY_LEARNERS[-1]] = FITTED_EXPERT
+DEFAULT_EXPERT[FITTED_LEARNER] = FITTED_EXPERT
+#: Run keys of the showcase learner under the other learning sets: ``sweep.<set>``.
+SWEEP_PREFIX = "sweep."
 
 #: The learning-parameter set of the paper (Section IV) among the swept ones.
 PAPER_LEARNING_SET = "paper"
