@@ -1,12 +1,10 @@
 # The city ensemble: every policy on many generated cities, several cities per job.
 
-CITIES = config["cities"]
-FAMILIES = conf.city_families(config)
-
 
 rule city_batch:
     input:
         code=code("city_batch.py", "online"),
+        agents=[conf.plugin_source(p["entry"]) for p in PLUGINS.values()],
     output:
         results("cities/{family}/cities{first}-{last}.npz"),
     log:

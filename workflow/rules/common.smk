@@ -38,7 +38,6 @@ def check_targets():
     Called by the Snakefile once every rule exists; file targets are left to Snakemake.
     """
     import difflib
-    import sys
 
     from snakemake.cli import get_argument_parser
 
@@ -60,6 +59,13 @@ def check_targets():
             )
 
 
+# User agents (name -> {"entry", "params"}), run like any policy; and the city ensemble's families
+# (name -> (generator parameters, number of cities, seeds per city)).
+PLUGINS = conf.plugin_policies(config)
+CITIES = config["cities"]
+FAMILIES = conf.city_families(config)
+
+
 def results(path):
     """Where this run's artifacts go: results/<run>/..., so two configs never overwrite each other."""
     return f"results/{RUN}/{path}"
@@ -77,15 +83,12 @@ wildcard_constraints:
     scenario=r"[A-Za-z0-9.]+",
     expert=r"[A-Za-z0-9.]+",
     lset=r"[A-Za-z0-9.]+",
-    policy="|".join([*names.POLICIES, *conf.plugin_policies(config)]),
+    policy="|".join([*names.POLICIES, *PLUGINS]),
     first=r"\d+",
     last=r"\d+",
 
 
 MAIN = names.MAIN_SCENARIO
-PLUGINS = conf.plugin_policies(
-    config
-)  # name -> {"entry", "params"}: user agents, run like any policy
 # Policies each figure and table shows: the registry's, then the plug-ins.
 CONVERGENCE_POLICIES = names.CONVERGENCE_POLICIES + tuple(PLUGINS)
 DURATION_POLICIES = names.DURATION_POLICIES + tuple(PLUGINS)
@@ -238,8 +241,9 @@ def notebook_code(w):
 
 def city_batches(family):
     """Batch artifacts of one family of cities: cities first..last of it, several per job."""
-    count = conf.city_families(config)[family][1]
     return [
         results(f"cities/{family}/cities{first}-{last}.npz")
-        for first, last in conf.seed_batches(count, config["cities"]["cities_per_job"])
+        for first, last in conf.seed_batches(
+            FAMILIES[family][1], CITIES["cities_per_job"]
+        )
     ]
