@@ -73,14 +73,20 @@ def glance_markdown(claims, regime=None):
     return "\n".join(lines) + "\n"
 
 
+def _glance_span(readme):
+    """Where the glance block sits in `readme`: (start, end) between its markers."""
+    return readme.index(MARKERS[0]) + len(MARKERS[0]), readme.index(MARKERS[1])
+
+
 def with_glance(readme, block):
     """`readme` with the text between the glance markers replaced by `block`."""
-    start, end = readme.index(MARKERS[0]) + len(MARKERS[0]), readme.index(MARKERS[1])
+    start, end = _glance_span(readme)
     return readme[:start] + "\n" + block + readme[end:]
 
 
 def glance_of(readme):
-    start, end = readme.index(MARKERS[0]) + len(MARKERS[0]), readme.index(MARKERS[1])
+    """The glance block of `readme`."""
+    start, end = _glance_span(readme)
     return readme[start:end].lstrip("\n")
 
 
