@@ -110,6 +110,8 @@ claims:
   final_window_slots: 1000
   rl_convergence_band_slots: [2000, 6000]   # "about 4,000": within a factor 1.5 either way
   bootstrap_resamples: 1000
+  fair_equal_share_below: 0.5     # ours, pre-registered: fairness claim F1 (config/README.md)
+  fair_sum_rate_loss_below: 0.1   # ours, pre-registered: fairness claim F3 (config/README.md)
 
 cities:                     # ours: the paper's claims decided on a population of cities (config/README.md)
   families:
@@ -143,3 +145,25 @@ studies:
     street_m: 10
     height_m: 40
     height_std_m: 0
+
+multiverse:                 # ours, pre-registered before any multiverse run (config/README.md, "The multiverse")
+  choices:                  # simulation choices: key path -> readings, the pre-registered one first
+    learning.epsilon_decay_per_slot: [0.001, 0.0005, 0.002, 0.005]
+    learning.offgrid_penalty: [10, 1, 30]
+    channel.los.rician_k_db: [15, 3, 9]
+    channel.shadowing_spread: [variance_db2, std_db]
+    scenario.users.speed_m_per_slot: [0.02, 0.005, 0.2, 1.0]
+    pretrain.budget_episodes: [null, 20, 200]
+  analysis:                 # analysis-only choices: recomputed from the stored per-seed curves
+    claims.convergence_tolerance: [0.05, 0.02, 0.1]
+    figures.moving_average_slots: [200, 100, 500]
+    claims.final_window_slots: [1000, 500, 2000]
+  joint:                    # the specification curve: a seeded sample of full combinations
+    samples: 64
+    first_city: 100         # headline family, cities 100..107: disjoint from the headline's 0..31
+    cities: 8
+    seeds: 8
+  favourable:               # the joint specification under which most paper claims hold, rerun
+    first_city: 200         # cities 200..231: disjoint from the headline's and the joint design's
+    cities: 32
+    seeds: 16

@@ -173,6 +173,8 @@ properties:
       final_window_slots: {type: integer, minimum: 1, default: 1000}
       rl_convergence_band_slots: {type: array, items: {type: integer, minimum: 0}, minItems: 2, maxItems: 2, default: [2000, 6000]}
       bootstrap_resamples: {type: integer, minimum: 10, default: 1000}
+      fair_equal_share_below: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "fairness claim F1: the worst user's share of an equal split it must stay below"}
+      fair_sum_rate_loss_below: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1, description: "fairness claim F3: the largest relative sum-rate loss of a fair learner"}
   cities:
     type: object
     additionalProperties: false
@@ -241,3 +243,31 @@ properties:
           street_m: {type: number, minimum: 0}
           height_m: {type: number, minimum: 0}
           height_std_m: {type: number, minimum: 0, default: 0}
+  multiverse:
+    type: object
+    additionalProperties: false
+    description: "pre-registered open choices of the paper and their readings (config/README.md, 'The multiverse')"
+    properties:
+      choices:
+        type: object
+        description: "simulation choices: config key path -> list of readings, the pre-registered reading first"
+        additionalProperties: {type: array, minItems: 2}
+      analysis:
+        type: object
+        description: "analysis-only choices (recomputed from stored curves): key path -> readings, pre-registered first"
+        additionalProperties: {type: array, minItems: 2}
+      joint:
+        type: object
+        additionalProperties: false
+        properties:
+          samples: {type: integer, minimum: 1, description: "joint specifications sampled (seeded) from all combinations"}
+          first_city: {type: integer, minimum: 0, description: "first city index of the joint design (headline family)"}
+          cities: {type: integer, minimum: 1}
+          seeds: {type: integer, minimum: 2}
+      favourable:
+        type: object
+        additionalProperties: false
+        properties:
+          first_city: {type: integer, minimum: 0, description: "first city index of the fresh confirmation run"}
+          cities: {type: integer, minimum: 1}
+          seeds: {type: integer, minimum: 2}
