@@ -86,3 +86,64 @@ def test_every_readme_snakemake_command_works_as_a_dry_run(command, readme_dry_r
 def test_readme_lists_commands_to_test():
     commands = readme_snakemake_commands()
     assert "snakemake -j2" in commands and any("--configfile" in c for c in commands), commands
+
+
+def glance_rows():
+    """The README's "Results at a glance" rows: claim id -> verdict cell."""
+    block = README.split("<!-- results-at-a-glance:start -->", 1)[1].split("<!-- results-at-a-glance:end -->", 1)[0]
+    rows = {}
+    for line in block.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) > 2 and re.fullmatch(r"[0-9]+[a-z]*", cells[0]):
+            rows[cells[0]] = cells[2]
+    return rows
+
+
+def test_glance_verdict_words_agree_with_the_committed_claims_table():
+    """Each glance row's verdict starts with "holds" exactly when the claims table says it holds."""
+    import pandas as pd
+
+    expected = pd.read_csv(ROOT / "expected" / "paper.csv", dtype={"claim_id": str})
+    holds = dict(zip(expected.claim_id, expected.holds.astype(str) == "True"))
+    rows = glance_rows()
+    assert rows, "no glance rows found between the README's markers"
+    wrong = {cid: verdict for cid, verdict in rows.items()
+             if verdict.split(";")[0].strip() != ("holds" if holds[cid] else "does not hold")}
+    assert not wrong, f"glance verdicts that disagree with expected/paper.csv: {wrong}"
+
+
+def schema_key_paths(schema, node=None, prefix=()):
+    """Every leaf config key the schema names, as tuples of path components ("*" for a named
+    entry, such as a city family)."""
+    node = schema if node is None else node
+    if "$ref" in node:
+        node = schema["$defs"][node["$ref"].rsplit("/", 1)[-1]]
+    for key, sub in (node.get("properties") or {}).items():
+        children = list(schema_key_paths(schema, sub, prefix + (key,)))
+        yield from children or [prefix + (key,)]  # a mapping is documented through its keys
+    extra = node.get("additionalProperties")
+    for option in (extra.get("anyOf", [extra]) if isinstance(extra, dict) else []):
+        if "properties" in option or "$ref" in option:
+            yield from schema_key_paths(schema, option, prefix + ("*",))
+
+
+def test_every_schema_key_is_documented_in_config_readme():
+    """A key is documented when config/README.md's section on its top-level key (or "Top level")
+    names it in backticks, as `leaf`, `parent.leaf` or `leaf: value`."""
+    import yaml
+
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    text = (ROOT / "config" / "README.md").read_text()
+    sections = re.split(r"\n(?=## )", text)
+    missing = []
+    for path in schema_key_paths(schema):
+        if len(path) == 1:
+            ok = any(f"`{path[0]}`" in (s if s.startswith("## Top level") else s.split("\n", 1)[0])
+                     for s in sections)
+        else:
+            where = [s for s in sections if re.match(rf"## .*`{re.escape(path[0])}`", s)]
+            leaf = re.escape(path[-1])
+            ok = any(re.search(rf"`([^`\s]*\.)?{leaf}(`|:| =)", s) for s in where)
+        if not ok:
+            missing.append(".".join(path))
+    assert not missing, f"config keys config/README.md does not document: {missing}"
