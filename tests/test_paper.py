@@ -1,7 +1,8 @@
 """End to end: the pipeline builds the reproduction report on config/test.yaml.
 
 Builds ``snakemake paper`` on top of the session's pipeline run and reads the PDF
-back as text: every claim and every figure caption must be in it.
+back as text: every claim and every figure caption must be in it, every verdict word
+must be the claims table's, and the report must stay short.
 """
 
 import re
@@ -12,8 +13,11 @@ import pandas as pd
 import pytest
 
 import workflow_helpers as wh
+from uavmaneuver import report_text as rt
 
 N_FIGURES = 10
+#: The report fits in about 12 pages (the claims table once ran over 9 pages on its own).
+MAX_PAGES = 13
 
 pytestmark = pytest.mark.paper
 
@@ -30,7 +34,7 @@ def normalise(text: str) -> str:
 def built_report(pipeline_run, tmp_path_factory):
     """`snakemake paper` on a copy of the session's finished pipeline run: only the report's own
     jobs run. Returns the PDF's text and the claims table."""
-    for tool in ("latexmk", "pdflatex", "pdftotext"):
+    for tool in ("latexmk", "pdflatex", "pdftotext", "pdfinfo"):
         if shutil.which(tool) is None:
             pytest.skip(f"{tool} not found; install TeX with paper/install-tex.sh")
     work = wh.copy_finished_run(pipeline_run.workdir, tmp_path_factory.mktemp("paper") / "wf")
@@ -45,26 +49,74 @@ def built_report(pipeline_run, tmp_path_factory):
     # -raw keeps each table cell together (the layout mode interleaves neighbouring columns)
     text = subprocess.run(["pdftotext", "-raw", str(pdf), "-"], capture_output=True, text=True,
                           check=True).stdout
-    claims = pd.read_csv(work / wh.RESULTS / "claims" / "claims.csv")
-    return text, claims
+    claims = pd.read_csv(work / wh.RESULTS / "claims" / "claims.csv", dtype={"claim_id": str})
+    return text, claims, pdf
 
 
 def test_report_contains_every_claim(built_report):
-    text, claims = built_report
+    text, claims, _ = built_report
     flat = normalise(text)
     assert len(claims) > 0
-    missing = [int(r.claim_id) for r in claims.itertuples() if normalise(str(r.claim)) not in flat]
+    missing = [r.claim_id for r in claims.itertuples() if normalise(str(r.claim)) not in flat]
     assert not missing, f"claims missing from the PDF text: {missing}"
 
 
 def test_report_has_every_figure_caption(built_report):
-    text, _ = built_report
+    text, _, _ = built_report
     numbers = {int(m) for m in re.findall(r"Figure (\d+):", text)}
     assert numbers >= set(range(1, N_FIGURES + 1)), sorted(numbers)
 
 
 def test_report_has_claims_and_setup_tables(built_report):
-    text, _ = built_report
+    text, _, _ = built_report
     assert re.search(r"Table \d+: Claims", text)
     assert re.search(r"Table \d+: Setup", text)
     assert "??" not in text, "unresolved reference in the report"
+
+
+def verdict_after(flat: str, anchor: str) -> str:
+    """The first verdict word ("holds" or "does not hold") after `anchor` in normalised text."""
+    at = flat.index(anchor) + len(anchor)
+    match = re.search(r"(doesnothold|holds)", flat[at:at + 2000])
+    assert match, f"no verdict after {anchor[:60]!r}"
+    return "does not hold" if match.group(1) == "doesnothold" else "holds"
+
+
+def test_every_verdict_sentence_agrees_with_the_claims_table(built_report):
+    """Each claim's item of the discussion names its verdict over the ensemble and on the
+    illustrative city; both must be the claims tables' (the part rows 5a, ... too)."""
+    text, claims, pdf = built_report
+    illustrative = pd.read_csv(pdf.parents[1] / "claims" / "illustrative.csv", dtype={"claim_id": str})
+    illus = dict(zip(illustrative.claim, illustrative.holds))  # the tables number their own checks apart
+    flat = normalise(text)
+    wrong = []
+    for r in claims[claims.source == "paper"].itertuples():
+        item = normalise(f"Claim {rt.claim_label(r.claim_id)}. {r.claim}")
+        assert item in flat, f"no verdict item for claim {r.claim_id}"
+        ensemble = verdict_after(flat, item + normalise(f"Over the {r.n_cities} cities of the headline ensemble the claim"))
+        if ensemble != rt.verdict_word(r.holds):
+            wrong.append((r.claim_id, "ensemble", ensemble))
+        if r.claim in illus:
+            at = flat.index(item)
+            local = verdict_after(flat[at:], normalise("On the illustrative city it"))
+            if local != rt.verdict_word(illus[r.claim]):
+                wrong.append((r.claim_id, "illustrative", local))
+    assert not wrong, f"verdict words that disagree with the claims tables: {wrong}"
+
+
+def test_every_verdict_macro_agrees_with_the_claims_table(built_report):
+    """The generated macros the prose quotes: \\ClaimHolds<id> is "holds" iff `holds` is True."""
+    _, claims, pdf = built_report
+    numbers = (pdf.parent / "generated" / "numbers.tex").read_text()
+    for r in claims.itertuples():
+        suffix = rt.claim_suffix(r.claim_id)
+        defined = re.search(r"\\newcommand\{\\ClaimHolds" + suffix + r"\}\{([^}]*)\}", numbers)
+        assert defined, f"no \\ClaimHolds{suffix} for claim {r.claim_id}"
+        assert defined.group(1) == ("holds" if str(r.holds) == "True" else "does not hold"), r.claim_id
+
+
+def test_report_fits_in_about_twelve_pages(built_report):
+    *_, pdf = built_report
+    info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True, check=True).stdout
+    pages = int(re.search(r"^Pages:\s+(\d+)", info, re.M).group(1))
+    assert pages <= MAX_PAGES, f"the report has {pages} pages"

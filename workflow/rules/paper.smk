@@ -4,7 +4,7 @@
 import os
 
 PAPER_FIGURES = list(names.FIGURES.values())
-PAPER_GENERATED = ["params", "claims", "illustrative", "numbers", "paths"]
+PAPER_GENERATED = ["params", "claims", "numbers", "paths"]
 PAPER_GENERATED_DIR = results("report/generated")
 
 
@@ -18,6 +18,8 @@ rule paper_inputs:
         illustrative=results("claims/illustrative.csv"),
         regime_map=results("aggregates/regime_map.csv"),
         cities=results("aggregates/city_effects.csv"),
+        locations=results("aggregates/locations.csv"),
+        studies=expand(results("aggregates/study_{study}.csv"), study=names.STUDIES),
         code=code("paper_inputs.py"),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},
@@ -26,6 +28,9 @@ rule paper_inputs:
     localrule: True
     params:
         config=config,
+        durations=FIG["durations"],
+        studies=list(names.STUDIES),
+        plugins=list(PLUGINS),
     script:
         "../scripts/paper_inputs.py"
 

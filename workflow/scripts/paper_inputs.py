@@ -1,14 +1,14 @@
-"""The report's generated LaTeX: setup table, claims table, number macros, figure path.
+"""The report's generated LaTeX: setup table, claims and definitions tables, macros, figure path.
 
-Every number the report's text quotes is defined here, from the config and the outputs.
+Every number and every verdict word the report's text quotes is defined here, from the config
+and the outputs, with its wording chosen by the data (uavmaneuver.report_text).
 """
 import os
 
+import numpy as np
 import pandas as pd
 
-import numpy as np
-
-from uavmaneuver import tables
+from uavmaneuver import names, report_text as rt, tables
 from uavmaneuver.artifacts import write_text
 from uavmaneuver.channel import elevation_deg, los_probability
 from uavmaneuver.configuration import n_users
@@ -16,8 +16,9 @@ from uavmaneuver.progress import log, log_to
 from uavmaneuver.scenario import Scenario
 
 log_to(snakemake.log[0])
-i, config, out = snakemake.input, snakemake.params.config, snakemake.output
-claims = pd.read_csv(i.claims)
+i, p, out = snakemake.input, snakemake.params, snakemake.output
+config, durations = p.config, [int(n) for n in p.durations]
+claims, illustrative = pd.read_csv(i.claims), pd.read_csv(i.illustrative)
 sc = Scenario.load(i.scenario)
 duration = pd.read_csv(i.duration)
 full = duration[duration.duration_slots == duration.duration_slots.max()].set_index("policy")
@@ -25,49 +26,63 @@ regret = pd.read_csv(i.regret)
 vs_oracle = regret[regret.reference == "oracle"].set_index("policy")
 scenario, learning, channel = config["scenario"], config["learning"], config["channel"]
 numbers = {
-    "NSeeds": config["seeds"], "HorizonSlots": config["horizon_slots"], "NFigures": len(i.figures),
+    "NSeeds": config["seeds"], "HorizonSlots": config["horizon_slots"],
     "CILevelPct": 95, "NUsers": n_users(config), "UavHeightM": scenario["uav_height_m"],
     "AreaSizeM": scenario["area_m"], "GridCells": scenario["grid_cells"], "StepM": scenario["step_m"],
-    "NBuildings": len(sc.buildings), "BuildingHeightM": float(sc.buildings[:, 4].max()) if len(sc.buildings) else 0,
-    "TxPowerDbm": channel["tx_power_dbm"], "NoiseDbm": channel["noise_dbm"],
-    "LearningRate": learning["alpha"], "Discount": learning["gamma"], "EpsilonInit": learning["epsilon"],
-    "EpsilonDecay": learning["epsilon_decay_per_slot"], "LoSSharePct": 100 * sc.los_fraction(),
+    "BuildingHeightM": float(sc.buildings[:, 4].max()) if len(sc.buildings) else 0,
+    "EpsilonInit": learning["epsilon"], "EpsilonDecay": learning["epsilon_decay_per_slot"],
+    "LoSSharePct": 100 * sc.los_fraction(),
     "StudySeeds": config["studies"]["seeds"], "StudyHorizonSlots": config["studies"]["horizon_slots"],
 }
 cities, regime, effects = config["cities"], pd.read_csv(i.regime_map), pd.read_csv(i.cities)
+regime["claim_id"] = regime.claim_id.astype(str)
 head = cities["families"][cities["headline"]]
 headline = effects[effects.family == cities["headline"]].drop_duplicates("city")
 plos = config["experts"]["plos"]
 farthest = np.sqrt(2) * scenario["area_m"]  # corner to corner: the lowest elevation in the area
+levels = sorted(regime.built_share.unique())
 numbers.update({
     "NCities": cities["count"], "NCitySeeds": cities["seeds"], "HeadlineAlpha": head["alpha"],
-    "HeadlineBetaPerKm": head["beta_per_km2"], "HeadlineHeightM": head.get("height_m", 0),
+    "HeadlineHeightM": head.get("height_m", 0),
     "HeadlineLoSSharePct": 100 * headline.los_share.mean(),
     "HeadlineNoLoSTargetPct": 100 * headline.heuristic_no_los_share.mean(),
-    "MapLevels": ", ".join(f"{a:g}" for a in cities["map"]["built_share"]), "MapCities": cities["map"]["count"],
-    "MapSeeds": cities["map"]["seeds"],
+    "MapSizes": rt.map_sizes_phrase(regime, {cities["map"]["count"]: cities["map"]["seeds"],
+                                             cities["count"]: cities["seeds"]}),
     "PaperPLoSMinPct": 100 * float(los_probability(elevation_deg(farthest, scenario["uav_height_m"]), plos["C"], plos["D"])),
 })
 for cid, rows in regime.groupby("claim_id"):  # the paper's claims, level by level
-    where = [f"{a:g}" for a, h in zip(rows.built_share, rows.holds) if str(h) == "True"]
-    numbers[tables.macro_name("map", "holds", tables.to_roman(int(cid)))] = ", ".join(where) or "none"
+    held = rows.built_share[rows.holds.astype(str) == "True"]
+    numbers[f"MapHolds{rt.claim_suffix(cid)}"] = rt.levels_phrase(held, levels)
 for policy, row in full.iterrows():
     numbers[tables.macro_name("avg", policy)] = row.throughput_bps_hz_mean
 for policy, row in vs_oracle.iterrows():
     numbers[tables.macro_name("regret", "pct", policy)] = row.regret_pct_mean
-write_text(out.params, tables.params_to_latex(
-    config, caption=r"Setup of the run behind this report, generated from its configuration. "
-                    r"Units are part of the key names.", label="tab:params"))
-write_text(out.claims, tables.claims_to_latex(
-    claims, caption=r"Claims decided over the city ensemble: pooled value, confidence interval over cities "
-                    r"and seeds, seeds per city $n$, the share of cities on which the claim holds, and the "
-                    r"verdict.", label="tab:claims", ci_level_pct=95))
-illustrative = pd.read_csv(i.illustrative)
-write_text(out.illustrative, tables.claims_to_latex(
-    illustrative, caption=r"The same claims on the illustrative (hand-drawn) city alone: confidence intervals over "
-                          r"its seeds.", label="tab:illustrative", ci_level_pct=95))
-write_text(out.numbers, tables.numbers_to_latex(claims, numbers)
-           + tables.numbers_to_latex(illustrative, prefix="Illus").split("\n", 1)[1])
+labels = {"rl": "zero-Q", "enhanced_plos": "probabilistic-LoS enhanced", "enhanced_los": "pure-LoS enhanced"}
+numbers["LocationsPhrase"] = rt.locations_phrase(pd.read_csv(i.locations), labels)
+numbers["EnsembleRegretPhrase"] = rt.regret_phrase(claims, "oracle", {})
+numbers["IllusAgreePhrase"] = rt.agreement_phrase(claims, illustrative)
+numbers["NLearningSets"] = len(config["learning_sweep"])
+# The slot at which the exploration probability epsilon exp(-decay n) falls to 1 %.
+numbers["EpsilonOnePctSlot"] = int(np.ceil(np.log(learning["epsilon"] / 0.01) / learning["epsilon_decay_per_slot"]))
+causal = [q for q in (*names.POLICIES, *names.CITY_LEARNERS) if q not in names.CLAIRVOYANT]
+for study, path in zip(p.studies, i.studies):
+    numbers[tables.macro_name("study", "finding", study)] = tables.latex_escape(
+        rt.study_finding(pd.read_csv(path), causal, names.STUDIES[study]))
+macros = {**rt.claim_macros(claims, durations=durations),
+          **rt.claim_macros(rt.align_ids(illustrative, claims), prefix="Illus", durations=durations), **numbers}
+
+policy_names = [*names.CITY_POLICIES, *p.plugins]
+write_text(out.params, rt.params_table_latex(
+    config, caption=r"Setup of the run behind this report, generated from its configuration, one row per "
+                    r"section; units are part of the key names. (The multiverse's readings of the open choices "
+                    r"are listed in config/README.md.)", label="tab:params", skip=("multiverse",)))
+write_text(out.claims, rt.claims_table_latex(
+    claims, policy_names, label="tab:claims", definitions_label="tab:definitions", illustrative=illustrative,
+    caption=rf"Claims decided over the {cities['count']} cities of the headline ensemble ({cities['seeds']} "
+            r"seeds each): pooled value with its 95\,\% CI, the cities on which the claim holds by itself, "
+            r"the verdict and the key of its definition in Table~\ref{tab:definitions}; last column: the same "
+            rf"claim on the illustrative city alone, with its 95\,\% CI over its {config['seeds']} seeds."))
+write_text(out.numbers, rt.macros_to_latex(macros))
 relative = os.path.relpath(os.path.dirname(i.figures[0])).replace(os.sep, "/").rstrip("/") + "/"
 write_text(out.paths, f"% Generated: where the report finds the figures.\n\\graphicspath{{{{{relative}}}}}\n")
-log.info("report inputs: %d claims, %d numbers", len(claims), len(numbers))
+log.info("report inputs: %d claims, %d macros", len(claims), len(macros))

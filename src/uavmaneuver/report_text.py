@@ -1,0 +1,511 @@
+"""The report's generated wording: verdict phrases, claim macros, compact tables, study findings.
+
+A sentence of the report that states a result takes its verdict words, counts and values from
+here, so that the prose cannot say "holds" where the claims table says it does not. Claim ids are
+string labels ("5", "5a", ...): every function iterates over the rows a table has, in
+:func:`claim_order`, never over a fixed list. Pure functions (tables in, strings out), no
+Snakemake; ``workflow/scripts/paper_inputs.py`` calls them.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from uavmaneuver import tables
+from uavmaneuver.tables import format_number, latex_escape, parse_bool
+
+__all__ = [
+    "CLAIM_MACRO_FIELDS",
+    "claim_macros",
+    "claim_order",
+    "claim_suffix",
+    "claims_table_latex",
+    "count_phrase",
+    "definition_groups",
+    "durations_phrase",
+    "join_words",
+    "levels_phrase",
+    "locations_phrase",
+    "macros_to_latex",
+    "map_sizes_phrase",
+    "params_table_latex",
+    "study_finding",
+    "verdict_word",
+    "agreement_phrase",
+    "align_ids",
+    "regret_phrase",
+]
+
+#: Per-claim macros :func:`claim_macros` defines (name stem -> what it holds).
+CLAIM_MACRO_FIELDS = ("Text", "Metric", "Value", "CIlow", "CIhigh", "NSeeds", "Holds", "IfHolds",
+                      "Cities", "NCities", "Share", "ShareLow", "ShareHigh", "HoldsAt", "Parts")
+
+_ID_RE = re.compile(r"([0-9]+)([a-z]*)")
+
+
+def _split_id(claim_id: Any) -> tuple[int, str]:
+    match = _ID_RE.fullmatch(str(claim_id).strip())
+    if match is None:
+        raise ValueError(f"claim_id must be a number with optional part letters (5, 5a), got {claim_id!r}")
+    return int(match.group(1)), match.group(2)
+
+
+def claim_order(claim_id: Any) -> tuple[int, str]:
+    """Sort key of a claim id: parts ("5a", "5b") right after their parent "5"."""
+    return _split_id(claim_id)
+
+
+def claim_suffix(claim_id: Any) -> str:
+    """TeX-safe suffix of a claim id: the Roman numeral, then the part letters ("5a" -> "Va")."""
+    number, part = _split_id(claim_id)
+    return tables.to_roman(number) + part
+
+
+def claim_label(claim_id: Any) -> str:
+    """How the prose names a claim: "V" for 5, "V(a)" for 5a."""
+    number, part = _split_id(claim_id)
+    return tables.to_roman(number) + (f"({part})" if part else "")
+
+
+def _rows(claims: pd.DataFrame) -> pd.DataFrame:
+    out = claims.copy()
+    out["claim_id"] = out["claim_id"].astype(str)
+    if out["claim_id"].duplicated().any():
+        raise ValueError("claim_id values must be unique")
+    return out.iloc[sorted(range(len(out)), key=lambda i: claim_order(out.claim_id.iloc[i]))].reset_index(drop=True)
+
+
+def align_ids(other: pd.DataFrame, claims: pd.DataFrame) -> pd.DataFrame:
+    """The rows of ``other`` (the illustrative city's table) that state a claim of ``claims``,
+    relabelled with that claim's id: the two tables number their own checks differently (the
+    ensemble has a city-fitted learner the illustrative city does not), so a claim is matched by
+    its text, never by its number."""
+    id_of = dict(zip(claims.claim.astype(str), claims.claim_id.astype(str)))
+    out = other[other.claim.astype(str).isin(id_of)].copy()
+    out["claim_id"] = out.claim.astype(str).map(id_of)
+    return out.reset_index(drop=True)
+
+
+def verdict_word(holds: Any) -> str:
+    """ "holds" or "does not hold" (or "is undecided" for an empty cell), from a ``holds`` cell."""
+    flag = parse_bool(holds)
+    return "is undecided" if flag is None else ("holds" if flag else "does not hold")
+
+
+def join_words(words: Sequence[str], conjunction: str = "and") -> str:
+    """ "a", "a and b", "a, b and c"."""
+    words = list(words)
+    if len(words) <= 1:
+        return "".join(words)
+    return ", ".join(words[:-1]) + f" {conjunction} " + words[-1]
+
+
+def count_phrase(share: float, n: int) -> str:
+    """ "11 of 32": how many of ``n`` units a share in [0, 1] stands for."""
+    return f"{int(round(float(share) * int(n)))} of {int(n)}"
+
+
+def durations_phrase(holds_at: Any, durations: Sequence[int]) -> str:
+    """Where a claim stated across flight durations holds, in words.
+
+    ``holds_at`` is the claims table's cell: "none", "N >= 2,000" (from that duration on) or a
+    list "100, 300"; ``durations`` are the durations the table was decided at.
+    """
+    text = str(holds_at).strip() if isinstance(holds_at, str) else ""
+    if not text or text == "none":
+        return "at none of the flight durations"
+    if text.startswith("N >= "):
+        first = int(text[5:].replace(",", ""))
+        if durations and first <= min(durations):
+            return "at every flight duration"
+        return f"from a flight of N = {first:,} slots on"
+    held = [int(x.replace(",", "")) for x in text.split(", ")]
+    return "only at N = " + join_words([f"{n:,}" for n in held]) + " slots"
+
+
+def levels_phrase(levels: Iterable[float], all_levels: Sequence[float]) -> str:
+    """The built-up shares at which a claim holds, in words."""
+    held = sorted(float(a) for a in levels)
+    if not held:
+        return "at no built-up share of the map"
+    if len(held) == len(all_levels):
+        return "at every built-up share of the map"
+    return ("at built-up share " if len(held) == 1 else "at built-up shares ") + join_words([f"{a:g}" for a in held])
+
+
+def map_sizes_phrase(regime: pd.DataFrame, seeds_of: Mapping[int, int]) -> str:
+    """How many cities and seeds each level of the regime map rests on, e.g. "6 cities with 8
+    seeds each at built-up shares 0.1, ... and 32 cities with 16 seeds each at 0.5".
+
+    ``seeds_of`` maps a level's city count to its seeds per city (the headline's cities carry
+    the headline's seeds).
+    """
+    levels = regime.drop_duplicates("built_share").sort_values("built_share")
+    parts = []
+    for n, group in levels.groupby("n_cities", sort=False):
+        shares = join_words([f"{a:g}" for a in group.built_share])
+        word = "share" if len(group) == 1 else "shares"
+        parts.append(f"{int(n)} cities with {seeds_of.get(int(n), '?')} seeds each at built-up {word} {shares}")
+    return "; ".join(parts)
+
+
+def _share_pct(value: Any) -> str:
+    return format_number(100 * float(value))
+
+
+def claim_macros(claims: pd.DataFrame, prefix: str = "", durations: Sequence[int] = ()) -> dict[str, tuple[int, str]]:
+    """Macros for every claim row, keyed ``<prefix>Claim<Field><suffix>``, plus the totals.
+
+    Verdict words come from :func:`verdict_word`, counts of cities from :func:`count_phrase`
+    and the durations of claims stated across them from :func:`durations_phrase`. A parent row
+    ("5") gets ``ClaimParts`` naming each of its part rows ("5a", "5b") with its own verdict.
+
+    Returns
+    -------
+    dict
+        Macro name -> (number of arguments, LaTeX body).
+    """
+    rows = _rows(claims)
+    out: dict[str, tuple[int, str]] = {}
+    over_cities = "share_of_cities_holding" in rows.columns
+
+    def define(name: str, body: str, nargs: int = 0) -> None:
+        out[prefix + name] = (nargs, body)
+
+    for r in rows.itertuples(index=False):
+        s, flag = claim_suffix(r.claim_id), parse_bool(r.holds)
+        define(f"ClaimText{s}", latex_escape(r.claim))
+        define(f"ClaimMetric{s}", latex_escape(r.metric, breakable=True))
+        define(f"ClaimValue{s}", latex_escape(format_number(r.value)))
+        define(f"ClaimCIlow{s}", latex_escape(format_number(r.ci_low)))
+        define(f"ClaimCIhigh{s}", latex_escape(format_number(r.ci_high)))
+        define(f"ClaimNSeeds{s}", latex_escape(format_number(r.n_seeds)))
+        define(f"ClaimHolds{s}", verdict_word(r.holds))
+        define(f"ClaimIfHolds{s}", "#1" if flag else "#2", nargs=2)
+        if over_cities:
+            define(f"ClaimCities{s}", count_phrase(r.share_of_cities_holding, r.n_cities))
+            define(f"ClaimNCities{s}", format_number(r.n_cities))
+            define(f"ClaimShare{s}", _share_pct(r.share_of_cities_holding))
+            define(f"ClaimShareLow{s}", _share_pct(r.share_ci_low))
+            define(f"ClaimShareHigh{s}", _share_pct(r.share_ci_high))
+        holds_at = getattr(r, "holds_at", None)
+        if isinstance(holds_at, str) and holds_at:
+            define(f"ClaimHoldsAt{s}", durations_phrase(holds_at, durations))
+    for parent, part_rows in _parts(rows).items():
+        define(f"ClaimParts{claim_suffix(parent)}", _parts_sentence(part_rows, over_cities, durations))
+    held = [r for r in rows.itertuples(index=False) if parse_bool(r.holds) is True]
+    define("NClaims", str(len(rows)))
+    define("NClaimsHold", str(len(held)))
+    define("NClaimsFail", str(len(rows) - len(held)))
+    if "source" in rows.columns:
+        paper = rows[rows.source == "paper"]
+        whole = paper[[not _split_id(c)[1] for c in paper.claim_id]]  # parts are not claims of their own
+        paper_held = [claim_label(c) for c, h in zip(whole.claim_id, whole.holds) if parse_bool(h) is True]
+        ours = rows[rows.source != "paper"]
+        define("NPaperClaims", str(len(whole)))
+        define("NPaperClaimsHold", str(len(paper_held)))
+        define("PaperClaimsHoldPhrase", _which_hold(paper_held, len(whole)))
+        define("NOurClaims", str(len(ours)))
+        define("NOurClaimsHold", str(sum(parse_bool(h) is True for h in ours.holds)))
+        items = "".join(f"\\claimverdict{{{claim_suffix(c)}}}{{{claim_label(c)}}}" for c in paper.claim_id)
+        define("PaperClaimItems", items)
+    return out
+
+
+def _which_hold(labels: Sequence[str], n: int) -> str:
+    """ "claim II holds and the other 7 do not" (of ``n`` claims)."""
+    if not labels:
+        return "none holds"
+    if len(labels) == n:
+        return "every one holds"
+    rest = n - len(labels)
+    held = (f"claim {labels[0]} holds" if len(labels) == 1 else f"claims {join_words(labels)} hold")
+    return held + (" and the other one does not" if rest == 1 else f" and the other {rest} do not")
+
+
+def _parts(rows: pd.DataFrame) -> dict[str, list[Any]]:
+    parts: dict[str, list[Any]] = {}
+    for r in rows.itertuples(index=False):
+        number, part = _split_id(r.claim_id)
+        if part:
+            parts.setdefault(str(number), []).append(r)
+    return parts
+
+
+def _parts_sentence(part_rows: list[Any], over_cities: bool, durations: Sequence[int]) -> str:
+    sentences = []
+    for r in part_rows:
+        text = f"Part {claim_label(r.claim_id)}, {latex_escape(_lower_first(r.claim)).rstrip('.')}, {verdict_word(r.holds)}"
+        holds_at = getattr(r, "holds_at", None)
+        if parse_bool(r.holds) is not True and isinstance(holds_at, str) and holds_at and holds_at != "none":
+            text += f" as stated, but holds {durations_phrase(holds_at, durations)}"
+        if over_cities:
+            text += f" (by itself on {count_phrase(r.share_of_cities_holding, r.n_cities)} cities)"
+        sentences.append(text + ".")
+    return " ".join(sentences)
+
+
+def _lower_first(text: Any) -> str:
+    text = str(text)
+    return text[:1].lower() + text[1:] if text[:2] != text[:2].upper() else text
+
+
+def macros_to_latex(macros: Mapping[str, Any]) -> str:
+    """``\\newcommand`` lines; a value is a (nargs, body) pair or a number/string to format."""
+    lines = ["% Generated from the claims tables, the aggregates and the config; do not edit."]
+    for name, value in macros.items():
+        if not re.fullmatch(r"[A-Za-z]+", name):
+            raise ValueError(f"TeX macro names must be letters only: {name!r}")
+        nargs, body = value if isinstance(value, tuple) else (0, _macro_body(value))
+        lines.append(f"\\newcommand{{\\{name}}}{f'[{nargs}]' if nargs else ''}{{{body}}}")
+    return "\n".join(lines) + "\n"
+
+
+def _macro_body(value: Any) -> str:
+    if isinstance(value, str):
+        return value
+    return latex_escape(format_number(value))
+
+
+# ----------------------------------------------------------------------------- definitions once
+
+def _split_outside_parentheses(text: str) -> list[str]:
+    parts, depth, start = [], 0, 0
+    for i, ch in enumerate(text):
+        depth += (ch == "(") - (ch == ")")
+        if ch == ";" and depth == 0:
+            parts.append(text[start:i].strip())
+            start = i + 1
+    parts.append(text[start:].strip())
+    return [p for p in parts if p]
+
+
+_CI_HEADS = ("pooled:", "per city:")
+
+
+def _measure_and_methods(definition: Any) -> tuple[str, tuple[str, ...]]:
+    text = str(definition).strip() if isinstance(definition, str) else ""
+    pieces = _split_outside_parentheses(text)
+    methods = tuple(p for p in pieces if p.startswith(_CI_HEADS))
+    measure = "; ".join(p for p in pieces if not p.startswith(_CI_HEADS))
+    return measure, methods
+
+
+def definition_groups(claims: pd.DataFrame, names: Iterable[str]) -> tuple[list[tuple[list[str], str]], list[str], dict[str, str]]:
+    """Each measure and each CI method once.
+
+    A row's definition is split (outside parentheses) at ";" into its measure and its CI methods
+    (the parts starting "pooled:" or "per city:"). Rows whose measures differ only by the
+    policy names in them share one definition, written with the first row's names.
+
+    Parameters
+    ----------
+    claims : pandas.DataFrame
+        With ``claim_id`` and ``definition``.
+    names : iterable of str
+        Policy names that may differ between rows of one shared definition.
+
+    Returns
+    -------
+    groups : list of (claim ids, measure)
+    methods : list of str
+        The distinct CI methods, in order of first use.
+    key_of : dict
+        claim id -> the label of its definition ("D1", ...).
+    """
+    pattern = re.compile(r"\b(" + "|".join(sorted(map(re.escape, names), key=len, reverse=True)) + r")\b") if names else None
+    groups: dict[str, tuple[list[str], str]] = {}
+    methods: list[str] = []
+    for r in _rows(claims).itertuples(index=False):
+        measure, row_methods = _measure_and_methods(r.definition)
+        for m in row_methods:
+            if m not in methods:
+                methods.append(m)
+        shape = pattern.sub("<policy>", measure) if pattern else measure
+        groups.setdefault(shape, ([], measure))[0].append(r.claim_id)
+    ordered = list(groups.values())
+    key_of = {cid: f"D{i + 1}" for i, (ids, _) in enumerate(ordered) for cid in ids}
+    return ordered, methods, key_of
+
+
+def _id_span(ids: Sequence[str], order: Sequence[str]) -> str:
+    """The rows of one definition: runs of adjacent rows with consecutive numbers as "XI--XXV"."""
+    position = {c: i for i, c in enumerate(order)}
+    runs: list[list[str]] = []
+    for c in ids:
+        last = runs[-1][-1] if runs else None
+        if last is not None and position[c] == position[last] + 1 and _split_id(c)[0] - _split_id(last)[0] <= 1:
+            runs[-1].append(c)
+        else:
+            runs.append([c])
+    return ", ".join(claim_label(r[0]) if len(r) == 1 else
+                     (f"{claim_label(r[0])}, {claim_label(r[1])}" if len(r) == 2 else
+                      f"{claim_label(r[0])}--{claim_label(r[-1])}") for r in runs)
+
+
+# ----------------------------------------------------------------------------- tables
+
+_WRAP = r">{\raggedright\arraybackslash\hyphenpenalty=10000\exhyphenpenalty=10000}"
+
+
+def _longtable(spec: str, header: str, caption: str, label: str) -> list[str]:
+    return [r"\begingroup\setlength{\tabcolsep}{3pt}", f"\\begin{{longtable}}{{{spec}}}",
+            f"\\caption{{{caption}}}\\label{{{label}}}\\\\",
+            r"\toprule", header, r"\midrule", r"\endfirsthead",
+            r"\toprule", header, r"\midrule", r"\endhead", r"\bottomrule", r"\endlastfoot"]
+
+
+def _ci(r: Any) -> str:
+    return latex_escape(f"[{format_number(r.ci_low)}, {format_number(r.ci_high)}]")
+
+
+def claims_table_latex(claims: pd.DataFrame, names: Iterable[str], caption: str, label: str,
+                       definitions_label: str, illustrative: pd.DataFrame | None = None) -> str:
+    """The ensemble's claims table with a definition key per row, then the definitions table.
+
+    Each row: id, claim, metric, value [CI], the share of cities holding as "k of n", verdict,
+    the key of its definition and, with ``illustrative``, the same claim's value, CI and verdict
+    on the illustrative city; each measure and each CI method is written once, in the table that
+    follows (``definitions_label``).
+    """
+    rows = _rows(claims)
+    groups, methods, key_of = definition_groups(rows, names)
+    local = {} if illustrative is None else {
+        r.claim_id: r for r in _rows(align_ids(illustrative, rows)).itertuples(index=False)}
+    claim_w, metric_w = ("0.22", "0.20") if local else ("0.28", "0.25")
+    spec = (f"@{{}}l{_WRAP}p{{{claim_w}\\linewidth}}{_WRAP}p{{{metric_w}\\linewidth}}{_WRAP}p{{0.13\\linewidth}}"
+            f"r{_WRAP}p{{0.075\\linewidth}}l" + (f"{_WRAP}p{{0.13\\linewidth}}" if local else "") + "@{}")
+    header = (r"\# & Claim & Metric & Value [95\,\% CI] & Cities & Verdict & Def."
+              + (r" & Illustrative city" if local else "") + r" \\")
+    out = _longtable(spec, header, caption, label)
+    for r in rows.itertuples(index=False):
+        cities = count_phrase(r.share_of_cities_holding, r.n_cities) if "n_cities" in rows.columns else ""
+        there = local.get(r.claim_id)
+        extra = ("" if not local else " & " + ("" if there is None else
+                 f"{latex_escape(format_number(there.value))} {_ci(there)}, {verdict_word(there.holds)}"))
+        out.append(f"{claim_label(r.claim_id)} & {latex_escape(r.claim)} & {latex_escape(r.metric, breakable=True)} & "
+                   f"{latex_escape(format_number(r.value))} {_ci(r)} & {cities} & {verdict_word(r.holds)} & "
+                   f"{key_of[r.claim_id]}{extra} \\\\")
+    out += [r"\end{longtable}", r"\endgroup"]
+    spec = f"@{{}}l{_WRAP}p{{0.14\\linewidth}}{_WRAP}p{{0.76\\linewidth}}@{{}}"
+    out += _longtable(spec, r"Key & Rows & Definition \\",
+                      r"Definitions of the measures of Table~\ref{" + label + r"}, each once; rows that "
+                      r"share a key differ only by the policies their metric names.", definitions_label)
+    for i, (ids, measure) in enumerate(groups):
+        out.append(f"D{i + 1} & {_id_span(ids, list(rows.claim_id))} & {latex_escape(measure, breakable=True)} \\\\")
+    out.append(r"\midrule")
+    for m in methods:
+        head, rest = m.split(":", 1)
+        out.append(f"CI & {latex_escape(head)} & {latex_escape(rest.strip(), breakable=True)} \\\\")
+    out += [r"\end{longtable}", r"\endgroup"]
+    return "\n".join(out) + "\n"
+
+
+def params_table_latex(config: Mapping[str, Any], caption: str, label: str, skip: Iterable[str] = ()) -> str:
+    """The run's configuration, one row per section: its path and its settings as
+    ``key = value unit`` separated by semicolons, so that long key paths wrap and the table stays
+    short whatever the schema."""
+    skip = tuple(skip)
+    grouped: dict[str, list[str]] = {}
+    for path, value in tables.flatten_config(config):
+        if any(path == s or path.startswith(s + ".") for s in skip):
+            continue
+        section, _, key = path.rpartition(".")
+        unit = tables._unit_of(path)  # noqa: SLF001 (the one reading of units from key names)
+        text = tables._value_text(value, max_items=12)  # noqa: SLF001
+        grouped.setdefault(section or "(top level)", []).append(
+            f"\\texttt{{{latex_escape(key, breakable=True)}}} = {latex_escape(text)}" + (f"~{unit}" if unit else ""))
+    spec = f"@{{}}{_WRAP}p{{0.29\\linewidth}}{_WRAP}p{{0.69\\linewidth}}@{{}}"
+    out = _longtable(spec, r"Section & Settings \\", caption, label)
+    dot = r".\allowbreak{}"
+    for section, settings in grouped.items():
+        path = latex_escape(section, breakable=True).replace(".", dot)
+        out.append(f"\\texttt{{{path}}} & " + "; ".join(settings) + r" \\")
+    out += [r"\end{longtable}", r"\endgroup"]
+    return "\n".join(out) + "\n"
+
+
+# ----------------------------------------------------------------------------- findings
+
+def _overlap(rows: pd.DataFrame, low: str, high: str) -> bool:
+    return bool(rows[low].max() <= rows[high].min())
+
+
+def study_finding(study: pd.DataFrame, causal: Sequence[str], parameter: str) -> str:
+    """What a sensitivity study found, in one or two sentences from its table.
+
+    With one policy: the range of its means and whether every cell's CI overlaps every other's
+    (then no cell is distinguishable from another). With several: the causal policy with the
+    highest mean at each value, and whether it is the same at every value.
+    """
+    mean, low, high = "throughput_bps_hz_mean", "throughput_bps_hz_ci_low", "throughput_bps_hz_ci_high"
+    value_text = study.value.astype(str)
+    policies = list(dict.fromkeys(study.policy))
+    seeds = int(study.n_seeds.min())
+    if len(policies) == 1:
+        best, worst = study.loc[study[mean].idxmax()], study.loc[study[mean].idxmin()]
+        text = (f"Over its {len(study)} settings of {parameter}, the {policies[0]} learner's mean "
+                f"throughput ranges from {format_number(worst[mean])} to {format_number(best[mean])} bps/Hz "
+                f"({seeds} seeds each)")
+        if _overlap(study, low, high):
+            return text + "; every setting's confidence interval overlaps every other's, so no setting is distinguishable."
+        return text + f"; the best setting ({best.value}) is above the worst ({worst.value}) beyond their intervals."
+    leaders = []
+    for value, group in study[study.policy.isin(causal)].groupby(value_text, sort=False):
+        top = group.loc[group[mean].idxmax()]
+        rest = group.drop(index=top.name)
+        clear = rest.empty or bool(top[low] > rest[high].max())
+        leaders.append((value, top.policy, clear))
+    names_at = {p for _, p, _ in leaders}
+    if len(names_at) == 1:
+        clear = sum(c for _, _, c in leaders)
+        return (f"Among the causal policies, {leaders[0][1]} has the highest mean throughput at each of the "
+                f"{len(leaders)} values of the {parameter} ({seeds} seeds each), and its interval clears all "
+                f"the others' at {clear} of them.")
+    said = join_words([f"{p} at {v}" for v, p, _ in leaders])
+    return f"Which causal policy has the highest mean throughput changes with the {parameter}: {said} ({seeds} seeds each)."
+
+
+def locations_phrase(locations: pd.DataFrame, labels: Mapping[str, str]) -> str:
+    """Where each learner's UAV is at the last slot Fig. 3 shows: its distance to the nearest
+    user and how many users it sees in LoS."""
+    last = int(locations.slot.max())
+    at = locations[locations.slot == last]
+    users = at[at.who == "user"][["x_m", "y_m"]].to_numpy()
+    parts = []
+    for r in at[at.who == "uav"].itertuples(index=False):
+        nearest = float(np.min(np.hypot(users[:, 0] - r.x_m, users[:, 1] - r.y_m)))
+        parts.append(f"the {labels.get(r.policy, r.policy)} UAV is {format_number(nearest, 2)}~m from the nearest "
+                     f"user and sees {int(r.los_users)} of {len(users)} users in LoS")
+    return f"at slot {last:,}, " + "; ".join(parts[:-1]) + ("; and " if len(parts) > 1 else "") + parts[-1]
+
+
+def regret_phrase(claims: pd.DataFrame, reference: str, labels: Mapping[str, str]) -> str:
+    """The ensemble's pooled regret of each policy against ``reference``, from the claims rows
+    whose metric reads "regret of <policy> against <reference>"; empty when there are none."""
+    pattern = re.compile(rf"regret of (\S+) against {re.escape(reference)}\b")
+    parts = []
+    for r in _rows(claims).itertuples(index=False):
+        match = pattern.match(str(r.metric))
+        if match:
+            who = match.group(1)
+            parts.append(f"{latex_escape(labels.get(who, who))} {format_number(r.value)} "
+                         f"{latex_escape(f'[{format_number(r.ci_low)}, {format_number(r.ci_high)}]')}")
+    return join_words(parts)
+
+
+def agreement_phrase(ensemble: pd.DataFrame, illustrative: pd.DataFrame) -> str:
+    """On how many of the paper's claims the illustrative city's verdict equals the ensemble's,
+    e.g. "6 of 8 (not on II and III)"."""
+    a = _rows(ensemble)
+    b = _rows(align_ids(illustrative, a))
+    paper = a[(a.source == "paper") & np.array([not _split_id(c)[1] for c in a.claim_id])]
+    illus = dict(zip(b.claim_id, b.holds.map(parse_bool)))
+    differ = [claim_label(c) for c, h in zip(paper.claim_id, paper.holds) if c in illus and parse_bool(h) != illus[c]]
+    text = f"{len(paper) - len(differ)} of {len(paper)}"
+    return text + (f" (not on {join_words(differ)})" if differ else "")

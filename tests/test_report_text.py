@@ -1,0 +1,124 @@
+"""The report's generated wording follows the claims table: verdict words, counts, parts."""
+
+import pandas as pd
+import pytest
+
+from uavmaneuver import report_text as rt
+
+
+def claims_table(rows):
+    """A claims table in the ensemble's columns, from (id, holds, share, holds_at) tuples."""
+    return pd.DataFrame([{
+        "claim_id": cid, "claim": f"Claim {cid} says something.", "metric": f"metric {cid}",
+        "definition": f"per seed, gain of rl over heuristic; pooled: 95% CI by a two-stage bootstrap "
+                      f"(cities, then seeds within each; 50 resamples); per city: t-based CI; holds if above {cid}",
+        "value": 1.5, "ci_low": 0.5, "ci_high": 2.5, "n_seeds": 16, "holds": holds,
+        "source": "paper" if str(cid)[0] in "5678" else "ours", "n_cities": 32,
+        "share_of_cities_holding": share, "share_ci_low": 0.1, "share_ci_high": 0.6, "holds_at": at,
+    } for cid, holds, share, at in rows])
+
+
+TABLE = claims_table([(9, True, 1.0, ""), ("6", False, 0.25, "N >= 100"), ("5", False, 0.0, "none"),
+                      ("5a", False, 0.0, "none"), ("5b", True, 11 / 32, "N >= 250"), (7, "True", 0.5, "")])
+
+
+def test_claim_ids_sort_parts_after_their_parent_and_get_letter_suffixes():
+    assert sorted(["6", "10", "5b", "5", "5a"], key=rt.claim_order) == ["5", "5a", "5b", "6", "10"]
+    assert [rt.claim_suffix(c) for c in ("5", "5a", "6b", 14)] == ["V", "Va", "VIb", "XIV"]
+    with pytest.raises(ValueError, match="claim_id"):
+        rt.claim_suffix("5-a")
+
+
+def test_verdict_macros_follow_holds_for_every_row_of_the_table():
+    macros = rt.claim_macros(TABLE, durations=[100, 250, 500])
+    for r in TABLE.itertuples():
+        body = macros[f"ClaimHolds{rt.claim_suffix(r.claim_id)}"][1]
+        assert body == ("holds" if str(r.holds) == "True" else "does not hold"), r.claim_id
+        assert macros[f"ClaimIfHolds{rt.claim_suffix(r.claim_id)}"] == (2, "#1" if str(r.holds) == "True" else "#2")
+    assert macros["ClaimCitiesVb"][1] == "11 of 32"
+    assert macros["NClaims"][1] == "6" and macros["NClaimsHold"][1] == "3"
+    # the parts are not claims of the paper of their own: 5, 6, 7 are; of them only 7 holds
+    assert macros["NPaperClaims"][1] == "3"
+    assert macros["PaperClaimsHoldPhrase"][1] == "claim VII holds and the other 2 do not"
+    assert macros["PaperClaimItems"][1] == (r"\claimverdict{V}{V}\claimverdict{Va}{V(a)}"
+                                            r"\claimverdict{Vb}{V(b)}\claimverdict{VI}{VI}\claimverdict{VII}{VII}")
+
+
+def test_parts_sentence_names_each_part_with_its_own_verdict():
+    parts = rt.claim_macros(TABLE, durations=[100, 250, 500])["ClaimPartsV"][1]
+    assert "Part V(a), claim 5a says something, does not hold" in parts
+    assert "Part V(b), claim 5b says something, holds" in parts
+    assert "(by itself on 11 of 32 cities)" in parts
+    assert "ClaimPartsVI" not in rt.claim_macros(TABLE)  # claim 6 has no part rows here
+
+
+def test_durations_and_levels_in_words():
+    assert rt.durations_phrase("none", [100, 500]) == "at none of the flight durations"
+    assert rt.durations_phrase("N >= 100", [100, 500]) == "at every flight duration"
+    assert rt.durations_phrase("N >= 2,000", [100, 2000, 4000]) == "from a flight of N = 2,000 slots on"
+    assert rt.durations_phrase("100, 300", [100, 300, 600]) == "only at N = 100 and 300 slots"
+    assert rt.levels_phrase([], [0.1, 0.5]) == "at no built-up share of the map"
+    assert rt.levels_phrase([0.5, 0.1], [0.1, 0.5]) == "at every built-up share of the map"
+    assert rt.levels_phrase([0.3, 0.1], [0.1, 0.3, 0.5]) == "at built-up shares 0.1 and 0.3"
+
+
+def test_each_definition_and_ci_method_is_written_once():
+    table = claims_table([(c, True, 1.0, "") for c in (11, 12, 13)])
+    table["definition"] = [f"per seed, oracle minus {p}; pooled: 95% CI (a; b); holds if above 0"
+                           for p in ("rl", "heuristic", "random")]
+    groups, methods, key_of = rt.definition_groups(table, ["rl", "heuristic", "random", "oracle"])
+    assert groups == [(["11", "12", "13"], "per seed, oracle minus rl; holds if above 0")]
+    assert methods == ["pooled: 95% CI (a; b)"]  # the ";" inside parentheses does not split
+    assert set(key_of.values()) == {"D1"}
+    latex = rt.claims_table_latex(table, ["rl", "heuristic", "random", "oracle"], "c", "tab:c", "tab:d", illustrative=table)
+    assert latex.count("oracle minus rl") == 1 and latex.count("95\\% CI (a; b)") == 1
+
+
+def test_study_finding_says_whether_cells_overlap():
+    def study(lows, highs):
+        return pd.DataFrame({"value": ["a", "b"], "policy": ["enhanced_plos"] * 2, "n_seeds": [4, 4],
+                             "throughput_bps_hz_mean": [(lo + hi) / 2 for lo, hi in zip(lows, highs)],
+                             "throughput_bps_hz_ci_low": lows, "throughput_bps_hz_ci_high": highs})
+    assert "no setting is distinguishable" in rt.study_finding(study([1, 2], [3, 4]), ["enhanced_plos"], "C")
+    assert "beyond their intervals" in rt.study_finding(study([1, 5], [2, 6]), ["enhanced_plos"], "C")
+
+
+def test_study_finding_names_the_leader_at_each_value():
+    table = pd.DataFrame({"value": [0, 0, 1, 1, 1], "policy": ["rl", "heuristic", "rl", "heuristic", "oracle"],
+                          "n_seeds": 2, "throughput_bps_hz_mean": [1, 2, 3, 2, 9],
+                          "throughput_bps_hz_ci_low": 0, "throughput_bps_hz_ci_high": 4})
+    text = rt.study_finding(table, ["rl", "heuristic"], "speed")
+    assert "heuristic at 0 and rl at 1" in text  # the oracle is not causal and never leads
+
+
+def test_definition_keys_list_non_adjacent_rows_one_by_one():
+    table = claims_table([(c, True, 1.0, "") for c in (7, 8, 9, 10, 11, 26)])
+    table["definition"] = ["gain of a over b", "other", "gain of a over c", "gain of a over rl",
+                           "gain of a over heuristic", "gain of a over random"]
+    latex = rt.claims_table_latex(table, ["rl", "heuristic", "random", "b", "c"], "c", "tab:c", "tab:d")
+    assert "D1 & VII, IX--XI, XXVI & gain of a over b" in latex  # not "VII--XXVI": VIII is not D1
+
+
+def test_locations_phrase_measures_the_nearest_user():
+    locations = pd.DataFrame([
+        {"policy": "rl", "slot": 9, "who": "uav", "index": 0, "x_m": 0.0, "y_m": 0.0, "los_users": 1},
+        {"policy": "rl", "slot": 5, "who": "uav", "index": 0, "x_m": 50.0, "y_m": 0.0, "los_users": 3},
+        {"policy": "", "slot": 9, "who": "user", "index": 0, "x_m": 30.0, "y_m": 40.0, "los_users": 0},
+        {"policy": "", "slot": 9, "who": "user", "index": 1, "x_m": -60.0, "y_m": 80.0, "los_users": 0},
+    ])
+    assert rt.locations_phrase(locations, {"rl": "zero-Q"}) == (
+        "at slot 9, the zero-Q UAV is 50~m from the nearest user and sees 1 of 2 users in LoS")
+
+
+def test_illustrative_rows_are_matched_by_claim_text_not_by_number():
+    ensemble = claims_table([(13, True, 1.0, ""), (14, False, 0.0, ""), (15, True, 1.0, "")])
+    ensemble["claim"] = ["oracle beats a.", "oracle beats fitted.", "oracle beats b."]
+    local = claims_table([(13, False, 0.0, ""), (14, True, 1.0, "")])  # no fitted learner: b is 14 here
+    local["claim"] = ["oracle beats a.", "oracle beats b."]
+    aligned = rt.align_ids(local, ensemble)
+    assert dict(zip(aligned.claim_id, aligned.claim)) == {"13": "oracle beats a.", "15": "oracle beats b."}
+    latex = rt.claims_table_latex(ensemble, [], "c", "tab:c", "tab:d", illustrative=local)
+    row = next(line for line in latex.splitlines() if line.startswith("XV &"))
+    assert row.endswith("holds \\\\") and "does not hold" not in row.split("& D")[0]
+    assert row.rstrip(" \\").endswith("1.5 [0.5, 2.5], holds")
+    assert next(line for line in latex.splitlines() if line.startswith("XIV &")).endswith("&  \\\\")
