@@ -88,7 +88,8 @@ def test_study_finding_names_the_leader_at_each_value():
                           "n_seeds": 2, "throughput_bps_hz_mean": [1, 2, 3, 2, 9],
                           "throughput_bps_hz_ci_low": 0, "throughput_bps_hz_ci_high": 4})
     text = rt.study_finding(table, ["rl", "heuristic"], "speed")
-    assert "heuristic at 0 and rl at 1" in text  # the oracle is not causal and never leads
+    assert "heuristic at 0; rl at 1" in text  # the oracle is not causal and never leads
+    assert "clears all the others' at 0 of the 2 values" in text
 
 
 def test_definition_keys_list_non_adjacent_rows_one_by_one():

@@ -467,8 +467,17 @@ def study_finding(study: pd.DataFrame, causal: Sequence[str], parameter: str) ->
         return (f"Among the causal policies, {leaders[0][1]} has the highest mean throughput at each of the "
                 f"{len(leaders)} values of the {parameter} ({seeds} seeds each), and its interval clears all "
                 f"the others' at {clear} of them.")
-    said = join_words([f"{p} at {v}" for v, p, _ in leaders])
-    return f"Which causal policy has the highest mean throughput changes with the {parameter}: {said} ({seeds} seeds each)."
+    runs: list[tuple[str, list[str]]] = []  # consecutive values with the same leader
+    for value, policy, _ in leaders:
+        if runs and runs[-1][0] == policy:
+            runs[-1][1].append(str(value))
+        else:
+            runs.append((policy, [str(value)]))
+    said = "; ".join(f"{policy} at {join_words(values)}" for policy, values in runs)
+    clear = sum(c for _, _, c in leaders)
+    return (f"Which causal policy has the highest mean throughput changes with the {parameter}: {said} "
+            f"({seeds} seeds each); the leader's interval clears all the others' at {clear} of the "
+            f"{len(leaders)} values.")
 
 
 def locations_phrase(locations: pd.DataFrame, labels: Mapping[str, str]) -> str:
