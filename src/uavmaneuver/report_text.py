@@ -510,11 +510,11 @@ def regret_phrase(claims: pd.DataFrame, reference: str, labels: Mapping[str, str
 
 def agreement_phrase(ensemble: pd.DataFrame, illustrative: pd.DataFrame) -> str:
     """On how many of the paper's claims the illustrative city's verdict equals the ensemble's,
-    e.g. "6 of 8 (not on II and III)"."""
+    e.g. "6 of the original's 8 claims (all but II and III)"."""
     a = _rows(ensemble)
     b = _rows(align_ids(illustrative, a))
     paper = a[(a.source == "paper") & np.array([not _split_id(c)[1] for c in a.claim_id])]
     illus = dict(zip(b.claim_id, b.holds.map(parse_bool)))
     differ = [claim_label(c) for c, h in zip(paper.claim_id, paper.holds) if c in illus and parse_bool(h) != illus[c]]
-    text = f"{len(paper) - len(differ)} of {len(paper)}"
-    return text + (f" (not on {join_words(differ)})" if differ else "")
+    text = f"{len(paper) - len(differ)} of the original's {len(paper)} claims"
+    return text + (f" (all but {join_words(differ)})" if differ else "")
