@@ -1,6 +1,8 @@
-"""evaluate_claims on synthetic runs where the answer is known by construction.
+"""The one-city claims table (the illustrative city's) on synthetic runs whose answers are known by
+construction, and the claim ids' helpers.
 
-For each claim one policy is made better (the claim holds), equal (it does not) or worse (it
+The table is the ensemble engine on an ensemble of one city (:func:`evaluate_city_claims`), so
+every CI is a bootstrap over seeds. For each claim one policy is made better (the claim holds), equal (it does not) or worse (it
 does not, and the CI lies on the other side of zero). Every rate is a dyadic fraction, so float32
 sums and means are exact and "equal" is exactly equal. Seeds share a channel quality (common
 random numbers), so paired differences keep only the noise we put in on purpose.
@@ -9,7 +11,8 @@ random numbers), so paired differences keep only the noise we put in on purpose.
 import numpy as np
 import pytest
 
-from uavmaneuver.claims import evaluate_claims
+from uavmaneuver import claims as ids
+from uavmaneuver.ensemble_claims import ONE_CITY_COLUMNS, evaluate_city_claims
 
 POLICIES = ("rl", "enhanced_plos", "enhanced_los", "heuristic", "oracle", "static_best", "random")
 N_USERS = 3
@@ -19,7 +22,7 @@ SEED_LEVEL = np.arange(S)[:, None] / 8  # (S, 1): each seed's channel quality, s
 WOBBLE = np.array([1, -1, 1, -1, -1, 1, -1, 1])[:, None] / 16  # (S, 1), mean 0: per-seed noise of a difference
 CFG = {"convergence_tolerance": 0.05, "final_window_slots": 100, "rl_convergence_band_slots": [300, 600],
        "bootstrap_resamples": 20, "moving_average_slots": 50}
-T7_HALF = 2.364624 * np.std(WOBBLE, ddof=1) / np.sqrt(S)  # 95% t half-width of a difference with WOBBLE: 0.0559
+HALF = 1 / 16  # the widest a bootstrap CI of a mean of +- WOBBLE can reach on either side
 
 
 def rate(offset, wobble=0.0, n_slots=N):
@@ -27,19 +30,27 @@ def rate(offset, wobble=0.0, n_slots=N):
     return np.broadcast_to(2.0 + SEED_LEVEL + offset + wobble * WOBBLE, (S, n_slots)).astype(np.float32)
 
 
+def run(r):
+    """A run of rates `r` (S, N) whose users are all in LoS."""
+    return {"rate": r, "los_users": np.full(r.shape, N_USERS, np.int8)}
+
+
 def make_runs(**rates):
     """A run per policy; unnamed ones get a level out of the way of the claim under test."""
     default = {"rl": rate(0), "enhanced_plos": rate(0), "enhanced_los": rate(0), "heuristic": rate(-1),
                "oracle": rate(2), "static_best": rate(-1.5), "random": rate(-1.75)}
     default.update(rates)
-    return {p: {"rate": r, "los_users": np.full(r.shape, N_USERS, np.int8)} for p, r in default.items()}
+    return {p: run(r) for p, r in default.items()}
 
 
 def claims(runs=None, sweep=None, cfg=CFG, durations=DURATIONS, seed=0):
+    """The table by claim id; a sweep's paper set is the run of enhanced_plos, as in the pipeline."""
     runs = make_runs() if runs is None else runs
+    if sweep is not None:
+        runs = {**runs, "enhanced_plos": sweep["paper"]}
     sweep = {"paper": runs["enhanced_plos"]} if sweep is None else sweep
-    df = evaluate_claims(runs, sweep, durations, cfg, np.random.default_rng(seed), N_USERS)
-    return {int(r.claim_id): r for r in df.itertuples()}
+    df = evaluate_city_claims(runs, sweep, durations, cfg, np.random.default_rng(seed), N_USERS)
+    return {r.claim_id: r for r in df.itertuples()}
 
 
 def assert_holds(row, value):
@@ -62,44 +73,60 @@ def assert_reversed(row, value):
 
 
 def test_table_columns_and_ids():
-    table = evaluate_claims(make_runs(), {"paper": make_runs()["enhanced_plos"], "fast": {"rate": rate(-1)}},
-                            DURATIONS, CFG, np.random.default_rng(0), N_USERS)
+    table = evaluate_city_claims(make_runs(), {"paper": make_runs()["enhanced_plos"], "fast": run(rate(-1))},
+                                 DURATIONS, CFG, np.random.default_rng(0), N_USERS)
     assert list(table.columns) == ["claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high",
-                                   "n_seeds", "holds", "source"]
-    # 10 claims, then regrets against oracle (the 3 designs, heuristic, static_best, random) and
-    # static_best (the 3 designs, heuristic, random)
-    assert table.claim_id.tolist() == list(range(1, 22))
+                                   "n_seeds", "holds", "source", "holds_at"] == list(ONE_CITY_COLUMNS)
+    # 10 claims, the parts of 5 and 6 after them, then regrets against oracle (the 3 designs,
+    # heuristic, static_best, random) and static_best (the 3 designs, heuristic, random)
+    assert table.claim_id.tolist() == ["1", "2", "3", "4", "5", "5a", "5b", "6", "6a", "6b",
+                                       *map(str, range(7, 22))]
+    assert (table.source == ["paper"] * 12 + ["ours"] * 13).all()
+    assert "bootstrap over seeds" in table.definition[0] and "cities" not in table.definition.str.cat()
+
+
+def test_claim_ids_sort_by_number_then_part():
+    assert sorted(["10", "6b", "5", "2", "5a", "11", "6"], key=ids.sort_key) == ["2", "5", "5a", "6", "6b", "10", "11"]
+    assert ids.parent("5a") == ids.parent(5) == "5" and ids.is_part("6b") and not ids.is_part("6")
+    assert [ids.source(c) for c in ("8", "6a", "9")] == ["paper", "paper", "ours"]
+    assert [ids.unit(c) for c in ("1", "4", "5a", 6)] == ["slots", "share", "bps/Hz", "bps/Hz"]
+    with pytest.raises(ValueError, match="claim_id 'V'"):
+        ids.sort_key("V")
 
 
 # -- claim 5: every RL design beats the heuristic at every duration --------------------------------
 
 
 def test_claim5_holds_when_the_heuristic_is_lower():
-    row = claims(make_runs(heuristic=rate(-0.25, wobble=1)))[5]
+    row = claims(make_runs(heuristic=rate(-0.25, wobble=1)))["5"]
     assert_holds(row, 0.25)
-    assert row.ci_low == pytest.approx(0.25 - T7_HALF, abs=1e-5)
+    assert 0.25 - HALF <= row.ci_low < 0.25 < row.ci_high <= 0.25 + HALF  # a bootstrap over seeds
 
 
 def test_claim5_equal_does_not_hold():
-    assert_equal_does_not_hold(claims(make_runs(heuristic=rate(0, wobble=1)))[5])
+    assert_equal_does_not_hold(claims(make_runs(heuristic=rate(0, wobble=1)))["5"])
 
 
 def test_claim5_reversed():
-    assert_reversed(claims(make_runs(heuristic=rate(0.25, wobble=1)))[5], -0.25)
+    assert_reversed(claims(make_runs(heuristic=rate(0.25, wobble=1)))["5"], -0.25)
 
 
 def test_claim5_needs_every_duration():
     heuristic = rate(-0.5)
     heuristic[:, :50] = rate(0, wobble=1, n_slots=50)  # as good as every design over the first 50 slots
-    row = claims(make_runs(heuristic=heuristic))[5]
+    row = claims(make_runs(heuristic=heuristic))["5"]
     assert "N=50" in row.metric
     assert_equal_does_not_hold(row)
 
 
 def test_claim5_needs_every_design():
-    row = claims(make_runs(heuristic=rate(-0.25), enhanced_los=rate(-0.25, wobble=1)))[5]
-    assert "enhanced_los - heuristic" in row.metric
-    assert_equal_does_not_hold(row)
+    rows = claims(make_runs(heuristic=rate(-0.25), enhanced_los=rate(-0.25, wobble=1)))
+    assert "enhanced_los - heuristic" in rows["5"].metric
+    assert_equal_does_not_hold(rows["5"])
+    assert rows["5a"].holds and rows["5a"].value == pytest.approx(0.25) and "(rl - heuristic" in rows["5a"].metric
+    assert_equal_does_not_hold(rows["5b"])
+    assert (rows["5b"].value, rows["5b"].ci_low, rows["5b"].ci_high) == (rows["5"].value, rows["5"].ci_low,
+                                                                          rows["5"].ci_high)
 
 
 # -- claim 6: the enhanced designs beat rl, most at short durations --------------------------------
@@ -113,28 +140,33 @@ def rl_slow_start(extra_first_50):
 
 def test_claim6_holds_when_the_gain_shrinks_with_duration():
     # gain 0.75 over the first 50 slots, 0.25 after: 0.375 over 200; the worst is N=200
-    row = claims(make_runs(rl=rl_slow_start(0.5)))[6]
-    assert "N=200" in row.metric
-    assert_holds(row, 0.375)
+    rows = claims(make_runs(rl=rl_slow_start(0.5)))
+    assert "N=200" in rows["6"].metric
+    assert_holds(rows["6"], 0.375)
+    assert rows["6a"].holds and rows["6b"].holds
+    assert rows["6b"].value == rows["6b"].ci_low == rows["6b"].ci_high == pytest.approx(0.75 - 0.375)
 
 
 def test_claim6_a_gain_that_does_not_shrink_does_not_hold():
-    row = claims(make_runs(rl=rl_slow_start(0.0)))[6]
-    assert row.value == pytest.approx(0.25) and row.ci_low > 0  # the designs do beat rl ...
-    assert not row.holds  # ... but not most at short durations (the shrink is exactly 0)
+    rows = claims(make_runs(rl=rl_slow_start(0.0)))
+    assert rows["6"].value == pytest.approx(0.25) and rows["6"].ci_low > 0  # the designs do beat rl ...
+    assert not rows["6"].holds  # ... but not most at short durations (the shrink is exactly 0)
+    assert rows["6a"].holds and (rows["6a"].value, rows["6a"].ci_low) == (rows["6"].value, rows["6"].ci_low)
+    assert not rows["6b"].holds and rows["6b"].value == rows["6b"].ci_low == rows["6b"].ci_high == 0
+    assert rows["6a"].holds_at == "N >= 50" and rows["6b"].holds_at == ""
 
 
 def test_claim6_equal_does_not_hold():
-    assert_equal_does_not_hold(claims(make_runs(rl=rate(0, wobble=1)))[6])
+    assert_equal_does_not_hold(claims(make_runs(rl=rate(0, wobble=1)))["6"])
 
 
 def test_claim6_reversed():
-    assert_reversed(claims(make_runs(rl=rate(0.25, wobble=1)))[6], -0.25)
+    assert_reversed(claims(make_runs(rl=rate(0.25, wobble=1)))["6"], -0.25)
 
 
 def test_claim6_needs_both_enhanced_designs():
     rl = rl_slow_start(0.5)
-    row = claims(make_runs(rl=rl, enhanced_los=(rl + WOBBLE).astype(np.float32)))[6]  # enhanced_los as rl
+    row = claims(make_runs(rl=rl, enhanced_los=(rl + WOBBLE).astype(np.float32)))["6"]  # enhanced_los as rl
     assert "enhanced_los - rl" in row.metric
     assert_equal_does_not_hold(row)
 
@@ -143,57 +175,57 @@ def test_claim6_needs_both_enhanced_designs():
 
 
 def test_claim7_holds():
-    assert_holds(claims(make_runs(enhanced_plos=rate(0.25, wobble=1)))[7], 0.25)
+    assert_holds(claims(make_runs(enhanced_plos=rate(0.25, wobble=1)))["7"], 0.25)
 
 
 def test_claim7_equal_does_not_hold():
-    assert_equal_does_not_hold(claims(make_runs(enhanced_plos=rate(0, wobble=1)))[7])
+    assert_equal_does_not_hold(claims(make_runs(enhanced_plos=rate(0, wobble=1)))["7"])
 
 
 def test_claim7_reversed():
-    assert_reversed(claims(make_runs(enhanced_plos=rate(-0.25, wobble=1)))[7], -0.25)
+    assert_reversed(claims(make_runs(enhanced_plos=rate(-0.25, wobble=1)))["7"], -0.25)
 
 
 # -- claim 8: the paper's learning parameters are the best of the sweep ----------------------------
 
 
 def sweep_with(fast):
-    return {"paper": {"rate": rate(0.5)}, "fast": {"rate": fast}, "greedy": {"rate": rate(-0.5)}}
+    return {"paper": run(rate(0.5)), "fast": run(fast), "greedy": run(rate(-0.5))}
 
 
 def test_claim8_holds_and_names_the_closest_set():
-    row = claims(sweep=sweep_with(rate(0.25, wobble=1)))[8]
+    row = claims(sweep=sweep_with(rate(0.25, wobble=1)))["8"]
     assert "(fast)" in row.metric
     assert_holds(row, 0.25)
 
 
 def test_claim8_equal_does_not_hold():
-    assert_equal_does_not_hold(claims(sweep=sweep_with(rate(0.5, wobble=1)))[8])
+    assert_equal_does_not_hold(claims(sweep=sweep_with(rate(0.5, wobble=1)))["8"])
 
 
 def test_claim8_reversed():
-    assert_reversed(claims(sweep=sweep_with(rate(0.75, wobble=1)))[8], -0.25)
+    assert_reversed(claims(sweep=sweep_with(rate(0.75, wobble=1)))["8"], -0.25)
 
 
 def test_claim8_absent_without_other_sets():
-    rows = claims(sweep={"paper": {"rate": rate(0)}})
-    assert 8 not in rows and 9 in rows
+    rows = claims(sweep={"paper": run(rate(0))})
+    assert "8" not in rows and "9" in rows
 
 
 # -- claim 9: the best causal design stays below the oracle ----------------------------------------
 
 
 def test_claim9_holds():
-    row = claims(make_runs(oracle=rate(0.25, wobble=1), heuristic=rate(-0.5)))[9]
+    row = claims(make_runs(oracle=rate(0.25, wobble=1), heuristic=rate(-0.5)))["9"]
     assert_holds(row, 0.25)
 
 
 def test_claim9_equal_does_not_hold():
-    assert_equal_does_not_hold(claims(make_runs(oracle=rate(0, wobble=1)))[9])
+    assert_equal_does_not_hold(claims(make_runs(oracle=rate(0, wobble=1)))["9"])
 
 
 def test_claim9_reversed_names_the_best_design():
-    row = claims(make_runs(oracle=rate(0.25, wobble=1), enhanced_los=rate(0.5)))[9]
+    row = claims(make_runs(oracle=rate(0.25, wobble=1), enhanced_los=rate(0.5)))["9"]
     assert "(enhanced_los)" in row.metric
     assert_reversed(row, -0.25)
 
@@ -202,17 +234,17 @@ def test_claim9_reversed_names_the_best_design():
 
 
 def test_claim10_holds_and_names_the_worst_design():
-    row = claims(make_runs(enhanced_los=rate(-0.125), static_best=rate(-0.25, wobble=1)))[10]
+    row = claims(make_runs(enhanced_los=rate(-0.125), static_best=rate(-0.25, wobble=1)))["10"]
     assert "(enhanced_los)" in row.metric
     assert_holds(row, 0.125)
 
 
 def test_claim10_equal_does_not_hold():
-    assert_equal_does_not_hold(claims(make_runs(enhanced_los=rate(-0.125), static_best=rate(-0.125, wobble=1)))[10])
+    assert_equal_does_not_hold(claims(make_runs(enhanced_los=rate(-0.125), static_best=rate(-0.125, wobble=1)))["10"])
 
 
 def test_claim10_reversed():
-    assert_reversed(claims(make_runs(static_best=rate(0.25, wobble=1)))[10], -0.25)
+    assert_reversed(claims(make_runs(static_best=rate(0.25, wobble=1)))["10"], -0.25)
 
 
 # -- claim 4: LoS of most users after convergence --------------------------------------------------
@@ -223,10 +255,10 @@ def test_claim4_takes_the_worst_design_share():
     los = np.full((S, N), N_USERS, np.int8)
     los[:, ::4] = 1  # a majority (2 of 3) in 3 of every 4 slots
     runs["enhanced_los"]["los_users"] = los
-    row = claims(runs)[4]
+    row = claims(runs)["4"]
     assert "(enhanced_los)" in row.metric and row.value == pytest.approx(0.75) and row.holds
     los[:, 1::4] = 1  # now only in half of the slots
-    row = claims(runs)[4]
+    row = claims(runs)["4"]
     assert row.value == pytest.approx(0.5) and not row.holds
 
 
@@ -268,13 +300,13 @@ def conv_claims(runs, cfg=CONV_CFG):
 def test_claim1_point_value_and_band(t_rl, holds):
     # band [300, 600]: convergence slots t_rl + 43 = 443, 300 and 600 are inside, 299 and 601 not
     rows = conv_claims(stepping_runs({"rl": t_rl, "enhanced_plos": 100, "enhanced_los": 150}, level_change_slot=800))
-    row = rows[1]
+    row = rows["1"]
     assert row.value == t_rl + 43
     assert row.ci_low == row.ci_high == row.value  # every seed alike: no spread to resample
     assert bool(row.holds) is holds
     # the oracle's jump at slot 800 is tracked, so it is no exit from the band
-    assert rows[2].value == t_rl - 150  # min(rl - plos, rl - los): the slower design counts
-    assert rows[3].value == 50
+    assert rows["2"].value == t_rl - 150  # min(rl - plos, rl - los): the slower design counts
+    assert rows["3"].value == 50
 
 
 def test_claim1_without_normalisation_the_level_change_would_count():
@@ -284,7 +316,7 @@ def test_claim1_without_normalisation_the_level_change_would_count():
     runs = stepping_runs({"rl": 400, "enhanced_plos": 100, "enhanced_los": 150}, level_change_slot=800)
     raw = moving_average(runs["rl"]["rate"].mean(axis=0), W)
     assert convergence_slot(raw, 0.05, 100) > 800
-    assert conv_claims(runs)[1].value == 443
+    assert conv_claims(runs)["1"].value == 443
 
 
 @pytest.mark.parametrize("t_plos, t_los, value2, value3", [
@@ -294,7 +326,7 @@ def test_claim1_without_normalisation_the_level_change_would_count():
 ])
 def test_claims2_3_faster_equal_slower(t_plos, t_los, value2, value3):
     rows = conv_claims(stepping_runs({"rl": 300, "enhanced_plos": t_plos, "enhanced_los": t_los}))
-    for cid, value in ((2, value2), (3, value3)):
+    for cid, value in (("2", value2), ("3", value3)):
         row = rows[cid]
         assert row.value == value
         assert row.ci_low == row.ci_high == value
@@ -310,8 +342,8 @@ SPREAD = np.arange(S) * 40
 
 def test_claims2_3_are_paired_across_designs():
     rows = conv_claims(stepping_runs({"rl": 300, "enhanced_plos": 100, "enhanced_los": 120}, SPREAD, n_slots=800))
-    assert rows[1].ci_high - rows[1].ci_low > 100  # rl's own convergence slot is uncertain ...
-    assert rows[1].ci_low < rows[1].value < rows[1].ci_high
-    assert (rows[2].value, rows[2].ci_low, rows[2].ci_high) == (180, 180, 180)  # ... its gain is not
-    assert (rows[3].value, rows[3].ci_low, rows[3].ci_high) == (20, 20, 20)
-    assert rows[2].holds and rows[3].holds
+    assert rows["1"].ci_high - rows["1"].ci_low > 100  # rl's own convergence slot is uncertain ...
+    assert rows["1"].ci_low < rows["1"].value < rows["1"].ci_high
+    assert (rows["2"].value, rows["2"].ci_low, rows["2"].ci_high) == (180, 180, 180)  # ... its gain is not
+    assert (rows["3"].value, rows["3"].ci_low, rows["3"].ci_high) == (20, 20, 20)
+    assert rows["2"].holds and rows["3"].holds

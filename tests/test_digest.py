@@ -5,7 +5,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from uavmaneuver.digest import compare, glance_markdown, glance_of, main, map_path, with_glance
+from uavmaneuver.digest import compare, digest, glance_markdown, glance_of, main, map_path, with_glance
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -63,3 +63,42 @@ def test_the_readme_glance_matches_the_committed_numbers():
     regime = pd.read_csv(map_path(expected))
     assert glance_of(readme) == glance_markdown(pd.read_csv(expected), regime)
     assert with_glance(readme, glance_of(readme)) == readme
+
+
+def parted():
+    """Claims 5 and 6 with their parts, and ours 10 (ids as a CSV gives them back: strings)."""
+    ids = ["5", "5a", "5b", "6", "6a", "6b", "10"]
+    return pd.DataFrame({
+        "claim_id": ids, "source": ["paper"] * 6 + ["ours"],
+        "claim": ["Every design beats H at every duration.",
+                  "Zero-initialised Q-learning beats H at every duration.",
+                  "Each enhanced design beats H at every duration.",
+                  "The enhanced designs beat Q, most for short durations.",
+                  "Each enhanced design beats Q at every duration.",
+                  "Each enhanced design's gain over Q is larger at the shortest duration than at the longest.",
+                  "Ours."],
+        "value": [-4.0, -4.0, 0.5, 1.0, 1.0, -0.2, 2.0], "ci_low": [-5.0, -5.0, -0.5, 0.5, 0.5, -0.4, 1.0],
+        "ci_high": [-3.0, -3.0, 1.5, 1.5, 1.5, 0.1, 3.0], "holds": [False, False, False, False, True, False, True],
+        "n_seeds": 4, "holds_at": ["none", "none", "N >= 2,000", "N >= 100", "N >= 100", float("nan"), float("nan")]})
+
+
+def test_glance_says_which_part_fails_in_the_tables_words():
+    lines = {line.split(" | ")[0].lstrip("| "): line for line in glance_markdown(parted()).splitlines()[2:]}
+    assert set(lines) == {"5", "6"}  # parts inside their claim's line, ours left out
+    assert ("| does not hold: zero-initialised Q-learning beats H (5a): holds at no duration; "
+            "each enhanced design beats H (5b): holds only from N >= 2,000 |") in lines["5"]
+    assert ("| does not hold: each enhanced design beats Q (6a): holds at every duration; each enhanced design's "
+            "gain over Q is larger at the shortest duration than at the longest (6b): does not hold |") in lines["6"]
+    assert "holds at N >= 100" not in lines["6"]  # the whole claim's durations are its first part's
+
+
+def test_compare_reads_claim_ids_as_labels_in_table_order(tmp_path):
+    parted().to_csv(tmp_path / "claims.csv", index=False)
+    back = pd.read_csv(tmp_path / "claims.csv")
+    assert compare(back, parted()) == ("identical", [])
+    assert digest(back).claim_id.tolist() == ["5", "5a", "5b", "6", "6a", "6b", "10"]
+    assert compare(claims(), claims().astype({"claim_id": str})) == ("identical", [])  # ints or strings
+    flipped = parted()
+    flipped.loc[5, "holds"] = True
+    status, notes = compare(flipped, parted())
+    assert status == "different" and notes[0].startswith("claim 6b:")

@@ -251,3 +251,32 @@ def test_params_latex_escapes_values():
     latex = tables.params_to_latex({"tag_x": "a_b & 5%"})
     assert r"a\_b \& 5\%" in latex
 
+
+
+# -- conjunctive claims: parts after their parent ----------------------------------------------------
+
+def with_parts():
+    """Claims 4 ... 7 with the parts of 5 and 6, as a CSV gives them back (ids as strings), shuffled."""
+    ids = ["6b", "7", "5", "5a", "6", "4", "6a", "5b"]
+    df = make_claims(len(ids))
+    df["claim_id"] = ids
+    df["holds"] = [False, True, False, False, False, True, True, True]
+    df["source"] = "paper"
+    return df
+
+
+def test_parts_follow_their_parent_in_every_table():
+    order = ["4", "5", "5a", "5b", "6", "6a", "6b", "7"]
+    md = tables.claims_to_markdown(with_parts()).splitlines()[2:]
+    assert [line.split(" | ", 1)[0].lstrip("| ") for line in md] == order
+    latex = [row.split(" & ", 1)[0] for row in body_rows(tables.claims_to_latex(with_parts()))]
+    assert latex == ["IV", "V", "Va", "Vb", "VI", "VIa", "VIb", "VII"]
+    assert tables.claim_suffix("10") == "X" and tables.claim_suffix(9) == "IX"
+
+
+def test_numbers_count_whole_claims_and_name_parts_by_letter():
+    out = macros(tables.numbers_to_latex(with_parts()))
+    assert out["ClaimHoldsVa"] == "does not hold" and out["ClaimHoldsVb"] == "holds"
+    assert out["ClaimHoldsVIa"] == "holds" and out["ClaimIfHoldsVIb"] == "#2"
+    assert out["NClaims"] == "4" and out["NClaimsHold"] == "2" and out["ClaimIdsHold"] == "IV, VII"
+    assert out["ClaimIdsFail"] == "V, VI" and out["NPaperClaims"] == "4" and out["PaperClaimIdsHold"] == "IV, VII"

@@ -139,14 +139,17 @@ def test_claims_tables(full_run, table):
         # the fitted expert against the paper's two experts: our test of the paper's thesis
         assert df["claim"].str.contains("fitted", case=False).sum() >= 2, df["claim"].tolist()
     else:
-        assert list(df.columns) == CLAIMS_COLUMNS
-        # 8 claims of the paper, 2 summaries against our references, then one regret row per
-        # (reference, other policy): oracle vs 6 policies, static_best vs 5, and each plug-in vs both
+        assert list(df.columns) == CLAIMS_COLUMNS + ["holds_at"]
+        # 8 claims of the paper and the parts of 5 and 6, 2 summaries against our references, then
+        # one regret row per (reference, other policy): oracle vs 6 policies, static_best vs 5, and
+        # each plug-in vs both
         n_plugins = sum(isinstance(p, dict) for p in config["policies"])
-        assert sorted(df["claim_id"].tolist()) == list(range(1, 22 + 2 * n_plugins)), df["claim_id"].tolist()
+        assert df["claim_id"].astype(str).tolist() == ["1", "2", "3", "4", "5", "5a", "5b", "6", "6a", "6b",
+                                                       *map(str, range(7, 22 + 2 * n_plugins))]
         assert (df["n_seeds"] == config["seeds"]).all(), df["n_seeds"].tolist()
     assert df["claim_id"].is_unique
-    assert df["source"].tolist() == ["paper"] * 8 + ["ours"] * (len(df) - 8)  # the paper's claims first
+    n_paper = 12  # claims 1-8 and the parts 5a, 5b, 6a, 6b
+    assert df["source"].tolist() == ["paper"] * n_paper + ["ours"] * (len(df) - n_paper)  # the paper's claims first
     assert df["claim"].map(lambda s: isinstance(s, str) and s.strip() != "").all()
     assert df["definition"].map(lambda s: isinstance(s, str) and s.strip() != "").all()
     assert set(df["holds"].astype(str)) <= {"True", "False"}, df["holds"].tolist()

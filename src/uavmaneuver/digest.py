@@ -11,14 +11,22 @@ same and every value within `tolerance` half-widths of the committed CI) or *dif
 import numpy as np
 import pandas as pd
 
+from .claims import is_part, parent, sort_key
+
 COLUMNS = ("claim_id", "source", "claim", "value", "ci_low", "ci_high", "holds")
 OPTIONAL = ("n_cities", "n_seeds", "share_of_cities_holding", "share_ci_low", "share_ci_high", "holds_at")
 MARKERS = ("<!-- results-at-a-glance:start -->", "<!-- results-at-a-glance:end -->")
 
 
+def _by_claim(column):
+    """Sort key of a column: claim ids in table order ("5" < "5a" < "10"), anything else as it is."""
+    return column.map(sort_key) if column.name == "claim_id" else column
+
+
 def digest(claims):
-    """The claims table's headline columns, one row per claim."""
-    return claims[[c for c in COLUMNS + OPTIONAL if c in claims.columns]].sort_values("claim_id")
+    """The claims table's headline columns, one row per claim (and part), ``claim_id`` as a string."""
+    out = claims[[c for c in COLUMNS + OPTIONAL if c in claims.columns]].astype({"claim_id": str})
+    return out.sort_values("claim_id", key=_by_claim, kind="stable")
 
 
 def compare(fresh, expected, tolerance=0.5):
@@ -44,30 +52,59 @@ MAP_COLUMNS = ("built_share", "claim_id", "holds", "share_of_cities_holding", "n
 
 def map_digest(regime):
     """The regime map's verdicts: one row per (built-up share, claim)."""
-    return regime[list(MAP_COLUMNS)].sort_values(["claim_id", "built_share"])
+    return regime[list(MAP_COLUMNS)].astype({"claim_id": str}).sort_values(["claim_id", "built_share"], key=_by_claim,
+                                                                           kind="stable")
+
+
+def _first_lower(text):
+    return text[:1].lower() + text[1:]
+
+
+def part_words(part):
+    """What one part of a conjunctive claim says and where it holds, in the table's words, e.g.
+    "zero-initialised Q-learning beats ... in average throughput (5a): holds at no duration"."""
+    text, holds = str(part.claim).rstrip("."), str(part.holds) == "True"
+    at = part.holds_at if isinstance(part.holds_at, str) else ""
+    if not at:  # not a claim over durations
+        return f"{_first_lower(text)} ({part.claim_id}): {'holds' if holds else 'does not hold'}"
+    if holds:
+        where = "at every duration"
+    elif at == "none":
+        where = "at no duration"
+    else:
+        where = "only from " + at if at.startswith("N") else "only at N = " + at
+    return f"{_first_lower(text.removesuffix(' at every duration'))} ({part.claim_id}): holds {where}"
+
+
+def verdict_words(row, parts=()):
+    """A claim's verdict for a reader: "holds", or "does not hold" followed, for a conjunctive
+    claim, by what each of its parts says and where it holds."""
+    if str(row.holds) == "True":
+        return "holds"
+    return "does not hold" + (": " + "; ".join(part_words(p) for p in parts) if len(parts) else "")
 
 
 def glance_markdown(claims, regime=None):
-    """One line per paper claim: verdict, effect with its CI and, over cities, the share of cities
-    where it holds; with the regime map, the built-up shares at which it holds over their cities."""
+    """One line per paper claim: verdict (part by part when it is a conjunction), effect with its CI
+    and, over cities, the share of cities where it holds; with the regime map, the built-up shares
+    at which it holds over their cities."""
     rows = digest(claims)
-    paper = rows[rows.source == "paper"]
+    paper = rows[(rows.source == "paper") & ~rows.claim_id.map(is_part)]
+    parts = rows[rows.claim_id.map(is_part)]
     over_cities = "n_cities" in paper.columns and int(paper.n_cities.max()) > 1
     mapped = regime is not None
     lines = ["| # | the paper's claim | verdict | effect [95% CI] |" + (" cities where it holds |" if over_cities else "")
              + (" holds at built-up share |" if mapped else ""),
              "|---:|---|---|---|" + ("---|" if over_cities else "") + ("---|" if mapped else "")]
     for r in paper.itertuples(index=False):
-        verdict = "holds" if str(r.holds) == "True" else "does not hold"
-        holds_at = getattr(r, "holds_at", "")
-        if isinstance(holds_at, str) and holds_at and holds_at != "none" and verdict == "does not hold":
-            verdict += "; holds at " + (holds_at if holds_at.startswith("N") else f"N = {holds_at}")
+        verdict = verdict_words(r, list(parts[parts.claim_id.map(parent) == r.claim_id].itertuples(index=False)))
         line = f"| {r.claim_id} | {r.claim} | {verdict} | {r.value:.3g} [{r.ci_low:.3g}, {r.ci_high:.3g}] |"
         if over_cities:
             line += (f" {r.share_of_cities_holding:.0%} of {int(r.n_cities)} "
                      f"[{r.share_ci_low:.0%}, {r.share_ci_high:.0%}] |")
         if mapped:
-            levels = regime[(regime.claim_id == r.claim_id) & (regime.holds.astype(str) == "True")].built_share
+            levels = regime[(regime.claim_id.astype(str) == r.claim_id)
+                            & (regime.holds.astype(str) == "True")].built_share
             line += f" {', '.join(f'{a:g}' for a in sorted(levels)) or 'none'} |"
         lines.append(line)
     return "\n".join(lines) + "\n"

@@ -301,13 +301,13 @@ def regime_map(table, cities, horizon_slots=None):
     """Where each of the paper's claims holds: the share of cities holding it (Wilson 95% CI)
     against the built-up share, and the heuristic claim's per-city effect against how often the
     heuristic's target sees no user in LoS."""
-    claims = sorted(table.claim_id.unique())
+    claims = sorted({str(c) for c in table.claim_id if str(c).isdigit()}, key=int)  # whole claims, not their parts
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(1, 3, figsize=figsize("regime_map"), layout=LAYOUT)
         markers, offsets = "osD^", np.linspace(-0.012, 0.012, 4)  # dodged so the CIs stay apart
         for ax, group in zip(axes[:2], (claims[:4], claims[4:])):
             for cid, marker, dx in zip(group, markers, offsets):
-                d = table[table.claim_id == cid].sort_values("built_share")
+                d = table[table.claim_id.astype(str) == cid].sort_values("built_share")
                 err = [d.share_of_cities_holding - d.share_ci_low, d.share_ci_high - d.share_of_cities_holding]
                 ax.errorbar(d.built_share + dx, d.share_of_cities_holding, yerr=err, marker=marker, capsize=2,
                             linewidth=1, markersize=4, label=f"claim {cid}")
@@ -317,7 +317,7 @@ def regime_map(table, cities, horizon_slots=None):
         axes[0].set_ylabel("share of cities holding")
         axes[1].set_title(f"{int(table.n_cities.min())} cities per level; "
                           + run_note(table.n_seeds, horizon_slots, "seeds per city"))
-        five = cities[cities.claim_id == 5]
+        five = cities[cities.claim_id.astype(str) == "5"]
         holds = five.holds.astype(str) == "True"
         axes[2].scatter(five.heuristic_no_los_share, five.effect, s=10,
                         c=np.where(holds, COLOURS["enhanced_plos"], COLOURS["heuristic"]))

@@ -16,8 +16,11 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from .claims import is_part, sort_key, split_id
+
 __all__ = [
     "CLAIM_COLUMNS",
+    "claim_suffix",
     "claims_to_latex",
     "claims_to_markdown",
     "flatten_config",
@@ -129,6 +132,24 @@ def to_roman(number: int) -> str:
         count, number = divmod(number, value)
         out.append(letters * count)
     return "".join(out)
+
+
+def claim_suffix(claim_id: Any) -> str:
+    """Roman numeral of a claim id, with its part letter: ``"5"`` -> ``V``, ``"5a"`` -> ``Va``.
+
+    Used in the report's tables and in macro names (``\\ClaimHoldsVa``), which take letters only.
+
+    Parameters
+    ----------
+    claim_id : str or int
+        A claim number with an optional part letter.
+
+    Returns
+    -------
+    str
+    """
+    number, part = split_id(claim_id)
+    return to_roman(number) + part
 
 
 def macro_name(*parts: Any) -> str:
@@ -246,10 +267,10 @@ def _sorted_claims(df: pd.DataFrame) -> pd.DataFrame:
     if missing:
         raise ValueError(f"claims table lacks columns {missing}")
     out = df.copy()
-    out["claim_id"] = out["claim_id"].astype(int)
+    out["claim_id"] = out["claim_id"].astype(str)
     if out["claim_id"].duplicated().any():
         raise ValueError("claim_id values must be unique")
-    return out.sort_values("claim_id", kind="stable").reset_index(drop=True)
+    return out.sort_values("claim_id", key=lambda ids: ids.map(sort_key), kind="stable").reset_index(drop=True)
 
 
 def _ci_text(low: Any, high: Any) -> str:
@@ -269,7 +290,7 @@ def _share_text(r: Any) -> str:
 def claims_to_markdown(df: pd.DataFrame) -> str:
     """Render the claims as a GitHub-flavoured Markdown table.
 
-    One row per claim, sorted by ``claim_id``; pipes in free text are escaped
+    One row per claim, sorted by ``claim_id`` (a claim before its parts); pipes in free text are escaped
     so a claim cannot split a row.
 
     Parameters
@@ -298,7 +319,7 @@ def claims_to_markdown(df: pd.DataFrame) -> str:
     ]
     for r in rows.itertuples(index=False):
         lines.append(
-            f"| {int(r.claim_id)} | {cell(r.claim)} | {cell(r.metric)} "
+            f"| {r.claim_id} | {cell(r.claim)} | {cell(r.metric)} "
             f"| {format_number(r.value)} | {_ci_text(r.ci_low, r.ci_high)} "
             f"| {format_number(r.n_seeds)} | {_verdict(r.holds)} |"
             + (f" {r.source} |" if sourced else "") + (f" {_share_text(r)} |" if cities else "")
@@ -353,7 +374,7 @@ def claims_to_latex(df: pd.DataFrame, caption: str | None = None,
         if definition:
             metric += r" \newline{\footnotesize " + latex_escape(definition, breakable=True) + "}"
         out.append(
-            f"{to_roman(r.claim_id)} & {latex_escape(r.claim)} & {metric} & "
+            f"{claim_suffix(r.claim_id)} & {latex_escape(r.claim)} & {metric} & "
             f"{latex_escape(format_number(r.value))} & "
             f"{latex_escape(_ci_text(r.ci_low, r.ci_high))} & "
             f"{latex_escape(format_number(r.n_seeds))} & {_verdict(r.holds)}"
@@ -480,12 +501,12 @@ def _macro_value(value: Any) -> str:
 def numbers_to_latex(df: pd.DataFrame, extra: Mapping[str, Any] | None = None, prefix: str = "") -> str:
     """Define one macro per quoted number, so the text never types a number.
 
-    Per claim ``k`` (suffix ``R`` = Roman numeral of ``k``) this defines
+    Per claim ``k`` (suffix ``R`` = :func:`claim_suffix` of ``k``: ``V``, ``Va``) this defines
     ``\\ClaimTextR``, ``\\ClaimMetricR``, ``\\ClaimValueR``, ``\\ClaimCIlowR``,
     ``\\ClaimCIhighR``, ``\\ClaimNSeedsR``, ``\\ClaimHoldsR`` (``holds`` /
     ``does not hold`` / ``n/a``) and ``\\ClaimIfHoldsR{yes}{no}``, which picks
     its first argument when the claim holds, so verdict sentences follow the
-    data. Totals: ``\\NClaims``, ``\\NClaimsHold``, ``\\NClaimsFail``,
+    data. Totals, over whole claims (not their parts): ``\\NClaims``, ``\\NClaimsHold``, ``\\NClaimsFail``,
     ``\\ClaimIdsHold`` and ``\\ClaimIdsFail`` (lists of Roman numerals).
 
     Parameters
@@ -513,11 +534,11 @@ def numbers_to_latex(df: pd.DataFrame, extra: Mapping[str, Any] | None = None, p
 
     held, failed = [], []
     for r in rows.itertuples(index=False):
-        suffix = to_roman(r.claim_id)
+        suffix = claim_suffix(r.claim_id)
         flag = parse_bool(r.holds)
-        if flag is True:
+        if flag is True and not is_part(r.claim_id):
             held.append(suffix)
-        elif flag is False:
+        elif flag is False and not is_part(r.claim_id):
             failed.append(suffix)
         define(f"ClaimText{suffix}", latex_escape(r.claim))
         define(f"ClaimMetric{suffix}", latex_escape(r.metric, breakable=True))
@@ -534,18 +555,19 @@ def numbers_to_latex(df: pd.DataFrame, extra: Mapping[str, Any] | None = None, p
             define(f"ClaimNCities{suffix}", latex_escape(format_number(r.n_cities)))
             at = r.holds_at if isinstance(r.holds_at, str) and r.holds_at else "none"
             define(f"ClaimHoldsAt{suffix}", latex_escape(at))
-    define("NClaims", str(len(rows)))
+    whole = rows[~rows.claim_id.map(is_part)]
+    define("NClaims", str(len(whole)))
     define("NClaimsHold", str(len(held)))
     define("NClaimsFail", str(len(failed)))
     define("ClaimIdsHold", ", ".join(held) if held else "none")
     define("ClaimIdsFail", ", ".join(failed) if failed else "none")
     if "source" in rows.columns:  # the paper's own claims, apart from the checks we added
-        paper = rows[rows.source == "paper"]
-        paper_held = [to_roman(c) for c, h in zip(paper.claim_id, paper.holds) if parse_bool(h) is True]
+        paper = whole[whole.source == "paper"]
+        paper_held = [claim_suffix(c) for c, h in zip(paper.claim_id, paper.holds) if parse_bool(h) is True]
         define("NPaperClaims", str(len(paper)))
         define("NPaperClaimsHold", str(len(paper_held)))
         define("PaperClaimIdsHold", ", ".join(paper_held) if paper_held else "none")
-        define("NOurClaims", str(len(rows) - len(paper)))
+        define("NOurClaims", str(len(whole) - len(paper)))
     for name, value in (extra or {}).items():
         define(name, _macro_value(value))
     return "\n".join(lines) + "\n"

@@ -1,6 +1,7 @@
-"""The paper's claims measured on the illustrative (hand-drawn) city alone: value, CI, verdict."""
+"""The paper's claims measured on the illustrative (hand-drawn) city alone, by the claims engine
+on an ensemble of that one city: value, CI over its seeds, verdict, part by part."""
 from uavmaneuver.artifacts import load_runs, write_table, write_text
-from uavmaneuver.claims import evaluate_claims
+from uavmaneuver.ensemble_claims import evaluate_city_claims
 from uavmaneuver.progress import log, log_to
 from uavmaneuver.streams import stream
 from uavmaneuver.tables import claims_to_latex, claims_to_markdown
@@ -9,7 +10,7 @@ log_to(snakemake.log[0])
 i, p, out = snakemake.input, snakemake.params, snakemake.output
 runs = {policy: load_runs(i[policy]) for policy in p.policies}
 sweep = {name: load_runs(i[f"sweep_{name}"]) for name in p.learning_sets}
-df = evaluate_claims(runs, sweep, p.durations, p.claims, stream(p.root_seed, "claims", "bootstrap"), p.n_users)
+df = evaluate_city_claims(runs, sweep, p.durations, p.claims, stream(p.root_seed, "claims", "bootstrap"), p.n_users)
 write_table(df, out.csv)
 write_text(out.md, claims_to_markdown(df))
 write_text(out.tex, claims_to_latex(df))

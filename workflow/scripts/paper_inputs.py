@@ -50,7 +50,7 @@ numbers.update({
 })
 for cid, rows in regime.groupby("claim_id"):  # the paper's claims, level by level
     where = [f"{a:g}" for a, h in zip(rows.built_share, rows.holds) if str(h) == "True"]
-    numbers[tables.macro_name("map", "holds", tables.to_roman(int(cid)))] = ", ".join(where) or "none"
+    numbers[tables.macro_name("map", "holds", tables.claim_suffix(cid))] = ", ".join(where) or "none"
 for policy, row in full.iterrows():
     numbers[tables.macro_name("avg", policy)] = row.throughput_bps_hz_mean
 for policy, row in vs_oracle.iterrows():
