@@ -303,7 +303,8 @@ def _records(summaries, durations, block_slots, cfg, rng):
         return {"p": pn[0], "n": pn[1], **sl}
 
     def over_durations(designs, ref):
-        """Pairs (design, N) against `ref`: values (P, B, S), labels, pooled, and a decider per subset."""
+        """Pool every pair (design, N) against `ref` once; returns ``part(cid, of_designs)``, which
+        adds the row of a claim decided on the pairs of `of_designs` alone."""
         values = np.asarray([s[f"prefix__{p}"][..., d] - s[f"prefix__{ref}"][..., d]
                              for p in designs for d in range(n_dur)])
         labels = [(p, n) for p in designs for n in durations]
@@ -311,7 +312,7 @@ def _records(summaries, durations, block_slots, cfg, rng):
 
         def part(cid, of_designs):
             keep = [i for i, (p, _) in enumerate(labels) if p in of_designs]
-            at = [min(pooled[i][1] for i in keep if labels[i][1] == n) > 0 for n in durations]
+            at = [above(min(pooled[i][1] for i in keep if labels[i][1] == n)) for n in durations]
             decided = _decide(pooled, labels, keep)
             city = _per_city(values[keep], [labels[i] for i in keep], "low")
             return add(cid, TEXT[cid], pooled_ci, paired_fields, decided, city, above(decided[2]),

@@ -1,6 +1,7 @@
 """Decide the paper's claims on the headline family of cities: pooled effect with a CI over
 cities and seeds, the share of cities holding, and where in flight duration a claim holds."""
 from uavmaneuver.artifacts import load_npz, write_table, write_text
+from uavmaneuver.claims import is_part
 from uavmaneuver.ensemble import merge_batches
 from uavmaneuver.ensemble_claims import evaluate_ensemble_claims
 from uavmaneuver.progress import log, log_to
@@ -15,5 +16,6 @@ df = evaluate_ensemble_claims(summaries, p.durations, p.block_slots, p.claims,
 write_table(df, out.csv)
 write_text(out.md, claims_to_markdown(df))
 write_text(out.tex, claims_to_latex(df))
-log.info("claims over %d cities: %d of %d hold (paper's: %d of %d)", int(df.n_cities.max()), int(df.holds.sum()),
-         len(df), int(df[df.source == "paper"].holds.sum()), int((df.source == "paper").sum()))
+whole = df[~df.claim_id.map(is_part)]  # the parts of a conjunctive claim are not claims of their own
+log.info("claims over %d cities: %d of %d hold (paper's: %d of %d)", int(df.n_cities.max()), int(whole.holds.sum()),
+         len(whole), int(whole[whole.source == "paper"].holds.sum()), int((whole.source == "paper").sum()))

@@ -1,6 +1,7 @@
 """The paper's claims measured on the illustrative (hand-drawn) city alone, by the claims engine
 on an ensemble of that one city: value, CI over its seeds, verdict, part by part."""
 from uavmaneuver.artifacts import load_runs, write_table, write_text
+from uavmaneuver.claims import is_part
 from uavmaneuver.ensemble_claims import evaluate_city_claims
 from uavmaneuver.progress import log, log_to
 from uavmaneuver.streams import stream
@@ -14,4 +15,5 @@ df = evaluate_city_claims(runs, sweep, p.durations, p.claims, stream(p.root_seed
 write_table(df, out.csv)
 write_text(out.md, claims_to_markdown(df))
 write_text(out.tex, claims_to_latex(df))
-log.info("claims: %d of %d hold", int(df.holds.sum()), len(df))
+whole = df[~df.claim_id.map(is_part)]
+log.info("claims on the illustrative city: %d of %d hold", int(whole.holds.sum()), len(whole))
