@@ -36,7 +36,7 @@ def test_verdict_macros_follow_holds_for_every_row_of_the_table():
         assert body == ("holds" if str(r.holds) == "True" else "does not hold"), r.claim_id
         assert macros[f"ClaimIfHolds{rt.claim_suffix(r.claim_id)}"] == (2, "#1" if str(r.holds) == "True" else "#2")
     assert macros["ClaimCitiesVb"][1] == "11 of 32"
-    assert macros["NClaims"][1] == "6" and macros["NClaimsHold"][1] == "3"
+    assert macros["NClaims"][1] == "4" and macros["NClaimsHold"][1] == "2"  # whole claims: 5, 6, 7, 9
     # the parts are not claims of the paper of their own: 5, 6, 7 are; of them only 7 holds
     assert macros["NPaperClaims"][1] == "3"
     assert macros["PaperClaimsHoldPhrase"][1] == "claim VII holds and the other 2 do not"

@@ -17,10 +17,10 @@ import numpy as np
 import pandas as pd
 
 from uavmaneuver import tables
+from uavmaneuver.claims import is_part, sort_key, split_id
 from uavmaneuver.tables import format_number, latex_escape, parse_bool
 
 __all__ = [
-    "CLAIM_MACRO_FIELDS",
     "claim_macros",
     "claim_order",
     "claim_suffix",
@@ -41,34 +41,15 @@ __all__ = [
     "regret_phrase",
 ]
 
-#: Per-claim macros :func:`claim_macros` defines (name stem -> what it holds).
-CLAIM_MACRO_FIELDS = ("Text", "Metric", "Value", "CIlow", "CIhigh", "NSeeds", "Holds", "IfHolds",
-                      "Cities", "NCities", "Share", "ShareLow", "ShareHigh", "HoldsAt", "Parts")
-
-_ID_RE = re.compile(r"([0-9]+)([a-z]*)")
-
-
-def _split_id(claim_id: Any) -> tuple[int, str]:
-    match = _ID_RE.fullmatch(str(claim_id).strip())
-    if match is None:
-        raise ValueError(f"claim_id must be a number with optional part letters (5, 5a), got {claim_id!r}")
-    return int(match.group(1)), match.group(2)
-
-
-def claim_order(claim_id: Any) -> tuple[int, str]:
-    """Sort key of a claim id: parts ("5a", "5b") right after their parent "5"."""
-    return _split_id(claim_id)
-
-
-def claim_suffix(claim_id: Any) -> str:
-    """TeX-safe suffix of a claim id: the Roman numeral, then the part letters ("5a" -> "Va")."""
-    number, part = _split_id(claim_id)
-    return tables.to_roman(number) + part
+#: The claims engine's id helpers, re-exported for the report: sort key (a claim before its parts)
+#: and macro suffix ("5a" -> "Va").
+claim_order = sort_key
+claim_suffix = tables.claim_suffix
 
 
 def claim_label(claim_id: Any) -> str:
     """How the prose names a claim: "V" for 5, "V(a)" for 5a."""
-    number, part = _split_id(claim_id)
+    number, part = split_id(claim_id)
     return tables.to_roman(number) + (f"({part})" if part else "")
 
 
@@ -198,15 +179,16 @@ def claim_macros(claims: pd.DataFrame, prefix: str = "", durations: Sequence[int
             define(f"ClaimHoldsAt{s}", durations_phrase(holds_at, durations))
     for parent, part_rows in _parts(rows).items():
         define(f"ClaimParts{claim_suffix(parent)}", _parts_sentence(part_rows, over_cities, durations))
-    held = [r for r in rows.itertuples(index=False) if parse_bool(r.holds) is True]
-    define("NClaims", str(len(rows)))
+    whole_rows = rows[~rows.claim_id.map(is_part)]  # parts are not claims of their own
+    held = [h for h in whole_rows.holds if parse_bool(h) is True]
+    define("NClaims", str(len(whole_rows)))
     define("NClaimsHold", str(len(held)))
-    define("NClaimsFail", str(len(rows) - len(held)))
+    define("NClaimsFail", str(len(whole_rows) - len(held)))
     if "source" in rows.columns:
         paper = rows[rows.source == "paper"]
-        whole = paper[[not _split_id(c)[1] for c in paper.claim_id]]  # parts are not claims of their own
+        whole = whole_rows[whole_rows.source == "paper"]
         paper_held = [claim_label(c) for c, h in zip(whole.claim_id, whole.holds) if parse_bool(h) is True]
-        ours = rows[rows.source != "paper"]
+        ours = whole_rows[whole_rows.source != "paper"]
         define("NPaperClaims", str(len(whole)))
         define("NPaperClaimsHold", str(len(paper_held)))
         define("PaperClaimsHoldPhrase", _which_hold(paper_held, len(whole)))
@@ -231,7 +213,7 @@ def _which_hold(labels: Sequence[str], n: int) -> str:
 def _parts(rows: pd.DataFrame) -> dict[str, list[Any]]:
     parts: dict[str, list[Any]] = {}
     for r in rows.itertuples(index=False):
-        number, part = _split_id(r.claim_id)
+        number, part = split_id(r.claim_id)
         if part:
             parts.setdefault(str(number), []).append(r)
     return parts
@@ -339,7 +321,7 @@ def _id_span(ids: Sequence[str], order: Sequence[str]) -> str:
     runs: list[list[str]] = []
     for c in ids:
         last = runs[-1][-1] if runs else None
-        if last is not None and position[c] == position[last] + 1 and _split_id(c)[0] - _split_id(last)[0] <= 1:
+        if last is not None and position[c] == position[last] + 1 and split_id(c)[0] - split_id(last)[0] <= 1:
             runs[-1].append(c)
         else:
             runs.append([c])
@@ -513,7 +495,7 @@ def agreement_phrase(ensemble: pd.DataFrame, illustrative: pd.DataFrame) -> str:
     e.g. "6 of the original's 8 claims (all but II and III)"."""
     a = _rows(ensemble)
     b = _rows(align_ids(illustrative, a))
-    paper = a[(a.source == "paper") & np.array([not _split_id(c)[1] for c in a.claim_id])]
+    paper = a[(a.source == "paper") & ~a.claim_id.map(is_part)]
     illus = dict(zip(b.claim_id, b.holds.map(parse_bool)))
     differ = [claim_label(c) for c, h in zip(paper.claim_id, paper.holds) if c in illus and parse_bool(h) != illus[c]]
     text = f"{len(paper) - len(differ)} of the original's {len(paper)} claims"
