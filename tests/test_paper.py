@@ -53,7 +53,7 @@ def test_report_contains_every_claim(built_report):
     text, claims = built_report
     flat = normalise(text)
     assert len(claims) > 0
-    missing = [int(r.claim_id) for r in claims.itertuples() if normalise(str(r.claim)) not in flat]
+    missing = [str(r.claim_id) for r in claims.itertuples() if normalise(str(r.claim)) not in flat]
     assert not missing, f"claims missing from the PDF text: {missing}"
 
 
