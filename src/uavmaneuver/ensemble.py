@@ -38,7 +38,6 @@ import numpy as np
 
 from .channel import fit_los_probability
 from .cities import build_city, city_name, city_properties
-from .configuration import channel_model, expert_model, learning_params, learning_section, plugin_policies
 from .environment import Environment
 from .geometry import N_ACTIONS
 from .learning import pretrain, pretrain_rng
@@ -48,6 +47,7 @@ from .oracle import expected_rates
 from .plugins import PluginPolicy, load_agent
 from .policies import make_policy, simulate
 from .progress import log
+from .specification import CitySpec
 from .streams import stream
 
 SUMMARIES = ("prefix", "blocks", "majority")
@@ -60,6 +60,8 @@ SHARED_KEYS = ("family", "seeds", "policies", "durations", "block_slots")
 FITTED_BASE = "plos"
 #: What a plug-in's run builds: the agent named by its config entry.
 PLUGIN = "plugin"
+#: Runs that learn nothing: their agent may serve every run that shares what it was built from.
+STATELESS = ("heuristic", "oracle", "static_best", "random")
 
 
 def sweep_key(set_name):
@@ -68,20 +70,29 @@ def sweep_key(set_name):
     return SHOWCASE_LEARNER if set_name == PAPER_LEARNING_SET else f"{SWEEP_PREFIX}{set_name}"
 
 
-def _runs(config):
+def _runs(spec):
     """(run key, policy to build, key of its stream, expert, learning set) of every run of a city:
     the policies, then the learning sweep without the paper's set. ``enhanced_fitted`` is the
     showcase learner started from the fitted expert's table, on its own stream."""
     builds = {FITTED_LEARNER: SHOWCASE_LEARNER}
     runs = [(p, builds.get(p, p), p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in CITY_LEARNERS + REFERENCES]
-    runs += [(name, PLUGIN, name, "none", PAPER_LEARNING_SET) for name in plugin_policies(config)]
+    runs += [(name, PLUGIN, name, "none", PAPER_LEARNING_SET) for name in spec.plugins]
     return runs + [(sweep_key(s), SHOWCASE_LEARNER, SHOWCASE_LEARNER, DEFAULT_EXPERT[SHOWCASE_LEARNER], s)
-                   for s in config["learning_sweep"] if s != PAPER_LEARNING_SET]
+                   for s in spec.learning if s != PAPER_LEARNING_SET]
 
 
-def run_keys(config):
-    """Every run of a city, in order: the policies, then the learning sweep without the paper's set."""
-    return tuple(run[0] for run in _runs(config))
+def _spec(config, family):
+    """A :class:`~uavmaneuver.specification.CitySpec` as it is, or parsed from a config dict."""
+    return config if isinstance(config, CitySpec) else CitySpec.from_config(config, family)
+
+
+def run_keys(config, family=None):
+    """Every run of a city, in order: the policies, then the learning sweep without the paper's set.
+    `config` is a :class:`~uavmaneuver.specification.CitySpec` or a config dict (then `family`
+    names the family; any one of it will do)."""
+    if not isinstance(config, CitySpec):
+        family = family or next(iter(config["cities"]["families"]))
+    return tuple(run[0] for run in _runs(_spec(config, family)))
 
 
 def summarise(rate, los_users, durations, block_slots, n_users):
@@ -125,46 +136,127 @@ class _Clock:
         self.last = now
 
 
-def run_city(config, family, index, seeds):
-    """Every run of one city for `seeds`: ({key: array} without the city axis, CPU seconds per stage)."""
-    cc, root = config["cities"], int(config["root_seed"])
-    name, clock = city_name(family, index), _Clock()
-    sc = build_city(cc["families"][family], config["scenario"], config["horizon_slots"], root, family, index)
+class Shared:
+    """What runs of one city share, made once and handed to every run (and every specification)
+    that depends on exactly the same inputs: ``shared(key, make)`` returns ``make()``'s value,
+    computed the first time `key` is asked for. Keys name every input of the value, so two
+    specifications get the same object only where they would have computed equal ones."""
+
+    def __init__(self):
+        self.values = {}
+
+    def __call__(self, key, make):
+        if key not in self.values:
+            self.values[key] = make()
+        return self.values[key]
+
+
+class ReplayedEnvironment(Environment):
+    """An :class:`~uavmaneuver.environment.Environment` that draws its chunks once and serves the
+    same chunks to every later run: each run would draw the same numbers again from the start of
+    the same streams. `mean_snr` may come from another environment of the same city, channel
+    means and horizon (fading and shadowing do not enter it)."""
+
+    def __init__(self, scenario, channel, seeds, root_seed, scenario_name, chunk_slots=512, mean_snr=None):
+        if mean_snr is None:
+            super().__init__(scenario, channel, seeds, root_seed, scenario_name, chunk_slots)
+        else:  # the attributes Environment.__init__ sets, without recomputing the means
+            self.scenario, self.channel, self.seeds = scenario, channel, np.asarray(seeds, dtype=int)
+            self.root_seed, self.scenario_name, self.chunk_slots = root_seed, scenario_name, int(chunk_slots)
+            self.mean_snr = mean_snr
+        self._chunks = None
+
+    def chunks(self):
+        if self._chunks is None:
+            self._chunks = list(super().chunks())
+        return iter(self._chunks)
+
+
+def _means(channel):
+    """The part of a channel the mean SNR depends on (not fading nor shadowing)."""
+    return (channel.tx_power_dbm, channel.noise_dbm, channel.los.beta_db, channel.los.alpha,
+            channel.nlos.beta_db, channel.nlos.alpha)
+
+
+def run_city(config, family, index, seeds, shared=None):
+    """Every run of one city for `seeds`: ({key: array} without the city axis, CPU seconds per stage).
+
+    `config` is a :class:`~uavmaneuver.specification.CitySpec` or a config dict of `family`;
+    `shared` (a :class:`Shared`) carries what several specifications of the same city share.
+    """
+    spec = _spec(config, family)
+    shared = Shared() if shared is None else shared
+    root, seeds = spec.root_seed, tuple(int(s) for s in seeds)
+    name, clock = city_name(spec.family, index), _Clock()
+    city = spec.city_key(index)
+    sc = shared(("city", city), lambda: build_city(spec.family_params, spec.scenario, spec.horizon_slots, root,
+                                                   spec.family, index))
     clock("city and LoS flags")
-    channel = channel_model(config)
-    fit_c, fit_d = fit_los_probability(sc.buildings, sc.uav_height_m, sc.grid.area_m, stream(root, name, "fit"))
-    experts = {e: expert_model(config, e) for e in config["experts"]}
-    experts[FITTED_EXPERT] = replace(experts[FITTED_BASE], C=fit_c, D=fit_d)
+    channel = spec.channel
+    fit_c, fit_d = shared(("fit", city), lambda: fit_los_probability(sc.buildings, sc.uav_height_m, sc.grid.area_m,
+                                                                      stream(root, name, "fit")))
+    experts = {**spec.experts, FITTED_EXPERT: replace(spec.experts[FITTED_BASE], C=fit_c, D=fit_d)}
     clock("LoS fit")
-    expected = expected_rates(sc, channel, stream(root, name, "expected_rate"), int(cc["mc_samples"]))[0]  # (N, C)
-    clock("expected rates")
-    env = Environment(sc, channel, seeds, root, name, int(config.get("chunk_slots", 512)))
+    mean_snr = shared(("mean_snr", city, _means(channel)),
+                      lambda: Environment(sc, channel, seeds[:1], root, name, spec.chunk_slots).mean_snr)
+    env = shared(("environment", city, channel, seeds, spec.chunk_slots),
+                 lambda: ReplayedEnvironment(sc, channel, seeds, root, name, spec.chunk_slots, mean_snr))
     clock("environment")
-    durations, block = config["figures"]["durations"], int(cc.get("block_slots", 10))
+    base = (city, channel, seeds, spec.chunk_slots, spec.durations, spec.block_slots)
+
+    def expected():
+        table = shared(("expected", city, channel, spec.mc_samples),
+                       lambda: expected_rates(sc, channel, stream(root, name, "expected_rate"), spec.mc_samples,
+                                              mean_snr=mean_snr, stderr=False)[0])  # (N, C)
+        clock("expected rates")
+        return table
 
     def learner_table(expert, set_name):
         if expert == "none":
             return np.zeros((sc.grid.n_cells, N_ACTIONS))
-        q, _ = pretrain(sc, channel, experts[expert], learning_params(config, set_name), cc["pretrain_method"],
-                        config["pretrain"], pretrain_rng(root, name, expert, set_name))
+        key = ("pretrain", city, experts[expert], spec.learning[set_name], spec.pretrain, expert, set_name)
+        q = shared(key, lambda: pretrain(sc, channel, experts[expert], spec.learning[set_name], spec.pretrain.method,
+                                         spec.pretrain.section(), pretrain_rng(root, name, expert, set_name))[0])
         clock("pretrain")
         return q
 
-    out = {}
-    for key, policy, stream_key, expert, set_name in _runs(config):
+    def build(key, policy, expert, set_name):
         if policy == PLUGIN:  # a user's agent, on the same cities, seeds and channel draws
-            spec = plugin_policies(config)[key]
-            agent = PluginPolicy(load_agent(spec["entry"]), sc.grid.transitions(),
-                                 float(config["learning"]["offgrid_penalty"]), spec["params"])
-        else:
-            q0 = learner_table(expert, set_name) if policy in LEARNERS else None
-            agent = make_policy(policy, sc, channel, params=learning_section(config, set_name), q0=q0,
-                                expert=experts.get(expert), expected=expected)
-        run = simulate(agent, env, stream_key)
-        for summary, values in summarise(run["rate"], run["los_users"], durations, block, sc.n_users).items():
-            out[f"{summary}__{key}"] = values
+            plugin = spec.plugins[key]
+            return PluginPolicy(load_agent(plugin["entry"]), sc.grid.transitions(), spec.offgrid_penalty,
+                                plugin["params"])
+        if policy in LEARNERS:
+            return make_policy(policy, sc, channel, params=spec.learning_section(set_name),
+                               q0=learner_table(expert, set_name))
+        made = {"heuristic": (city, experts.get(expert)), "random": (city,)}
+        inputs = made.get(policy, (city, channel, spec.mc_samples))
+        return shared(("agent", policy, *inputs), lambda: make_policy(
+            policy, sc, channel, expert=experts.get(expert), expected=expected() if policy not in made else None))
+
+    def depends(key, policy, expert, set_name):
+        """Every input of a run's records beyond `base`."""
+        if policy == PLUGIN:
+            return (repr(spec.plugins[key]), spec.offgrid_penalty)
+        if policy in LEARNERS:
+            pre = (experts[expert], spec.pretrain) if expert != "none" else ()
+            return (spec.learning[set_name], *pre)
+        return {"heuristic": (experts.get(expert),), "random": ()}.get(policy, (spec.mc_samples,))
+
+    out = {}
+    for key, policy, stream_key, expert, set_name in _runs(spec):
+        def run():
+            agent = build(key, policy, expert, set_name)
+            records = simulate(agent, env, stream_key)
+            summary = summarise(records["rate"], records["los_users"], spec.durations, spec.block_slots, sc.n_users)
+            if key == "heuristic":
+                summary["properties"] = city_properties(sc, agent.targets)
+            return summary
+
+        summary = shared(("run", key, stream_key, *base, *depends(key, policy, expert, set_name)), run)
+        for part in SUMMARIES:
+            out[f"{part}__{key}"] = summary[part]
         if key == "heuristic":
-            properties = city_properties(sc, agent.targets)
+            properties = summary["properties"]
         clock(key)
     out.update(cities=index, **properties, fit_C=fit_c, fit_D=fit_d)
     return out, clock.stages
@@ -175,8 +267,9 @@ def run_cities(config, family, indices, seeds, progress=None):
 
     Parameters
     ----------
-    config : dict
-        The pipeline config with its ``cities`` section (module docstring).
+    config : CitySpec or dict
+        The batch's :class:`~uavmaneuver.specification.CitySpec`, or the pipeline config with its
+        ``cities`` section (module docstring), parsed into one.
     family : str
         A key of ``cities.families``.
     indices : sequence of int
@@ -194,22 +287,54 @@ def run_cities(config, family, indices, seeds, progress=None):
         ``n_boxes`` int64, the rest float64); and ``family`` (str), ``seeds`` (S,) int64,
         ``policies`` (runs,) str, ``durations`` (D,) int64, ``block_slots`` () int64.
     """
+    spec = _spec(config, family)
+    return run_specs({None: spec}, indices, seeds, progress)[None]
+
+
+def run_specs(specs, indices, seeds, progress=None):
+    """:func:`run_cities` for several specifications of one family on the same cities and seeds.
+
+    Cities run one after the other, every specification of a city in turn, sharing (through
+    :class:`Shared`) the city's build, its mean SNR, channel draws, expected rates, agents and
+    whole runs wherever their inputs agree; each result equals its specification's own
+    :func:`run_cities`.
+
+    Parameters
+    ----------
+    specs : dict name -> CitySpec
+        All of one family.
+    indices, seeds, progress
+        As for :func:`run_cities`.
+
+    Returns
+    -------
+    dict name -> the :func:`run_cities` dict of that specification
+    """
     seeds = np.asarray(seeds, dtype=np.int64)
     if len(indices) == 0 or len(seeds) == 0:
         raise ValueError("run_cities: need at least one city and one seed")
-    per_city = []
+    families = {spec.family for spec in specs.values()}
+    if len(families) != 1:
+        raise ValueError(f"run_specs: the specifications must share one family, got {sorted(families)}")
+    per_city = {name: [] for name in specs}
     for done, index in enumerate(indices, start=1):
-        summary, stages = run_city(config, family, int(index), seeds)
-        per_city.append(summary)
-        log.info("city %s: %.1f s CPU (%s)", city_name(family, index), sum(stages.values()),
-                 ", ".join(f"{stage} {seconds:.2f}" for stage, seconds in stages.items()))
+        shared, total = Shared(), 0.0
+        for name, spec in specs.items():
+            summary, stages = run_city(spec, spec.family, int(index), seeds, shared)
+            per_city[name].append(summary)
+            total += sum(stages.values())
+            log.info("city %s%s: %.1f s CPU (%s)", city_name(spec.family, index), "" if name is None else f" {name}",
+                     sum(stages.values()), ", ".join(f"{stage} {seconds:.2f}" for stage, seconds in stages.items()))
         if progress is not None:
             progress(done, len(indices))
-    keys = [f"{s}__{run}" for run in run_keys(config) for s in SUMMARIES] + list(CITY_KEYS)
-    out = {k: np.stack([np.asarray(city[k]) for city in per_city]) for k in keys}
-    out.update(family=np.array(family), seeds=seeds, policies=np.array(run_keys(config)),
-               durations=np.asarray(config["figures"]["durations"], dtype=np.int64),
-               block_slots=np.int64(config["cities"].get("block_slots", 10)))
+    out = {}
+    for name, spec in specs.items():
+        runs = run_keys(spec)
+        keys = [f"{s}__{run}" for run in runs for s in SUMMARIES] + list(CITY_KEYS)
+        batch = {k: np.stack([np.asarray(city[k]) for city in per_city[name]]) for k in keys}
+        batch.update(family=np.array(spec.family), seeds=seeds, policies=np.array(runs),
+                     durations=np.asarray(spec.durations, dtype=np.int64), block_slots=np.int64(spec.block_slots))
+        out[name] = batch
     return out
 
 

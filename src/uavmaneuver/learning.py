@@ -64,12 +64,14 @@ def pretrain_value_iteration(rewards, transitions, gamma, tolerance=1e-9, max_it
 
 
 def pretrain_q_learning(rewards, transitions, params, start_cell, rng, episode_slots, tolerance,
-                        check_every=20, max_episodes=200_000):
+                        check_every=20, max_episodes=200_000, budget_episodes=None):
     """Q-learning episodes on the expert's static rewards, as the paper's additional training.
 
     Each episode starts at the UAV's initial cell; actions are drawn uniformly at random (Q-learning
     is off-policy, so any behaviour that keeps visiting every pair converges to Q*). Training stops
-    when no entry changed by more than `tolerance` over `check_every` consecutive episodes.
+    when no entry changed by more than `tolerance` over `check_every` consecutive episodes, or,
+    with `budget_episodes`, after exactly that many episodes, converged or not (a finite offline
+    training budget).
 
     Returns
     -------
@@ -81,18 +83,20 @@ def pretrain_q_learning(rewards, transitions, params, start_cell, rng, episode_s
     q = [[0.0] * N_ACTIONS for _ in r]
     alpha, gamma = params.alpha, params.gamma
     snapshot = np.zeros_like(rewards)
-    for episode in range(1, max_episodes + 1):
+    for episode in range(1, (budget_episodes or max_episodes) + 1):
         s = start_cell
         for a in rng.integers(0, N_ACTIONS, size=episode_slots).tolist():
             s2 = nxt[s][a]
             row = q[s]
             row[a] += alpha * (r[s][a] + gamma * max(q[s2]) - row[a])
             s = s2
-        if episode % check_every == 0:
+        if budget_episodes is None and episode % check_every == 0:
             current = np.array(q)
             if np.max(np.abs(current - snapshot)) < tolerance:
                 return current, episode
             snapshot = current
+    if budget_episodes is not None:
+        return np.array(q), budget_episodes
     raise RuntimeError(
         f"pre-training did not converge to pretrain.tolerance={tolerance} within {max_episodes} episodes"
     )
@@ -100,7 +104,9 @@ def pretrain_q_learning(rewards, transitions, params, start_cell, rng, episode_s
 
 def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng):
     """The enhanced learners' initial Q-table: trained on the expert's rates at the users' initial
-    positions (paper Section III-B), by Q-learning episodes or exactly by value iteration.
+    positions (paper Section III-B), by Q-learning episodes or exactly by value iteration; an
+    integer ``pretrain_cfg["budget_episodes"]`` runs exactly that many Q-learning episodes instead,
+    whatever `method` says.
 
     Returns
     -------
@@ -112,6 +118,12 @@ def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng):
     transitions = scenario.grid.transitions()
     rates = expert_rates(scenario, channel.snr_scale, expert, [0])[0]
     rewards = action_rewards(rates, transitions, params.offgrid_penalty)
+    budget = pretrain_cfg.get("budget_episodes")
+    if budget is not None:
+        q, episodes = pretrain_q_learning(rewards, transitions, params, scenario.start_cell, rng,
+                                          int(pretrain_cfg["episode_slots"]), float(pretrain_cfg["tolerance"]),
+                                          budget_episodes=int(budget))
+        return q, {"method": "q_learning", "episodes": episodes}
     if method == "value_iteration":
         q, iterations = pretrain_value_iteration(rewards, transitions, params.gamma)
         return q, {"method": method, "iterations": iterations}

@@ -8,13 +8,17 @@ expectation from the same start cell, which makes it an upper bound for regret.
 import numpy as np
 
 
-def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress=None):
+def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress=None, mean_snr=None, stderr=True):
     """Monte-Carlo estimate of E[sum rate] per (slot, cell) and its standard error.
 
     The same `n_samples` shadowing/fading draws are used for every (slot, cell), which keeps the
     estimate smooth in space and time (common random numbers). Every (slot, cell) is computed the
     same way whatever `chunk_slots`; small chunks keep the (slots, cells, samples) temporaries in
     the processor's cache (8 slots take about two thirds of the time of 128).
+
+    `mean_snr` (N, K, C), the links' SNR without fading and shadowing, may be passed when it is
+    at hand (an :class:`~uavmaneuver.environment.Environment` holds it); ``stderr=False`` skips
+    the standard error (returned as None). Neither changes the mean.
 
     Returns
     -------
@@ -25,11 +29,12 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
     f_los = channel.los.random_factor(z[0], z[1], z[2])  # (M, K)
     f_nlos = channel.nlos.random_factor(z[0], z[1], z[2])
     mean = np.empty((scenario.n_slots, scenario.grid.n_cells))
-    stderr = np.empty_like(mean)
+    error = np.empty_like(mean) if stderr else None
     for lo in range(0, scenario.n_slots, chunk_slots):
         slots = np.arange(lo, min(lo + chunk_slots, scenario.n_slots))
         los = np.moveaxis(scenario.los[slots], 1, -1)  # (T, C, K)
-        snr0 = np.moveaxis(channel.mean_snr(scenario.los[slots], scenario.distances(slots)), 1, -1)
+        snr0 = channel.mean_snr(scenario.los[slots], scenario.distances(slots)) if mean_snr is None else mean_snr[slots]
+        snr0 = np.moveaxis(snr0, 1, -1)
         # sum_k snr0 * (f_los if LoS else f_nlos) as two matrix products over k: (T, C, M)
         total = np.where(los, snr0, 0.0) @ f_los.T
         total += np.where(los, 0.0, snr0) @ f_nlos.T
@@ -37,10 +42,11 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
         rates = np.log2(total, out=total)  # in place: the (T, C, M) arrays are the bulk of the work
         rate_mean = rates.mean(axis=-1, keepdims=True)  # std would compute it again, the same way
         mean[slots] = rate_mean[..., 0]
-        stderr[slots] = rates.std(axis=-1, ddof=1, mean=rate_mean) / np.sqrt(n_samples)
+        if stderr:
+            error[slots] = rates.std(axis=-1, ddof=1, mean=rate_mean) / np.sqrt(n_samples)
         if progress is not None:
             progress(slots[-1] + 1, scenario.n_slots)
-    return mean, stderr
+    return mean, error
 
 
 def plan_oracle(expected, transitions):
