@@ -67,3 +67,18 @@ studies:
   user_speed_m_per_slot: [0.0, 0.2]
   n_users: [1, 2]
   density: {fill_probability: [0.5, 1.0], layouts: 1}
+
+multiverse:                 # a tiny multiverse: two readings of a few choices, 2 cities x 2 seeds
+  choices:
+    learning.epsilon_decay_per_slot: [0.01, 0.02]
+    learning.offgrid_penalty: null
+    channel.los.rician_k_db: [15, 3]
+    channel.shadowing_spread: null
+    scenario.users.speed_m_per_slot: [0.2, 0.05]
+    pretrain.budget_episodes: [null, 20]
+  analysis:
+    claims.convergence_tolerance: [0.05, 0.1]
+    figures.moving_average_slots: [50, 100]
+    claims.final_window_slots: null
+  joint: {samples: 3, first_city: 100, cities: 2, seeds: 2}
+  favourable: {first_city: 200, cities: 2, seeds: 2}

@@ -65,7 +65,10 @@ FIGURES = {
     "study_users": "study_users",
     "study_density": "study_density",
     "regime_map": "regime_map",
+    "multiverse": "multiverse",
 }
+#: Figures of the multiverse: their own target (`snakemake multiverse`), not in the default run.
+MULTIVERSE_FIGURES = ("multiverse",)
 PAPER_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("fig"))
 #: Figures of the city ensemble.
 CITY_FIGURES = ("regime_map",)

@@ -2,7 +2,10 @@
 # its PDF, its PNG (in `snakemake --report`) and the CSV of exactly what it draws.
 
 ALL_FIGURES = figure_files(
-    t for t in names.FIGURES if STUDIES["in_all"] or not t.startswith("study")
+    t
+    for t in names.FIGURES
+    if (STUDIES["in_all"] or not t.startswith("study"))
+    and t not in names.MULTIVERSE_FIGURES
 )
 
 

@@ -3,7 +3,9 @@
 
 import os
 
-PAPER_FIGURES = list(names.FIGURES.values())
+PAPER_FIGURES = [
+    f for t, f in names.FIGURES.items() if t not in names.MULTIVERSE_FIGURES
+]
 PAPER_GENERATED = ["params", "claims", "illustrative", "numbers", "paths"]
 PAPER_GENERATED_DIR = results("report/generated")
 

@@ -130,6 +130,7 @@ properties:
       tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-4}
       check_every: {type: integer, minimum: 1, default: 20}
       max_episodes: {type: integer, minimum: 1, default: 200000}
+      budget_episodes: {type: ["null", integer], minimum: 1, description: "null: train as the method says; an integer: exactly that many Q-learning episodes of episode_slots, converged or not (the multiverse's finite pre-training)"}
   oracle:
     type: object
     additionalProperties: false
@@ -251,11 +252,11 @@ properties:
       choices:
         type: object
         description: "simulation choices: config key path -> list of readings, the pre-registered reading first"
-        additionalProperties: {type: array, minItems: 2}
+        additionalProperties: {type: [array, "null"], minItems: 2}
       analysis:
         type: object
         description: "analysis-only choices (recomputed from stored curves): key path -> readings, pre-registered first"
-        additionalProperties: {type: array, minItems: 2}
+        additionalProperties: {type: [array, "null"], minItems: 2}
       joint:
         type: object
         additionalProperties: false

@@ -1,0 +1,22 @@
+"""Run a group of multiverse specifications on a chunk of cities, sharing each city's build; the
+favourable reading's fresh run picks its specification from the joint tables first."""
+import pandas as pd
+
+from uavmaneuver.artifacts import provenance, save_npz
+from uavmaneuver.ensemble import run_specs
+from uavmaneuver.multiverse import pack, pick_favourable
+from uavmaneuver.progress import log, log_to
+from uavmaneuver.specification import CitySpec
+
+log_to(snakemake.log[0])
+p, w = snakemake.params, snakemake.wildcards
+readings = dict(p.specs)
+if "joint" in snakemake.input.keys():
+    favourable = pick_favourable(pd.concat([pd.read_csv(path) for path in snakemake.input.joint]))
+    log.info("favourable joint specification: %s", favourable)
+    readings = {favourable: readings[favourable]}
+specs = {sid: CitySpec.from_config(p.config, p.family, r) for sid, r in readings.items()}
+indices = list(range(int(w.first), int(w.last) + 1))
+out = run_specs(specs, indices, list(range(p.seeds)))  # logs a line per city and specification
+save_npz(snakemake.output[0], pack(out), provenance({**p.config, "family": p.family, "cities": indices,
+                                                      "seeds": p.seeds, "specifications": readings}))

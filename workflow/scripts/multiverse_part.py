@@ -1,0 +1,28 @@
+"""Decide the claims of some multiverse specifications with the one claims engine: rows of
+specifications.csv (the favourable reading's fresh run is named by the joint tables)."""
+import pandas as pd
+
+from uavmaneuver.artifacts import load_npz, write_table
+from uavmaneuver.ensemble import merge_batches
+from uavmaneuver.multiverse import Choices, pick_favourable, specification, specification_table, unpack
+from uavmaneuver.progress import log, log_to
+from uavmaneuver.streams import stream
+
+log_to(snakemake.log[0])
+p, w = snakemake.params, snakemake.wildcards
+choices = Choices.parse(p.multiverse)
+specs = [specification(design, readings) for design, readings in p.specs]
+if w.design == "favourable_fresh":
+    favourable = pick_favourable(pd.concat([pd.read_csv(path) for path in snakemake.input.joint]))
+    specs = [specification("favourable_fresh", r) for _, r in p.joint if specification("joint", r).spec_id == favourable]
+loaded = [load_npz(path)[0] for path in snakemake.input.batches]
+if w.group in ("headline", "analysis"):  # the headline's own batches: one specification's runs
+    merged = merge_batches(loaded)
+    by_spec = lambda spec: merged  # noqa: E731
+else:
+    parts = [unpack(batch) for batch in loaded]
+    by_spec = lambda spec: merge_batches([part[spec.spec_id] for part in parts])  # noqa: E731
+table = specification_table(specs, by_spec, choices, p.config,
+                            lambda: stream(p.root_seed, "claims", "ensemble bootstrap"))
+write_table(table, snakemake.output[0])
+log.info("%s/%s: %d specifications decided", w.design, w.group, len(specs))
