@@ -9,20 +9,35 @@ MV_PREREGISTERED = MV.preregistered()
 # Simulated specifications of each design, grouped by what changes a city's build (one job per
 # group and chunk of cities shares that build); analysis-only readings reuse the stored curves.
 MV_SIMULATED = {
-    "one_at_a_time": [s for s in MV.one_at_a_time() if s.simulation(MV) != MV_PREREGISTERED.simulation(MV)],
+    "one_at_a_time": [
+        s
+        for s in MV.one_at_a_time()
+        if s.simulation(MV) != MV_PREREGISTERED.simulation(MV)
+    ],
     "joint": MV.joint_sample(config["root_seed"]),
 }
-MV_ANALYSIS_ONLY = [s for s in MV.one_at_a_time() if s not in MV_SIMULATED["one_at_a_time"]]
+MV_ANALYSIS_ONLY = [
+    s for s in MV.one_at_a_time() if s not in MV_SIMULATED["one_at_a_time"]
+]
 MV_GROUPS = {d: multiverse.city_groups(specs, MV) for d, specs in MV_SIMULATED.items()}
 MV_CITIES = {
     "one_at_a_time": (0, CITIES["count"], CITIES["seeds"]),
     "joint": (MV.joint["first_city"], MV.joint["cities"], MV.joint["seeds"]),
-    "favourable_fresh": (MV.favourable["first_city"], MV.favourable["cities"], MV.favourable["seeds"]),
+    "favourable_fresh": (
+        MV.favourable["first_city"],
+        MV.favourable["cities"],
+        MV.favourable["seeds"],
+    ),
 }
 MV_FRESH = "fresh"
 MV_OUTPUTS = [
     results(f"multiverse/{name}")
-    for name in ("specifications.csv", "robustness.csv", "robustness.md", "robustness.tex")
+    for name in (
+        "specifications.csv",
+        "robustness.csv",
+        "robustness.md",
+        "robustness.tex",
+    )
 ] + figure_files(["multiverse"])
 
 
