@@ -164,6 +164,19 @@ def test_sharing_a_batch_changes_no_result(small, paired):
             np.testing.assert_array_equal(alone[key], paired[name][key], err_msg=f"{name} {key}")
 
 
+def test_a_finished_batch_serves_the_runs_it_shares(small, paired):
+    """Given the base batch, a penalty specification takes the base's channel-only runs from it
+    (a planted offset shows they were taken, not simulated) and simulates its learners."""
+    base = CitySpec.from_config(small, FAMILY)
+    planted = {**paired["base"], "blocks__oracle": paired["base"]["blocks__oracle"] + 1}
+    penalty = CitySpec.from_config(small, FAMILY, [("learning.offgrid_penalty", 1)])
+    out = run_specs({"penalty": penalty}, [0, 1], [0, 1], finished=[(base, planted)])["penalty"]
+    np.testing.assert_array_equal(out["blocks__oracle"], planted["blocks__oracle"])
+    for key in paired["penalty"]:
+        if key != "blocks__oracle":
+            np.testing.assert_array_equal(out[key], paired["penalty"][key], err_msg=key)
+
+
 def test_a_pretraining_budget_runs_exactly_its_episodes(small):
     from uavmaneuver.cities import build_city
     from uavmaneuver.learning import pretrain

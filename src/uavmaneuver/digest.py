@@ -111,11 +111,21 @@ def main(argv=None):
     if (folder / "aggregates" / "regime_map.csv").is_file():
         regime = map_digest(pd.read_csv(folder / "aggregates" / "regime_map.csv"))
         regime.to_csv(map_path(expected), index=False, float_format="%.6g")
+    if (folder / "multiverse" / "robustness.csv").is_file():  # after `snakemake multiverse`
+        from .multiverse import robustness_digest
+
+        robustness_digest(pd.read_csv(folder / "multiverse" / "robustness.csv", dtype={"claim_id": str})).to_csv(
+            multiverse_path(expected), index=False)
     print(f"wrote {expected}")
     if args.readme != "none":
         readme = Path(args.readme)
         readme.write_text(with_glance(readme.read_text(), glance_markdown(claims, regime)))
         print(f"wrote the glance in {readme}")
+
+
+def multiverse_path(expected):
+    """Where the multiverse's committed verdict counts sit next to a run's committed numbers."""
+    return expected.with_name(expected.stem + "-multiverse.csv")
 
 
 def map_path(expected):

@@ -16,19 +16,12 @@ at once to summaries small enough to keep for every city, and dropped:
 - ``majority`` (S, N / block) float32: share of the block's slots with at least K // 2 + 1 users
   in LoS of the UAV.
 
-Config read (besides the main sections ``scenario``, ``channel``, ``experts``, ``learning``,
-``learning_sweep``, ``pretrain``, ``policies`` (for its plug-ins), ``figures.durations``,
-``horizon_slots``, ``root_seed`` and ``chunk_slots``)::
-
-    cities:
-      families:                      # name -> build_city parameters
-        dense_urban_40m: {alpha: 0.5, beta_per_km2: 300, height_m: 40}
-      mc_samples: 16                 # Monte-Carlo draws per (slot, cell) of the expected rates
-      pretrain_method: value_iteration
-      block_slots: 10                # optional, default 10; must divide horizon_slots
-
-The section's other keys (``headline``, ``count``, ``seeds``, ``cities_per_job``, ``map``) say which
-cities the pipeline runs, and are not read here.
+What a batch depends on arrives as a :class:`~uavmaneuver.specification.CitySpec`, parsed and
+checked once from the config (a config dict is parsed into one). :func:`run_specs` runs several
+specifications of one family on the same cities, every specification of a city in turn: what
+their runs share (the city's build and LoS flags, its mean SNR, the channel draws, the
+expected-rate table, the heuristic's targets, whole runs whose inputs agree) is made once
+(:class:`Shared`), and each result equals the specification's own :func:`run_cities`.
 """
 
 import time
@@ -178,6 +171,40 @@ def _means(channel):
             channel.nlos.beta_db, channel.nlos.alpha)
 
 
+def _experts(spec, fit_c, fit_d):
+    return {**spec.experts, FITTED_EXPERT: replace(spec.experts[FITTED_BASE], C=fit_c, D=fit_d)}
+
+
+def _run_key(spec, city, seeds, experts, run):
+    """Every input of a run's records: the city, channel, seeds and summaries, and what its
+    policy is built from."""
+    key, policy, stream_key, expert, set_name = run
+    if policy == PLUGIN:
+        built = (repr(spec.plugins[key]), spec.offgrid_penalty)
+    elif policy in LEARNERS:
+        built = (spec.learning[set_name], *((experts[expert], spec.pretrain) if expert != "none" else ()))
+    else:
+        built = {"heuristic": (experts.get(expert),), "random": ()}.get(policy, (spec.mc_samples,))
+    return ("run", key, stream_key, city, spec.channel, seeds, spec.chunk_slots, spec.durations, spec.block_slots,
+            *built)
+
+
+def share_finished(shared, spec, batch, index):
+    """Put city `index` of a finished :func:`run_cities` `batch` of `spec` into `shared`: its
+    fitted (C, D) and every run, so that specifications sharing a run's inputs with `spec` take
+    its records instead of simulating them again."""
+    position = int(np.flatnonzero(batch["cities"] == index)[0])
+    city, seeds = spec.city_key(index), tuple(int(s) for s in batch["seeds"])
+    fit = (float(batch["fit_C"][position]), float(batch["fit_D"][position]))
+    shared(("fit", city), lambda: fit)
+    properties = {k: batch[k][position].item() for k in CITY_KEYS if k not in ("cities", "fit_C", "fit_D")}
+    for run in _runs(spec):
+        summary = {part: batch[f"{part}__{run[0]}"][position] for part in SUMMARIES}
+        if run[0] == "heuristic":
+            summary["properties"] = properties
+        shared(_run_key(spec, city, seeds, _experts(spec, *fit), run), lambda: summary)
+
+
 def run_city(config, family, index, seeds, shared=None):
     """Every run of one city for `seeds`: ({key: array} without the city axis, CPU seconds per stage).
 
@@ -195,14 +222,13 @@ def run_city(config, family, index, seeds, shared=None):
     channel = spec.channel
     fit_c, fit_d = shared(("fit", city), lambda: fit_los_probability(sc.buildings, sc.uav_height_m, sc.grid.area_m,
                                                                       stream(root, name, "fit")))
-    experts = {**spec.experts, FITTED_EXPERT: replace(spec.experts[FITTED_BASE], C=fit_c, D=fit_d)}
+    experts = _experts(spec, fit_c, fit_d)
     clock("LoS fit")
     mean_snr = shared(("mean_snr", city, _means(channel)),
                       lambda: Environment(sc, channel, seeds[:1], root, name, spec.chunk_slots).mean_snr)
     env = shared(("environment", city, channel, seeds, spec.chunk_slots),
                  lambda: ReplayedEnvironment(sc, channel, seeds, root, name, spec.chunk_slots, mean_snr))
     clock("environment")
-    base = (city, channel, seeds, spec.chunk_slots, spec.durations, spec.block_slots)
 
     def expected():
         table = shared(("expected", city, channel, spec.mc_samples),
@@ -233,15 +259,6 @@ def run_city(config, family, index, seeds, shared=None):
         return shared(("agent", policy, *inputs), lambda: make_policy(
             policy, sc, channel, expert=experts.get(expert), expected=expected() if policy not in made else None))
 
-    def depends(key, policy, expert, set_name):
-        """Every input of a run's records beyond `base`."""
-        if policy == PLUGIN:
-            return (repr(spec.plugins[key]), spec.offgrid_penalty)
-        if policy in LEARNERS:
-            pre = (experts[expert], spec.pretrain) if expert != "none" else ()
-            return (spec.learning[set_name], *pre)
-        return {"heuristic": (experts.get(expert),), "random": ()}.get(policy, (spec.mc_samples,))
-
     out = {}
     for key, policy, stream_key, expert, set_name in _runs(spec):
         def run():
@@ -252,7 +269,7 @@ def run_city(config, family, index, seeds, shared=None):
                 summary["properties"] = city_properties(sc, agent.targets)
             return summary
 
-        summary = shared(("run", key, stream_key, *base, *depends(key, policy, expert, set_name)), run)
+        summary = shared(_run_key(spec, city, seeds, experts, (key, policy, stream_key, expert, set_name)), run)
         for part in SUMMARIES:
             out[f"{part}__{key}"] = summary[part]
         if key == "heuristic":
@@ -291,7 +308,7 @@ def run_cities(config, family, indices, seeds, progress=None):
     return run_specs({None: spec}, indices, seeds, progress)[None]
 
 
-def run_specs(specs, indices, seeds, progress=None):
+def run_specs(specs, indices, seeds, progress=None, finished=()):
     """:func:`run_cities` for several specifications of one family on the same cities and seeds.
 
     Cities run one after the other, every specification of a city in turn, sharing (through
@@ -305,6 +322,9 @@ def run_specs(specs, indices, seeds, progress=None):
         All of one family.
     indices, seeds, progress
         As for :func:`run_cities`.
+    finished : sequence of (CitySpec, batch)
+        Finished :func:`run_cities` batches (of these cities and seeds) whose runs the
+        specifications may take where their inputs agree (:func:`share_finished`).
 
     Returns
     -------
@@ -318,11 +338,13 @@ def run_specs(specs, indices, seeds, progress=None):
         raise ValueError(f"run_specs: the specifications must share one family, got {sorted(families)}")
     per_city = {name: [] for name in specs}
     for done, index in enumerate(indices, start=1):
-        shared, total = Shared(), 0.0
+        shared = Shared()
+        for spec, batch in finished:
+            if index in batch["cities"] and np.array_equal(batch["seeds"], seeds):
+                share_finished(shared, spec, batch, int(index))
         for name, spec in specs.items():
             summary, stages = run_city(spec, spec.family, int(index), seeds, shared)
             per_city[name].append(summary)
-            total += sum(stages.values())
             log.info("city %s%s: %.1f s CPU (%s)", city_name(spec.family, index), "" if name is None else f" {name}",
                      sum(stages.values()), ", ".join(f"{stage} {seconds:.2f}" for stage, seconds in stages.items()))
         if progress is not None:

@@ -327,3 +327,24 @@ def robustness_latex(robustness):
                      f"{_verdict(r.holds_favourable_fresh)} & {_tex(wording)} \\\\")
     lines += [r"\bottomrule", r"\end{tabular}"]
     return "\n".join(lines) + "\n"
+
+
+#: What ``expected/<run>-multiverse.csv`` commits of a run's robustness table: the verdict counts.
+DIGEST_COLUMNS = ("claim_id", "holds_preregistered", "joint_holding", "joint_total", "flipped_by",
+                  "favourable_spec_id", "holds_favourable_fresh")
+
+
+def robustness_digest(robustness):
+    """The robustness table's verdicts and counts, one row per claim (no CI: they follow)."""
+    return robustness[list(DIGEST_COLUMNS)].assign(claim_id=robustness["claim_id"].astype(str))
+
+
+def compare_robustness(fresh, expected):
+    """('identical' | 'different', one line per claim whose verdicts or counts changed)."""
+    fresh = robustness_digest(fresh).fillna("").astype(str).set_index("claim_id")
+    expected = robustness_digest(expected).fillna("").astype(str).set_index("claim_id")
+    if list(fresh.index) != list(expected.index):
+        return "different", [f"claim ids {list(fresh.index)} differ from the expected {list(expected.index)}"]
+    lines = [f"claim {i}: {c} {expected.loc[i, c]!r} expected, {fresh.loc[i, c]!r} now"
+             for i in expected.index for c in expected.columns if fresh.loc[i, c] != expected.loc[i, c]]
+    return ("different" if lines else "identical"), lines

@@ -5,11 +5,13 @@
 rule multiverse:
     input:
         MV_OUTPUTS,
+        MV_CHECK,
     localrule: True
 
 
 rule multiverse_batch:
     input:
+        headline=mv_headline_batch,
         code=code("multiverse_batch.py", "online"),
         agents=[conf.plugin_source(p["entry"]) for p in PLUGINS.values()],
     output:
@@ -106,3 +108,17 @@ rule multiverse_figure:
         block_slots=CITIES["block_slots"],
     script:
         "../scripts/figures/multiverse.py"
+
+
+rule multiverse_check:
+    input:
+        robustness=results("multiverse/robustness.csv"),
+        expected=MV_EXPECTED,
+        code=code("multiverse_check.py"),
+    output:
+        results("multiverse/check.txt"),
+    log:
+        logs("multiverse/check.log"),
+    localrule: True
+    script:
+        "../scripts/multiverse_check.py"

@@ -30,6 +30,9 @@ MV_CITIES = {
     ),
 }
 MV_FRESH = "fresh"
+# Committed verdict counts (python -m uavmaneuver.digest update): checked whenever they exist.
+MV_EXPECTED = f"expected/{RUN}-multiverse.csv"
+MV_CHECK = [results("multiverse/check.txt")] if os.path.isfile(MV_EXPECTED) else []
 MV_OUTPUTS = [
     results(f"multiverse/{name}")
     for name in (
@@ -52,6 +55,14 @@ def mv_batches(design, group):
         results(f"multiverse/batches/{design}/{group}/cities{lo}-{hi}.npz")
         for lo, hi in multiverse.city_chunks(first, count, CITIES["cities_per_job"])
     ]
+
+
+def mv_headline_batch(w):
+    """The headline's batch of the same cities: the one-at-a-time specifications take the runs
+    they share with it instead of simulating them again."""
+    if w.design != "one_at_a_time":
+        return []
+    return results(f"cities/{MV_HEADLINE}/cities{w.first}-{w.last}.npz")
 
 
 def mv_parts():

@@ -1,8 +1,9 @@
-"""Run a group of multiverse specifications on a chunk of cities, sharing each city's build; the
-favourable reading's fresh run picks its specification from the joint tables first."""
+"""Run a group of multiverse specifications on a chunk of cities, sharing each city's build (and
+the runs of the headline's batch of these cities, where their inputs agree); the favourable
+reading's fresh run picks its specification from the joint tables first."""
 import pandas as pd
 
-from uavmaneuver.artifacts import provenance, save_npz
+from uavmaneuver.artifacts import load_npz, provenance, save_npz
 from uavmaneuver.ensemble import run_specs
 from uavmaneuver.multiverse import pack, pick_favourable
 from uavmaneuver.progress import log, log_to
@@ -17,6 +18,9 @@ if "joint" in snakemake.input.keys():
     readings = {favourable: readings[favourable]}
 specs = {sid: CitySpec.from_config(p.config, p.family, r) for sid, r in readings.items()}
 indices = list(range(int(w.first), int(w.last) + 1))
-out = run_specs(specs, indices, list(range(p.seeds)))  # logs a line per city and specification
+headline = snakemake.input.get("headline", [])
+headline = [headline] if isinstance(headline, str) else headline
+finished = [(CitySpec.from_config(p.config, p.family), load_npz(path)[0]) for path in headline]
+out = run_specs(specs, indices, list(range(p.seeds)), finished=finished)  # logs a line per city and specification
 save_npz(snakemake.output[0], pack(out), provenance({**p.config, "family": p.family, "cities": indices,
                                                       "seeds": p.seeds, "specifications": readings}))
