@@ -15,7 +15,8 @@ from uavmaneuver.ensemble import run_cities, run_specs
 from uavmaneuver.ensemble_claims import evaluate_ensemble_claims
 from uavmaneuver.multiverse import (Choices, Specification, claims_settings, pick_favourable, robustness_table,
                                     same_reading, specification_table, wording)
-from uavmaneuver.specification import CitySpec, set_key_path, spec_id
+from uavmaneuver.keypaths import set_key_path, spec_id
+from uavmaneuver.specification import CitySpec
 from uavmaneuver.streams import stream
 
 ROOT = Path(__file__).resolve().parents[1]

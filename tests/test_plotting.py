@@ -24,6 +24,8 @@ from uavmaneuver.geometry import Grid
 from uavmaneuver.scenario import Scenario
 
 REPORT_TEX = Path(__file__).parents[1] / "paper" / "report.tex"
+#: The figures of the default run and the report (the multiverse's come with its own target).
+PLOTTED = [f for t, f in names.FIGURES.items() if t not in names.MULTIVERSE_FIGURES]
 N_SEEDS, HORIZON = 5, 60  # main scenario
 STUDY_SEEDS, STUDY_HORIZON = 3, 40
 SEED_SHOWN = 2
@@ -153,7 +155,7 @@ def render(fig):
 
 @pytest.fixture(scope="module")
 def figures():
-    built = {name: build(name) for name in names.FIGURES.values()}
+    built = {name: build(name) for name in PLOTTED}
     yield {name: (fig, *render(fig)) for name, fig in built.items()}
     for fig in built.values():
         plotting_style.plt.close(fig)
@@ -177,13 +179,13 @@ def report_boxes():
 def test_print_boxes_match_report_tex():
     macros, used = report_boxes()
     assert used == plotting_style.FIGURE_BOX
-    assert set(names.FIGURES.values()) == set(used)
+    assert set(PLOTTED) == set(used)
     for macro, share in plotting_style.PRINT_BOXES.items():
         assert macros[macro] == pytest.approx(list(share)), macro
     assert "margin=25mm" in REPORT_TEX.read_text() and "a4paper" in REPORT_TEX.read_text()
 
 
-@pytest.mark.parametrize("name", names.FIGURES.values())
+@pytest.mark.parametrize("name", PLOTTED)
 def test_text_at_least_7pt_at_print_size(figures, name):
     _, drawn, (w, h) = figures[name]
     box_w, box_h = plotting_style.print_box_in(name)
@@ -192,7 +194,7 @@ def test_text_at_least_7pt_at_print_size(figures, name):
     assert not small, f"{name}: {w:.2f} x {h:.2f} in printed at {scale:.2f}: text below 7 pt: {small[:5]}"
 
 
-@pytest.mark.parametrize("name", names.FIGURES.values())
+@pytest.mark.parametrize("name", PLOTTED)
 def test_states_n_and_horizon(figures, name):
     _, drawn, _ = figures[name]
     text = " ".join(t for _, t, _ in drawn)
@@ -205,7 +207,7 @@ def test_states_n_and_horizon(figures, name):
     assert re.search(rf"\bhorizon {horizon} slots\b", text), f"{name} does not state the horizon {horizon}"
 
 
-@pytest.mark.parametrize("name", names.FIGURES.values())
+@pytest.mark.parametrize("name", PLOTTED)
 def test_no_bars_on_truncated_axes(figures, name):
     fig = figures[name][0]
     for ax in fig.axes:

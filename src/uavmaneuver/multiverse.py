@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .specification import canonical, get_key_path, set_key_path, spec_id
+from .keypaths import canonical, get_key_path, set_key_path, spec_id
 from .stats import share_ci
 from .streams import stream
 
@@ -291,6 +291,16 @@ def wording(verdicts, flipped_by):
     if flipped_by:
         return "depends on " + ", ".join(f"`{p}`" for p in flipped_by)
     return "depends on combinations of choices"
+
+
+def curve_table(specifications, choices):
+    """What the figure draws: the joint rows of the paper's claims 1 to 8, ranked by effect
+    within each claim (rank 0 smallest), with the readings of each specification."""
+    t = specifications.assign(claim_id=specifications["claim_id"].astype(str))
+    t = t[(t["design"] == "joint") & t["claim_id"].isin(PAPER_CLAIMS)].copy()
+    t["rank"] = t.groupby("claim_id")["value"].rank(method="first").astype(int) - 1
+    return t.sort_values(["claim_id", "rank"])[["claim_id", "rank", "spec_id", "value", "ci_low", "ci_high", "holds",
+                                                *choices.keys]]
 
 
 def _verdict(value):

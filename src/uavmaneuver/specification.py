@@ -8,63 +8,14 @@ simulation, with a one-line error naming the key.
 """
 
 import copy
-import hashlib
-import json
 from dataclasses import dataclass, field
 
 from .cities import FAMILY_KEYS
 from .channel import ExpertModel, SegmentedChannel
-from .configuration import city_config, learning_params, plugin_policies
+from .configuration import city_config, city_families, learning_params, plugin_policies
+from .keypaths import canonical, with_readings
 from .learning import PRETRAIN_METHODS, QLearningParams
 from .names import PAPER_LEARNING_SET
-
-#: Keys a reading may set although the config may lack them (their absence means the default).
-OPTIONAL_KEYS = {"pretrain.budget_episodes": None, "channel.shadowing_spread": "variance_db2"}
-
-
-def canonical(value):
-    """A stable text form of a JSON-like value (sorted keys, no spaces): equal values, equal text."""
-    return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
-
-
-def set_key_path(config, path, value):
-    """A copy of `config` with the dotted key `path` set to `value`.
-
-    Raises a ValueError naming the path when a section on it is missing or not a mapping, or when
-    its last key does not exist (except the :data:`OPTIONAL_KEYS`): a reading of a key that no
-    code reads would silently change nothing.
-    """
-    out = copy.deepcopy(config)
-    *sections, last = path.split(".")
-    node = out
-    for depth, key in enumerate(sections):
-        if not isinstance(node.get(key), dict):
-            raise ValueError(f"multiverse: key path {path!r}: no section {'.'.join(sections[:depth + 1])!r} in the config")
-        node = node[key]
-    if last not in node and path not in OPTIONAL_KEYS:
-        raise ValueError(f"multiverse: key path {path!r}: no key {last!r} in section {'.'.join(sections)!r}")
-    node[last] = copy.deepcopy(value)
-    return out
-
-
-def get_key_path(config, path):
-    """The value at dotted key `path` (:data:`OPTIONAL_KEYS` default to their default)."""
-    node = config
-    for key in path.split("."):
-        if not isinstance(node, dict) or key not in node:
-            if path in OPTIONAL_KEYS:
-                return OPTIONAL_KEYS[path]
-            raise ValueError(f"multiverse: key path {path!r} does not exist in the config")
-        node = node[key]
-    return node
-
-
-def with_readings(config, readings):
-    """`config` with every (key path, value) of `readings` applied, in order."""
-    for path, value in dict(readings).items():
-        config = set_key_path(config, path, value)
-    return config
-
 
 @dataclass(frozen=True)
 class PretrainSpec:
@@ -123,7 +74,7 @@ class CitySpec:
         a mapping) applied to the pipeline's config (the whole config or :func:`city_config`)."""
         readings = tuple(dict(readings).items())
         config = with_readings(config, readings)
-        known = list(_families(config)) if "map" in config["cities"] else list(config["cities"]["families"])
+        known = list(city_families(config)) if "map" in config["cities"] else list(config["cities"]["families"])
         if family not in known:
             raise ValueError(f"cities.families: unknown family {family!r}; allowed: {', '.join(known)}")
         section = city_config(config, family) if "map" in config["cities"] else config
@@ -176,15 +127,3 @@ def _expert(name, section):
         return ExpertModel.from_config(section)
     except (KeyError, ValueError) as err:
         raise ValueError(f"experts.{name}: {err}") from None
-
-
-def _families(config):
-    from .configuration import city_families
-
-    return list(city_families(config))
-
-
-def spec_id(readings):
-    """Stable name of a specification from its readings ((key path, value) pairs or a mapping):
-    ``spec-`` and ten hex digits of a hash of their canonical text, whatever their order."""
-    return "spec-" + hashlib.sha256(canonical(dict(readings)).encode()).hexdigest()[:10]

@@ -2,14 +2,13 @@
 their CIs and coloured by verdict, above an indicator panel of each specification's readings."""
 import pandas as pd
 
+from uavmaneuver import plotting
 from uavmaneuver.artifacts import write_table
-from uavmaneuver.multiverse import Choices
-from uavmaneuver.multiverse_figure import curve_table, specification_curve
-from uavmaneuver.plotting_style import save_figure
+from uavmaneuver.multiverse import Choices, curve_table
 from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
 choices, out = Choices.parse(snakemake.params.multiverse), snakemake.output
 table = curve_table(pd.read_csv(snakemake.input.specifications, dtype={"claim_id": str}), choices)
 write_table(table, out.csv)
-save_figure(specification_curve(table, choices), out.pdf, out.png)
+plotting.save_figure(plotting.specification_curve(table, choices), out.pdf, out.png)
