@@ -7,7 +7,15 @@ the headline ensemble), *joint* (a seeded sample of full combinations on cities 
 *favourable_fresh* (the joint specification under which most of the paper's claims hold, on fresh
 cities). Simulation choices change what is simulated; analysis-only choices only the claims
 computed from the stored per-seed curves. Specifications change no random stream (their cities,
-walks, channel and exploration draws are keyed by the same names), so they are paired.
+walks, channel and exploration draws are keyed by the same names), so they are paired; every
+specification's claims use the headline's bootstrap stream, so the pre-registered specification
+gives the headline's table number for number. The choices, readings and designs were committed
+(commit f667654) before any multiverse run.
+
+Specifications are named by a hash of their readings (:func:`~uavmaneuver.keypaths.spec_id`)
+rather than by ``snakemake.utils.Paramspace`` patterns: Paramspace makes one job per combination
+with one wildcard per parameter, while here a job runs every specification sharing a city build
+(many combinations), and a name of six to nine ``key~value`` parts would not fit a table cell.
 """
 
 import itertools

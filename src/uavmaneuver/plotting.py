@@ -355,11 +355,12 @@ def specification_curve(table, choices):
             top.tick_params(labelbottom=False)
             for j, (path, value) in enumerate(readings):
                 used = [same_reading(v, value) for v in rows[path]]
-                low.scatter(x[used], np.full(int(np.sum(used)), j), marker="|", s=12, color="0.2")
+                low.scatter(x[used], np.full(int(np.sum(used)), j), marker="s", s=9, color="0.2", linewidths=0)
             low.set_yticks(range(len(readings)))
             low.set_yticklabels([f"{p.split('.')[-1]}={v}" if i % 4 == 0 else "" for p, v in readings], fontsize=5)
             low.invert_yaxis()
             low.set_xlabel("joint specifications, by effect")
+            low.xaxis.get_major_locator().set_params(integer=True)
         fig.legend(handles=[plt.Line2D([], [], color=holds_colour, marker="o", ls="", label="holds"),
                             plt.Line2D([], [], color=fails_colour, marker="o", ls="", label="fails")],
                    loc="outside upper center", ncols=2, frameon=False)
