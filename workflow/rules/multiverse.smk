@@ -50,7 +50,7 @@ rule multiverse_part:
     input:
         batches=mv_part_batches,
         joint=lambda w: mv_joint_tables() if w.design == "favourable_fresh" else [],
-        code=code("multiverse_part.py"),
+        code=code("multiverse_part.py", "ensemble_claims"),
     output:
         results("multiverse/parts/{design}/{group}.csv"),
     log:
