@@ -76,13 +76,15 @@ fig = plotting.fig1_setup(scenario, los_slot=0)
 
 # %%
 SLOT = 0
-fig, axes = plt.subplots(1, K, figsize=(3.2 * K, 3.2))
+fig, axes = plt.subplots(1, K, figsize=(3.2 * K, 3.4), sharey=True, layout="constrained")
 for k, ax in enumerate(np.atleast_1d(axes)):
-    plotting.draw_city(ax, scenario, grid_lines=False)
+    plotting.draw_city(ax, scenario, grid_lines=False, axis_labels=False)
+    ax.set_xlabel("x (m)")
     ax.imshow(scenario.los[SLOT, k].reshape(n, n), origin="lower", extent=(-half, half, -half, half),
               cmap="Greens", vmin=0, vmax=1.5, alpha=0.6, zorder=2)
     ax.plot(*scenario.users_xy[SLOT, k], "o", color=plotting.USER_COLOURS[k], markeredgecolor="k", zorder=4)
     ax.set_title(f"user {k + 1}: {scenario.los[SLOT, k].mean():.0%} of cells LoS (slot {SLOT})")
+np.atleast_1d(axes)[0].set_ylabel("y (m)");
 
 # %% [markdown]
 # ## How the LoS share changes as the users walk

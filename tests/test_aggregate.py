@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 
 from uavmaneuver import aggregate
+from uavmaneuver.stats import moving_average, nested_mean_ci
 
 T975_2 = 4.302653  # t(0.975, 2 degrees of freedom), from tables
 HALF_SD1_N3 = T975_2 / np.sqrt(3)  # 95% half-width for three seeds whose values have sd 1
@@ -112,3 +113,93 @@ def test_study_table_rows_per_value_and_policy():
     assert df[["study", "parameter", "value", "policy"]].values.tolist() == [
         ["speed", "user_speed_m_per_slot", 0.5, "rl"], ["speed", "user_speed_m_per_slot", 2.0, "rl"]]
     np.testing.assert_allclose(df.throughput_bps_hz_mean, [5.5, 6.5])
+
+
+# --- the city ensemble: nested (cities, then seeds) CIs against a brute-force bootstrap -----------
+
+ENSEMBLE_RESAMPLES = 300
+
+
+def brute_force_nested_ci(values, resamples, rng):
+    """The two-stage bootstrap written out resample by resample, drawing the indices as
+    stats.nested_mean_ci does (all city draws of the block, then all seed draws): values (B, S, P)."""
+    n_cities, n_seeds, n_points = values.shape
+    cities = rng.integers(0, n_cities, (resamples, n_cities))
+    seeds = rng.integers(0, n_seeds, (resamples, n_cities, n_seeds))
+    means = np.zeros((resamples, n_points))
+    for r in range(resamples):
+        for c in range(n_cities):
+            for s in range(n_seeds):
+                means[r] += values[cities[r, c], seeds[r, c, s]]
+    means /= n_cities * n_seeds
+    low, high = np.percentile(means, [2.5, 97.5], axis=0)
+    return values.mean(axis=(0, 1)), low, high
+
+
+def ensemble_batch(n_cities=4, n_seeds=3, n_slots=60, block=5, durations=(5, 20, 60)):
+    """Per-slot rates (B, S, N) with a city effect, a seed effect and a trend, and their summaries
+    as ensemble.summarise stores them."""
+    gen = np.random.default_rng(3)
+    rates = {p: (gen.normal(size=(n_cities, 1, 1)) + gen.normal(size=(n_cities, n_seeds, 1))
+                 + np.linspace(0, 1 + i, n_slots) + 0.1 * gen.normal(size=(n_cities, n_seeds, n_slots)))
+             for i, p in enumerate(("a", "b"))}
+    durations = np.asarray(durations)
+    summaries = {"durations": durations}
+    for p, rate in rates.items():
+        summaries[f"blocks__{p}"] = rate.reshape(n_cities, n_seeds, -1, block).mean(axis=-1)
+        summaries[f"prefix__{p}"] = np.cumsum(rate, axis=-1)[..., durations - 1] / durations
+    return rates, summaries
+
+
+def test_ensemble_convergence_table_matches_per_slot_moving_average_and_brute_force_ci():
+    rates, summaries = ensemble_batch()
+    window, stride, block = 15, 12, 5  # stride rounds up to 3 blocks
+    df = aggregate.ensemble_convergence_table(summaries, ["a", "b"], window, stride, block, ENSEMBLE_RESAMPLES,
+                                              np.random.default_rng(11))
+    assert list(df.columns) == ["policy", "slot", "throughput_bps_hz_mean", "throughput_bps_hz_ci_low",
+                                "throughput_bps_hz_ci_high", "n_cities", "n_seeds"]
+    brute_rng = np.random.default_rng(11)  # the table draws policy after policy from one generator
+    for p in ("a", "b"):
+        d = df[df.policy == p]
+        assert d.slot.tolist() == [14, 29, 44, 59]  # every third block's last slot, and the last slot
+        per_slot = moving_average(rates[p], window, axis=-1)[..., d.slot]  # (B, S, points)
+        mean, low, high = brute_force_nested_ci(per_slot, ENSEMBLE_RESAMPLES, brute_rng)
+        np.testing.assert_allclose(d.throughput_bps_hz_mean, mean, rtol=1e-12)
+        np.testing.assert_allclose(d.throughput_bps_hz_ci_low, low, rtol=1e-10)
+        np.testing.assert_allclose(d.throughput_bps_hz_ci_high, high, rtol=1e-10)
+        assert (d.throughput_bps_hz_ci_low < d.throughput_bps_hz_mean).all()
+        assert (d.n_cities == 4).all() and (d.n_seeds == 3).all()
+
+
+def test_ensemble_convergence_ci_equals_nested_mean_ci_at_each_point():
+    _, summaries = ensemble_batch()
+    df = aggregate.ensemble_convergence_table(summaries, ["a"], 10, 5, 5, ENSEMBLE_RESAMPLES,
+                                              np.random.default_rng(5))
+    ma = moving_average(summaries["blocks__a"], 2, axis=-1)
+    for i, row in enumerate(df.itertuples()):
+        expected = nested_mean_ci(ma[..., i], resamples=ENSEMBLE_RESAMPLES, rng=np.random.default_rng(5))
+        assert (row.throughput_bps_hz_mean, row.throughput_bps_hz_ci_low, row.throughput_bps_hz_ci_high) == \
+            pytest.approx(expected, rel=1e-12)
+
+
+def test_ensemble_convergence_table_rejects_a_window_off_the_blocks():
+    _, summaries = ensemble_batch()
+    with pytest.raises(ValueError, match="moving_average_slots .12. must be a multiple of cities.block_slots .5."):
+        aggregate.ensemble_convergence_table(summaries, ["a"], 12, 5, 5, 10, np.random.default_rng(0))
+
+
+def test_ensemble_duration_table_prefix_means_and_brute_force_ci():
+    rates, summaries = ensemble_batch()
+    df = aggregate.ensemble_duration_table(summaries, ["a", "b"], ENSEMBLE_RESAMPLES, np.random.default_rng(2))
+    assert list(df.columns) == ["policy", "duration_slots", "throughput_bps_hz_mean", "throughput_bps_hz_ci_low",
+                                "throughput_bps_hz_ci_high", "n_cities", "n_seeds"]
+    brute_rng = np.random.default_rng(2)
+    for p in ("a", "b"):
+        d = df[df.policy == p]
+        assert d.duration_slots.tolist() == [5, 20, 60]
+        prefix = np.stack([rates[p][..., :n].mean(axis=-1) for n in (5, 20, 60)], axis=-1)  # (B, S, D)
+        mean, low, high = brute_force_nested_ci(prefix, ENSEMBLE_RESAMPLES, brute_rng)
+        np.testing.assert_allclose(d.throughput_bps_hz_mean, mean, rtol=1e-12)
+        np.testing.assert_allclose(d.throughput_bps_hz_ci_low, low, rtol=1e-10)
+        np.testing.assert_allclose(d.throughput_bps_hz_ci_high, high, rtol=1e-10)
+        assert (d.n_cities == 4).all() and (d.n_seeds == 3).all()

@@ -10,6 +10,7 @@ import io
 import re
 from pathlib import Path
 
+import matplotlib.colors
 import matplotlib.image
 import matplotlib.text
 import numpy as np
@@ -25,6 +26,7 @@ from uavmaneuver.scenario import Scenario
 
 REPORT_TEX = Path(__file__).parents[1] / "paper" / "report.tex"
 N_SEEDS, HORIZON = 5, 60  # main scenario
+N_CITIES, CITY_SEEDS = 6, 4  # the headline city ensemble
 STUDY_SEEDS, STUDY_HORIZON = 3, 40
 SEED_SHOWN = 2
 PAPER_C, PAPER_D = 10.0, 0.6
@@ -83,13 +85,26 @@ def mismatch():
                     **ci(10.7 + 0.05 * rng.standard_normal(len(t)), 0.28), n_seeds=STUDY_SEEDS)
 
 
-def regime_tables():
-    rows = [{"built_share": a, "claim_id": c, "share_of_cities_holding": h, "share_ci_low": max(h - 0.3, 0),
-             "share_ci_high": min(h + 0.3, 1), "n_cities": 6, "n_seeds": STUDY_SEEDS}
-            for a in (0.1, 0.3, 0.5) for c in range(1, 9) for h in [rng.random()]]
-    cities = pd.DataFrame({"claim_id": 5, "heuristic_no_los_share": rng.random(12), "effect": rng.normal(size=12),
-                           "holds": rng.random(12) < 0.5})
-    return pd.DataFrame(rows), cities
+#: The regime map's levels: (built-up share, cities, seeds per city); the headline level has its own n.
+LEVELS = ((0.1, 3, 2), (0.3, 3, 2), (0.5, N_CITIES, CITY_SEEDS))
+#: Claim ids are string labels: part rows follow their parent.
+CLAIM_IDS = ("1", "2", "3", "4", "5", "5a", "5b", "6", "6a", "6b", "7", "8")
+
+
+def regime_table():
+    rows = []
+    for a, n_cities, n_seeds in LEVELS:
+        for i, c in enumerate(CLAIM_IDS):
+            k = (i + int(10 * a)) % (n_cities + 1)
+            rows.append({"built_share": a, "claim_id": c, "claim": f"Claim {c}, whose text is long enough to wrap "
+                         "onto a second line of the label.", "share_of_cities_holding": k / n_cities,
+                         "share_ci_low": 0.0, "share_ci_high": 1.0, "holds": k == n_cities, "n_cities": n_cities,
+                         "n_seeds": n_seeds})
+    return pd.DataFrame(rows)
+
+
+def ensemble_curves(x_name, xs, policies):
+    return policy_curves(policies, x_name, xs, CITY_SEEDS).assign(n_cities=N_CITIES)
 
 
 def locations_inputs(sc):
@@ -107,6 +122,9 @@ def build(name):
     if name == "fig2_convergence":
         t = policy_curves(names.CONVERGENCE_POLICIES, "slot", np.arange(0, HORIZON, 5), N_SEEDS)
         return plotting.fig2_convergence(t, names.CONVERGENCE_POLICIES, **main)
+    if name == "fig2_ensemble":
+        t = ensemble_curves("slot", np.arange(4, HORIZON, 5), names.CONVERGENCE_POLICIES)
+        return plotting.fig2_ensemble(t, names.CONVERGENCE_POLICIES, **main)
     if name == "fig3_locations":
         loc, occ = locations_inputs(sc)
         return plotting.fig3_locations(sc, loc, occ, names.SHOWCASE_LEARNER, representative_seed=SEED_SHOWN,
@@ -114,6 +132,9 @@ def build(name):
     if name == "fig4_duration":
         t = policy_curves(names.DURATION_POLICIES, "duration_slots", np.array([10, 20, 40, 60]), N_SEEDS)
         return plotting.fig4_duration(t, names.DURATION_POLICIES, **main)
+    if name == "fig4_ensemble":
+        t = ensemble_curves("duration_slots", np.array([10, 20, 40, 60]), names.DURATION_POLICIES)
+        return plotting.fig4_ensemble(t, names.DURATION_POLICIES, **main)
     if name == "fig5_learning":
         return plotting.fig5_learning(learning(), **main)
     if name == "fig6_regret":
@@ -125,9 +146,9 @@ def build(name):
     if name == "study_users":
         return plotting.study_users(study("users", [1, 2, 3, 4, 5, 6]), **studies)
     if name == "study_density":
-        return plotting.study_density(study("density", [0.25, 0.5, 1.0], n=2 * STUDY_SEEDS), **studies)
+        return plotting.study_density(study("density", [0.25, 0.5, 1.0], n=2 * STUDY_SEEDS), layouts=2, **studies)
     if name == "regime_map":
-        return plotting.regime_map(*regime_tables(), **studies)
+        return plotting.regime_map(regime_table(), **main)
     raise KeyError(f"no synthetic inputs for figure {name}: add them to tests/test_plotting.py")
 
 
@@ -197,11 +218,17 @@ def test_states_n_and_horizon(figures, name):
     _, drawn, _ = figures[name]
     text = " ".join(t for _, t, _ in drawn)
     n, horizon = (N_SEEDS, HORIZON) if name.startswith("fig") else (STUDY_SEEDS, STUDY_HORIZON)
-    if name == "study_mismatch":
-        horizon = HORIZON  # study seeds, but flown on the main scenario
+    if name in ("study_mismatch", "regime_map"):
+        horizon = HORIZON  # flown on the main scenario's horizon
     if name == "study_density":
         n = 2 * STUDY_SEEDS  # seeds x layouts, from the table's n_seeds
-    assert re.search(rf"\bn = {n}\b", text), f"{name} does not state n = {n}: {text[:300]}"
+    if name in names.CITY_FIGURES:
+        n = rf"{N_CITIES} cities \u00d7 {CITY_SEEDS} seeds"
+    if name == "regime_map":  # each level's own n, under its share
+        n = "|".join(rf"{a:g}\n{c} \u00d7 {s}\b" for a, c, s in LEVELS)
+        assert len(re.findall(n, "\n".join(t for _, t, _ in drawn))) == len(LEVELS), text[:300]
+    else:
+        assert re.search(rf"\bn = {n}\b", text), f"{name} does not state n = {n}: {text[:300]}"
     assert re.search(rf"\bhorizon {horizon} slots\b", text), f"{name} does not state the horizon {horizon}"
 
 
@@ -299,3 +326,90 @@ def test_style_leaves_layout_to_the_figure():
         fig, _ = plotting_style.plt.subplots()
         fig.tight_layout()
         plotting_style.plt.close(fig)
+
+
+def test_save_figure_writes_the_png_at_the_styles_dpi(tmp_path):
+    from PIL import Image
+
+    fig = plotting.fig5_learning(learning(), horizon_slots=HORIZON)
+    width_in = fig.get_figwidth()
+    plotting.save_figure(fig, tmp_path / "f.pdf", tmp_path / "f.png")
+    dpi = plotting_style.STYLE["savefig.dpi"]
+    assert dpi > plotting_style.STYLE["figure.dpi"]
+    with Image.open(tmp_path / "f.png") as png:
+        assert png.info["dpi"] == pytest.approx((dpi, dpi), abs=0.01)
+        assert 0.9 * width_in * dpi < png.width <= width_in * dpi + 1  # cropped to the drawing, at most a little
+
+
+def test_fig6_lists_only_the_policies_measured_against_each_reference(figures):
+    fig = figures["fig6_regret"][0]
+    table = regret()
+    for ax in fig.axes:
+        ref = next(r for r in table.reference.unique() if ax.get_title() == f"vs {plotting.SHORT_LABELS[r]}")
+        rows = [t.get_text() for t in ax.get_yticklabels()]
+        refs = list(table.reference.unique())
+        expected = [p for p in dict.fromkeys(table.policy) if p not in refs] + [r for r in refs if r != ref]
+        assert rows == [plotting.SHORT_LABELS[p] for p in expected]  # the same order, the other reference last;
+        # no row for the reference itself, none without a bar
+        bars = [c for c in ax.containers if isinstance(c, BarContainer)]
+        assert len(bars) == 1 and len(bars[0]) == len(rows)
+
+
+def _overlaps(fig, artists):
+    renderer = fig.canvas.get_renderer()
+    boxes = [(a.get_text(), a.get_window_extent(renderer)) for a in artists]
+    return [(t, u) for i, (t, b) in enumerate(boxes) for u, c in boxes[i + 1:] if b.overlaps(c)]
+
+
+def test_regime_map_reads_k_of_n_per_cell_with_each_levels_n(figures):
+    fig, drawn, _ = figures["regime_map"]
+    ax = fig.axes[0]
+    table = regime_table()
+    cells = sorted(t for a, t, _ in drawn if a.axes is ax and re.fullmatch(r"\d+/\d+", t))
+    k = np.rint(table.share_of_cities_holding * table.n_cities).astype(int)
+    assert cells == sorted(f"{i}/{n}" for i, n in zip(k, table.n_cities))
+    rows = [t.get_text().split(":")[0] for t in ax.get_yticklabels()]
+    assert rows == list(CLAIM_IDS)  # string labels in the table's order ("5a" after "5", "10" would follow "8")
+    outlined = [p for p in ax.patches if isinstance(p, Rectangle) and not p.get_fill()]
+    assert len(outlined) == table.holds.sum() > 0
+    image = ax.images[0]
+    assert (image.norm.vmin, image.norm.vmax) == (0, 1)  # colour is the share itself
+
+
+def test_regime_map_has_no_suptitle_and_no_overlapping_texts(figures):
+    fig, drawn, _ = figures["regime_map"]
+    assert fig._suptitle is None
+    assert not _overlaps(fig, [a for a, _, _ in drawn])
+
+
+def test_regime_map_cells_accept_numeric_and_string_claim_ids():
+    numeric = regime_table().query("claim_id.str.isdigit()").assign(claim_id=lambda t: t.claim_id.astype(int))
+    cells = plotting.regime_map_cells(numeric)
+    assert cells.claim_id.tolist()[:8] == ["1", "2", "3", "4", "5", "6", "7", "8"]
+    assert (cells.k_cities == np.rint(numeric.share_of_cities_holding * numeric.n_cities)).all()
+
+
+def _lab(colour):
+    """CIE L*a*b* (D65) of an sRGB colour."""
+    rgb = np.array(matplotlib.colors.to_rgb(colour))
+    linear = np.where(rgb <= 0.04045, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
+    xyz = np.array([[0.4124, 0.3576, 0.1805], [0.2126, 0.7152, 0.0722], [0.0193, 0.1192, 0.9505]]) @ linear
+    t = xyz / [0.95047, 1.0, 1.08883]  # relative to the white point
+    f = np.where(t > 0.008856, np.cbrt(t), 7.787 * t + 16 / 116)
+    return np.array([116 * f[1] - 16, 500 * (f[0] - f[1]), 200 * (f[1] - f[2])])
+
+
+def test_fig1_user_colours_stand_out_from_the_buildings_and_are_colour_blind_safe():
+    okabe_ito = {"#E69F00", "#56B4E9", "#009E73", "#F0E442", "#0072B2", "#D55E00", "#CC79A7", "#000000"}
+    assert set(plotting.USER_COLOURS) <= okabe_ito
+    assert len(set(plotting.USER_COLOURS)) == len(plotting.USER_COLOURS)
+    shades = [plotting_style.building_colour(h) for h in np.linspace(0, 1, 11)]
+    for c in plotting.USER_COLOURS:  # CIE76 colour difference: about 2 is just noticeable
+        closest = min(np.linalg.norm(_lab(c) - _lab(s)) for s in shades)
+        assert closest > 30, f"{c} is {closest:.0f} from a building shade"
+
+
+def test_ensemble_figures_say_the_ci_is_over_cities_then_seeds(figures):
+    for name in ("fig2_ensemble", "fig4_ensemble"):
+        text = " ".join(t for _, t, _ in figures[name][1])
+        assert "over cities, then seeds" in text, name

@@ -6,7 +6,7 @@ Every figure and claim reads these tables; nothing here simulates.
 import numpy as np
 import pandas as pd
 
-from .stats import mean_ci, moving_average
+from .stats import mean_ci, moving_average, nested_mean_ci_curve
 
 
 def _ci_columns(values, prefix="throughput_bps_hz"):
@@ -132,3 +132,66 @@ def setup_table(scenario, los_slot):
         pd.DataFrame({"item": "uav_start", "x_m": [sc.grid.centres[sc.start_cell, 0]],
                       "y_m": [sc.grid.centres[sc.start_cell, 1]], "value": [0]}),
     ], ignore_index=True)
+
+
+# --- the city ensemble -------------------------------------------------------------------------
+
+
+def _nested_columns(values, resamples, rng, prefix="throughput_bps_hz"):
+    """Mean and nested (cities, then seeds) 95% CI at every point of (B, S, points) `values`."""
+    mean, low, high = nested_mean_ci_curve(values, resamples=resamples, rng=rng)
+    return {f"{prefix}_mean": mean, f"{prefix}_ci_low": low, f"{prefix}_ci_high": high,
+            "n_cities": values.shape[0], "n_seeds": values.shape[1]}
+
+
+def ensemble_convergence_table(summaries, policies, window_slots, stride_slots, block_slots, resamples, rng):
+    """Moving-average throughput against the slot over a city ensemble: mean and 95% CI over
+    cities, then seeds within them, every `stride_slots` slots (rounded up to whole blocks).
+
+    A trailing moving average over ``window_slots`` (a multiple of the block) taken at a block's
+    last slot is the mean of the window's blocks, so the curve is exact at those slots.
+
+    Parameters
+    ----------
+    summaries : dict with ``blocks__<policy>`` (B, S, N / block) for every policy, bps/Hz
+    policies : sequence of str
+    window_slots, stride_slots, block_slots : int
+    resamples : int
+        Bootstrap resamples of every point's CI.
+    rng : numpy.random.Generator
+        One generator for the whole table, drawn policy after policy.
+
+    Returns
+    -------
+    DataFrame with ``policy, slot, throughput_bps_hz_{mean,ci_low,ci_high}, n_cities, n_seeds``
+    (``n_seeds`` per city)
+    """
+    if window_slots % block_slots:
+        raise ValueError(f"figures.moving_average_slots ({window_slots}) must be a multiple of "
+                         f"cities.block_slots ({block_slots})")
+    window, stride = window_slots // block_slots, -(-stride_slots // block_slots)
+    frames = []
+    for policy in policies:
+        ma = moving_average(summaries[f"blocks__{policy}"], window, axis=-1)  # (B, S, blocks)
+        points = np.arange(stride - 1, ma.shape[-1], stride)
+        if points[-1] != ma.shape[-1] - 1:
+            points = np.append(points, ma.shape[-1] - 1)
+        frames.append(pd.DataFrame({"policy": policy, "slot": (points + 1) * block_slots - 1,
+                                    **_nested_columns(ma[..., points], resamples, rng)}))
+    return pd.concat(frames, ignore_index=True)
+
+
+def ensemble_duration_table(summaries, policies, resamples, rng):
+    """Average throughput over the first N slots over a city ensemble, per policy and N: mean and
+    95% CI over cities, then seeds within them.
+
+    Parameters
+    ----------
+    summaries : dict with ``prefix__<policy>`` (B, S, D) for every policy, bps/Hz, and
+        ``durations`` (D,), the flight durations N of the prefixes, slots
+    resamples, rng : as in :func:`ensemble_convergence_table`
+    """
+    frames = [pd.DataFrame({"policy": policy, "duration_slots": np.asarray(summaries["durations"], dtype=np.int64),
+                            **_nested_columns(summaries[f"prefix__{policy}"], resamples, rng)})
+              for policy in policies]
+    return pd.concat(frames, ignore_index=True)

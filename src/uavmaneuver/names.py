@@ -56,8 +56,10 @@ SHOWCASE_LEARNER = "enhanced_plos"
 FIGURES = {
     "fig1": "fig1_setup",
     "fig2": "fig2_convergence",
+    "fig2_ensemble": "fig2_ensemble",
     "fig3": "fig3_locations",
     "fig4": "fig4_duration",
+    "fig4_ensemble": "fig4_ensemble",
     "fig5": "fig5_learning",
     "fig6": "fig6_regret",
     "study_mismatch": "study_mismatch",
@@ -67,12 +69,13 @@ FIGURES = {
     "regime_map": "regime_map",
 }
 PAPER_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("fig"))
-#: Figures of the city ensemble.
-CITY_FIGURES = ("regime_map",)
+#: Figures of the city ensemble: the paper's Figs. 2 and 4 over the headline cities, the regime map.
+CITY_FIGURES = ("fig2_ensemble", "fig4_ensemble", "regime_map")
 STUDY_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("study"))
 
 #: Aggregate tables of the main scenario (results/aggregates/<name>.csv), one rule each.
-TABLES = ("convergence", "duration", "regret", "learning", "locations", "occupancy", "regime_map")
+TABLES = ("convergence", "duration", "regret", "learning", "locations", "occupancy", "regime_map",
+          "ensemble_convergence", "ensemble_duration")
 
 #: Sensitivity studies and the quantity each varies (axis label of its figure).
 STUDIES = {

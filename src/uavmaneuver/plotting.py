@@ -5,6 +5,8 @@ states its number of seeds n and its horizon. Points with CI whiskers where diff
 small; bars only for quantities measured from zero (regret).
 """
 
+import textwrap
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
@@ -14,8 +16,7 @@ from matplotlib.patches import Rectangle
 from .names import PAPER_LEARNING_SET, STUDIES
 from .plotting_style import (  # noqa: F401  (re-exported: notebooks use plotting.<name>)
     COLOURS, LABELS, LAYOUT, LINESTYLES, SHORT_LABELS, STYLE, UAV_MARKERS, USER_COLOURS, building_patch, colour,
-    draw_city,
-    figsize, label, learning_labels, n_text, run_note, save_figure, seeds_per_curve,
+    draw_city, ensemble_title, figsize, label, learning_labels, n_text, run_note, save_figure, seeds_per_curve,
 )
 
 
@@ -51,11 +52,11 @@ def fig1_setup(scenario, los_slot, horizon_slots=None, n_seeds=None):
     return fig
 
 
-def fig2_convergence(table, policies, horizon_slots=None):
-    """Moving-average throughput vs slot with 95% CI bands."""
+def _convergence(name, table, policies, title):
+    """Moving-average throughput vs slot with 95% CI bands, one curve per policy."""
     per_curve = seeds_per_curve(table, policies)
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=figsize("fig2_convergence"), layout=LAYOUT)
+        fig, ax = plt.subplots(figsize=figsize(name), layout=LAYOUT)
         for policy in policies:
             d = table[table.policy == policy]
             if d.empty:
@@ -66,10 +67,22 @@ def fig2_convergence(table, policies, horizon_slots=None):
                             alpha=0.2, linewidth=0)
         ax.set_xlabel("slot n")
         ax.set_ylabel("throughput, moving avg. (bps/Hz)")
-        drawn = table[table.policy.isin(policies)]
-        ax.set_title(f"Mean and 95% CI over seeds ({run_note(drawn.n_seeds, horizon_slots)})")
+        ax.set_title(title)
         fig.legend(loc="outside lower center", ncols=2)
     return fig
+
+
+def fig2_convergence(table, policies, horizon_slots=None):
+    """Moving-average throughput vs slot on the illustrative city, mean and 95% CI over seeds."""
+    drawn = table[table.policy.isin(policies)]
+    return _convergence("fig2_convergence", table, policies,
+                        f"Mean and 95% CI over seeds ({run_note(drawn.n_seeds, horizon_slots)})")
+
+
+def fig2_ensemble(table, policies, horizon_slots=None):
+    """Fig. 2 over a city ensemble: mean and 95% CI over cities, then seeds within them."""
+    return _convergence("fig2_ensemble", table, policies, ensemble_title(table[table.policy.isin(policies)],
+                                                                          horizon_slots))
 
 
 def locations_drawn(locations, occupancy, occupancy_policy, representative_seed):
@@ -158,17 +171,29 @@ def _errorbar_lines(ax, table, x, policies, short=False):
     ax.set_ylabel("average throughput (bps/Hz)")
 
 
-def fig4_duration(table, policies, horizon_slots=None):
-    """Average throughput vs flight duration N with 95% CI."""
+def _duration(name, table, policies, title):
+    """Average throughput vs flight duration N with 95% CI whiskers, one line per policy."""
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=figsize("fig4_duration"), layout=LAYOUT)
+        fig, ax = plt.subplots(figsize=figsize(name), layout=LAYOUT)
         _errorbar_lines(ax, table, "duration_slots", policies)
         ax.set_xscale("log")
         ax.set_xlabel("flight duration N (slots): the first N slots of each run")
-        drawn = table[table.policy.isin(policies)]
-        ax.set_title(f"Mean and 95% CI over seeds ({run_note(drawn.n_seeds, horizon_slots)})")
+        ax.set_title(title)
         fig.legend(loc="outside lower center", ncols=2)
     return fig
+
+
+def fig4_duration(table, policies, horizon_slots=None):
+    """Average throughput vs flight duration N on the illustrative city, mean and 95% CI over seeds."""
+    drawn = table[table.policy.isin(policies)]
+    return _duration("fig4_duration", table, policies,
+                     f"Mean and 95% CI over seeds ({run_note(drawn.n_seeds, horizon_slots)})")
+
+
+def fig4_ensemble(table, policies, horizon_slots=None):
+    """Fig. 4 over a city ensemble: mean and 95% CI over cities, then seeds within them."""
+    return _duration("fig4_ensemble", table, policies, ensemble_title(table[table.policy.isin(policies)],
+                                                                       horizon_slots))
 
 
 def fig5_learning(table, horizon_slots=None):
@@ -202,25 +227,23 @@ def fig5_learning(table, horizon_slots=None):
 
 def fig6_regret(table, horizon_slots=None):
     """Average-throughput gap of each policy to the oracle and to the best static cell: bars from
-    zero with 95% CI whiskers, one panel per reference, policies on a shared axis."""
+    zero with 95% CI whiskers, one panel per reference, each listing only the policies measured
+    against it (a reference has no gap to itself): the same order in both, the other reference last."""
     refs = list(table.reference.unique())
-    policies = list(dict.fromkeys(table.policy))
-    y = np.arange(len(policies))
+    order = [p for p in dict.fromkeys(table.policy) if p not in refs] + refs
     with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(1, len(refs), figsize=figsize("fig6_regret", 0.85), sharey=True, squeeze=False,
-                                 layout=LAYOUT)
+        fig, axes = plt.subplots(1, len(refs), figsize=figsize("fig6_regret", 0.85), squeeze=False, layout=LAYOUT)
         for ax, ref in zip(axes[0], refs):
-            d = table[table.reference == ref].set_index("policy").reindex(policies)
-            ok = d.regret_bps_hz_mean.notna().to_numpy()
-            d = d[ok]
-            ax.barh(y[ok], d.regret_bps_hz_mean, height=0.7, color=[COLOURS.get(p, "k") for p in d.index],
+            d = table[table.reference == ref].set_index("policy").reindex(order).dropna(subset=["regret_bps_hz_mean"])
+            y = np.arange(len(d))
+            ax.barh(y, d.regret_bps_hz_mean, height=0.7, color=[colour(p) for p in d.index],
                     xerr=[d.regret_bps_hz_mean - d.regret_bps_hz_ci_low, d.regret_bps_hz_ci_high - d.regret_bps_hz_mean],
                     capsize=2, error_kw={"linewidth": 0.8})
             ax.axvline(0, color="k", linewidth=0.6)
+            ax.set_yticks(y, [SHORT_LABELS.get(p, p) for p in d.index])
+            ax.set_ylim(len(d) - 0.5, -0.5)  # first policy on top
             ax.set_xlabel("regret (bps/Hz)")
             ax.set_title(f"vs {SHORT_LABELS.get(ref, ref)}")
-        axes[0, 0].set_yticks(y, [SHORT_LABELS.get(p, p) for p in policies])
-        axes[0, 0].invert_yaxis()
         fig.suptitle(run_note(table.n_seeds, horizon_slots))
     return fig
 
@@ -245,9 +268,10 @@ def study_users(table, horizon_slots=None):
     return _study("study_users", table, STUDIES["users"], horizon_slots)
 
 
-def study_density(table, horizon_slots=None):
-    """Each point pools several layouts, so n counts (seed, layout) runs."""
-    return _study("study_density", table, STUDIES["density"], horizon_slots, unit="runs (seeds \u00d7 layouts)")
+def study_density(table, horizon_slots=None, layouts=1):
+    """With several layouts per density a point pools them, and n counts (seed, layout) runs."""
+    unit = "seeds" if layouts == 1 else f"runs ({layouts} layouts \u00d7 seeds)"
+    return _study("study_density", table, STUDIES["density"], horizon_slots, unit=unit)
 
 
 def mismatch_cells(table, paper_C=None, paper_D=None):
@@ -297,32 +321,53 @@ def study_mismatch(table, horizon_slots=None, paper_C=None, paper_D=None):
 # --- the city ensemble -------------------------------------------------------------------------
 
 
-def regime_map(table, cities, horizon_slots=None):
-    """Where each of the paper's claims holds: the share of cities holding it (Wilson 95% CI)
-    against the built-up share, and the heuristic claim's per-city effect against how often the
-    heuristic's target sees no user in LoS."""
-    claims = sorted(table.claim_id.unique())
+def regime_map_cells(table):
+    """What the regime map draws, one row per (claim, level): the level's cities ``n_cities`` and
+    seeds per city, the cities holding ``k_cities`` and their share, and the level's verdict.
+    Claim ids are labels ("5a" follows "5"), kept in the table's order."""
+    t = table.assign(claim_id=table.claim_id.astype(str))
+    k = np.rint(t.share_of_cities_holding * t.n_cities).astype(int)
+    cells = t.assign(k_cities=k, holds=t.holds.astype(str) == "True")
+    return cells[["claim_id", "claim", "built_share", "n_cities", "n_seeds", "k_cities", "share_of_cities_holding",
+                  "holds"]]
+
+
+def regime_map(table, horizon_slots=None, wrap=40):
+    """Where each of the paper's claims holds: a claims x built-up-share grid coloured by the
+    share of the level's cities on which the claim holds, each cell reading k/n, each level's
+    cities x seeds under its share, and outlined where the claim holds over the level's cities
+    (the pooled verdict the claims table gives)."""
+    cells = regime_map_cells(table)
+    claims = list(dict.fromkeys(cells.claim_id))
+    shares = sorted(cells.built_share.unique())
+    grid = cells.set_index(["claim_id", "built_share"])
+    text = dict(zip(cells.claim_id, cells.claim))
+    cmap, norm = plt.get_cmap("cividis"), plt.Normalize(0, 1)
     with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(1, 3, figsize=figsize("regime_map"), layout=LAYOUT)
-        markers, offsets = "osD^", np.linspace(-0.012, 0.012, 4)  # dodged so the CIs stay apart
-        for ax, group in zip(axes[:2], (claims[:4], claims[4:])):
-            for cid, marker, dx in zip(group, markers, offsets):
-                d = table[table.claim_id == cid].sort_values("built_share")
-                err = [d.share_of_cities_holding - d.share_ci_low, d.share_ci_high - d.share_of_cities_holding]
-                ax.errorbar(d.built_share + dx, d.share_of_cities_holding, yerr=err, marker=marker, capsize=2,
-                            linewidth=1, markersize=4, label=f"claim {cid}")
-            ax.set_ylim(-0.05, 1.05)
-            ax.set_xlabel("built-up share alpha")
-            ax.legend(loc="best")
-        axes[0].set_ylabel("share of cities holding")
-        axes[1].set_title(f"{int(table.n_cities.min())} cities per level; "
-                          + run_note(table.n_seeds, horizon_slots, "seeds per city"))
-        five = cities[cities.claim_id == 5]
-        holds = five.holds.astype(str) == "True"
-        axes[2].scatter(five.heuristic_no_los_share, five.effect, s=10,
-                        c=np.where(holds, COLOURS["enhanced_plos"], COLOURS["heuristic"]))
-        axes[2].axhline(0, color="k", linewidth=0.6)
-        axes[2].set_xlabel("share of slots: no LoS\nat the heuristic's target")
-        axes[2].set_ylabel("claim 5 per city (bps/Hz)")
-        axes[2].set_title("green: holds on the city")
+        fig, ax = plt.subplots(figsize=figsize("regime_map", min(1.0, 0.3 + 0.06 * len(claims))), layout=LAYOUT)
+        share = np.array([[grid.share_of_cities_holding.get((c, a), np.nan) for a in shares] for c in claims])
+        im = ax.imshow(share, cmap=cmap, norm=norm, aspect="auto")
+        for i, c in enumerate(claims):
+            for j, a in enumerate(shares):
+                if (c, a) not in grid.index:
+                    continue
+                cell = grid.loc[(c, a)]
+                r, g, b, _ = cmap(norm(cell.share_of_cities_holding))
+                ink = "black" if 0.299 * r + 0.587 * g + 0.114 * b > 0.5 else "white"
+                ax.text(j, i, f"{cell.k_cities}/{cell.n_cities}", ha="center", va="center", fontsize=7.5, color=ink)
+                if cell.holds:
+                    ax.add_patch(Rectangle((j - 0.45, i - 0.45), 0.9, 0.9, fill=False, edgecolor="#D55E00",
+                                           linewidth=2))
+        levels = cells.drop_duplicates("built_share").set_index("built_share")
+        ax.set_xticks(range(len(shares)), [f"{a:g}\n{levels.n_cities[a]} \u00d7 {levels.n_seeds[a]}" for a in shares])
+        ax.set_yticks(range(len(claims)), [f"{c}: {textwrap.fill(text[c], wrap)}" for c in claims])
+        ax.tick_params(length=0)
+        ax.grid(False)
+        for spine in ax.spines.values():
+            spine.set_visible(False)
+        ax.set_xlabel("built-up share \u03b1; under it, cities \u00d7 seeds per city")
+        fig.colorbar(im, ax=ax, label="share of the level's cities\non which the claim holds", shrink=0.8)
+        horizon = f", horizon {int(horizon_slots)} slots" if horizon_slots is not None else ""
+        ax.set_title(f"k/n: the claim holds on k of the level's n cities{horizon}\n"
+                     "outlined: it holds over the level's cities (the claims table's verdict)", loc="left")
     return fig

@@ -46,9 +46,10 @@ SHORT_LABELS = {
     "static_best": "Best static",
     "random": "Random walk",
 }
-#: One colour per user in fig1 (its paths and LoS cells); fig3 draws users as numbered open
-#: circles instead, so that they cannot be mistaken for the learners' UAVs.
-USER_COLOURS = ["#56B4E9", "#E69F00", "#009E73", "#CC79A7", "#D55E00", "#0072B2"]
+#: One colour per user in fig1 (its paths and LoS cells), Okabe-Ito without its blues, which
+#: the buildings' blue shades would swallow, and without its yellow, faint on white; fig3 draws
+#: users as numbered open circles instead, so that they cannot be mistaken for the learners' UAVs.
+USER_COLOURS = ["#D55E00", "#009E73", "#CC79A7", "#E69F00", "#000000"]
 LINESTYLES = {"oracle": "--", "static_best": ":", "heuristic": "-.", "random": ":"}
 #: UAV markers of the learners in fig3 (users: open circles).
 UAV_MARKERS = {"rl": "^", "enhanced_plos": "D", "enhanced_los": "v"}
@@ -94,6 +95,8 @@ FIGURE_BOX = {
     "study_users": "fighalf",
     "study_density": "fighalf",
     "regime_map": "figwide",
+    "fig2_ensemble": "figfull",
+    "fig4_ensemble": "figfull",
 }
 
 
@@ -110,12 +113,16 @@ def figsize(name, height_share=1.0):
 
 
 def save_figure(fig, pdf_path, png_path):
-    """Write PDF and PNG atomically without timestamps, so identical inputs give identical bytes."""
+    """Write PDF and PNG atomically without timestamps, so identical inputs give identical bytes.
+
+    The PNG's resolution is the style's ``savefig.dpi``, passed explicitly: the figure functions
+    apply STYLE only while drawing, and savefig outside that context would use the default."""
     with atomic_path(pdf_path) as tmp:
         fig.savefig(tmp, format="pdf", metadata={"CreationDate": None, "ModDate": None}, bbox_inches="tight",
                     pad_inches=0.02)
     with atomic_path(png_path) as tmp:
-        fig.savefig(tmp, format="png", metadata={"Software": None}, bbox_inches="tight", pad_inches=0.02)
+        fig.savefig(tmp, format="png", dpi=STYLE["savefig.dpi"], metadata={"Software": None}, bbox_inches="tight",
+                    pad_inches=0.02)
     plt.close(fig)
 
 
@@ -147,11 +154,15 @@ def learning_labels(t, paper):
     return out
 
 
+def count_text(counts):
+    """'32', or '8\u201316' when the points rest on different counts."""
+    values = sorted({int(v) for v in np.atleast_1d(counts)})
+    return f"{values[0]}" if len(values) == 1 else f"{values[0]}\u2013{values[-1]}"
+
+
 def n_text(n_seeds, unit="seeds"):
     """'n = 32 seeds', or 'n = 8-16 seeds' when the points rest on different numbers."""
-    values = sorted({int(v) for v in np.atleast_1d(n_seeds)})
-    n = f"{values[0]}" if len(values) == 1 else f"{values[0]}\u2013{values[-1]}"
-    return f"n = {n} {unit}"
+    return f"n = {count_text(n_seeds)} {unit}"
 
 
 def run_note(n_seeds, horizon_slots, unit="seeds"):
@@ -162,13 +173,21 @@ def run_note(n_seeds, horizon_slots, unit="seeds"):
     return ", ".join(parts)
 
 
+def ensemble_title(table, horizon_slots):
+    """The title of a figure over a city ensemble: what the CI is over, how many cities and
+    seeds per city (from the table's ``n_cities`` and ``n_seeds``), and the horizon."""
+    n = f"n = {count_text(table.n_cities)} cities \u00d7 {count_text(table.n_seeds)} seeds each"
+    horizon = f", horizon {int(horizon_slots)} slots" if horizon_slots is not None else ""
+    return f"Mean and 95% CI over cities, then seeds in each city\n({n}{horizon})"
+
+
 def draw_city(ax, scenario, grid_lines=True, axis_labels=True):
     """Buildings (shaded by height), optional cell grid, square area."""
     half = scenario.grid.area_m / 2
     heights = scenario.buildings[:, 4] if len(scenario.buildings) else np.array([1.0])
     norm = plt.Normalize(0, max(heights.max(), 1.0))
     for xmin, ymin, xmax, ymax, h in scenario.buildings:
-        ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, facecolor=plt.cm.Blues(0.3 + 0.4 * norm(h)),
+        ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, facecolor=building_colour(norm(h)),
                                edgecolor="#08306B", linewidth=0.5, zorder=1))
     if grid_lines:
         ticks = np.linspace(-half, half, scenario.grid.n + 1)
@@ -183,6 +202,11 @@ def draw_city(ax, scenario, grid_lines=True, axis_labels=True):
         ax.set_ylabel("y (m)")
 
 
+def building_colour(height_share):
+    """A building's fill: light to mid blue as its height goes from 0 to the tallest's."""
+    return plt.cm.Blues(0.3 + 0.4 * height_share)
+
+
 def building_patch(**kw):
     """Legend proxy for a building."""
-    return Rectangle((0, 0), 1, 1, facecolor=plt.cm.Blues(0.5), edgecolor="#08306B", linewidth=0.5, **kw)
+    return Rectangle((0, 0), 1, 1, facecolor=building_colour(0.5), edgecolor="#08306B", linewidth=0.5, **kw)

@@ -105,27 +105,68 @@ def nested_mean_ci(values, confidence=0.95, resamples=2000, rng=None):
     stage adds back the seed noise once more, a small widening of order ``1 / seeds`` of the
     seed variance.
     """
+    values = _nested_values(values, 2, "a non-empty (cities, seeds)", confidence, resamples)
+    means = np.empty(int(resamples))
+    for start, cities, seeds in _nested_draws(rng, *values.shape, int(resamples)):
+        means[start:start + len(cities)] = values[cities[..., None], seeds].mean(axis=(1, 2))
+    low, high = percentile_ci(means, confidence)
+    return float(values.mean()), low, high
+
+
+def nested_mean_ci_curve(values, confidence=0.95, resamples=2000, rng=None):
+    """:func:`nested_mean_ci` at every point of a curve at once, from the same resamples.
+
+    Point ``p`` gets exactly the resamples :func:`nested_mean_ci` would draw for ``values[:, :,
+    p]`` from the same generator state, so each point's interval equals what that function gives
+    it (to rounding); a resample's means over all points are one matrix product of how often it
+    drew each (city, seed) with the values: about 0.3 s of CPU for 1000 points of 32 cities x 16
+    seeds at 2000 resamples, where a call per point gathers every resample's values again.
+
+    Parameters
+    ----------
+    values : array_like, shape (cities, seeds, points)
+    confidence, resamples, rng : as in :func:`nested_mean_ci`
+
+    Returns
+    -------
+    mean, low, high : ndarray, shape (points,)
+    """
+    values = _nested_values(values, 3, "a non-empty (cities, seeds, points)", confidence, resamples)
+    n_cities, n_seeds, n_points = values.shape
+    flat = values.reshape(n_cities * n_seeds, n_points)  # (cities * seeds, points)
+    means = np.empty((int(resamples), n_points))
+    for start, cities, seeds in _nested_draws(rng, n_cities, n_seeds, int(resamples)):
+        r = len(cities)
+        drawn = (np.arange(r)[:, None, None] * n_cities + cities[..., None]) * n_seeds + seeds  # (r, cities, seeds)
+        counts = np.bincount(drawn.ravel(), minlength=r * n_cities * n_seeds).reshape(r, -1)
+        means[start:start + r] = counts @ flat / (n_cities * n_seeds)
+    low, high = np.percentile(means, [50 * (1 - confidence), 50 * (1 + confidence)], axis=0)
+    return values.mean(axis=(0, 1)), low, high
+
+
+def _nested_values(values, ndim, shape, confidence, resamples):
+    """`values` as a float array, after checking it and the bootstrap's settings."""
     values = np.asarray(values, dtype=float)
-    if values.ndim != 2 or 0 in values.shape:
-        raise ValueError(f"nested_mean_ci needs a non-empty (cities, seeds) array, got shape {values.shape}")
+    if values.ndim != ndim or 0 in values.shape:
+        raise ValueError(f"nested_mean_ci needs {shape} array, got shape {values.shape}")
     if not np.isfinite(values).all():
         raise ValueError("nested_mean_ci: values must be finite (no NaN or inf)")
     if not 0 < confidence < 1:
         raise ValueError(f"nested_mean_ci: confidence must lie in (0, 1), got {confidence}")
     if int(resamples) != resamples or resamples < 1:
         raise ValueError(f"nested_mean_ci: resamples must be a positive integer, got {resamples}")
-    resamples = int(resamples)
+    return values
+
+
+def _nested_draws(rng, n_cities, n_seeds, resamples):
+    """The two-stage resamples in blocks: (first resample, (r, cities) city draws, (r, cities,
+    seeds) seed draws within them). One order of draws, so every nested bootstrap agrees."""
     rng = _default_stream() if rng is None else rng
-    n_cities, n_seeds = values.shape
-    means = np.empty(resamples)
-    block = max(1, _BLOCK_ELEMENTS // values.size)
+    block = max(1, _BLOCK_ELEMENTS // (n_cities * n_seeds))
     for start in range(0, resamples, block):
         r = min(block, resamples - start)
         cities = rng.integers(0, n_cities, (r, n_cities))  # (resamples, cities)
-        seeds = rng.integers(0, n_seeds, (r, n_cities, n_seeds))  # (resamples, cities, seeds)
-        means[start:start + r] = values[cities[..., None], seeds].mean(axis=(1, 2))
-    low, high = percentile_ci(means, confidence)
-    return float(values.mean()), low, high
+        yield start, cities, rng.integers(0, n_seeds, (r, n_cities, n_seeds))  # (resamples, cities, seeds)
 
 
 def share_ci(successes, n, confidence=0.95):

@@ -192,3 +192,40 @@ rule aggregate_regime_map:
         root_seed=config["root_seed"],
     script:
         "../scripts/tables/regime_map.py"
+
+
+rule aggregate_ensemble_convergence:
+    input:
+        batches=city_batches(CITIES["headline"]),
+        code=code("tables/ensemble_convergence.py"),
+    output:
+        results("aggregates/ensemble_convergence.csv"),
+    log:
+        logs("aggregate/ensemble_convergence.log"),
+    localrule: True
+    params:
+        policies=CONVERGENCE_POLICIES,
+        window=FIG["moving_average_slots"],
+        stride=FIG["convergence_stride_slots"],
+        block_slots=CITIES["block_slots"],
+        resamples=config["claims"]["bootstrap_resamples"],
+        root_seed=config["root_seed"],
+    script:
+        "../scripts/tables/ensemble_convergence.py"
+
+
+rule aggregate_ensemble_duration:
+    input:
+        batches=city_batches(CITIES["headline"]),
+        code=code("tables/ensemble_duration.py"),
+    output:
+        results("aggregates/ensemble_duration.csv"),
+    log:
+        logs("aggregate/ensemble_duration.log"),
+    localrule: True
+    params:
+        policies=DURATION_POLICIES,
+        resamples=config["claims"]["bootstrap_resamples"],
+        root_seed=config["root_seed"],
+    script:
+        "../scripts/tables/ensemble_duration.py"

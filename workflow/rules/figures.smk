@@ -39,6 +39,23 @@ rule fig2:
         "../scripts/figures/fig2_convergence.py"
 
 
+# Fig. 2 over the headline cities (mean and CI over cities, then seeds).
+rule fig2_ensemble:
+    input:
+        table=results("aggregates/ensemble_convergence.csv"),
+        code=code("figures/fig2_ensemble.py"),
+    output:
+        **figure_outputs("fig2_ensemble"),
+    log:
+        logs("figures/fig2_ensemble.log"),
+    localrule: True
+    params:
+        policies=CONVERGENCE_POLICIES,
+        horizon_slots=config["horizon_slots"],
+    script:
+        "../scripts/figures/fig2_ensemble.py"
+
+
 rule fig3:
     input:
         table=results("aggregates/locations.csv"),
@@ -74,6 +91,23 @@ rule fig4:
         horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/fig4_duration.py"
+
+
+# Fig. 4 over the headline cities (mean and CI over cities, then seeds).
+rule fig4_ensemble:
+    input:
+        table=results("aggregates/ensemble_duration.csv"),
+        code=code("figures/fig4_ensemble.py"),
+    output:
+        **figure_outputs("fig4_ensemble"),
+    log:
+        logs("figures/fig4_ensemble.log"),
+    localrule: True
+    params:
+        policies=DURATION_POLICIES,
+        horizon_slots=config["horizon_slots"],
+    script:
+        "../scripts/figures/fig4_ensemble.py"
 
 
 rule fig5:
@@ -165,6 +199,7 @@ rule study_density:
     localrule: True
     params:
         horizon_slots=STUDIES["horizon_slots"],
+        layouts=STUDIES["density"]["layouts"],
     script:
         "../scripts/figures/study_density.py"
 
@@ -172,7 +207,6 @@ rule study_density:
 rule regime_map:
     input:
         table=results("aggregates/regime_map.csv"),
-        cities=results("aggregates/city_effects.csv"),
         code=code("figures/regime_map.py"),
     output:
         **figure_outputs("regime_map"),

@@ -1,4 +1,4 @@
-"""The regime map: where the paper's claims hold across built-up shares and measured city properties."""
+"""The regime map: where the paper's claims hold, claim by claim, at each built-up share."""
 import pandas as pd
 
 from uavmaneuver import plotting
@@ -6,7 +6,6 @@ from uavmaneuver.artifacts import write_table
 from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
-table, out = pd.read_csv(snakemake.input.table), snakemake.output
+table, out = pd.read_csv(snakemake.input.table, dtype={"claim_id": str}), snakemake.output
 write_table(table, out.csv)
-fig = plotting.regime_map(table, pd.read_csv(snakemake.input.cities), horizon_slots=snakemake.params.horizon_slots)
-plotting.save_figure(fig, out.pdf, out.png)
+plotting.save_figure(plotting.regime_map(table, horizon_slots=snakemake.params.horizon_slots), out.pdf, out.png)

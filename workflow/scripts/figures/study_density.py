@@ -8,4 +8,4 @@ from uavmaneuver.progress import log_to
 log_to(snakemake.log[0])
 table, out, p = pd.read_csv(snakemake.input.table), snakemake.output, snakemake.params
 write_table(table, out.csv)
-plotting.save_figure(plotting.study_density(table, horizon_slots=p.horizon_slots), out.pdf, out.png)
+plotting.save_figure(plotting.study_density(table, horizon_slots=p.horizon_slots, layouts=p.layouts), out.pdf, out.png)

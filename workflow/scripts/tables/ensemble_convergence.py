@@ -1,0 +1,14 @@
+"""Moving-average throughput against the slot over the headline cities, mean and CI over cities
+then seeds, per policy (fig2_ensemble)."""
+from uavmaneuver.aggregate import ensemble_convergence_table
+from uavmaneuver.artifacts import load_npz, write_table
+from uavmaneuver.ensemble import merge_batches
+from uavmaneuver.progress import log_to
+from uavmaneuver.streams import stream
+
+log_to(snakemake.log[0])
+p = snakemake.params
+summaries = merge_batches([load_npz(path)[0] for path in snakemake.input.batches])
+table = ensemble_convergence_table(summaries, p.policies, p.window, p.stride, p.block_slots, p.resamples,
+                                   stream(p.root_seed, "ensemble convergence", "bootstrap"))
+write_table(table, snakemake.output[0])
