@@ -332,11 +332,12 @@ def regime_map_cells(table):
                   "holds"]]
 
 
-def regime_map(table, horizon_slots=None, wrap=40):
+def regime_map(table, horizon_slots=None, wrap=50):
     """Where each of the paper's claims holds: a claims x built-up-share grid coloured by the
     share of the level's cities on which the claim holds, each cell reading k/n, each level's
     cities x seeds under its share, and outlined where the claim holds over the level's cities
-    (the pooled verdict the claims table gives)."""
+    (the pooled verdict the claims table gives). Row labels: the claim id and its text in at
+    most two lines of `wrap` characters (the claims table has the rest)."""
     cells = regime_map_cells(table)
     claims = list(dict.fromkeys(cells.claim_id))
     shares = sorted(cells.built_share.unique())
@@ -344,7 +345,7 @@ def regime_map(table, horizon_slots=None, wrap=40):
     text = dict(zip(cells.claim_id, cells.claim))
     cmap, norm = plt.get_cmap("cividis"), plt.Normalize(0, 1)
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=figsize("regime_map", min(1.0, 0.3 + 0.06 * len(claims))), layout=LAYOUT)
+        fig, ax = plt.subplots(figsize=figsize("regime_map", min(1.0, 0.25 + 0.06 * len(claims))), layout=LAYOUT)
         share = np.array([[grid.share_of_cities_holding.get((c, a), np.nan) for a in shares] for c in claims])
         im = ax.imshow(share, cmap=cmap, norm=norm, aspect="auto")
         for i, c in enumerate(claims):
@@ -360,13 +361,14 @@ def regime_map(table, horizon_slots=None, wrap=40):
                                            linewidth=2))
         levels = cells.drop_duplicates("built_share").set_index("built_share")
         ax.set_xticks(range(len(shares)), [f"{a:g}\n{levels.n_cities[a]} \u00d7 {levels.n_seeds[a]}" for a in shares])
-        ax.set_yticks(range(len(claims)), [f"{c}: {textwrap.fill(text[c], wrap)}" for c in claims])
+        ax.set_yticks(range(len(claims)), ["\n".join(textwrap.wrap(f"{c}: {text[c]}", wrap, max_lines=2, placeholder=" \u2026"))
+                                           for c in claims])
         ax.tick_params(length=0)
         ax.grid(False)
         for spine in ax.spines.values():
             spine.set_visible(False)
         ax.set_xlabel("built-up share \u03b1; under it, cities \u00d7 seeds per city")
-        fig.colorbar(im, ax=ax, label="share of the level's cities\non which the claim holds", shrink=0.8)
+        fig.colorbar(im, ax=ax, label="share of the level's cities\non which the claim holds", shrink=0.8, aspect=30)
         horizon = f", horizon {int(horizon_slots)} slots" if horizon_slots is not None else ""
         ax.set_title(f"k/n: the claim holds on k of the level's n cities{horizon}\n"
                      "outlined: it holds over the level's cities (the claims table's verdict)", loc="left")
