@@ -413,3 +413,15 @@ def test_ensemble_figures_say_the_ci_is_over_cities_then_seeds(figures):
     for name in ("fig2_ensemble", "fig4_ensemble"):
         text = " ".join(t for _, t, _ in figures[name][1])
         assert "over cities, then seeds" in text, name
+
+
+def test_fig4_gives_every_policy_its_own_colour_and_ticks_at_the_durations():
+    policies = names.DURATION_POLICIES + ("my_agent",)  # a plug-in, which the palette cannot know
+    durations = np.array([10, 25, 40, 60])
+    fig = plotting.fig4_ensemble(ensemble_curves("duration_slots", durations, policies), policies,
+                                 horizon_slots=HORIZON)
+    ax = fig.axes[0]
+    colours = [matplotlib.colors.to_hex(bars.lines[0].get_color()) for bars in ax.containers]  # one per policy
+    assert len(colours) == len(policies) == len(set(colours))
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["10", "25", "40", "60"]
+    plotting_style.plt.close(fig)

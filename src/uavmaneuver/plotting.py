@@ -165,7 +165,7 @@ def _errorbar_lines(ax, table, x, policies, short=False):
             continue
         mean = d.throughput_bps_hz_mean
         yerr = [mean - d.throughput_bps_hz_ci_low, d.throughput_bps_hz_ci_high - mean]
-        ax.errorbar(d[x], d.throughput_bps_hz_mean, yerr=yerr, color=COLOURS.get(policy, "k"), marker="o",
+        ax.errorbar(d[x], d.throughput_bps_hz_mean, yerr=yerr, color=colour(policy), marker="o",
                     markersize=3, capsize=2, linewidth=1.1, linestyle=LINESTYLES.get(policy, "-"),
                     label=label(policy, per_curve and per_curve[policy], short=short))
     ax.set_ylabel("average throughput (bps/Hz)")
@@ -177,6 +177,9 @@ def _duration(name, table, policies, title):
         fig, ax = plt.subplots(figsize=figsize(name), layout=LAYOUT)
         _errorbar_lines(ax, table, "duration_slots", policies)
         ax.set_xscale("log")
+        durations = sorted(table.duration_slots.unique())
+        ax.set_xticks(durations, [f"{n:g}" for n in durations])  # the durations flown, not powers of ten
+        ax.minorticks_off()
         ax.set_xlabel("flight duration N (slots): the first N slots of each run")
         ax.set_title(title)
         fig.legend(loc="outside lower center", ncols=2)
