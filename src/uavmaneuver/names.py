@@ -67,7 +67,10 @@ FIGURES = {
     "study_users": "study_users",
     "study_density": "study_density",
     "regime_map": "regime_map",
+    "multiverse": "multiverse",
 }
+#: Figures of the multiverse: their own target (`snakemake multiverse`), not in the default run.
+MULTIVERSE_FIGURES = ("multiverse",)
 PAPER_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("fig"))
 #: Figures of the city ensemble: the paper's Figs. 2 and 4 over the headline cities, the regime map.
 CITY_FIGURES = ("fig2_ensemble", "fig4_ensemble", "regime_map")
