@@ -63,16 +63,56 @@ def fly_single(env, seed, actions):
     return np.array(rates), np.array(los), np.array(cells)
 
 
-@pytest.mark.parametrize("observation", ["cell", "rich"])
+@pytest.mark.parametrize("observation", ["cell", "rich", "flat"])
 def test_passes_gymnasiums_env_checker(config, scenario, observation):
     env = gymnasium.make(ENV_ID, config=config, scenario=scenario, observation=observation)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         check_env(env.unwrapped)
     messages = [str(w.message) for w in caught]
-    # the rate has no upper bound, which Gymnasium's checker flags as "probably too high"
+    # the rich rate has no upper bound (documented), which Gymnasium's checker flags as "probably too high"
     assert all("maximum value is infinity" in m for m in messages), messages
     assert len(messages) == (observation == "rich")
+
+
+def test_made_environment_declares_its_episode_length_and_render_modes(config, scenario):
+    env = gymnasium.make(ENV_ID, config=config, scenario=scenario)
+    assert env.spec.max_episode_steps == scenario.n_slots - 1 == 599
+    longer = dict(config, horizon_slots=700)
+    assert gymnasium.make(ENV_ID, config=longer).spec.max_episode_steps == 699
+    assert env.unwrapped.metadata["render_modes"] == ["rgb_array"]
+    with pytest.raises(ValueError, match=r"render_mode must be None or one of \['rgb_array'\], got 'human'"):
+        gymnasium.make(ENV_ID, config=config, scenario=scenario, render_mode="human")
+
+
+def test_flat_observation_is_the_rich_one_and_the_slot_in_the_unit_box(config, scenario):
+    flat = gymnasium.make(ENV_ID, config=config, scenario=scenario, observation="flat")
+    rich = gymnasium.make(ENV_ID, config=config, scenario=scenario, observation="rich")
+    assert flat.observation_space == gymnasium.spaces.Box(0, 1, (4 + 2 * scenario.n_users,), np.float32)
+    grid, half = scenario.grid, scenario.grid.area_m / 2
+    (obs, info), (obs_r, _) = flat.reset(seed=3), rich.reset(seed=3)
+    for slot in range(scenario.n_slots):
+        assert flat.observation_space.contains(obs)
+        np.testing.assert_allclose(obs[:2], (grid.centres[obs_r["cell"]] + half) / grid.area_m, rtol=1e-6)
+        assert obs[2] == np.float32(slot / (scenario.n_slots - 1))
+        np.testing.assert_allclose(obs[3] / (1 - obs[3]) * flight.RATE_HALF_BPS, info["rate"], rtol=1e-5)
+        np.testing.assert_allclose(obs[4:].reshape(-1, 2), (obs_r["users_xy"] + half) / grid.area_m, rtol=1e-6)
+        if slot < scenario.n_slots - 1:
+            action = slot % 5
+            (obs, _, _, _, info), (obs_r, *_) = flat.step(action), rich.step(action)
+    assert obs[2] == 1.0
+
+
+def test_reward_scale_multiplies_the_reward_only(config, scenario):
+    plain = gymnasium.make(ENV_ID, config=config, scenario=scenario)
+    scaled = gymnasium.make(ENV_ID, config=config, scenario=scenario, reward_scale=0.25)
+    plain.reset(seed=6), scaled.reset(seed=6)
+    for action in [1, 3, 3, 2, 0, 4]:  # includes moves off the grid
+        (_, r, *_, info), (_, r_scaled, *_, info_scaled) = plain.step(action), scaled.step(action)
+        assert r_scaled == 0.25 * r and info_scaled["rate"] == info["rate"]
+    for bad in [0, -1.0, float("nan"), "1", True]:
+        with pytest.raises(ValueError, match="reward_scale must be a finite number > 0"):
+            uavmaneuver.gym.UavNomaEnv(config=config, scenario=scenario, reward_scale=bad)
 
 
 def test_spaces_and_registration(config, scenario):
@@ -136,7 +176,7 @@ def test_reset_without_a_seed_draws_one_from_the_environments_generator(config, 
     assert again["rate"] == info_a["rate"]
 
 
-@pytest.mark.parametrize("observation", ["cell", "rich"])
+@pytest.mark.parametrize("observation", ["cell", "rich", "flat"])
 def test_vector_env_equals_single_envs_bit_for_bit(config, scenario, observation):
     n_envs, first = 3, 10
     envs = gymnasium.make_vec(ENV_ID, num_envs=n_envs, vectorization_mode="vector_entry_point", config=config,
@@ -158,14 +198,20 @@ def test_vector_env_equals_single_envs_bit_for_bit(config, scenario, observation
             assert np.array_equal(info["snr"][i], info_i["snr"]) and info["los_users"][i] == info_i["los_users"]
             if observation == "cell":
                 assert obs[i] == obs_i
+            elif observation == "flat":
+                assert np.array_equal(obs[i], obs_i)
             else:
                 assert all(np.array_equal(obs[k][i], obs_i[k]) for k in obs_i)
         assert not terminated.any()
     assert truncated.all()
     # NEXT_STEP autoreset: the following step starts new episodes and ignores its actions
     obs, reward, terminated, truncated, info = envs.step(np.zeros(n_envs, dtype=int))
-    cells = obs if observation == "cell" else obs["cell"]
-    assert (cells == scenario.start_cell).all() and (reward == 0).all() and not (terminated | truncated).any()
+    if observation == "flat":
+        assert (obs[:, 2] == 0).all()
+    else:
+        cells = obs if observation == "cell" else obs["cell"]
+        assert (cells == scenario.start_cell).all()
+    assert (reward == 0).all() and not (terminated | truncated).any()
     assert (info["slot"] == 0).all() and np.array_equal(np.diff(info["seed"]), [1, 1])
     with pytest.raises(ValueError, match="actions must be 3 integers"):
         envs.step(np.zeros(2, dtype=int))

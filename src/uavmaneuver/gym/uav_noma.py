@@ -1,8 +1,11 @@
 """``uavmaneuver/UavNoma-v0``: one seed's flight as a Gymnasium environment."""
 
+import math
+
 import gymnasium
 import numpy as np
 from gymnasium import spaces
+from gymnasium.wrappers import TimeLimit
 
 from ..geometry import N_ACTIONS, inside_footprints
 from .flight import draw_seed, flight_from, observation_space, observe
@@ -13,10 +16,12 @@ class UavNomaEnv(gymnasium.Env):
 
     Actions ``Discrete(5)`` in the paper's order (:data:`uavmaneuver.geometry.ACTIONS`: hover,
     left, right, forward, backward). The observation is the UAV's cell, ``Discrete(C)``, or with
-    ``observation="rich"`` a ``Dict`` with the cell, the users' current positions and the rate just
-    measured. The reward of an action is the sum rate (bps/Hz) measured at the cell it leads to,
-    minus ``learning.offgrid_penalty`` if it tried to leave the grid: what the paper's learners are
-    given. ``reset(seed=s)`` flies the channel of the pipeline's seed s; the episode starts at the
+    ``observation="rich"`` a ``Dict`` with the cell, the users' current positions (metres) and the
+    rate just measured (bps/Hz, unbounded above), or with ``observation="flat"`` the same and the
+    slot as one ``Box(0, 1)`` vector for networks (:func:`~uavmaneuver.gym.flight.flat`). The
+    reward of an action is the sum rate (bps/Hz) measured at the cell it leads to, minus
+    ``learning.offgrid_penalty`` if it tried to leave the grid: what the paper's learners are
+    given, times `reward_scale`. ``reset(seed=s)`` flies the channel of the pipeline's seed s; the episode starts at the
     start cell at slot 0 (its rate is in reset's info) and is truncated after N - 1 steps, at the
     horizon N. Info: ``slot``, ``rate`` (bps/Hz), ``los_users``, ``snr`` (K,) linear, and at reset
     the ``seed``.
@@ -29,9 +34,13 @@ class UavNomaEnv(gymnasium.Env):
         A scenario object or cached scenario ``.npz``; default: built from `config`.
     scenario_name : str, optional
         Keys the channel streams; default ``"paper"`` (or the name a cached file records).
-    observation : {"cell", "rich"}
+    observation : {"cell", "rich", "flat"}
     render_mode : {None, "rgb_array"}
-        ``"rgb_array"``: the grid seen from above (buildings grey, users blue, UAV red).
+        ``"rgb_array"``: the grid seen from above (buildings grey, users blue, UAV red). There is
+        no ``"human"`` window: it is refused.
+    reward_scale : float
+        Multiplies every reward (1: bps/Hz, as the paper's learners see it); gradient learners such
+        as PPO want smaller returns than an episode's thousands of bps/Hz (README: Stable-Baselines3).
 
     Attributes
     ----------
@@ -42,7 +51,9 @@ class UavNomaEnv(gymnasium.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
-    def __init__(self, config=None, scenario=None, scenario_name=None, observation="cell", render_mode=None):
+    def __init__(self, config=None, scenario=None, scenario_name=None, observation="cell", render_mode=None,
+                 reward_scale=1.0):
+        self.reward_scale = checked_scale(reward_scale)
         self.flight = flight_from(config, scenario, scenario_name)
         self.scenario = self.flight.scenario
         self.observation_kind = observation
@@ -64,13 +75,15 @@ class UavNomaEnv(gymnasium.Env):
         if not self.action_space.contains(action):
             raise ValueError(f"action must be an integer in 0..{N_ACTIONS - 1}, got {action!r}")
         reward, rate, los_users, snr = self.flight.step(np.array([action], dtype=np.intp))
-        return (self._observation(rate), float(reward[0]), False, self.flight.done,
+        return (self._observation(rate), float(reward[0] * self.reward_scale), False, self.flight.done,
                 self._info(rate, los_users, snr))
 
     def _observation(self, rate):
         obs = observe(self.observation_kind, self.flight, rate)
         if self.observation_kind == "cell":
             return int(obs[0])
+        if self.observation_kind == "flat":
+            return obs[0]
         return {"cell": int(obs["cell"][0]), "users_xy": obs["users_xy"][0], "rate": obs["rate"][0]}
 
     def _info(self, rate, los_users, snr):
@@ -89,3 +102,24 @@ class UavNomaEnv(gymnasium.Env):
             colours[self.flight.cells[0]] = (220, 40, 40)
         image = colours.reshape(grid.n, grid.n, 3)[::-1]  # north up: row iy = 0 at the bottom
         return image.repeat(16, axis=0).repeat(16, axis=1)
+
+
+def checked_scale(reward_scale):
+    """`reward_scale` as a float, or a ValueError: it must be a finite number > 0."""
+    if isinstance(reward_scale, bool) or not isinstance(reward_scale, (int, float)) or not (
+            math.isfinite(reward_scale) and reward_scale > 0):
+        raise ValueError(f"reward_scale must be a finite number > 0, got {reward_scale!r}")
+    return float(reward_scale)
+
+
+def make_env(**kwargs):
+    """The registered entry point: :class:`UavNomaEnv` under a ``TimeLimit`` of its N - 1 steps.
+
+    The horizon N is a config value, so no single ``max_episode_steps`` in the registry fits every
+    config; wrapping here gives every made environment ``env.spec.max_episode_steps == N - 1``,
+    the steps it takes before it truncates itself. Being a function (without the class's
+    ``metadata``), it also keeps ``gymnasium.make`` from substituting a window for
+    ``render_mode="human"``, which :class:`UavNomaEnv` refuses.
+    """
+    env = UavNomaEnv(**kwargs)
+    return TimeLimit(env, env.scenario.n_slots - 1)

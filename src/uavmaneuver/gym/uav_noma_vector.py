@@ -7,6 +7,7 @@ from gymnasium.vector.utils import batch_space
 
 from ..geometry import N_ACTIONS
 from .flight import draw_seed, flight_from, observation_space, observe
+from .uav_noma import checked_scale
 
 
 class UavNomaVectorEnv(VectorEnv):
@@ -25,7 +26,7 @@ class UavNomaVectorEnv(VectorEnv):
     ----------
     num_envs : int
         S, the number of seeds.
-    config, scenario, scenario_name, observation
+    config, scenario, scenario_name, observation, reward_scale
         As :class:`~uavmaneuver.gym.UavNomaEnv`.
 
     Attributes
@@ -38,12 +39,13 @@ class UavNomaVectorEnv(VectorEnv):
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
     def __init__(self, num_envs=1, config=None, scenario=None, scenario_name=None, observation="cell",
-                 render_mode=None):
+                 render_mode=None, reward_scale=1.0):
         if int(num_envs) != num_envs or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         if render_mode is not None:
             raise ValueError("the vector environment does not render; use UavNomaEnv(render_mode='rgb_array')")
         self.num_envs, self.render_mode = int(num_envs), None
+        self.reward_scale = checked_scale(reward_scale)
         self.flight = flight_from(config, scenario, scenario_name)
         self.scenario = self.flight.scenario
         self.observation_kind = observation
@@ -57,12 +59,12 @@ class UavNomaVectorEnv(VectorEnv):
         super().reset(seed=seed)
         if options:
             raise ValueError(f"UavNoma takes no reset options, got {options!r}")
-        return self._start(seed if seed is not None else draw_seed(self.np_random))
+        return self.start(self._seeds_from(seed if seed is not None else draw_seed(self.np_random)))
 
     def step(self, actions):
         none = np.zeros(self.num_envs, dtype=bool)
         if self._autoreset:
-            obs, info = self._start(draw_seed(self.np_random))
+            obs, info = self.start(self._seeds_from(draw_seed(self.np_random)))
             return obs, np.zeros(self.num_envs), none, none.copy(), info
         actions = np.asarray(actions)
         if actions.shape != (self.num_envs,) or actions.dtype.kind not in "iu":
@@ -73,10 +75,17 @@ class UavNomaVectorEnv(VectorEnv):
         reward, rate, los_users, snr = self.flight.step(actions)
         self._autoreset = self.flight.done
         truncated = np.full(self.num_envs, self.flight.done)
-        return observe(self.observation_kind, self.flight, rate), reward, none, truncated, self._info(rate, los_users, snr)
+        return (observe(self.observation_kind, self.flight, rate), reward * self.reward_scale, none, truncated,
+                self._info(rate, los_users, snr))
 
-    def _start(self, base_seed):
-        self.seeds = base_seed + np.arange(self.num_envs)
+    def _seeds_from(self, base_seed):
+        return base_seed + np.arange(self.num_envs)
+
+    def start(self, seeds):
+        """Start new episodes on the channel seeds `seeds` (S,), one per sub-environment; returns
+        (observation, info) as :meth:`reset`. What reset and autoreset call, open to adapters
+        that choose the seeds themselves (:class:`uavmaneuver.gym.sb3.Sb3VecEnv`)."""
+        self.seeds = np.asarray(seeds, dtype=int).copy()
         self._autoreset = False
         rate, los_users, snr = self.flight.reset(self.seeds)
         info = {**self._info(rate, los_users, snr), "seed": self.seeds.copy()}
