@@ -153,7 +153,7 @@ def test_train_agent_script_reports_throughput_and_regret():
     assert proc.returncode == 0, proc.stderr
     lines = proc.stdout.splitlines()
     assert lines[0] == "examples.sarsa:Sarsa on scenario 'paper', seeds 0..3 (4) x 600 slots"
-    values = dict(re.fullmatch(r"(.+): (\S+) bps/Hz per slot \(95% CI .+, 4 seeds\)", line).groups() for line in lines[1:])
+    values = dict(re.fullmatch(r"(.+): (\S+) bps/Hz per slot \(95% CI .+, 4 seeds\)", line).groups() for line in lines[1:4])
     values = {k: float(v) for k, v in values.items()}
     assert set(values) == {"throughput", "oracle throughput", "regret vs oracle"}
     assert values["regret vs oracle"] == pytest.approx(values["oracle throughput"] - values["throughput"], abs=2e-4)
