@@ -18,6 +18,7 @@ import argparse
 import time
 
 import numpy as np
+import torch
 from stable_baselines3 import DQN, PPO
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
@@ -43,7 +44,7 @@ def train(algorithm, config, args):
                     device="cpu")
     else:
         envs = VecNormalize(envs, norm_obs=False, gamma=0.99)
-        model = PPO("MlpPolicy", envs, seed=args.train_seed, device="cpu")
+        model = PPO("MlpPolicy", envs, n_steps=args.ppo_n_steps, seed=args.train_seed, device="cpu")
     model.learn(total_timesteps=args.steps)
     return model, np.concatenate(raw.started_seeds)
 
@@ -76,6 +77,7 @@ def main(argv=None):
     parser.add_argument("--train-envs", type=int, default=8, help="training seeds flown at once")
     parser.add_argument("--train-seed", type=int, default=1_000_000, help="first training seed")
     parser.add_argument("--ppo-reward-scale", type=float, default=0.1)
+    parser.add_argument("--ppo-n-steps", type=int, default=256, help="PPO rollout steps per training seed")
     parser.add_argument("--algorithms", default="dqn,ppo", help="comma-separated: dqn, ppo")
     args = parser.parse_args(argv)
     algorithms = args.algorithms.split(",")
@@ -84,6 +86,7 @@ def main(argv=None):
     if args.train_seed < args.seeds:
         parser.error(f"--train-seed must be >= --seeds ({args.seeds}): training seeds are not evaluation seeds")
 
+    torch.set_num_threads(1)  # small networks: a second thread costs more than it gives
     config = load_config(args.config)
     seeds = np.arange(args.seeds)
     rows, timings = {}, {}
