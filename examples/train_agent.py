@@ -120,7 +120,8 @@ def main(argv=None):
         print(f"{label}: {mean:.4f} bps/Hz per slot (95% CI {low:.4f} .. {high:.4f}, {n} seeds)")
     print(f"random streams: policy name {name_key!r} ({name_source})")
     for source in dict.fromkeys(sources.values()):
-        print(f"parameters from {source}: " + ", ".join(f"{k}={v!r}" for k, v in params.items() if sources[k] == source))
+        chosen = ", ".join(f"{k}={v!r}" for k, v in params.items() if sources[k] == source)
+        print(f"parameters from {source}: {chosen}")
     print("any other parameter: the agent's default")
 
 

@@ -94,7 +94,8 @@ def test_sb3s_checker_gives_no_warning(config, scenario, observation):
 def test_the_worked_example_runs_a_short_version(capsys):
     from examples.sb3_dqn import main
 
-    main(["--config", str(ROOT / "config" / "test.yaml"), "--seeds", "2", "--steps", "256", "--train-envs", "2", "--ppo-n-steps", "64"])
+    main(["--config", str(ROOT / "config" / "test.yaml"), "--seeds", "2", "--steps", "256", "--train-envs", "2",
+          "--ppo-n-steps", "64"])
     lines = capsys.readouterr().out.splitlines()
     oracle = float(re.fullmatch(r"oracle throughput: (\S+) bps/Hz per slot", lines[1]).group(1))
     pattern = r"(.+): throughput (\S+) \[.+\], regret vs oracle (\S+) \[.+\] bps/Hz per slot \(95% CI, 2 seeds\)"

@@ -21,9 +21,9 @@ class UavNomaEnv(gymnasium.Env):
     slot as one ``Box(0, 1)`` vector for networks (:func:`~uavmaneuver.gym.flight.flat`). The
     reward of an action is the sum rate (bps/Hz) measured at the cell it leads to, minus
     ``learning.offgrid_penalty`` if it tried to leave the grid: what the paper's learners are
-    given, times `reward_scale`. ``reset(seed=s)`` flies the channel of the pipeline's seed s; the episode starts at the
-    start cell at slot 0 (its rate is in reset's info) and is truncated after N - 1 steps, at the
-    horizon N. Info: ``slot``, ``rate`` (bps/Hz), ``los_users``, ``snr`` (K,) linear, and at reset
+    given, times `reward_scale`. ``reset(seed=s)`` flies the channel of the pipeline's seed s; the
+    episode starts at the start cell at slot 0 (its rate is in reset's info) and is truncated after
+    N - 1 steps, at the horizon N. Info: ``slot``, ``rate`` (bps/Hz), ``los_users``, ``snr`` (K,) linear, and at reset
     the ``seed``.
 
     Parameters
