@@ -43,7 +43,8 @@ def train(algorithm, config, args):
         model = DQN("MlpPolicy", envs, seed=args.train_seed, learning_starts=1000, exploration_fraction=0.2,
                     device="cpu")
     else:
-        envs = VecNormalize(envs, norm_obs=False, gamma=0.99)
+        if args.ppo_normalise:
+            envs = VecNormalize(envs, norm_obs=False, gamma=0.99)
         model = PPO("MlpPolicy", envs, n_steps=args.ppo_n_steps, seed=args.train_seed, device="cpu")
     model.learn(total_timesteps=args.steps)
     return model, np.concatenate(raw.started_seeds)
@@ -77,6 +78,8 @@ def main(argv=None):
     parser.add_argument("--train-envs", type=int, default=8, help="training seeds flown at once")
     parser.add_argument("--train-seed", type=int, default=1_000_000, help="first training seed")
     parser.add_argument("--ppo-reward-scale", type=float, default=0.1)
+    parser.add_argument("--ppo-normalise", action=argparse.BooleanOptionalAction, default=True,
+                        help="PPO's rewards through SB3's VecNormalize")
     parser.add_argument("--ppo-n-steps", type=int, default=256, help="PPO rollout steps per training seed")
     parser.add_argument("--algorithms", default="dqn,ppo", help="comma-separated: dqn, ppo")
     args = parser.parse_args(argv)
