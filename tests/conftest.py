@@ -6,6 +6,9 @@ enough that a test runs in well under a second. The channel numbers are the pape
 """
 
 import copy
+import fcntl
+import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -148,7 +151,50 @@ def rng():
     return np.random.default_rng(12345)
 
 
-# -- the pipeline on config/test.yaml, once per session --------------------------------------------
+# -- the pipeline on config/test.yaml, once per session ----------------------------------------------
+#
+# The suite runs on both cores (pytest-xdist, ``-n 2`` in pyproject.toml; ``-n 0`` runs it in one
+# process). A session fixture of pytest runs once per worker, so the workflow snapshot and the
+# pipeline run are made once per test session, by the first worker that asks, and read by the
+# others (``_once``). Each module runs on one worker (``--dist loadfile``), so a module fixture is
+# computed once, and the dry runs in the shared run's folder (test_workflow.py) run one after another.
+
+#: Heavy modules first, so each starts as early as it can on a worker of its own.
+FIRST = ("test_workflow.py", "test_interrupt.py", "test_slurm.py", "test_paper.py", "test_config_dry_runs.py",
+         "test_readme.py")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Put the heavy modules first (``--dist loadfile`` hands out whole modules in this order, so
+    tests sharing a module fixture stay on one worker); the order within each module is kept."""
+    rank = {name: i for i, name in enumerate(FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(FIRST)))
+
+
+def _shared_root(tmp_path_factory):
+    """The folder every worker of this test session sees (the workers' base temp's parent)."""
+    base = tmp_path_factory.getbasetemp()
+    return base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+
+
+def _once(tmp_path_factory, name, make):
+    """``make(folder)`` once per test session, by the first worker that asks; every worker gets
+    the JSON it returned (a failure is recorded too, so the others fail at once)."""
+    root = _shared_root(tmp_path_factory)
+    done, folder = root / f"{name}.json", root / name
+    with open(root / f"{name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+        if not done.exists():
+            try:
+                result = {"value": make(folder)}
+            except BaseException as exc:
+                done.write_text(json.dumps({"error": f"{type(exc).__name__}: {exc}"}))
+                raise
+            done.write_text(json.dumps(result))
+    result = json.loads(done.read_text())
+    if "error" in result:
+        pytest.fail(f"{name} failed on another worker: {result['error']}")
+    return result["value"]
 
 
 @pytest.fixture(scope="session")
@@ -157,17 +203,28 @@ def workflow_snapshot(tmp_path_factory):
     from it, so all runs see the same code (artifacts record a hash of it)."""
     import workflow_helpers as wh
 
-    return wh.snapshot(tmp_path_factory.mktemp("snapshot") / "wf")
+    return Path(_once(tmp_path_factory, "snapshot", lambda folder: str(wh.snapshot(folder / "wf"))))
 
 
 @pytest.fixture(scope="session")
 def pipeline_run(workflow_snapshot, tmp_path_factory):
     """`snakemake -j2 --configfile config/test.yaml` (the whole DAG) on a fresh copy, shared by the
     workflow, report and SLURM tests so the suite runs the DAG from scratch as few times as it can."""
+    import subprocess
+
     import workflow_helpers as wh
 
-    workdir = wh.copy_workflow(tmp_path_factory.mktemp("full") / "wf", workflow_snapshot)
-    run = wh.run_in(workdir)
+    def make(folder):
+        workdir = wh.copy_workflow(folder / "wf", workflow_snapshot)
+        run = wh.run_in(workdir)
+        (folder / "stdout.txt").write_text(run.proc.stdout)
+        return {"workdir": str(workdir), "returncode": run.proc.returncode, "elapsed_s": run.elapsed_s,
+                "args": run.proc.args}
+
+    done = _once(tmp_path_factory, "full", make)
+    stdout = (_shared_root(tmp_path_factory) / "full" / "stdout.txt").read_text()
+    run = wh.Run(Path(done["workdir"]), subprocess.CompletedProcess(done["args"], done["returncode"], stdout),
+                 done["elapsed_s"])
     wh.assert_ok(run.proc, "the full run on config/test.yaml")
     return run
 

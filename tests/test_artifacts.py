@@ -129,6 +129,14 @@ def test_provenance_records_config_version_and_source_hash():
     assert provenance({})["source_sha256"] == prov["source_sha256"]
 
 
+def test_provenance_keeps_the_job_apart_from_the_config():
+    """A wildcard named like a config key (a city batch's cities) does not overwrite the key."""
+    section = {"count": 32, "families": {"urban": {"alpha": 0.3}}}
+    prov = provenance({"cities": section}, family="urban", indices=[0, 1])
+    assert prov["config"] == {"cities": section}
+    assert prov["job"] == {"family": "urban", "indices": [0, 1]}
+
+
 def test_scenario_round_trips_through_an_artifact(tmp_path, scenario):
     path = tmp_path / "scenario.npz"
     scenario.save(path, provenance({"name": "tiny"}))

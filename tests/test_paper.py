@@ -34,7 +34,7 @@ def built_report(pipeline_run, tmp_path_factory):
         if shutil.which(tool) is None:
             pytest.skip(f"{tool} not found; install TeX with paper/install-tex.sh")
     work = wh.copy_finished_run(pipeline_run.workdir, tmp_path_factory.mktemp("paper") / "wf")
-    proc = wh.run_snakemake(work, "paper", env=wh.env_for(work, package_of=pipeline_run.workdir))
+    proc = wh.run_snakemake(work, "paper")
     if proc.returncode != 0:
         logs = "".join(f"\n--- {p} ---\n{p.read_text(errors='replace')[-4000:]}"
                        for p in sorted((work / "logs" / "test" / "report").rglob("*.log")))

@@ -12,7 +12,8 @@ import pytest
 from uavmaneuver.channel import ExpertModel, SegmentedChannel
 from uavmaneuver.environment import Environment
 from uavmaneuver.learning import QLearningParams
-from uavmaneuver.plugins import PluginPolicy, agent_streams, check_entry, load_agent
+from uavmaneuver.plugins import PluginError, PluginPolicy, agent_streams, check_entry, load_agent
+from uavmaneuver.plugins import run_plugin as run_plugin_by_entry
 from uavmaneuver.policies import Heuristic, simulate
 from uavmaneuver.runs import run_policy
 
@@ -135,14 +136,68 @@ def test_the_vector_env_and_the_adapter_fly_a_plugin_alike(config, scenario, cha
     assert np.array_equal(np.concatenate(tables), policy.final_tables())
 
 
+class Raises:
+    """Fails on its third call (slot 2)."""
+
+    def __init__(self, n_cells, n_actions, rngs):
+        self.calls = 0
+
+    def act(self, cells, rewards):
+        self.calls += 1
+        if self.calls == 3:
+            raise KeyError("no such cell")
+        return np.zeros(len(cells), dtype=int)
+
+
 @pytest.mark.parametrize("reply, message", [
     (np.zeros(2, dtype=int), r"Broken.act must return 3 integer actions, shape \(3,\); got dtype int64, shape \(2,\)"),
-    (np.zeros(3), "got dtype float64"),
-    (np.full(3, 5), "returned actions 5..5, outside 0..4"),
+    (np.array([0.0, np.nan, np.nan]), r"Broken.act returned NaN actions for 2 of 3 seeds \(at positions \[1, 2\]\)"),
+    (np.array([0.0, 1.5, 2.0]), r"Broken.act returned non-integer actions \(e.g. 1.5\); it must return integers in 0..4"),
+    (np.array([0.0, np.inf, 2.0]), r"Broken.act returned non-integer actions \(e.g. inf\)"),
+    (np.zeros(3), r"Broken.act returned whole numbers as float64; return integers"),
+    (np.array(["a", "b", "c"]), r"Broken.act must return 3 integer actions, shape \(3,\); got dtype <U1"),
+    (np.full(3, 5), "Broken.act returned actions 5..5, outside 0..4"),
 ])
 def test_bad_actions_from_a_plugin_raise(config, scenario, channel, reply, message):
-    with pytest.raises(ValueError, match=message):
+    with pytest.raises(PluginError, match="plug-in policy 'Broken', slot 0: ValueError: " + message):
         run_plugin(Broken, {"reply": reply}, config, scenario, channel, "broken")
+
+
+def test_an_error_inside_act_names_the_policy_its_seeds_and_the_slot(config, scenario, channel):
+    with pytest.raises(PluginError, match=r"^plug-in policy 'mine', seeds 0-5, slot 2: KeyError: 'no such cell'$") as err:
+        run_plugin_by_entry("test_plugins:Raises", {}, scenario, channel, SEEDS, root_seed=config["root_seed"],
+                            scenario_name="paper", name="mine", offgrid_penalty=10.0, chunk_slots=2)
+    assert isinstance(err.value.__cause__, KeyError)  # the agent's own traceback is kept
+
+
+def test_a_module_that_cannot_be_found_says_where_plugins_are_imported_from():
+    with pytest.raises(ValueError, match=r"cannot import 'my_agents': No module named 'my_agents'; a plug-in's "
+                                         r"module is imported from the workflow's root folder .* or from PYTHONPATH"):
+        check_entry("my_agents:Agent")
+
+
+SARSA = {"name": "greedy_sarsa", "entry": "examples.sarsa:Sarsa", "params": {"epsilon": 0.1}}
+
+
+def test_a_plugins_list_adds_to_the_inherited_policies():
+    from uavmaneuver.validation import add_plugins, layered_config
+
+    base = layered_config()["policies"]
+    assert all(isinstance(p, str) for p in base) and "rl" in base
+    assert layered_config({"plugins": [SARSA]})["policies"] == [*base, SARSA]
+    assert "plugins" not in layered_config({"plugins": [SARSA]})
+    assert layered_config({"plugins": None})["policies"] == base  # null: a layer removing the list
+    config = {"policies": ["rl", {**SARSA, "name": "sarsa"}], "plugins": [SARSA]}  # the old form, and both
+    add_plugins(config)
+    assert config == {"policies": ["rl", {**SARSA, "name": "sarsa"}, SARSA]}
+
+
+def test_a_policies_list_of_plugins_only_points_to_the_plugins_list():
+    from uavmaneuver.validation import add_plugins
+
+    with pytest.raises(ValueError, match=r"^policies: 'greedy_sarsa' replaces the whole list, so no built-in policy "
+                                         r"would run; .* under the top-level key 'plugins'"):
+        add_plugins({"policies": [SARSA]})
 
 
 def test_train_agent_script_reports_throughput_and_regret():

@@ -1,23 +1,19 @@
 """Workflow integration tests: the Snakemake pipeline on config/test.yaml, end to end.
 
-One full run (module fixture ``full_run``) is shared by the checks of its outputs, the rerun
-checks (dry runs with a changed parameter or an edited module) and the reproducibility check.
-A second run on a fresh copy is interrupted a few seconds in and then completed
-(``interrupted_run``, with ``$UAVMANEUVER_WORKFLOW_RESUME_JOBS`` cores, default 1); its results
-must equal the first run's byte for byte. Every run happens in a scratch copy of the workflow made
-from one snapshot of the repository (see ``workflow_helpers``), never in the repository. Run with::
+The session's one full run (``pipeline_run``) is shared by the checks of its outputs, the rerun
+checks (dry runs with a changed parameter or an edited module, run one after another in its
+folder, so this module stays on one test worker), the copies built on it and the reproducibility
+check of test_interrupt.py. Dry runs on fresh copies (config semantics, bad configs) are in
+test_config_dry_runs.py. Every run happens in a scratch copy of the workflow made from one
+snapshot of the repository (see ``workflow_helpers``), never in the repository. Run with::
 
     python -m pytest tests/test_workflow.py -q -m workflow
 """
 
 from __future__ import annotations
 
-import os
-import signal
 import subprocess
-import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pandas as pd
@@ -38,23 +34,9 @@ CLAIMS_COLUMNS = ["claim_id", "claim", "metric", "definition", "value", "ci_low"
                   "source"]
 ENSEMBLE_COLUMNS = ["n_cities", "share_of_cities_holding", "share_ci_low", "share_ci_high", "holds_at"]
 PIPELINE_RULES = {"scenario", "expected_rate", "pretrain", "simulate", "claims", "notebook", "all"} | FIGURE_RULES | TABLE_RULES
-#: Cores of the run that completes the interrupted one: the first run uses -j2, so the comparison
-#: also checks that results do not depend on how many jobs run at once.
-RESUME_JOBS = int(os.environ.get("UAVMANEUVER_WORKFLOW_RESUME_JOBS", 1))
 
 
 Run, run_in = wh.Run, wh.run_in
-
-
-@pytest.fixture(scope="module")
-def source(workflow_snapshot) -> Path:
-    """The session's one snapshot of the workflow and package: every copy below is made from it."""
-    return workflow_snapshot
-
-
-@pytest.fixture
-def fresh_copy(source, tmp_path) -> Path:
-    return wh.copy_workflow(tmp_path / "wf", source)
 
 
 @pytest.fixture(scope="module")
@@ -62,28 +44,6 @@ def full_run(pipeline_run) -> Run:
     """`snakemake -j2 --configfile config/test.yaml` on a fresh copy: the whole DAG (shared with the
     report and SLURM tests)."""
     return pipeline_run
-
-
-@pytest.fixture(scope="module")
-def interrupted_run(source, tmp_path_factory):
-    """A full run on another fresh copy, interrupted (SIGINT to its process group, as Ctrl-C does)
-    once some jobs have finished and a simulation job is known to be running (its log exists, its
-    output does not), then completed with ``-j RESUME_JOBS``.
-
-    Returns (the completed run, exit code of the interrupted run, results/ files and leftover
-    temporaries right after the interrupt, log of the interrupted run)."""
-    workdir = wh.copy_workflow(tmp_path_factory.mktemp("interrupted") / "wf", source)
-    log_path = workdir.parent / "interrupted.log"
-    proc = wh.start_snakemake(workdir, log_path=log_path)
-    try:
-        started = wh.wait_for(lambda: (len(wh.result_files(workdir)) >= 2 and wh.running_simulations(workdir))
-                              or proc.poll() is not None, timeout=300, poll=0.05)
-        assert started and proc.poll() is None, f"the run to interrupt did not get going:\n{log_path.read_text()}"
-    finally:
-        code = wh.interrupt(proc, signal.SIGINT)
-    after = {"files": sorted(wh.result_files(workdir)), "temporaries": wh.leftover_temporaries(workdir)}
-    completed = run_in(workdir, jobs=RESUME_JOBS)
-    return completed, code, after, log_path.read_text()
 
 
 # ----------------------------------------------------------------------------------------------
@@ -169,11 +129,19 @@ def test_a_plugin_agent_shows_up_in_the_figures_and_claims(full_run):
 
 
 def test_check_finds_the_committed_numbers_identical(full_run, tmp_path):
-    """`snakemake check` against expected/test.csv: the same code on this machine gives the same bytes."""
+    """`snakemake check` against expected/test.csv: the same code on this machine gives the same
+    bytes; the verdict is on the terminal when it is computed and again when asked once more
+    (check.txt up to date)."""
     copy = wh.copy_finished_run(full_run.workdir, tmp_path / "copy")
-    proc = wh.run_snakemake(copy, "check", env=wh.env_for(copy, package_of=full_run.workdir))
-    wh.assert_ok(proc, "snakemake check")
-    assert (copy / wh.RESULTS / "check.txt").read_text().startswith("identical"), wh.tail(proc.stdout)
+    verdict = "identical: this run against expected/test.csv"
+    first = wh.run_snakemake(copy, "check")
+    wh.assert_ok(first, "snakemake check")
+    assert (copy / wh.RESULTS / "check.txt").read_text().startswith(verdict), wh.tail(first.stdout)
+    assert verdict in first.stdout, wh.tail(first.stdout)
+    again = wh.run_snakemake(copy, "check")
+    wh.assert_ok(again, "snakemake check, asked again")
+    assert wh.job_counts(again.stdout) == {"check": 1}, wh.tail(again.stdout)  # nothing recomputed
+    assert verdict in again.stdout, wh.tail(again.stdout)
 
 
 def test_the_glance_is_the_claims_tables_paper_rows(full_run):
@@ -196,32 +164,58 @@ def test_artifacts_load_without_pickle_and_carry_provenance(full_run):
         assert "config" in meta, f"{path}: provenance without the config subset: {sorted(meta)}"
 
 
+def test_a_city_batch_rebuilds_from_its_recorded_provenance(full_run, tmp_path, monkeypatch):
+    """The config and job recorded in a city batch are all it depends on: running the ensemble on
+    them alone gives the artifact again, byte for byte."""
+    from uavmaneuver.artifacts import load_npz, save_npz
+    from uavmaneuver.ensemble import run_cities
+
+    monkeypatch.chdir(full_run.workdir)
+    monkeypatch.syspath_prepend(str(full_run.workdir))  # the plug-in imports from the workflow's root
+    batch = sorted((full_run.workdir / wh.RESULTS / "cities").rglob("*.npz"))[0]
+    _, meta = load_npz(batch)
+    config = wh.load_test_config(full_run.workdir)
+    assert meta["config"]["cities"]["families"] == {meta["job"]["family"]: config["cities"]["families"][meta["job"]["family"]]}
+    save_npz(tmp_path / batch.name, run_cities(meta["config"], **meta["job"]), meta)
+    assert (tmp_path / batch.name).read_bytes() == batch.read_bytes(), batch
+
+
+@pytest.mark.parametrize("policy", ["enhanced_plos", "sarsa"])
+def test_a_simulation_rebuilds_from_its_recorded_provenance(full_run, tmp_path, monkeypatch, policy):
+    """A seed batch's recorded config and job, with the artifacts its job names (scenario, and the
+    pre-trained table of an enhanced learner), give the batch again, byte for byte."""
+    import numpy as np
+
+    from uavmaneuver.artifacts import load_npz, save_npz
+    from uavmaneuver.channel import ExpertModel, SegmentedChannel
+    from uavmaneuver.plugins import run_plugin
+    from uavmaneuver.runs import run_policy
+    from uavmaneuver.scenario import Scenario
+
+    monkeypatch.chdir(full_run.workdir)
+    monkeypatch.syspath_prepend(str(full_run.workdir))
+    results = full_run.workdir / wh.RESULTS
+    batch = sorted((results / "runs").glob(f"*/paper/{policy}/*/seeds*.npz"))[-1]
+    _, meta = load_npz(batch)
+    c, job = meta["config"], meta["job"]
+    assert (job["policy"], job["lset"]) == (policy, "paper") and batch.name == f"seeds{job['seeds'][0]}-{job['seeds'][-1]}.npz"
+    sc = Scenario.load(results / "scenarios" / f"{job['scenario']}.npz")
+    channel, seeds = SegmentedChannel.from_config(c["channel"]), np.asarray(job["seeds"])
+    common = {"root_seed": c["root_seed"], "scenario_name": job["scenario"], "chunk_slots": c["chunk_slots"]}
+    if "plugin" in c:
+        out = run_plugin(c["plugin"]["entry"], c["plugin"]["params"], sc, channel, seeds, name=job["policy"],
+                         offgrid_penalty=c["learning"]["offgrid_penalty"], **common)
+    else:
+        q0 = load_npz(results / "pretrain" / job["scenario"] / job["expert"] / f"{job['lset']}.npz")[0]["q"]
+        out = run_policy(job["policy"], sc, channel, seeds, params=c["learning"], q0=q0,
+                         expert=ExpertModel.from_config(c["expert"]), expected=None, **common)
+    save_npz(tmp_path / batch.name, out, meta)
+    assert (tmp_path / batch.name).read_bytes() == batch.read_bytes(), batch
+
+
 # ----------------------------------------------------------------------------------------------
-# 2, 3. Dry runs
+# 2, 3. Dry runs in the finished run
 # ----------------------------------------------------------------------------------------------
-
-
-def test_dry_run_lists_jobs_and_writes_nothing(fresh_copy):
-    workdir = fresh_copy
-    run = run_in(workdir, "-n")
-    wh.assert_ok(run.proc, "the dry run")
-    assert PIPELINE_RULES <= set(run.counts), f"planned: {run.counts}"
-    assert run.counts["all"] == 1
-    assert sum(len(wh.outputs_of(run.jobs, rule)) for rule in FIGURE_RULES) == 3 * len(FIGURES)
-    assert not (workdir / "results").exists(), sorted(wh.result_files(workdir))
-
-
-def test_dry_run_needs_neither_numba_nor_matplotlib(fresh_copy, tmp_path):
-    """Planning imports no compiled or plotting code: a dry run works where neither can load."""
-    blocked = tmp_path / "blocked"
-    for module in ("numba", "matplotlib"):
-        (blocked / module).mkdir(parents=True)
-        (blocked / module / "__init__.py").write_text(f"raise ImportError('{module} is blocked by the test')\n")
-    env = wh.env_for(fresh_copy)
-    env["PYTHONPATH"] = os.pathsep.join([str(blocked), env["PYTHONPATH"]])
-    proc = wh.run_snakemake(fresh_copy, "-n", env=env)
-    wh.assert_ok(proc, "the dry run without numba and matplotlib")
-    assert "Job stats:" in proc.stdout
 
 
 def test_nothing_to_do_after_a_full_run(full_run):
@@ -231,65 +225,19 @@ def test_nothing_to_do_after_a_full_run(full_run):
     assert run.counts == {}, run.counts
 
 
-# ----------------------------------------------------------------------------------------------
-# 3b. Snakemake's own config semantics: layered files, overrides, one results folder per run
-# ----------------------------------------------------------------------------------------------
-
-
-def _dry_run(workdir, *args, configfile=None):
-    cmd = [sys.executable, "-m", "snakemake", "-n", *args] + (["--configfile", configfile] if configfile else [])
-    return subprocess.run(cmd, cwd=workdir, env=wh.env_for(workdir), capture_output=True, text=True, timeout=300)
-
-
-def test_a_partial_config_layers_over_the_default_and_gets_its_own_folder(fresh_copy):
-    (fresh_copy / "config" / "mine.yaml").write_text("seeds: 8\n")
-    proc = _dry_run(fresh_copy, configfile="config/mine.yaml")
-    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
-    out = proc.stdout + proc.stderr
-    planned = wh.outputs_of(wh.planned_jobs(out), "simulate")
-    assert planned and all(p.startswith("results/custom-") for p in planned), planned[:3]
-    assert any("seeds0-7.npz" in p for p in planned), planned[:3]  # seeds: 8, everything else inherited
-
-
-def test_the_default_config_writes_to_the_paper_folder(fresh_copy):
-    proc = _dry_run(fresh_copy)
-    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
-    planned = wh.outputs_of(wh.planned_jobs(proc.stdout + proc.stderr), "simulate")
-    assert planned and all(p.startswith("results/paper/") for p in planned), planned[:3]
-
-
-@pytest.mark.parametrize("override", [["horizon_slots=4000", "seeds=16"], ["learning={alpha: 0.5}"],
-                                      ["run=mine", "figures={durations: [100, 20000]}"]])
-def test_config_overrides_work_on_their_own(fresh_copy, override):
-    """A shorter horizon drops the durations and slots beyond it; nested values merge."""
-    proc = _dry_run(fresh_copy, "--config", *override)
-    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
-
-
-def test_keys_of_another_building_layout_are_an_error_naming_both(fresh_copy):
-    (fresh_copy / "config" / "grid.yaml").write_text(
-        "scenario:\n  buildings: {layout: manhattan, block_m: 40, street_m: 10, height_m: 40}\n")
-    proc = _dry_run(fresh_copy, configfile="config/grid.yaml")
-    out = proc.stdout + proc.stderr
-    assert proc.returncode != 0 and "manhattan" in out and "'boxes'" in out and "null" in out, wh.tail(out)
-    (fresh_copy / "config" / "grid.yaml").write_text(
-        "scenario:\n  buildings: {layout: manhattan, block_m: 40, street_m: 10, height_m: 40, boxes: null}\n")
-    proc = _dry_run(fresh_copy, configfile="config/grid.yaml")
-    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
-
-
-def test_a_key_typo_names_the_key_and_the_closest_one_without_a_schema_dump(fresh_copy):
-    (fresh_copy / "config" / "typo.yaml").write_text("learning: {alpah: 0.5}\n")
-    proc = _dry_run(fresh_copy, configfile="config/typo.yaml")
-    out = proc.stdout + proc.stderr
-    assert proc.returncode != 0 and "'learning.alpah'" in out and "'learning.alpha'" in out, wh.tail(out)
-    assert "Failed validating" not in out and len(out.splitlines()) < 12, out
-
-
-def test_an_unknown_target_lists_the_valid_ones(fresh_copy):
-    proc = _dry_run(fresh_copy, "fig7")
-    out = proc.stdout + proc.stderr
-    assert proc.returncode != 0 and "unknown target 'fig7'" in out and "fig6" in out and "claims" in out, wh.tail(out)
+def test_a_copied_checkout_keeps_its_cache(full_run, tmp_path):
+    """The finished run copied elsewhere as a folder (results/ and .snakemake/ with it) and
+    installed there into a fresh venv (``pip install -e``): Snakemake finds nothing to do, as the
+    rules track the package's files relative to the workflow."""
+    copy = wh.copy_finished_run(full_run.workdir, tmp_path / "moved")
+    env = wh.install_checkout(copy)
+    python = str(copy / ".venv" / "bin" / "python")
+    where = subprocess.run([python, "-c", "import uavmaneuver; print(uavmaneuver.__file__)"], cwd=tmp_path, env=env,
+                           capture_output=True, text=True, check=True).stdout.strip()
+    assert Path(where).is_relative_to(copy / "src"), where  # the copy's own package, not the original's
+    proc = wh.run_snakemake(copy, "-n", env=env, python=python)
+    wh.assert_ok(proc, "the dry run in the copied checkout")
+    assert wh.NOTHING_TO_DO in proc.stdout and wh.job_counts(proc.stdout) == {}, wh.tail(proc.stdout)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -374,110 +322,8 @@ def test_editing_pretraining_reruns_pretrain_and_learners_not_references(full_ru
 
 
 # ----------------------------------------------------------------------------------------------
-# 6. Bad configs fail before any job, naming the key
+# 9. The HTML report, and claims code
 # ----------------------------------------------------------------------------------------------
-
-
-def _set(path, value):
-    def edit(config):
-        node = config
-        for key in path[:-1]:
-            node = node[key]
-        node[path[-1]] = value
-    return edit
-
-
-def _add_policy(config):
-    config["policies"].append("teleport")
-
-
-def _add_broken_plugin(config):
-    config["policies"].append({"name": "mine", "entry": "examples.nowhere:Agent"})
-
-
-BAD_CONFIGS = {
-    "wrong_type": (_set(["horizon_slots"], "abc"), ["horizon_slots"]),
-    "out_of_range": (_set(["learning", "alpha"], 1.5), ["learning", "alpha"]),
-    "unknown_policy": (_add_policy, ["policies", "teleport"]),
-    "broken_plugin": (_add_broken_plugin, ["plug-in 'mine'", "examples.nowhere:Agent"]),
-    "unknown_top_level_key": (_set(["colour"], "red"), ["colour"]),
-    "unknown_nested_key": (_set(["channel", "bandwidth_hz"], 1.0e6), ["bandwidth_hz"]),
-    "missing_buildings_file": (_set(["scenario", "buildings"], {"layout": "file", "path": "does/not/exist.csv"}),
-                               ["path", "does/not/exist.csv"]),
-    "uav_start_off_centre": (_set(["scenario", "uav_start_m"], [-93, -95]), ["uav_start_m"]),
-    "no_users": (_set(["scenario", "users", "waypoints"], []), ["waypoints"]),
-}
-
-
-def _run_bad_config(workdir, case, *args):
-    edit, _ = BAD_CONFIGS[case]
-    config = wh.load_test_config(workdir)
-    edit(config)
-    return wh.run_snakemake(workdir, *args, configfile=wh.write_config(workdir, case, config))
-
-
-def _assert_rejected(case, proc):
-    assert proc.returncode != 0, f"{case}: accepted:\n{wh.tail(proc.stdout)}"
-    for key in BAD_CONFIGS[case][1]:
-        assert key in proc.stdout, f"{case}: {key!r} not named in the error:\n{wh.tail(proc.stdout)}"
-    assert "Job stats:" not in proc.stdout, f"{case}: jobs were planned:\n{wh.tail(proc.stdout)}"
-
-
-@pytest.fixture(scope="module")
-def bad_config_dry_runs(source, tmp_path_factory):
-    """Every bad config as a dry run, each in its own copy, two at a time."""
-    def dry_run(case):
-        return _run_bad_config(wh.copy_workflow(tmp_path_factory.mktemp(f"bad_{case}") / "wf", source), case, "-n")
-
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        return dict(zip(BAD_CONFIGS, pool.map(dry_run, BAD_CONFIGS)))
-
-
-@pytest.mark.parametrize("case", BAD_CONFIGS)
-def test_bad_config_is_rejected_while_the_dag_is_built(bad_config_dry_runs, case):
-    """A dry run: the config is checked before Snakemake plans a single job."""
-    _assert_rejected(case, bad_config_dry_runs[case])
-
-
-def test_a_rejected_config_writes_nothing(fresh_copy):
-    """The same check in a real run: it stops before any job, so results/ is never created."""
-    _assert_rejected("out_of_range", _run_bad_config(fresh_copy, "out_of_range"))
-    assert not (fresh_copy / "results").exists(), sorted(wh.result_files(fresh_copy))
-
-
-# ----------------------------------------------------------------------------------------------
-# 7, 8. Interrupt safety and reproducibility
-# ----------------------------------------------------------------------------------------------
-
-
-def test_interrupted_run_resumes_cleanly(interrupted_run):
-    completed, code, after, log = interrupted_run
-    assert code != 0, f"the run finished before it could be interrupted:\n{wh.tail(log)}"
-    assert "100%) done" not in log
-    assert after["files"], "the interrupted run had not written anything yet"
-    wh.assert_ok(completed.proc, "the run completing the interrupted one")
-    assert not wh.leftover_temporaries(completed.workdir), wh.leftover_temporaries(completed.workdir)
-    for path in [p for f, p in wh.result_files(completed.workdir).items() if f.endswith(".npz")]:
-        wh.load_artifact(path)  # raises on a truncated or corrupt file
-    assert wh.NOTHING_TO_DO in wh.run_snakemake(completed.workdir, "-n").stdout
-
-
-def test_interrupt_leaves_no_temporaries(interrupted_run):
-    """Right after the interrupt (before the rerun), no partial file is left under results/."""
-    _, _, after, log = interrupted_run
-    assert not after["temporaries"], f"left behind by the interrupt: {after['temporaries']}\n{wh.tail(log, 30)}"
-
-
-def test_reproducible_across_runs_and_cores(full_run, interrupted_run):
-    """-j2 in one go, and -j2 interrupted then completed with -j RESUME_JOBS, give the same bytes
-    for every file under results/, the notebook HTML included (its cell ids are numbered, not
-    random, and it records no timings)."""
-    completed = interrupted_run[0]
-    wh.assert_ok(completed.proc, "the second run")
-    first, second = wh.result_files(full_run.workdir), wh.result_files(completed.workdir)
-    assert sorted(first) == sorted(second), sorted(set(first) ^ set(second))
-    differ = [f for f in first if first[f].read_bytes() != second[f].read_bytes()]
-    assert not differ, f"differ between the two runs: {differ}"
 
 
 def test_html_report_shows_every_figure_with_its_caption(full_run, tmp_path):

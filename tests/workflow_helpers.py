@@ -6,16 +6,17 @@ A test module first takes one snapshot of the repository's workflow and package 
 that all runs of one test session see the same code even if the repository changes meanwhile
 (every artifact records a hash of the package source, and the runs are compared byte for byte).
 
-Each copy carries its own copy of the package source (``<copy>/pkg/uavmaneuver``), put first on
-``PYTHONPATH`` for Snakemake and every job it starts (the installed package is an editable install
-through a ``.pth`` path entry, which ``PYTHONPATH`` precedes). The rules list the package's source
-files as tracked ``code`` inputs (absolute paths from ``uavmaneuver.sources``), so
-in a copy those are the copy's files, and a test can edit a module (:func:`edited_module`) without
-touching the repository's ``src/``: nothing outside the scratch folder changes, a crash cannot
-leave the repository edited, and other processes using the installed package are not disturbed.
-Only bumping a module's mtime would not do: Snakemake 9 records the checksums of input files (up
-to ``--max-checksum-file-size``, 1 MB) and does not rerun a job whose newer input has unchanged
-content, so the edit must change the bytes.
+Each copy is laid out like a checkout: its own package source (``<copy>/src/uavmaneuver``) next
+to ``pyproject.toml``, so it can be installed (``pip install -e <copy>``), and by default put first
+on ``PYTHONPATH`` for Snakemake and every job it starts (the installed package is an editable
+install through a ``.pth`` path entry, which ``PYTHONPATH`` precedes). The rules list the package's
+source files as tracked ``code`` inputs, relative to the working directory (``uavmaneuver.sources``),
+so in a copy those are the copy's files, and a test can edit a module (:func:`edited_module`)
+without touching the repository's ``src/``: nothing outside the scratch folder changes, a crash
+cannot leave the repository edited, and other processes using the installed package are not
+disturbed. Only bumping a module's mtime would not do: Snakemake 9 records the checksums of input
+files (up to ``--max-checksum-file-size``, 1 MB) and does not rerun a job whose newer input has
+unchanged content, so the edit must change the bytes.
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ RESULTS = "results/test"
 
 #: What a workflow copy consists of (relative to the repository root).
 WORKFLOW_ITEMS = ("Snakefile", "workflow", "config", "profiles", "notebooks", "paper", "examples",
-                  "expected", "README.md", "benchmarks/bench_online.py")
+                  "expected", "README.md", "LICENSE", "pyproject.toml", "benchmarks/bench_online.py")
 _IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints", ".snakemake", "results", "logs")
 
 #: Seconds one Snakemake invocation may take before the test gives up on it.
@@ -78,8 +79,8 @@ def _copy(root: Path, package: Path, dest: Path) -> Path:
 
 
 def package_dir(workdir: Path) -> Path:
-    """The copy's own package source folder."""
-    return Path(workdir) / "pkg" / "uavmaneuver"
+    """The copy's own package source folder, where a checkout has it."""
+    return Path(workdir) / "src" / "uavmaneuver"
 
 
 @contextmanager
@@ -87,6 +88,22 @@ def edited_module(workdir: Path, module: str):
     """Edit the copy's ``<module>.py`` (a trailing comment, newer mtime) for the duration of the
     block; restore its bytes and times afterwards, whatever happens."""
     path = package_dir(workdir) / f"{module}.py"
+    with exclusive(workdir):  # no copy of the folder is made meanwhile (copy_finished_run)
+        yield from _edited(path, workdir)
+
+
+@contextmanager
+def exclusive(workdir: Path):
+    """Hold a lock on ``workdir`` (a file beside it) across test processes, e.g. the workers of
+    pytest-xdist."""
+    import fcntl
+
+    with open(f"{workdir}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        yield
+
+
+def _edited(path: Path, workdir: Path):
     original, st = path.read_bytes(), path.stat()
     newest = max([p.stat().st_mtime_ns for p in Path(workdir).joinpath("results").rglob("*") if p.is_file()],
                  default=0)
@@ -99,22 +116,21 @@ def edited_module(workdir: Path, module: str):
         os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
 
 
-def env_for(workdir: Path, package_of: Path | None = None, base: dict[str, str] | None = None) -> dict[str, str]:
-    """Environment for Snakemake in ``workdir``: the package of the copy ``package_of`` (default:
-    ``workdir`` itself) first on PYTHONPATH, and the venv's ``bin`` first on PATH. A copy of a
-    finished run must keep using that run's package: the rules track the package's files by
-    absolute path, and another path would look like changed inputs."""
+def env_for(workdir: Path, base: dict[str, str] | None = None) -> dict[str, str]:
+    """Environment for Snakemake in ``workdir``: the copy's own package first on PYTHONPATH, and
+    the venv's ``bin`` first on PATH."""
     env = dict(os.environ if base is None else base)
-    package = package_dir(package_of or workdir).parent
+    package = package_dir(workdir).parent
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(package), env.get("PYTHONPATH")]))
     env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
     env.setdefault("MPLBACKEND", "Agg")
     return env
 
 
-def snakemake_cmd(*args: str, configfile: str | list[str] = TEST_CONFIG, jobs: int = 2) -> list[str]:
+def snakemake_cmd(*args: str, configfile: str | list[str] = TEST_CONFIG, jobs: int = 2,
+                  python: str = sys.executable) -> list[str]:
     files = [configfile] if isinstance(configfile, str) else list(configfile)
-    return [sys.executable, "-m", "snakemake", f"-j{jobs}", *args, "--configfile", *files]  # targets first
+    return [python, "-m", "snakemake", f"-j{jobs}", *args, "--configfile", *files]  # targets first
 
 
 class Run:
@@ -136,18 +152,42 @@ def run_in(workdir: Path, *args: str, jobs: int = 2) -> Run:
 
 
 def copy_finished_run(run_dir: Path, dest: Path) -> Path:
-    """A copy of a finished run (results, logs and Snakemake's records, times kept), to build
-    more targets on top of it without touching the original; use it with
-    ``env_for(dest, package_of=run_dir)``."""
-    shutil.copytree(run_dir, dest, symlinks=True)
+    """A copy of a finished run (results, logs and Snakemake's records, times kept), as a user
+    copies the folder: more targets can be built on top of it, with its own package, without
+    touching the original."""
+    with exclusive(run_dir):
+        shutil.copytree(run_dir, dest, symlinks=True)
     return dest
 
 
+def install_checkout(workdir: Path) -> dict[str, str]:
+    """Install the copy ``workdir`` into a fresh venv ``<copy>/.venv`` as the README does
+    (``pip install -e .``) and return the environment that uses it (its ``bin`` first on PATH, no
+    PYTHONPATH). Only the package is installed: its dependencies are the running venv's, reached
+    through a path entry, so the one thing that changes is where the package lives."""
+    import sysconfig
+
+    venv = Path(workdir) / ".venv"
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
+    python = venv / "bin" / "python"
+    purelib = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                             capture_output=True, text=True, check=True).stdout.strip()
+    Path(purelib, "dependencies.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
+    subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "--quiet", "--no-deps",
+                    "-e", str(workdir)], check=True, capture_output=True, text=True)
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    env["PATH"] = os.pathsep.join([str(venv / "bin"), env.get("PATH", "")])
+    env.setdefault("MPLBACKEND", "Agg")
+    return env
+
+
 def run_snakemake(workdir: Path, *args: str, configfile: str | list[str] = TEST_CONFIG, jobs: int = 2,
-                  timeout: float = RUN_TIMEOUT_S, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
-    """Run Snakemake in ``workdir``; stdout and stderr are merged into ``.stdout``. On a timeout the
-    whole process group (Snakemake and its jobs) is killed and ``TimeoutExpired`` raised."""
-    cmd = snakemake_cmd(*args, configfile=configfile, jobs=jobs)
+                  timeout: float = RUN_TIMEOUT_S, env: dict[str, str] | None = None,
+                  python: str = sys.executable) -> subprocess.CompletedProcess:
+    """Run Snakemake in ``workdir`` with ``python``; stdout and stderr are merged into ``.stdout``.
+    On a timeout the whole process group (Snakemake and its jobs) is killed and ``TimeoutExpired``
+    raised."""
+    cmd = snakemake_cmd(*args, configfile=configfile, jobs=jobs, python=python)
     env = env_for(workdir) if env is None else env
     with subprocess.Popen(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                           text=True, start_new_session=True) as proc:

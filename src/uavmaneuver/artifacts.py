@@ -29,9 +29,11 @@ def source_hash():
     return digest.hexdigest()
 
 
-def provenance(config_subset):
-    """What produced an artifact: the config it depends on, the package version and source hash."""
-    return {"config": config_subset, "package_version": __version__, "source_sha256": source_hash()}
+def provenance(config_subset, **job):
+    """What produced an artifact, enough to make it again: the config it depends on (each key
+    under its config name), what its job was asked for (`job`: wildcards and the arguments derived
+    from them, kept apart so no config key is overwritten), the package version and source hash."""
+    return {"config": config_subset, "job": job, "package_version": __version__, "source_sha256": source_hash()}
 
 
 @contextmanager

@@ -4,6 +4,13 @@ on the same seeds and channel draws as every built-in policy, or on the Gymnasiu
 The protocol (:class:`Agent`) is batched over seeds, like the vector environment and like the
 pipeline's simulate jobs: one agent object holds the S seeds of a batch, one flight each, and is
 called once per slot with every seed's cell and reward. It needs numpy only.
+
+Where the agent's module must be: an entry ``module.path:ClassName`` is imported by name, with the
+workflow's root folder (the one holding the Snakefile, where ``snakemake`` runs) first on the
+module path, as every job has it; so ``examples/my_agent.py`` there is ``examples.my_agent``. A
+module anywhere else must be importable on its own: an installed package, or its folder on
+``PYTHONPATH``, which Snakemake's jobs inherit. The workflow imports every entry before it plans
+a job (:func:`check_entry`), so a module it cannot find stops the run with that rule.
 """
 
 import functools
@@ -59,6 +66,10 @@ def load_agent(entry):
         raise ValueError(f"agent entry {entry!r}: expected 'module.path:ClassName'")
     try:
         module = importlib.import_module(module_name)
+    except ModuleNotFoundError as err:
+        raise ValueError(f"agent entry {entry!r}: cannot import {module_name!r}: {err}; a plug-in's module is "
+                         f"imported from the workflow's root folder (the one with the Snakefile: examples/my_agent.py "
+                         f"is examples.my_agent) or from PYTHONPATH") from err
     except Exception as err:  # the user's module: any error in it means the entry is unusable
         raise ValueError(f"agent entry {entry!r}: cannot import {module_name!r}: {err}") from err
     try:
@@ -90,10 +101,28 @@ def agent_streams(root_seed, scenario_name, policy_key, seeds):
     return [stream(root_seed, scenario_name, policy_key, int(s)) for s in seeds]
 
 
+class PluginError(RuntimeError):
+    """A plug-in agent failed while flying: the message names the policy, its seeds and the slot."""
+
+
 def checked_actions(actions, n_seeds, name):
-    """`actions` as an intp array (S,), or a ValueError saying what the agent returned instead."""
+    """`actions` as an intp array (S,), or a ValueError saying what the agent returned instead:
+    NaN, fractional values, floats holding whole numbers, a wrong shape or an action out of range."""
     a = np.asarray(actions)
-    if a.shape != (n_seeds,) or a.dtype.kind not in "iu":
+    if a.shape != (n_seeds,):
+        raise ValueError(f"{name}.act must return {n_seeds} integer actions, shape ({n_seeds},); "
+                         f"got dtype {a.dtype}, shape {a.shape}")
+    if a.dtype.kind == "f":
+        if np.isnan(a).any():
+            raise ValueError(f"{name}.act returned NaN actions for {int(np.isnan(a).sum())} of {n_seeds} seeds "
+                             f"(at positions {np.flatnonzero(np.isnan(a)).tolist()[:5]})")
+        if not np.isfinite(a).all() or (a != np.round(a)).any():
+            bad = a[~np.isfinite(a) | (a != np.round(a))]
+            raise ValueError(f"{name}.act returned non-integer actions (e.g. {bad[0].item()!r}); it must return "
+                             f"integers in 0..{N_ACTIONS - 1}")
+        raise ValueError(f"{name}.act returned whole numbers as {a.dtype}; return integers (e.g. "
+                         f"actions.astype(int))")
+    if a.dtype.kind not in "iu":
         raise ValueError(f"{name}.act must return {n_seeds} integer actions, shape ({n_seeds},); "
                          f"got dtype {a.dtype}, shape {a.shape}")
     if a.min() < 0 or a.max() >= N_ACTIONS:
@@ -118,19 +147,25 @@ class PluginPolicy:
         bps/Hz subtracted from the reward of a move that tries to leave the grid.
     params : dict, optional
         The agent's keyword arguments.
+    name : str, optional
+        The policy's name, for errors (default: the class's name).
+    seeds : sequence of int, optional
+        The seeds it flies, for errors.
     """
 
-    def __init__(self, agent_class, transitions, offgrid_penalty, params=None):
+    def __init__(self, agent_class, transitions, offgrid_penalty, params=None, *, name=None, seeds=None):
         self.agent_class, self.params = agent_class, dict(params or {})
+        self.name, self.seeds = name or agent_class.__name__, seeds
         self.next_cell, off = transitions
         self.penalty = offgrid_penalty * off  # (C, A)
 
     def start(self, rngs):
         self.agent = self.agent_class(self.next_cell.shape[0], N_ACTIONS, list(rngs), **self.params)
         self.prev_penalty = None  # penalty of each seed's previous action; None before the first
+        self.slot0 = 0
 
     def prepare(self, slot0, n_slots):
-        pass
+        self.slot0 = slot0
 
     def run_chunk(self, chunk, cells, rate_out, cell_out, los_out):
         """Serve every slot of `chunk`; fills rate_out, cell_out, los_out (T, S); returns the next cells."""
@@ -139,10 +174,19 @@ class PluginPolicy:
             rate_out[t], cell_out[t] = rate, cells
             rewards = None if self.prev_penalty is None else rate - self.prev_penalty
             cells.setflags(write=False)
-            actions = checked_actions(self.agent.act(cells, rewards), len(cells), self.agent_class.__name__)
+            try:
+                actions = checked_actions(self.agent.act(cells, rewards), len(cells), self.agent_class.__name__)
+            except Exception as err:  # the user's code: say where it failed
+                raise PluginError(f"plug-in policy {self.name!r}{self._seeds()}, slot {self.slot0 + t}: "
+                                  f"{type(err).__name__}: {err}") from err
             self.prev_penalty = self.penalty[cells, actions]
             cells = self.next_cell[cells, actions]
         return cells
+
+    def _seeds(self):
+        if self.seeds is None or len(self.seeds) == 0:
+            return ""
+        return f", seeds {self.seeds[0]}-{self.seeds[-1]}" if len(self.seeds) > 1 else f", seed {self.seeds[0]}"
 
     def final_tables(self):
         """The agent's ``final_tables()``, or None if it has none."""
@@ -156,6 +200,7 @@ def run_plugin(entry, params, scenario, channel, seeds, *, root_seed, scenario_n
     holds, exactly as :func:`uavmaneuver.runs.run_policy` returns them for a built-in policy."""
     from .runs import run_agent
 
-    policy = PluginPolicy(load_agent(entry), scenario.grid.transitions(), offgrid_penalty, params)
+    policy = PluginPolicy(load_agent(entry), scenario.grid.transitions(), offgrid_penalty, params, name=name,
+                          seeds=[int(s) for s in seeds])
     return run_agent(policy, name, scenario, channel, seeds, root_seed=root_seed, scenario_name=scenario_name,
                      chunk_slots=chunk_slots, progress=progress)

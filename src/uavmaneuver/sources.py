@@ -5,9 +5,15 @@ rule therefore lists, as tracked inputs, the package modules its script imports 
 those import in turn, so editing a module reruns exactly the jobs that run it. Module-level imports
 are followed; a function-level import is a choice made at run time (the online learner, loaded only
 for learners), which the rule adds by name.
+
+Paths are relative to the working directory (the workflow's root) whenever the package lies inside
+it (an editable install of the checkout, ``pip install -e .``): Snakemake compares the set of input
+paths, so a checkout copied or moved together with its ``results/`` and ``.snakemake/`` keeps its
+cache. A package installed elsewhere is tracked by its absolute path.
 """
 
 import ast
+import os
 from functools import lru_cache
 from pathlib import Path
 
@@ -30,13 +36,29 @@ def _package_imports(tree, relative):
     return found
 
 
-@lru_cache(maxsize=None)
+def tracked_path(path, cwd=None):
+    """`path` relative to the working directory `cwd` (default: the current one) if it lies
+    inside it, else absolute."""
+    path = os.path.realpath(path)
+    relative = os.path.relpath(path, os.path.realpath(cwd or os.getcwd()))
+    return path if relative == os.pardir or relative.startswith(os.pardir + os.sep) else relative
+
+
 def module_sources(*modules):
     """Source files of the package modules `modules` and of everything they import from the
-    package, sorted; ``__init__.py`` always (every import runs it).
+    package, sorted, as :func:`tracked_path` gives them; ``__init__.py`` always (every import runs it)."""
+    return _tracked(os.getcwd(), _module_files(modules))
 
-    Cached: the workflow asks once per job while it builds the DAG.
-    """
+
+@lru_cache(maxsize=None)
+def _tracked(cwd, files):
+    """:func:`tracked_path` of `files`; cached per working directory (the workflow asks once per
+    job while it builds the DAG)."""
+    return tuple(tracked_path(f, cwd) for f in files)
+
+
+@lru_cache(maxsize=None)
+def _module_files(modules):
     seen, todo = set(), list(modules)
     while todo:
         name = todo.pop()
@@ -48,9 +70,12 @@ def module_sources(*modules):
     return tuple(sorted(str(_HERE / f"{m}.py") for m in seen))
 
 
-@lru_cache(maxsize=None)
 def script_sources(script, *extra_modules):
     """Package source files a workflow script runs: what its top-level imports reach, plus
     `extra_modules` (those a step imports at run time)."""
-    tree = ast.parse(Path(script).read_text())
-    return module_sources(*_package_imports(tree, relative=False), *extra_modules)
+    return module_sources(*_script_imports(str(script)), *extra_modules)
+
+
+@lru_cache(maxsize=None)
+def _script_imports(script):
+    return tuple(_package_imports(ast.parse(Path(script).read_text()), relative=False))

@@ -60,6 +60,7 @@ def layered_config(*overlays, base=None):
     for overlay in overlays:
         config = merge(config, read(overlay))
     drop_removed_entries(config)
+    add_plugins(config)
     return config
 
 
@@ -154,6 +155,22 @@ def drop_removed_entries(config):
         entries = config.get(section) or {}
         for name in [n for n, v in entries.items() if v is None and not (section == "learning_sweep" and n == "paper")]:
             del entries[name]
+
+
+def add_plugins(config):
+    """Move the top-level ``plugins`` list to the end of ``policies``, in place.
+
+    Lists replace when configs layer, so a plug-in given in ``policies`` means restating every
+    built-in policy; under ``plugins`` it is added to the ones the config inherits. A ``policies``
+    list holding only plug-ins (which would run no built-in policy) is an error pointing there.
+    """
+    plugins = config.pop("plugins", None) or []
+    policies = list(config.get("policies") or [])
+    if policies and not any(isinstance(p, str) for p in policies):
+        raise ValueError(f"policies: {', '.join(repr(p.get('name')) for p in policies)} replaces the whole list, "
+                         "so no built-in policy would run; to add plug-ins to the built-in policies, list them "
+                         "under the top-level key 'plugins' (each {name, entry, params}) instead")
+    config["policies"] = policies + list(plugins)
 
 
 def fit_to_horizon(config):

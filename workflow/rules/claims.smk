@@ -71,7 +71,7 @@ rule glance:
         "../scripts/glance.py"
 
 
-rule check:
+rule check_numbers:
     input:
         claims=results("claims/claims.csv"),
         code=code("check.py"),
@@ -85,3 +85,15 @@ rule check:
         tolerance=0.5,
     script:
         "../scripts/check.py"
+
+
+# The verdict on the terminal each time it is asked for, also when check.txt is up to date (a rule
+# without output always runs).
+rule check:
+    input:
+        results("check.txt"),
+    log:
+        logs("check_verdict.log"),
+    localrule: True
+    shell:
+        "tee {log} < {input}"

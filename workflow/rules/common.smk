@@ -20,6 +20,7 @@ RUN = validation.run_name(copy.deepcopy(config), BASE_CONFIG)
 validation.drop_removed_entries(config)
 if (problem := validation.schema_error(config, SCHEMA)) is not None:
     raise ValueError(problem)
+validation.add_plugins(config)  # the additive plug-in list joins `policies`
 validation.check_alternatives(config)
 sys.path.insert(
     0, workflow.basedir

@@ -41,6 +41,15 @@ $defs:
   policy:
     type: string
     description: "a policy name; the names are checked against uavmaneuver.names.POLICIES"
+  plugin:
+    type: object
+    additionalProperties: false
+    required: [name, entry]
+    description: "a plug-in agent (README, Bring your own agent)"
+    properties:
+      name: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "the policy's name in every table and figure"}
+      entry: {type: string, description: "module.path:ClassName, importable from the workflow's root folder or PYTHONPATH"}
+      params: {type: object, description: "keyword arguments of the agent's constructor"}
 required: [horizon_slots, seeds, scenario, channel, experts, learning, policies]
 properties:
   run: {type: string, pattern: "^[A-Za-z0-9._-]+$", description: "name of this run's results folder, results/<run>/ (default: paper for config/config.yaml itself, else derived from the config)"}
@@ -141,17 +150,14 @@ properties:
     items:
       anyOf:
         - {$ref: "#/$defs/policy"}
-        - type: object
-          additionalProperties: false
-          required: [name, entry]
-          description: "a plug-in agent (README, Bring your own agent)"
-          properties:
-            name: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "the policy's name in every table and figure"}
-            entry: {type: string, description: "module.path:ClassName, importable from the repository root"}
-            params: {type: object, description: "keyword arguments of the agent's constructor"}
+        - {$ref: "#/$defs/plugin"}
     minItems: 1
     uniqueItems: true
-    description: "policies to run on the main scenario"
+    description: "policies to run on the main scenario (replaces the base config's list)"
+  plugins:
+    type: [array, "null"]
+    items: {$ref: "#/$defs/plugin"}
+    description: "plug-in agents added after policies (a layered config adds them to the inherited built-ins)"
   figures:
     type: object
     additionalProperties: false

@@ -15,7 +15,6 @@ status, differences = compare(pd.read_csv(snakemake.input.claims), pd.read_csv(p
 report = "\n".join([f"{status}: this run against {p.expected} (tolerance {p.tolerance} CI half-widths)",
                     *differences]) + "\n"
 log.info(report)
-print(report, end="")
-if status == "different":
+if status == "different":  # the failure shows the report; otherwise the `check` rule prints the file
     raise SystemExit(report)
 write_text(snakemake.output[0], report)

@@ -5,7 +5,6 @@ from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
 p, w = snakemake.params, snakemake.wildcards
-indices = list(range(int(w.first), int(w.last) + 1))
-out = run_cities(p.config, w.family, indices, list(range(p.seeds)))  # logs a line per city
-save_npz(snakemake.output[0], out, provenance({**p.config, "family": w.family, "cities": indices,
-                                               "seeds": p.seeds}))
+indices, seeds = list(range(int(w.first), int(w.last) + 1)), list(range(p.seeds))
+out = run_cities(p.config, w.family, indices, seeds)  # logs a line per city
+save_npz(snakemake.output[0], out, provenance(p.config, family=w.family, indices=indices, seeds=seeds))

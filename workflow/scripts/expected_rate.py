@@ -20,4 +20,5 @@ log.info("expected rates %s: M=%d, standard error max %.4f, mean %.4f bps/Hz (%.
          name, p.mc_samples, stderr.max(), stderr.mean(), time.perf_counter() - t0)
 save_npz(snakemake.output[0],
          {"mean": mean, "stderr_max": np.float64(stderr.max()), "stderr_mean": np.float64(stderr.mean())},
-         provenance({"channel": p.channel, "mc_samples": p.mc_samples, "root_seed": p.root_seed, "name": name}))
+         provenance({"channel": p.channel, "oracle": {"mc_samples": p.mc_samples}, "root_seed": p.root_seed},
+                    scenario=name))

@@ -15,5 +15,6 @@ q, info = pretrain(sc, SegmentedChannel.from_config(p.channel), ExpertModel.from
                    QLearningParams(**p.learning), p.pretrain["method"], p.pretrain,
                    pretrain_rng(p.root_seed, w.scenario, w.expert, w.lset))
 log.info("pre-trained %s/%s/%s: %s (%.1f s)", w.scenario, w.expert, w.lset, info, time.perf_counter() - t0)
-save_npz(snakemake.output[0], {"q": q}, provenance({"expert": p.expert, "learning": p.learning,
-                                                    "pretrain": p.pretrain, "info": info, "scenario": w.scenario}))
+save_npz(snakemake.output[0], {"q": q}, {**provenance(
+    {"channel": p.channel, "expert": p.expert, "learning": p.learning, "pretrain": p.pretrain,
+     "root_seed": p.root_seed}, scenario=w.scenario, expert=w.expert, lset=w.lset), "info": info})

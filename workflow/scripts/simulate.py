@@ -30,7 +30,7 @@ else:
                      progress=progress)
 log.info("%s on %s, seeds %d-%d: mean throughput %.4f bps/Hz", w.policy, w.scenario, seeds[0], seeds[-1],
          out["rate"].mean())
-save_npz(snakemake.output[0], out, provenance({
-    "policy": w.policy, "seeds": seeds.tolist(), "channel": p.channel, "learning": p.learning, "expert": p.expert,
-    "root_seed": p.root_seed, "scenario": w.scenario, "chunk_slots": p.chunk_slots,
-    **({"plugin": p.plugin} if p.plugin else {})}))
+save_npz(snakemake.output[0], out, provenance(
+    {"channel": p.channel, "learning": p.learning, "expert": p.expert, "root_seed": p.root_seed,
+     "chunk_slots": p.chunk_slots, **({"plugin": p.plugin} if p.plugin else {})},
+    policy=w.policy, scenario=w.scenario, lset=w.lset, expert=w.expert, seeds=seeds.tolist()))

@@ -1,0 +1,219 @@
+"""Dry runs on fresh copies of the workflow (config/test.yaml): what a dry run plans and imports,
+Snakemake's config semantics (layered files, overrides, one results folder per run, the plug-in
+list) and bad configs, each rejected before any job, naming the key. Run with::
+
+    python -m pytest tests/test_config_dry_runs.py -q
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+
+from uavmaneuver import names
+
+import workflow_helpers as wh
+
+pytestmark = pytest.mark.workflow
+
+FIGURES = list(names.FIGURES.values())
+FIGURE_RULES = set(names.FIGURES)
+TABLE_RULES = {f"aggregate_{t}" for t in names.TABLES} | {f"aggregate_study_{s}" for s in names.STUDIES}
+PIPELINE_RULES = {"scenario", "expected_rate", "pretrain", "simulate", "claims", "notebook", "all"} | FIGURE_RULES | TABLE_RULES
+
+run_in = wh.run_in
+
+
+@pytest.fixture(scope="module")
+def source(workflow_snapshot) -> Path:
+    """The session's one snapshot of the workflow and package: every copy below is made from it."""
+    return workflow_snapshot
+
+
+@pytest.fixture
+def fresh_copy(source, tmp_path) -> Path:
+    return wh.copy_workflow(tmp_path / "wf", source)
+
+
+# ----------------------------------------------------------------------------------------------
+# 2, 3. Dry runs
+# ----------------------------------------------------------------------------------------------
+
+
+def test_dry_run_lists_jobs_and_writes_nothing(fresh_copy):
+    workdir = fresh_copy
+    run = run_in(workdir, "-n")
+    wh.assert_ok(run.proc, "the dry run")
+    assert PIPELINE_RULES <= set(run.counts), f"planned: {run.counts}"
+    assert run.counts["all"] == 1
+    assert sum(len(wh.outputs_of(run.jobs, rule)) for rule in FIGURE_RULES) == 3 * len(FIGURES)
+    assert not (workdir / "results").exists(), sorted(wh.result_files(workdir))
+
+
+def test_dry_run_needs_neither_numba_nor_matplotlib(fresh_copy, tmp_path):
+    """Planning imports no compiled or plotting code: a dry run works where neither can load."""
+    blocked = tmp_path / "blocked"
+    for module in ("numba", "matplotlib"):
+        (blocked / module).mkdir(parents=True)
+        (blocked / module / "__init__.py").write_text(f"raise ImportError('{module} is blocked by the test')\n")
+    env = wh.env_for(fresh_copy)
+    env["PYTHONPATH"] = os.pathsep.join([str(blocked), env["PYTHONPATH"]])
+    proc = wh.run_snakemake(fresh_copy, "-n", env=env)
+    wh.assert_ok(proc, "the dry run without numba and matplotlib")
+    assert "Job stats:" in proc.stdout
+
+
+# ----------------------------------------------------------------------------------------------
+# 3b. Snakemake's own config semantics: layered files, overrides, one results folder per run
+# ----------------------------------------------------------------------------------------------
+
+
+def _dry_run(workdir, *args, configfile=None):
+    cmd = [sys.executable, "-m", "snakemake", "-n", *args] + (["--configfile", configfile] if configfile else [])
+    return subprocess.run(cmd, cwd=workdir, env=wh.env_for(workdir), capture_output=True, text=True, timeout=300)
+
+
+def test_a_partial_config_layers_over_the_default_and_gets_its_own_folder(fresh_copy):
+    (fresh_copy / "config" / "mine.yaml").write_text("seeds: 8\n")
+    proc = _dry_run(fresh_copy, configfile="config/mine.yaml")
+    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
+    out = proc.stdout + proc.stderr
+    planned = wh.outputs_of(wh.planned_jobs(out), "simulate")
+    assert planned and all(p.startswith("results/custom-") for p in planned), planned[:3]
+    assert any("seeds0-7.npz" in p for p in planned), planned[:3]  # seeds: 8, everything else inherited
+
+
+def test_the_default_config_writes_to_the_paper_folder(fresh_copy):
+    proc = _dry_run(fresh_copy)
+    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
+    planned = wh.outputs_of(wh.planned_jobs(proc.stdout + proc.stderr), "simulate")
+    assert planned and all(p.startswith("results/paper/") for p in planned), planned[:3]
+
+
+@pytest.mark.parametrize("override", [["horizon_slots=4000", "seeds=16"], ["learning={alpha: 0.5}"],
+                                      ["run=mine", "figures={durations: [100, 20000]}"]])
+def test_config_overrides_work_on_their_own(fresh_copy, override):
+    """A shorter horizon drops the durations and slots beyond it; nested values merge."""
+    proc = _dry_run(fresh_copy, "--config", *override)
+    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
+
+
+def test_a_plugins_list_adds_an_agent_to_the_inherited_policies(fresh_copy):
+    """`plugins:` in a layered file adds to the policies the config already has (a list in
+    `policies` would replace them)."""
+    (fresh_copy / "config" / "mine.yaml").write_text(
+        "plugins:\n  - {name: greedy_sarsa, entry: 'examples.sarsa:Sarsa', params: {epsilon: 0.1}}\n")
+    proc = wh.run_snakemake(fresh_copy, "-n", configfile=[wh.TEST_CONFIG, "config/mine.yaml"])
+    wh.assert_ok(proc, "the dry run with a plugins list")
+    planned = {Path(o).parts[-3] for o in wh.outputs_of(wh.planned_jobs(proc.stdout), "simulate")}
+    assert {"greedy_sarsa", "sarsa", *names.POLICIES} <= planned, planned
+
+
+def test_keys_of_another_building_layout_are_an_error_naming_both(fresh_copy):
+    (fresh_copy / "config" / "grid.yaml").write_text(
+        "scenario:\n  buildings: {layout: manhattan, block_m: 40, street_m: 10, height_m: 40}\n")
+    proc = _dry_run(fresh_copy, configfile="config/grid.yaml")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "manhattan" in out and "'boxes'" in out and "null" in out, wh.tail(out)
+    (fresh_copy / "config" / "grid.yaml").write_text(
+        "scenario:\n  buildings: {layout: manhattan, block_m: 40, street_m: 10, height_m: 40, boxes: null}\n")
+    proc = _dry_run(fresh_copy, configfile="config/grid.yaml")
+    assert proc.returncode == 0, wh.tail(proc.stdout + proc.stderr)
+
+
+def test_a_key_typo_names_the_key_and_the_closest_one_without_a_schema_dump(fresh_copy):
+    (fresh_copy / "config" / "typo.yaml").write_text("learning: {alpah: 0.5}\n")
+    proc = _dry_run(fresh_copy, configfile="config/typo.yaml")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "'learning.alpah'" in out and "'learning.alpha'" in out, wh.tail(out)
+    assert "Failed validating" not in out and len(out.splitlines()) < 12, out
+
+
+def test_an_unknown_target_lists_the_valid_ones(fresh_copy):
+    proc = _dry_run(fresh_copy, "fig7")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "unknown target 'fig7'" in out and "fig6" in out and "claims" in out, wh.tail(out)
+
+
+# ----------------------------------------------------------------------------------------------
+# 6. Bad configs fail before any job, naming the key
+# ----------------------------------------------------------------------------------------------
+
+
+def _set(path, value):
+    def edit(config):
+        node = config
+        for key in path[:-1]:
+            node = node[key]
+        node[path[-1]] = value
+    return edit
+
+
+def _add_policy(config):
+    config["policies"].append("teleport")
+
+
+def _add_broken_plugin(config):
+    config["policies"].append({"name": "mine", "entry": "examples.nowhere:Agent"})
+
+
+def _plugins_only(config):
+    config["policies"] = [p for p in config["policies"] if isinstance(p, dict)]
+
+
+BAD_CONFIGS = {
+    "wrong_type": (_set(["horizon_slots"], "abc"), ["horizon_slots"]),
+    "out_of_range": (_set(["learning", "alpha"], 1.5), ["learning", "alpha"]),
+    "unknown_policy": (_add_policy, ["policies", "teleport"]),
+    "broken_plugin": (_add_broken_plugin, ["plug-in 'mine'", "examples.nowhere:Agent", "PYTHONPATH"]),
+    "plugins_only": (_plugins_only, ["policies: 'sarsa'", "'plugins'"]),
+    "unknown_top_level_key": (_set(["colour"], "red"), ["colour"]),
+    "unknown_nested_key": (_set(["channel", "bandwidth_hz"], 1.0e6), ["bandwidth_hz"]),
+    "missing_buildings_file": (_set(["scenario", "buildings"], {"layout": "file", "path": "does/not/exist.csv"}),
+                               ["path", "does/not/exist.csv"]),
+    "uav_start_off_centre": (_set(["scenario", "uav_start_m"], [-93, -95]), ["uav_start_m"]),
+    "no_users": (_set(["scenario", "users", "waypoints"], []), ["waypoints"]),
+}
+
+
+def _run_bad_config(workdir, case, *args):
+    edit, _ = BAD_CONFIGS[case]
+    config = wh.load_test_config(workdir)
+    edit(config)
+    return wh.run_snakemake(workdir, *args, configfile=wh.write_config(workdir, case, config))
+
+
+def _assert_rejected(case, proc):
+    assert proc.returncode != 0, f"{case}: accepted:\n{wh.tail(proc.stdout)}"
+    for key in BAD_CONFIGS[case][1]:
+        assert key in proc.stdout, f"{case}: {key!r} not named in the error:\n{wh.tail(proc.stdout)}"
+    assert "Job stats:" not in proc.stdout, f"{case}: jobs were planned:\n{wh.tail(proc.stdout)}"
+
+
+@pytest.fixture(scope="module")
+def bad_config_dry_runs(source, tmp_path_factory):
+    """Every bad config as a dry run, each in its own copy, two at a time."""
+    def dry_run(case):
+        return _run_bad_config(wh.copy_workflow(tmp_path_factory.mktemp(f"bad_{case}") / "wf", source), case, "-n")
+
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return dict(zip(BAD_CONFIGS, pool.map(dry_run, BAD_CONFIGS)))
+
+
+@pytest.mark.parametrize("case", BAD_CONFIGS)
+def test_bad_config_is_rejected_while_the_dag_is_built(bad_config_dry_runs, case):
+    """A dry run: the config is checked before Snakemake plans a single job."""
+    _assert_rejected(case, bad_config_dry_runs[case])
+
+
+def test_a_rejected_config_writes_nothing(fresh_copy):
+    """The same check in a real run: it stops before any job, so results/ is never created."""
+    _assert_rejected("out_of_range", _run_bad_config(fresh_copy, "out_of_range"))
+    assert not (fresh_copy / "results").exists(), sorted(wh.result_files(fresh_copy))
+
+
