@@ -5,7 +5,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from uavmaneuver.digest import compare, digest, glance_markdown, glance_of, main, map_path, with_glance
+from uavmaneuver.digest import (compare, digest, glance_markdown, glance_of, main, map_path, multiverse_path,
+                                robustness_words, with_glance)
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -61,7 +62,9 @@ def test_the_readme_glance_matches_the_committed_numbers():
                     "python -m uavmaneuver.digest update results/paper")
     readme = (REPO / "README.md").read_text()
     regime = pd.read_csv(map_path(expected))
-    assert glance_of(readme) == glance_markdown(pd.read_csv(expected), regime)
+    multiverse = multiverse_path(expected)
+    robustness = pd.read_csv(multiverse, dtype={"claim_id": str}) if multiverse.is_file() else None
+    assert glance_of(readme) == glance_markdown(pd.read_csv(expected), regime, robustness)
     assert with_glance(readme, glance_of(readme)) == readme
 
 
@@ -102,3 +105,17 @@ def test_compare_reads_claim_ids_as_labels_in_table_order(tmp_path):
     flipped.loc[5, "holds"] = True
     status, notes = compare(flipped, parted())
     assert status == "different" and notes[0].startswith("claim 6b:")
+
+
+def test_robustness_words_follow_the_preregistered_wording():
+    """The glance's multiverse column: k of M joint readings and the wording fixed in advance."""
+    digest_rows = pd.DataFrame({
+        "claim_id": ["1", "2", "3", "4"], "holds_preregistered": [True, False, True, False],
+        "joint_holding": [4, 0, 2, 3], "joint_total": [4, 4, 4, 4],
+        "flipped_by": ["", "", "learning.offgrid_penalty", ""],
+        "favourable_spec_id": ["s"] * 4, "holds_favourable_fresh": [True, False, True, False]})
+    assert robustness_words(digest_rows, "1") == "4 of 4; holds under every reading"
+    assert robustness_words(digest_rows, "2") == "0 of 4; fails under every reading"
+    assert robustness_words(digest_rows, "3") == "2 of 4; depends on `learning.offgrid_penalty`"
+    assert robustness_words(digest_rows, "4") == "3 of 4; depends on combinations of choices"
+    assert robustness_words(digest_rows, "9") == "not run"

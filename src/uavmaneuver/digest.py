@@ -84,18 +84,21 @@ def verdict_words(row, parts=()):
     return "does not hold" + (": " + "; ".join(part_words(p) for p in parts) if len(parts) else "")
 
 
-def glance_markdown(claims, regime=None):
+def glance_markdown(claims, regime=None, robustness=None):
     """One line per paper claim: verdict (part by part when it is a conjunction), effect with its CI
     and, over cities, the share of cities where it holds; with the regime map, the built-up shares
-    at which it holds over their cities."""
+    at which it holds over their cities; with the multiverse's robustness digest, in how many of
+    the joint readings it holds and the pre-registered wording of its robustness."""
     rows = digest(claims)
     paper = rows[(rows.source == "paper") & ~rows.claim_id.map(is_part)]
     parts = rows[rows.claim_id.map(is_part)]
     over_cities = "n_cities" in paper.columns and int(paper.n_cities.max()) > 1
     mapped = regime is not None
     lines = ["| # | the paper's claim | verdict | effect [95% CI] |" + (" cities where it holds |" if over_cities else "")
-             + (" holds at built-up share |" if mapped else ""),
-             "|---:|---|---|---|" + ("---|" if over_cities else "") + ("---|" if mapped else "")]
+             + (" holds at built-up share |" if mapped else "")
+             + (" holds in k of M readings (multiverse) |" if robustness is not None else ""),
+             "|---:|---|---|---|" + ("---|" if over_cities else "") + ("---|" if mapped else "")
+             + ("---|" if robustness is not None else "")]
     for r in paper.itertuples(index=False):
         verdict = verdict_words(r, list(parts[parts.claim_id.map(parent) == r.claim_id].itertuples(index=False)))
         line = f"| {r.claim_id} | {r.claim} | {verdict} | {r.value:.3g} [{r.ci_low:.3g}, {r.ci_high:.3g}] |"
@@ -106,8 +109,27 @@ def glance_markdown(claims, regime=None):
             levels = regime[(regime.claim_id.astype(str) == r.claim_id)
                             & (regime.holds.astype(str) == "True")].built_share
             line += f" {', '.join(f'{a:g}' for a in sorted(levels)) or 'none'} |"
+        if robustness is not None:
+            line += f" {robustness_words(robustness, r.claim_id)} |"
         lines.append(line)
     return "\n".join(lines) + "\n"
+
+
+def robustness_words(robustness, claim_id):
+    """"k of M joint readings; <pre-registered wording>" of one claim from the robustness digest."""
+    from .multiverse import wording
+
+    row = robustness[robustness.claim_id.astype(str) == str(claim_id)]
+    if row.empty:
+        return "not run"
+    r = row.iloc[0]
+    flipped = [p for p in str(r.flipped_by).split(";") if p and p != "nan"]
+    verdicts = [str(r.holds_preregistered) == "True"]
+    # wording() needs every verdict; the digest keeps counts: k of M joint, and whether any
+    # one-at-a-time change flips the pre-registered verdict
+    verdicts += [True] * int(r.joint_holding) + [False] * (int(r.joint_total) - int(r.joint_holding))
+    verdicts += [not verdicts[0]] if flipped else []
+    return f"{int(r.joint_holding)} of {int(r.joint_total)}; {wording(verdicts, flipped)}"
 
 
 def _glance_span(readme):
@@ -148,15 +170,16 @@ def main(argv=None):
     if (folder / "aggregates" / "regime_map.csv").is_file():
         regime = map_digest(pd.read_csv(folder / "aggregates" / "regime_map.csv"))
         regime.to_csv(map_path(expected), index=False, float_format="%.6g")
+    robustness = None
     if (folder / "multiverse" / "robustness.csv").is_file():  # after `snakemake multiverse`
         from .multiverse import robustness_digest
 
-        robustness_digest(pd.read_csv(folder / "multiverse" / "robustness.csv", dtype={"claim_id": str})).to_csv(
-            multiverse_path(expected), index=False)
+        robustness = robustness_digest(pd.read_csv(folder / "multiverse" / "robustness.csv", dtype={"claim_id": str}))
+        robustness.to_csv(multiverse_path(expected), index=False)
     print(f"wrote {expected}")
     if args.readme != "none":
         readme = Path(args.readme)
-        readme.write_text(with_glance(readme.read_text(), glance_markdown(claims, regime)))
+        readme.write_text(with_glance(readme.read_text(), glance_markdown(claims, regime, robustness)))
         print(f"wrote the glance in {readme}")
 
 
