@@ -301,13 +301,13 @@ def regime_map(table, cities, horizon_slots=None):
     """Where each of the paper's claims holds: the share of cities holding it (Wilson 95% CI)
     against the built-up share, and the heuristic claim's per-city effect against how often the
     heuristic's target sees no user in LoS."""
-    claims = sorted(table.claim_id.unique())
+    claims = sorted({str(c) for c in table.claim_id if str(c).isdigit()}, key=int)  # whole claims, not their parts
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(1, 3, figsize=figsize("regime_map"), layout=LAYOUT)
         markers, offsets = "osD^", np.linspace(-0.012, 0.012, 4)  # dodged so the CIs stay apart
         for ax, group in zip(axes[:2], (claims[:4], claims[4:])):
             for cid, marker, dx in zip(group, markers, offsets):
-                d = table[table.claim_id == cid].sort_values("built_share")
+                d = table[table.claim_id.astype(str) == cid].sort_values("built_share")
                 err = [d.share_of_cities_holding - d.share_ci_low, d.share_ci_high - d.share_of_cities_holding]
                 ax.errorbar(d.built_share + dx, d.share_of_cities_holding, yerr=err, marker=marker, capsize=2,
                             linewidth=1, markersize=4, label=f"claim {cid}")
@@ -317,7 +317,7 @@ def regime_map(table, cities, horizon_slots=None):
         axes[0].set_ylabel("share of cities holding")
         axes[1].set_title(f"{int(table.n_cities.min())} cities per level; "
                           + run_note(table.n_seeds, horizon_slots, "seeds per city"))
-        five = cities[cities.claim_id == 5]
+        five = cities[cities.claim_id.astype(str) == "5"]
         holds = five.holds.astype(str) == "True"
         axes[2].scatter(five.heuristic_no_los_share, five.effect, s=10,
                         c=np.where(holds, COLOURS["enhanced_plos"], COLOURS["heuristic"]))
@@ -325,4 +325,43 @@ def regime_map(table, cities, horizon_slots=None):
         axes[2].set_xlabel("share of slots: no LoS\nat the heuristic's target")
         axes[2].set_ylabel("claim 5 per city (bps/Hz)")
         axes[2].set_title("green: holds on the city")
+    return fig
+
+
+def specification_curve(table, choices):
+    """The multiverse's specification curve: for each claim of `table`
+    (:func:`~uavmaneuver.multiverse.curve_table`), the joint specifications' effects sorted with
+    their CIs, coloured by verdict, over an indicator panel (one row per reading of every choice,
+    a mark where a specification used it)."""
+    from .multiverse import PAPER_CLAIMS, same_reading
+
+    holds_colour, fails_colour = "#009E73", "#D55E00"
+    claims = [c for c in PAPER_CLAIMS if c in set(table["claim_id"])]
+    readings = [(path, value) for path, values in {**choices.simulation, **choices.analysis}.items() for value in values]
+    with plt.rc_context(STYLE):
+        fig = plt.figure(figsize=(2.4 * min(len(claims), 4) + 1.6, 4.6 * int(np.ceil(len(claims) / 4))),
+                         layout="constrained")
+        grid = fig.add_gridspec(2 * int(np.ceil(len(claims) / 4)), min(len(claims), 4),
+                                height_ratios=[1, 1.6] * int(np.ceil(len(claims) / 4)))
+        for i, claim in enumerate(claims):
+            rows = table[table["claim_id"] == claim].sort_values("rank")
+            top = fig.add_subplot(grid[2 * (i // 4), i % 4])
+            low = fig.add_subplot(grid[2 * (i // 4) + 1, i % 4], sharex=top)
+            x = rows["rank"].to_numpy()
+            colours = [holds_colour if h else fails_colour for h in rows["holds"].astype(bool)]
+            top.vlines(x, rows["ci_low"], rows["ci_high"], colors=colours, linewidth=0.8)
+            top.scatter(x, rows["value"], c=colours, s=6, zorder=3)
+            top.set_title(f"claim {claim}")
+            top.tick_params(labelbottom=False)
+            for j, (path, value) in enumerate(readings):
+                used = [same_reading(v, value) for v in rows[path]]
+                low.scatter(x[used], np.full(int(np.sum(used)), j), marker="s", s=9, color="0.2", linewidths=0)
+            low.set_yticks(range(len(readings)))
+            low.set_yticklabels([f"{p.split('.')[-1]}={v}" if i % 4 == 0 else "" for p, v in readings], fontsize=5)
+            low.invert_yaxis()
+            low.set_xlabel("joint specifications, by effect")
+            low.xaxis.get_major_locator().set_params(integer=True)
+        fig.legend(handles=[plt.Line2D([], [], color=holds_colour, marker="o", ls="", label="holds"),
+                            plt.Line2D([], [], color=fails_colour, marker="o", ls="", label="fails")],
+                   loc="outside upper center", ncols=2, frameon=False)
     return fig
