@@ -21,8 +21,9 @@ import workflow_helpers as wh
 
 pytestmark = pytest.mark.workflow
 
-FIGURES = list(names.FIGURES.values())
-FIGURE_RULES = set(names.FIGURES)
+# the default run's figures (the multiverse's come with its own target)
+FIGURES = [f for t, f in names.FIGURES.items() if t not in names.MULTIVERSE_FIGURES]
+FIGURE_RULES = set(names.FIGURES) - set(names.MULTIVERSE_FIGURES)
 TABLE_RULES = {f"aggregate_{t}" for t in names.TABLES} | {f"aggregate_study_{s}" for s in names.STUDIES}
 PIPELINE_RULES = {"scenario", "expected_rate", "pretrain", "simulate", "claims", "notebook", "all"} | FIGURE_RULES | TABLE_RULES
 

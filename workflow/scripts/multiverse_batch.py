@@ -22,5 +22,5 @@ headline = snakemake.input.get("headline", [])
 headline = [headline] if isinstance(headline, str) else headline
 finished = [(CitySpec.from_config(p.config, p.family), load_npz(path)[0]) for path in headline]
 out = run_specs(specs, indices, list(range(p.seeds)), finished=finished)  # logs a line per city and specification
-save_npz(snakemake.output[0], pack(out), provenance({**p.config, "family": p.family, "cities": indices,
-                                                      "seeds": p.seeds, "specifications": readings}))
+save_npz(snakemake.output[0], pack(out), provenance(p.config, family=p.family, indices=indices,
+                                                    seeds=list(range(p.seeds)), specifications=readings))
