@@ -172,14 +172,16 @@ def test_a_city_batch_rebuilds_from_its_recorded_provenance(full_run, tmp_path, 
     """The config and job recorded in a city batch are all it depends on: running the ensemble on
     them alone gives the artifact again, byte for byte."""
     from uavmaneuver.artifacts import load_npz, save_npz
+    from uavmaneuver.configuration import city_families
     from uavmaneuver.ensemble import run_cities
 
     monkeypatch.chdir(full_run.workdir)
     monkeypatch.syspath_prepend(str(full_run.workdir))  # the plug-in imports from the workflow's root
     batch = sorted((full_run.workdir / wh.RESULTS / "cities").rglob("*.npz"))[0]
     _, meta = load_npz(batch)
-    config = wh.load_test_config(full_run.workdir)
-    assert meta["config"]["cities"]["families"] == {meta["job"]["family"]: config["cities"]["families"][meta["job"]["family"]]}
+    family = meta["job"]["family"]  # a headline family, or a level of the regime map
+    families = city_families(wh.load_test_config(full_run.workdir))
+    assert meta["config"]["cities"]["families"] == {family: families[family][0]}, family  # not the city indices
     save_npz(tmp_path / batch.name, run_cities(meta["config"], **meta["job"]), meta)
     assert (tmp_path / batch.name).read_bytes() == batch.read_bytes(), batch
 
