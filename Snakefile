@@ -20,8 +20,14 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/claims.smk"
 include: "workflow/rules/notebooks.smk"
 include: "workflow/rules/paper.smk"
-include: "workflow/rules/multiverse_common.smk"
-include: "workflow/rules/multiverse.smk"
+
+
+# The multiverse is defined for a config whose values are its first (pre-registered) readings; a
+# config that overrides one of them runs everything else, and `snakemake multiverse` says why not.
+if multiverse_unavailable() is None:
+
+    include: "workflow/rules/multiverse_common.smk"
+    include: "workflow/rules/multiverse.smk"
 
 
 rule all:

@@ -141,6 +141,18 @@ def test_an_unknown_target_lists_the_valid_ones(fresh_copy):
     assert proc.returncode != 0 and "unknown target 'fig7'" in out and "fig6" in out and "claims" in out, wh.tail(out)
 
 
+def test_overriding_a_multiverse_reading_keeps_the_workflow_and_explains_the_multiverse(fresh_copy):
+    """A config that changes a key the multiverse reads (here the penalty) runs everything else;
+    only the multiverse target stops, naming the key whose pre-registered reading no longer holds."""
+    (fresh_copy / "config" / "penalty.yaml").write_text("learning: {offgrid_penalty: 20}\n")
+    ok = _dry_run(fresh_copy, configfile="config/penalty.yaml")
+    assert ok.returncode == 0, wh.tail(ok.stdout + ok.stderr)
+    proc = _dry_run(fresh_copy, "multiverse", configfile="config/penalty.yaml")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "the multiverse is not defined for this config" in out, wh.tail(out)
+    assert "learning.offgrid_penalty" in out, wh.tail(out)
+
+
 # ----------------------------------------------------------------------------------------------
 # 6. Bad configs fail before any job, naming the key
 # ----------------------------------------------------------------------------------------------

@@ -51,6 +51,10 @@ def check_targets():
         return
     known = sorted(r.name for r in workflow.rules)
     for target in args.targets or []:
+        if target == "multiverse" and multiverse_unavailable() is not None:
+            raise ValueError(
+                f"the multiverse is not defined for this config: {multiverse_unavailable()}"
+            )
         if not os.path.dirname(target) and "." not in target and target not in known:
             close = difflib.get_close_matches(target, known, n=3)
             hint = f" (did you mean {' or '.join(close)}?)" if close else ""
@@ -58,6 +62,18 @@ def check_targets():
                 f"unknown target {target!r}{hint}; targets: {', '.join(known)}, "
                 f"or a file under results/{RUN}/"
             )
+
+
+def multiverse_unavailable():
+    """Why this config has no multiverse (None if it has one): its readings are checked against
+    the config's own values, which a layered config or --config may have changed."""
+    from uavmaneuver.multiverse import Choices
+
+    try:
+        Choices.from_config(config)
+    except ValueError as err:
+        return str(err)
+    return None
 
 
 # User agents (name -> {"entry", "params"}), run like any policy; and the city ensemble's families
