@@ -108,7 +108,7 @@ def test_glance_verdict_words_agree_with_the_committed_claims_table():
     rows = glance_rows()
     assert rows, "no glance rows found between the README's markers"
     wrong = {cid: verdict for cid, verdict in rows.items()
-             if verdict.split(";")[0].strip() != ("holds" if holds[cid] else "does not hold")}
+             if re.split("[:;]", verdict)[0].strip() != ("holds" if holds[cid] else "does not hold")}
     assert not wrong, f"glance verdicts that disagree with expected/paper.csv: {wrong}"
 
 
