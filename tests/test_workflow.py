@@ -268,7 +268,9 @@ def test_moving_average_reruns_convergence_figure_claims_and_notebook(full_run):
 
     run = dry_run_with(full_run, "moving_average", edit)
     claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1}
-    assert run.counts == {"aggregate_convergence": 1, "fig2": 1, "notebook": 1, "all": 1, **claims}, run.counts
+    ensemble = {"aggregate_ensemble_convergence": 1, "fig2_ensemble": 1}  # the ensemble Fig. 2 smooths too
+    assert run.counts == {"aggregate_convergence": 1, "fig2": 1, "notebook": 1, "all": 1, **claims, **ensemble}, \
+        run.counts
     assert wh.outputs_of(run.jobs, "aggregate_convergence") == [f"{wh.RESULTS}/aggregates/convergence.csv"]
     assert wh.outputs_of(run.jobs, "fig2") == [f"{wh.RESULTS}/figures/fig2_convergence.{e}" for e in ("csv", "pdf", "png")]
     assert wh.outputs_of(run.jobs, "notebook") == [f"{wh.RESULTS}/notebooks/read_results.html"]
