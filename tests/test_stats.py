@@ -270,3 +270,19 @@ def test_share_ci_validates_its_input():
             share_ci(k, n)
     with pytest.raises(ValueError, match="confidence"):
         share_ci(1, 2, confidence=1.0)
+
+
+# -- jain_index ------------------------------------------------------------------------------------
+
+def test_jain_index_known_answers():
+    from uavmaneuver.stats import jain_index
+
+    assert jain_index(np.full(4, 2.5)) == pytest.approx(1.0)
+    for k in (2, 3, 6):
+        alone = np.zeros(k)
+        alone[1] = 3.0
+        assert jain_index(alone) == pytest.approx(1 / k)
+    assert jain_index(np.array([1.0, 3.0])) == pytest.approx(16 / 20)
+    x = np.array([[1.0, 1.0], [1.0, 0.0]])
+    np.testing.assert_allclose(jain_index(x, axis=0), [1.0, 0.5])
+    np.testing.assert_allclose(jain_index(x), [1.0, 0.5])

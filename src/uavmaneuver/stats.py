@@ -166,3 +166,13 @@ def share_ci(successes, n, confidence=0.95):
     low = 0.0 if k == 0 else max(0.0, centre - half)
     high = 1.0 if k == n else min(1.0, centre + half)
     return p, float(low), float(high)
+
+
+def jain_index(x, axis=-1):
+    """Jain's fairness index ``(sum x)^2 / (K sum x^2)`` of K non-negative values along `axis`.
+
+    1 when every value is equal, ``1 / K`` when one value holds everything; NaN when all are 0.
+    """
+    x = np.asarray(x, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return x.sum(axis=axis) ** 2 / (x.shape[axis] * (x * x).sum(axis=axis))
