@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .geometry import check_buildings, inside_footprints, line_of_sight
-from .noma import sum_rate
+from .noma import sum_rate, symmetric_rate
 from .units import db_to_linear, dbm_to_watt
 
 #: Bounds of the fitted S-curve's parameters (D per degree): wide enough for the ITU-R P.1410
@@ -258,7 +258,9 @@ class ExpertModel:
         raise ValueError(f"experts.*.kind must be 'probabilistic_los' or 'los', got {kind!r}")
 
 
-def expert_rates(scenario, snr_scale, expert, slots):
-    """Sum rate the expert model predicts for every cell, shape (len(slots), C)."""
+def expert_rates(scenario, snr_scale, expert, slots, reward="sum_rate"):
+    """Sum rate (or with ``reward="symmetric_rate"`` the symmetric rate) the expert model predicts
+    for every cell, shape (len(slots), C)."""
     gain = expert.mean_gain(scenario.horizontal_distances(slots), scenario.uav_height_m)  # (T, K, C)
-    return sum_rate(np.moveaxis(snr_scale * gain, 1, -1))
+    rate = {"sum_rate": sum_rate, "symmetric_rate": symmetric_rate}[reward]
+    return rate(np.moveaxis(snr_scale * gain, 1, -1))

@@ -14,7 +14,9 @@ at once to summaries small enough to keep for every city, and dropped:
   which any moving average whose window is a multiple of the block, and convergence slots at block
   resolution, can be recomputed;
 - ``majority`` (S, N / block) float32: share of the block's slots with at least K // 2 + 1 users
-  in LoS of the UAV.
+  in LoS of the UAV;
+- ``users``, ``users_sic`` (S, K) and ``symmetric`` (S, N / block): every user's average rate and
+  the symmetric rate per block (:func:`~uavmaneuver.fairness.fair_summaries`).
 
 Config read (besides the main sections ``scenario``, ``channel``, ``experts``, ``learning``,
 ``learning_sweep``, ``pretrain``, ``policies`` (for its plug-ins), ``figures.durations``,
@@ -40,10 +42,11 @@ from .channel import fit_los_probability
 from .cities import build_city, city_name, city_properties
 from .configuration import channel_model, expert_model, learning_params, learning_section, plugin_policies
 from .environment import Environment
+from .fairness import FAIR_SUMMARIES, fair_summaries, user_rates
 from .geometry import N_ACTIONS
 from .learning import pretrain, pretrain_rng
-from .names import (CITY_LEARNERS, DEFAULT_EXPERT, FITTED_EXPERT, FITTED_LEARNER, LEARNERS, PAPER_LEARNING_SET,
-                    REFERENCES, SHOWCASE_LEARNER, SWEEP_PREFIX)
+from .names import (CITY_LEARNERS, DEFAULT_EXPERT, FAIR_LEARNERS, FAIR_ORACLE, FAIR_POLICIES, FITTED_EXPERT,
+                    FITTED_LEARNER, LEARNERS, PAPER_LEARNING_SET, REFERENCES, SHOWCASE_LEARNER, SWEEP_PREFIX)
 from .oracle import expected_rates
 from .plugins import PluginPolicy, load_agent
 from .policies import make_policy, simulate
@@ -71,12 +74,14 @@ def sweep_key(set_name):
 def _runs(config):
     """(run key, policy to build, key of its stream, expert, learning set) of every run of a city:
     the policies, then the learning sweep without the paper's set. ``enhanced_fitted`` is the
-    showcase learner started from the fitted expert's table, on its own stream."""
+    showcase learner started from the fitted expert's table, on its own stream; the fairness-aware
+    designs come last."""
     builds = {FITTED_LEARNER: SHOWCASE_LEARNER}
     runs = [(p, builds.get(p, p), p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in CITY_LEARNERS + REFERENCES]
     runs += [(name, PLUGIN, name, "none", PAPER_LEARNING_SET) for name in plugin_policies(config)]
-    return runs + [(sweep_key(s), SHOWCASE_LEARNER, SHOWCASE_LEARNER, DEFAULT_EXPERT[SHOWCASE_LEARNER], s)
-                   for s in config["learning_sweep"] if s != PAPER_LEARNING_SET]
+    runs += [(sweep_key(s), SHOWCASE_LEARNER, SHOWCASE_LEARNER, DEFAULT_EXPERT[SHOWCASE_LEARNER], s)
+             for s in config["learning_sweep"] if s != PAPER_LEARNING_SET]
+    return runs + [(p, p, p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in FAIR_POLICIES]
 
 
 def run_keys(config):
@@ -136,17 +141,18 @@ def run_city(config, family, index, seeds):
     experts = {e: expert_model(config, e) for e in config["experts"]}
     experts[FITTED_EXPERT] = replace(experts[FITTED_BASE], C=fit_c, D=fit_d)
     clock("LoS fit")
-    expected = expected_rates(sc, channel, stream(root, name, "expected_rate"), int(cc["mc_samples"]))[0]  # (N, C)
+    expected, _, expected_fair = expected_rates(sc, channel, stream(root, name, "expected_rate"),
+                                                int(cc["mc_samples"]), symmetric=True)  # (N, C) each
     clock("expected rates")
     env = Environment(sc, channel, seeds, root, name, int(config.get("chunk_slots", 512)))
     clock("environment")
     durations, block = config["figures"]["durations"], int(cc.get("block_slots", 10))
 
-    def learner_table(expert, set_name):
+    def learner_table(expert, set_name, reward):
         if expert == "none":
             return np.zeros((sc.grid.n_cells, N_ACTIONS))
         q, _ = pretrain(sc, channel, experts[expert], learning_params(config, set_name), cc["pretrain_method"],
-                        config["pretrain"], pretrain_rng(root, name, expert, set_name))
+                        config["pretrain"], pretrain_rng(root, name, expert, set_name), reward)
         clock("pretrain")
         return q
 
@@ -157,11 +163,14 @@ def run_city(config, family, index, seeds):
             agent = PluginPolicy(load_agent(spec["entry"]), sc.grid.transitions(),
                                  float(config["learning"]["offgrid_penalty"]), spec["params"])
         else:
-            q0 = learner_table(expert, set_name) if policy in LEARNERS else None
+            reward = "symmetric_rate" if policy in FAIR_LEARNERS else "sum_rate"
+            q0 = learner_table(expert, set_name, reward) if policy in LEARNERS + FAIR_LEARNERS else None
             agent = make_policy(policy, sc, channel, params=learning_section(config, set_name), q0=q0,
-                                expert=experts.get(expert), expected=expected)
+                                expert=experts.get(expert), expected=expected_fair if policy == FAIR_ORACLE else expected)
         run = simulate(agent, env, stream_key)
         for summary, values in summarise(run["rate"], run["los_users"], durations, block, sc.n_users).items():
+            out[f"{summary}__{key}"] = values
+        for summary, values in fair_summaries(user_rates(env, run["cell"]), block).items():
             out[f"{summary}__{key}"] = values
         if key == "heuristic":
             properties = city_properties(sc, agent.targets)
@@ -205,7 +214,7 @@ def run_cities(config, family, indices, seeds, progress=None):
                  ", ".join(f"{stage} {seconds:.2f}" for stage, seconds in stages.items()))
         if progress is not None:
             progress(done, len(indices))
-    keys = [f"{s}__{run}" for run in run_keys(config) for s in SUMMARIES] + list(CITY_KEYS)
+    keys = [f"{s}__{run}" for run in run_keys(config) for s in SUMMARIES + FAIR_SUMMARIES] + list(CITY_KEYS)
     out = {k: np.stack([np.asarray(city[k]) for city in per_city]) for k in keys}
     out.update(family=np.array(family), seeds=seeds, policies=np.array(run_keys(config)),
                durations=np.asarray(config["figures"]["durations"], dtype=np.int64),

@@ -21,7 +21,7 @@ import pandas as pd
 
 from .claims import TEXT, describe
 from .names import CITY_POLICIES as POLICIES, ENHANCED, FITTED_LEARNER as FITTED, LEARNERS, PAPER_LEARNING_SET
-from .names import SWEEP_PREFIX
+from .names import FAIR_POLICIES, SWEEP_PREFIX
 from .stats import bootstrap, convergence_slot, mean_ci, moving_average, nested_mean_ci, share_ci
 CITY_PROPERTIES = ("los_share", "heuristic_no_los_share", "built_share")
 COLUMNS = ("claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high", "n_seeds", "holds", "source",
@@ -128,7 +128,8 @@ def _records(summaries, durations, block_slots, cfg, rng):
                f"({resamples} resamples each)")
     pooled_ci = (f"pooled: 95% CI by a two-stage bootstrap (cities, then seeds within each; {resamples} resamples); "
                  "per city: t-based 95% CI over its seeds")
-    plugins = [str(p) for p in s.get("policies", []) if str(p) not in POLICIES and not str(p).startswith(SWEEP_PREFIX)]
+    plugins = [str(p) for p in s.get("policies", [])
+               if str(p) not in POLICIES + FAIR_POLICIES and not str(p).startswith(SWEEP_PREFIX)]
     present = [p for p in POLICIES if f"prefix__{p}" in s] + plugins  # the registry's, then plug-ins
     horizon = {p: s[f"prefix__{p}"][..., -1] for p in present}  # (B, S) each
     rows = []

@@ -98,9 +98,10 @@ def pretrain_q_learning(rewards, transitions, params, start_cell, rng, episode_s
     )
 
 
-def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng):
+def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng, reward="sum_rate"):
     """The enhanced learners' initial Q-table: trained on the expert's rates at the users' initial
-    positions (paper Section III-B), by Q-learning episodes or exactly by value iteration.
+    positions (paper Section III-B), by Q-learning episodes or exactly by value iteration; the
+    fair learner's on the expert's symmetric rate (``reward="symmetric_rate"``).
 
     Returns
     -------
@@ -110,7 +111,7 @@ def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng):
     if method not in PRETRAIN_METHODS:
         raise ValueError(f"pretrain.method must be one of {PRETRAIN_METHODS}, got {method!r}")
     transitions = scenario.grid.transitions()
-    rates = expert_rates(scenario, channel.snr_scale, expert, [0])[0]
+    rates = expert_rates(scenario, channel.snr_scale, expert, [0], reward)[0]
     rewards = action_rewards(rates, transitions, params.offgrid_penalty)
     if method == "value_iteration":
         q, iterations = pretrain_value_iteration(rewards, transitions, params.gamma)

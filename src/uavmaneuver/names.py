@@ -39,6 +39,20 @@ CITY_POLICIES = CITY_LEARNERS + REFERENCES
 #: The expert of ``enhanced_fitted``: ``plos`` with its (C, D) fitted to the city.
 FITTED_EXPERT = "fitted"
 DEFAULT_EXPERT[FITTED_LEARNER] = FITTED_EXPERT
+#: Fairness-aware designs (ours): the same Q-learning rewarded with the slot's symmetric rate, from a
+#: zero table and pre-trained on the plos expert's symmetric rate, and the clairvoyant plan on the
+#: expected symmetric rate. Their streams are keyed by these names, so no other run's draws move.
+FAIR_LEARNERS = ("rl_fair", "enhanced_fair")
+FAIR_ORACLE = "oracle_fair"
+FAIR_POLICIES = FAIR_LEARNERS + (FAIR_ORACLE,)
+#: The sum-rate learner each fair learner is compared with (fairness claims F2, F3).
+FAIR_COUNTERPART = {"rl_fair": "rl", "enhanced_fair": "enhanced_plos"}
+#: The sum-rate designs whose worst user fairness claim F1 judges.
+SUM_RATE_DESIGNS = LEARNERS + ("heuristic",)
+DEFAULT_EXPERT.update(rl_fair="none", enhanced_fair="plos", oracle_fair="none")
+#: Rewards a learner can be given: the paper's sum rate, or the slot's symmetric (max-min) rate.
+REWARDS = ("sum_rate", "symmetric_rate")
+
 #: Run keys of the showcase learner under the other learning sets: ``sweep.<set>``.
 SWEEP_PREFIX = "sweep."
 
@@ -65,6 +79,7 @@ FIGURES = {
     "study_users": "study_users",
     "study_density": "study_density",
     "regime_map": "regime_map",
+    "fig7": "fig7_fairness",
 }
 PAPER_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("fig"))
 #: Figures of the city ensemble.
@@ -72,7 +87,7 @@ CITY_FIGURES = ("regime_map",)
 STUDY_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("study"))
 
 #: Aggregate tables of the main scenario (results/aggregates/<name>.csv), one rule each.
-TABLES = ("convergence", "duration", "regret", "learning", "locations", "occupancy", "regime_map")
+TABLES = ("convergence", "duration", "regret", "learning", "locations", "occupancy", "regime_map", "fairness")
 
 #: Sensitivity studies and the quantity each varies (axis label of its figure).
 STUDIES = {

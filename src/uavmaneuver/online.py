@@ -1,7 +1,8 @@
 """The online Q-learner (paper Section III-A), for S independent seeds at once.
 
 State = the UAV's cell, actions = hover/left/right/forward/backward, reward of action a_n = the
-sum rate measured at the cell it leads to (minus a penalty for trying to leave the grid), Bellman
+sum rate measured at the cell it leads to (minus a penalty for trying to leave the grid), or, for the
+fairness-aware learners, the slot's symmetric rate (:func:`~uavmaneuver.noma.symmetric_rate`), Bellman
 update ``Q(s,a) += alpha (r + gamma max_a' Q(s',a') - Q(s,a))`` (eq. 6). Its slot loop is compiled;
 only the learners' simulation jobs import this module.
 """
@@ -11,6 +12,7 @@ import numpy as np
 from .draws import uniform_block
 from .environment import fading
 from .jit import njit
+from .names import REWARDS
 from .streams import states
 
 
@@ -25,7 +27,10 @@ class OnlineQLearner:
     dispatch than in arithmetic.
     """
 
-    def __init__(self, q0, params, transitions):
+    def __init__(self, q0, params, transitions, reward="sum_rate"):
+        if reward not in REWARDS:
+            raise ValueError(f"reward must be one of {', '.join(REWARDS)}, got {reward!r}")
+        self.symmetric = reward == "symmetric_rate"  # else the sum rate, which rate_out records either way
         self.q0 = np.asarray(q0, float)  # (C, A)
         self.params = params
         self.next_cell, off = transitions  # (C, A)
@@ -51,7 +56,7 @@ class OnlineQLearner:
         cells = cells.astype(np.int64)
         _learn_chunk(self.q, cells, self.prev, self.prev_penalty, chunk.mean_snr, chunk.los, chunk.normals,
                      chunk.shadowing, chunk.coefficients, self.uniforms, self.epsilon, self.next_cell, self.penalty,
-                     self.params.alpha, self.params.gamma, rate_out, cell_out, los_out)
+                     self.params.alpha, self.params.gamma, rate_out, cell_out, los_out, self.symmetric)
         return cells
 
     def final_tables(self):
@@ -60,13 +65,16 @@ class OnlineQLearner:
 
 @njit(cache=True)
 def _learn_chunk(q, cells, prev, prev_penalty, mean_snr, los, normals, shadowing, coefficients, uniforms, epsilon,
-                 next_cell, penalty, alpha, gamma, rate_out, cell_out, los_out):  # pragma: no cover (compiled)
+                 next_cell, penalty, alpha, gamma, rate_out, cell_out, los_out, symmetric):  # pragma: no cover
     """The online loop over T slots x S seeds (shapes as in :class:`~uavmaneuver.environment.Chunk`).
 
     Seeds are the inner loop: their slot chains are independent, so the processor overlaps them.
+    The reward is the measured sum rate, or with `symmetric` the slot's symmetric rate; rate_out
+    records the sum rate in both cases.
     """
     n_slots, n_users = mean_snr.shape[0], mean_snr.shape[1]
     n_seeds, n_actions = cells.shape[0], q.shape[2]
+    user_snr = np.empty(n_users)
     for t in range(n_slots):
         eps = epsilon[t]
         for s in range(n_seeds):
@@ -75,10 +83,13 @@ def _learn_chunk(q, cells, prev, prev_penalty, mean_snr, los, normals, shadowing
             for k in range(n_users):  # measured sum rate at the UAV's cell
                 state = int(los[t, k, c])
                 gain = shadowing[state, t, k, s] * fading(coefficients, state, normals[t, k, 1, s], normals[t, k, 2, s])
-                snr += mean_snr[t, k, c] * gain
+                user_snr[k] = mean_snr[t, k, c] * gain
+                snr += user_snr[k]
                 in_los += state
             r = np.log2(1.0 + snr)
             rate_out[t, s], cell_out[t, s], los_out[t, s] = r, c, in_los
+            if symmetric:
+                r = _symmetric_rate(user_snr)
             best = _row_max(q, s, c)
             if prev[s, 0] >= 0:  # Bellman update of the previous action, reward r (eq. 6)
                 pc, pa = prev[s, 0], prev[s, 1]
@@ -109,4 +120,21 @@ def _row_max(q, s, c):  # pragma: no cover (compiled)
     best = q[s, c, 0]
     for a in range(1, q.shape[2]):
         best = max(best, q[s, c, a])
+    return best
+
+
+@njit(cache=True)
+def _symmetric_rate(snr):  # pragma: no cover (compiled)
+    """:func:`~uavmaneuver.noma.symmetric_rate` of one point: ``min_j log2(1 + sum of the j weakest) / j``.
+    Sorts `snr` (K,) in place (an insertion sort: K is a handful)."""
+    for i in range(1, snr.shape[0]):
+        x, j = snr[i], i - 1
+        while j >= 0 and snr[j] > x:
+            snr[j + 1] = snr[j]
+            j -= 1
+        snr[j + 1] = x
+    total, best = 0.0, np.inf
+    for j in range(snr.shape[0]):
+        total += snr[j]
+        best = min(best, np.log2(1.0 + total) / (j + 1))
     return best

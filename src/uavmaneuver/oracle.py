@@ -7,8 +7,10 @@ expectation from the same start cell, which makes it an upper bound for regret.
 
 import numpy as np
 
+from .noma import symmetric_rate
 
-def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress=None):
+
+def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress=None, symmetric=False):
     """Monte-Carlo estimate of E[sum rate] per (slot, cell) and its standard error.
 
     The same `n_samples` shadowing/fading draws are used for every (slot, cell), which keeps the
@@ -16,9 +18,14 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
     same way whatever `chunk_slots`; small chunks keep the (slots, cells, samples) temporaries in
     the processor's cache (8 slots take about two thirds of the time of 128).
 
+    With `symmetric`, the same draws also give E[symmetric rate] per (slot, cell) (the fair
+    oracle's table, :func:`~uavmaneuver.noma.symmetric_rate`); the sum-rate estimate is computed
+    exactly as without it.
+
     Returns
     -------
     mean, stderr : ndarray, shape (N, C), bps/Hz
+    symmetric_mean : ndarray, shape (N, C), bps/Hz (only with `symmetric`)
     """
     k = scenario.n_users
     z = rng.standard_normal((3, n_samples, k))
@@ -26,6 +33,7 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
     f_nlos = channel.nlos.random_factor(z[0], z[1], z[2])
     mean = np.empty((scenario.n_slots, scenario.grid.n_cells))
     stderr = np.empty_like(mean)
+    fair = np.empty_like(mean) if symmetric else None
     for lo in range(0, scenario.n_slots, chunk_slots):
         slots = np.arange(lo, min(lo + chunk_slots, scenario.n_slots))
         los = np.moveaxis(scenario.los[slots], 1, -1)  # (T, C, K)
@@ -38,13 +46,17 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
         rate_mean = rates.mean(axis=-1, keepdims=True)  # std would compute it again, the same way
         mean[slots] = rate_mean[..., 0]
         stderr[slots] = rates.std(axis=-1, ddof=1, mean=rate_mean) / np.sqrt(n_samples)
+        if symmetric:  # per-user SNRs of every sample: (T, C, M, K)
+            user = np.where(los, snr0, 0.0)[:, :, None] * f_los + np.where(los, 0.0, snr0)[:, :, None] * f_nlos
+            fair[slots] = symmetric_rate(user).mean(axis=-1)
         if progress is not None:
             progress(slots[-1] + 1, scenario.n_slots)
-    return mean, stderr
+    return (mean, stderr, fair) if symmetric else (mean, stderr)
 
 
 def plan_oracle(expected, transitions):
-    """Finite-horizon DP: the action maximising the expected sum rate to the end, per (slot, cell).
+    """Finite-horizon DP: the action maximising the expected total reward (sum rate, or symmetric
+    rate for the fair oracle) to the end, per (slot, cell).
 
     ``V_n(c) = E r_n(c) + max_a V_{n+1}(next(c, a))`` with ``V_N = 0``.
 

@@ -9,14 +9,14 @@ import numpy as np
 from .channel import expert_rates
 from .environment import Environment
 from .geometry import N_ACTIONS, Grid
-from .names import LEARNERS, POLICIES, REFERENCES  # noqa: F401 (part of this module's interface)
+from .names import FAIR_LEARNERS, FAIR_POLICIES, LEARNERS, POLICIES, REFERENCES  # noqa: F401 (interface)
 from .oracle import best_static_cell, plan_oracle
 from .streams import stream
 
 
 def check_policy(name):
-    if name not in POLICIES:
-        raise ValueError(f"unknown policy {name!r}; allowed: {', '.join(POLICIES)}")
+    if name not in POLICIES + FAIR_POLICIES:
+        raise ValueError(f"unknown policy {name!r}; allowed: {', '.join(POLICIES + FAIR_POLICIES)}")
     return name
 
 
@@ -39,6 +39,16 @@ class SlotPolicy:
         return cells
 
 
+def path_snr(chunk, path):
+    """Every user's received SNR (T, K, S) and LoS flag (T, K, S) in every slot of `chunk`, with
+    the UAV of seed s at cell ``path[t, s]`` in slot t."""
+    slots = np.arange(path.shape[0])[:, None, None]
+    users = np.arange(chunk.los.shape[1])[None, :, None]
+    cells = path[:, None, :]
+    los = chunk.los[slots, users, cells]  # (T, K, S)
+    return chunk.mean_snr[slots, users, cells] * np.where(los, chunk.factors[1], chunk.factors[0]), los
+
+
 def measure_path(chunk, path):
     """:meth:`~uavmaneuver.environment.Chunk.measure` of every slot of `chunk` at once, with the
     UAV of seed s at cell ``path[t, s]`` in slot t: rates (T, S) and users in LoS (T, S).
@@ -46,11 +56,7 @@ def measure_path(chunk, path):
     The same operations on the same numbers in the same order (the sum over users runs along an
     axis that is not the last, as in ``measure``), so the results are equal bit for bit.
     """
-    slots = np.arange(path.shape[0])[:, None, None]
-    users = np.arange(chunk.los.shape[1])[None, :, None]
-    cells = path[:, None, :]
-    los = chunk.los[slots, users, cells]  # (T, K, S)
-    snr = chunk.mean_snr[slots, users, cells] * np.where(los, chunk.factors[1], chunk.factors[0])
+    snr, los = path_snr(chunk, path)
     return np.log2(1.0 + snr.sum(axis=1)), los.sum(axis=1)
 
 
@@ -171,9 +177,10 @@ class RandomWalk(OpenLoopPolicy):
 def make_policy(name, scenario, channel, *, params=None, q0=None, expert=None, expected=None):
     """Build policy `name`; learners need `params` (:class:`~uavmaneuver.learning.QLearningParams`
     or the equivalent dict) and `q0`, the heuristic an `expert`, the clairvoyant references the
-    `expected` rate table (N, C)."""
+    `expected` rate table (N, C) (the fair oracle: the expected symmetric rate's). The fair
+    learners are the same learner rewarded with the symmetric rate."""
     check_policy(name)
-    if name in LEARNERS:
+    if name in LEARNERS + FAIR_LEARNERS:
         if q0 is None or params is None:
             raise ValueError(f"policy {name!r} needs params and an initial Q-table q0")
         from .learning import QLearningParams
@@ -181,7 +188,8 @@ def make_policy(name, scenario, channel, *, params=None, q0=None, expert=None, e
 
         if not isinstance(params, QLearningParams):
             params = QLearningParams(**params)  # the ``learning`` config section
-        return OnlineQLearner(q0, params, scenario.grid.transitions())
+        reward = "symmetric_rate" if name in FAIR_LEARNERS else "sum_rate"
+        return OnlineQLearner(q0, params, scenario.grid.transitions(), reward)
     if name == "heuristic":
         if expert is None:
             raise ValueError("policy 'heuristic' needs the expert model it assumes")
@@ -190,7 +198,7 @@ def make_policy(name, scenario, channel, *, params=None, q0=None, expert=None, e
         return RandomWalk(scenario.grid)
     if expected is None:
         raise ValueError(f"policy {name!r} needs the expected-rate table")
-    return Oracle(scenario, expected) if name == "oracle" else StaticBest(scenario, expected)
+    return StaticBest(scenario, expected) if name == "static_best" else Oracle(scenario, expected)
 
 
 def simulate(policy, env: Environment, policy_key, progress=None):

@@ -3,6 +3,7 @@
 import numpy as np
 
 from .environment import Environment
+from .fairness import user_rates
 from .geometry import N_ACTIONS
 from .policies import check_policy, make_policy, simulate
 
@@ -11,7 +12,7 @@ def run_policy(policy, scenario, channel, seeds, *, root_seed, scenario_name, pa
                expert=None, expected=None, chunk_slots=512, progress=None):
     """Simulate `policy` for `seeds` on `scenario`; returns the arrays a run artifact holds."""
     check_policy(policy)
-    if policy == "rl":
+    if policy in ("rl", "rl_fair"):
         q0 = np.zeros((scenario.grid.n_cells, N_ACTIONS))
     agent = make_policy(policy, scenario, channel, params=params, q0=q0, expert=expert, expected=expected)
     return run_agent(agent, policy, scenario, channel, seeds, root_seed=root_seed, scenario_name=scenario_name,
@@ -21,10 +22,12 @@ def run_policy(policy, scenario, channel, seeds, *, root_seed, scenario_name, pa
 def run_agent(agent, policy_key, scenario, channel, seeds, *, root_seed, scenario_name, chunk_slots=512,
               progress=None):
     """Simulate a built policy object (built-in or plug-in) for `seeds`, its own draws from the
-    stream `policy_key`; the arrays a run artifact holds, with ``q_final`` when the agent has
-    final tables."""
+    stream `policy_key`; the arrays a run artifact holds: :func:`~uavmaneuver.policies.simulate`'s,
+    every user's rates (:func:`~uavmaneuver.fairness.user_rates`), and ``q_final`` when the agent
+    has final tables."""
     env = Environment(scenario, channel, seeds, root_seed, scenario_name, chunk_slots)
     out = simulate(agent, env, policy_key, progress=progress)
+    out.update(user_rates(env, out["cell"]))
     out["seeds"] = np.asarray(seeds)
     final = getattr(agent, "final_tables", None)
     if final is not None and (tables := final()) is not None:

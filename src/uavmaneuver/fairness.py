@@ -1,0 +1,195 @@
+"""Every user's rate along the flown paths, fairness metrics per design, and fairness claims F1-F3.
+
+The sum rate hides who gets it. A second pass over a run's flown cells regenerates every user's
+SNR from the same name-keyed channel streams (:meth:`~uavmaneuver.environment.Environment.chunks`
+draws each seed's stream from its start), so it consumes no draw of any policy and changes no
+recorded number. Per slot it takes each user's rate at the lexicographic max-min point
+(:func:`~uavmaneuver.noma.max_min_rates`) and under SIC decoding the strongest user first, and
+keeps per-user horizon averages and the per-slot symmetric (minimum) rate, not a K-times larger
+array.
+
+The claims (config/README.md, "Fairness claims (ours, pre-registered)") are decided on the city
+ensemble's summaries ``users__<run>`` (B, S, K), ``prefix__<run>`` (B, S, D) and
+``symmetric__<run>`` (B, S, N / block): pooled with the nested (cities, then seeds) bootstrap CI,
+and in every city with a t-based CI over its seeds for the share of cities holding.
+"""
+
+import numpy as np
+import pandas as pd
+
+from .names import FAIR_COUNTERPART, FAIR_ORACLE, SUM_RATE_DESIGNS
+from .noma import max_min_rates, sic_rates
+from .stats import jain_index, mean_ci, nested_mean_ci, share_ci
+
+#: Per-run summaries of every user's rates the city ensemble keeps (see :func:`fair_summaries`).
+FAIR_SUMMARIES = ("users", "users_sic", "symmetric")
+LEVEL = 0.95
+#: Columns of :func:`fairness_table`.
+TABLE_COLUMNS = ("policy", "metric", "user", "value", "ci_low", "ci_high", "unit", "n_cities", "n_seeds")
+
+
+def user_rates(env, cells):
+    """Every user's rates along the cells a run flew, from the run's own channel draws.
+
+    Parameters
+    ----------
+    env : :class:`~uavmaneuver.environment.Environment`
+        The environment the run was simulated in (same scenario, channel, seeds and streams).
+    cells : ndarray of int, shape (S, N)
+        The UAV's cell of every seed and slot (a run's ``cell`` record).
+
+    Returns
+    -------
+    dict with ``user_rate`` (S, K) float64: each user's horizon-average rate at the max-min point,
+    ``user_rate_sic`` (S, K) float64: the same under SIC with the strongest user decoded first,
+    ``symmetric_rate`` (S, N) float32: the slot's symmetric rate (every user's at least), bps/Hz
+    """
+    from .policies import path_snr  # loads the simulation code: table steps use the rest of this module
+
+    cells = np.asarray(cells, dtype=np.intp)
+    n_seeds, n_slots = cells.shape
+    users = np.zeros((n_seeds, env.scenario.n_users))
+    sic = np.zeros_like(users)
+    symmetric = np.empty((n_seeds, n_slots), dtype=np.float32)
+    for chunk in env.chunks():
+        window = slice(chunk.slot0, chunk.slot0 + chunk.n_slots)
+        snr = np.moveaxis(path_snr(chunk, cells[:, window].T)[0], 1, -1)  # (T, S, K)
+        point = max_min_rates(snr)
+        users += point.sum(axis=0)
+        sic += sic_rates(snr, "strongest_first").sum(axis=0)
+        symmetric[:, window] = point.min(axis=-1).T
+    return {"user_rate": users / n_slots, "user_rate_sic": sic / n_slots, "symmetric_rate": symmetric}
+
+
+def fair_summaries(rates, block_slots):
+    """The city ensemble's summaries of :func:`user_rates`: ``users`` and ``users_sic`` (S, K)
+    float64, and ``symmetric`` (S, N / block) float32, the mean symmetric rate per block."""
+    symmetric = rates["symmetric_rate"]
+    blocks = symmetric.reshape(symmetric.shape[0], -1, block_slots).mean(axis=2, dtype=np.float64)
+    return {"users": rates["user_rate"], "users_sic": rates["user_rate_sic"], "symmetric": blocks.astype(np.float32)}
+
+
+def design_metrics(summaries, policy):
+    """Per (city, seed) fairness metrics of one design from the ensemble summaries, each (B, S):
+    average sum rate, worst user's average rate, its share of an equal split, Jain's index of the
+    users' averages, average symmetric rate (bps/Hz except the two ratios)."""
+    users = summaries[f"users__{policy}"]  # (B, S, K)
+    total = summaries[f"prefix__{policy}"][..., -1]  # horizon average of the recorded sum rate
+    worst = users.min(axis=-1)
+    return {"sum_rate": total, "worst_user_rate": worst, "equal_share_ratio": worst / (total / users.shape[-1]),
+            "jain_index": jain_index(users), "symmetric_rate": summaries[f"symmetric__{policy}"].mean(axis=-1)}
+
+
+UNITS = {"equal_share_ratio": "ratio", "jain_index": "index"}
+
+
+def fairness_table(summaries, policies, resamples, rng):
+    """Tidy fairness metrics per design over a city ensemble, with nested 95% CIs.
+
+    Parameters
+    ----------
+    summaries : dict of ndarray
+        Merged city batches (module docstring).
+    policies : sequence of str
+        Designs to tabulate; each needs ``users__``, ``prefix__`` and ``symmetric__`` summaries.
+    resamples : int
+    rng : numpy.random.Generator
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`TABLE_COLUMNS`: per design the metrics of :func:`design_metrics`, each
+        user's average rate at the max-min point and under strongest-first SIC (``user`` 0..K-1),
+        the 5th percentile of the users' averages over users, cities and seeds (no CI), and the
+        regrets against the oracle (sum rate) and the fair oracle (symmetric rate) when present.
+    """
+    rows = []
+    n_cities, n_seeds = summaries[f"users__{policies[0]}"].shape[:2]
+
+    def add(policy, metric, values, user=-1):
+        mean, low, high = nested_mean_ci(values, LEVEL, resamples, rng)
+        rows.append((policy, metric, user, mean, low, high, UNITS.get(metric, "bps/Hz"), n_cities, n_seeds))
+
+    for policy in policies:
+        metrics = design_metrics(summaries, policy)
+        for metric, values in metrics.items():
+            add(policy, metric, values)
+        for key, metric in (("users", "user_rate"), ("users_sic", "user_rate_sic")):
+            for k in range(summaries[f"{key}__{policy}"].shape[-1]):
+                add(policy, metric, summaries[f"{key}__{policy}"][..., k], k)
+        p5 = float(np.percentile(summaries[f"users__{policy}"], 5))
+        rows.append((policy, "p5_user_rate", -1, p5, np.nan, np.nan, "bps/Hz", n_cities, n_seeds))
+        for ref, metric, objective in (("oracle", "regret_sum_rate", "sum_rate"),
+                                       (FAIR_ORACLE, "regret_symmetric_rate", "symmetric_rate")):
+            if ref != policy and f"users__{ref}" in summaries:
+                add(policy, metric, design_metrics(summaries, ref)[objective] - metrics[objective])
+    return pd.DataFrame(rows, columns=list(TABLE_COLUMNS))
+
+
+def _decide(values, labels, threshold, above, resamples, rng):
+    """A claim over several designs or pairs, each (B, S) in `values`: it holds pooled if every
+    nested CI lies beyond `threshold` (above it, or below with ``above=False``), and in a city if
+    every t CI over its seeds does. Returns the deciding label's (label, mean, low, high), the
+    pooled verdict and the per-city verdicts (B,)."""
+    pooled = [nested_mean_ci(v, LEVEL, resamples, rng) for v in values]
+    bounds = [p[1] if above else p[2] for p in pooled]
+    worst = int(np.argmin(bounds) if above else np.argmax(bounds))
+    city_bounds = np.array([mean_ci(v, axis=1, level=LEVEL)[1 if above else 2] for v in values])  # (P, B)
+    beyond = (city_bounds > threshold) if above else (city_bounds < threshold)
+    holds = all(b > threshold for b in bounds) if above else all(b < threshold for b in bounds)
+    return (labels[worst], *pooled[worst]), holds, beyond.all(axis=0)
+
+
+def fairness_claims(summaries, cfg, rng):
+    """Fairness claims F1-F3 as rows of the claims table (:data:`~uavmaneuver.ensemble_claims.COLUMNS`).
+
+    Parameters
+    ----------
+    summaries : dict of ndarray
+        Merged headline city batches with the fair learners' runs (module docstring).
+    cfg : dict
+        The ``claims`` config section: ``fair_equal_share_below``, ``fair_sum_rate_loss_below``,
+        ``bootstrap_resamples``.
+    rng : numpy.random.Generator
+        Source of every bootstrap (its own stream: the paper's rows keep theirs).
+
+    Returns
+    -------
+    pandas.DataFrame with one row per claim, ``claim_id`` "F1", "F2", "F3", ``source`` "ours"
+    """
+    from .ensemble_claims import COLUMNS
+
+    resamples = int(cfg["bootstrap_resamples"])
+    metrics = {p: design_metrics(summaries, p) for p in SUM_RATE_DESIGNS + tuple(FAIR_COUNTERPART)}
+    n_cities, n_seeds = metrics["rl"]["sum_rate"].shape
+    pairs = list(FAIR_COUNTERPART.items())
+    share_below, loss_below = float(cfg["fair_equal_share_below"]), float(cfg["fair_sum_rate_loss_below"])
+    ci = (f"pooled: 95% CI by a two-stage bootstrap (cities, then seeds within each; {resamples} resamples); "
+          "per city: t-based 95% CI over its seeds")
+    claims = [
+        ("F1", f"The sum-rate designs leave their worst user below {share_below:g} of an equal share.",
+         "worst user's share of an equal split, {}",
+         "per seed, the worst user's average rate (max-min point) over the average sum rate / K; "
+         f"holds if the CI's upper bound of every sum-rate design is below {share_below:g}",
+         [metrics[p]["equal_share_ratio"] for p in SUM_RATE_DESIGNS], list(SUM_RATE_DESIGNS), share_below, False),
+        ("F2", "The fair learners raise the worst user's average rate over their sum-rate counterparts.",
+         "paired gain in the worst user's average rate, {0[0]} - {0[1]}, bps/Hz",
+         "per seed, difference of the worst user's average rates; holds if the lower CI bound of both pairs "
+         "is above 0", [metrics[f]["worst_user_rate"] - metrics[s]["worst_user_rate"] for f, s in pairs], pairs,
+         0.0, True),
+        ("F3", f"Fairness costs the fair learners less than {loss_below:g} of their counterparts' sum rate.",
+         "relative sum-rate loss, 1 - {0[0]} / {0[1]}",
+         "per seed, 1 - average sum rate of the fair learner / that of its counterpart; holds if the CI's "
+         f"upper bound of both pairs is below {loss_below:g}",
+         [1 - metrics[f]["sum_rate"] / metrics[s]["sum_rate"] for f, s in pairs], pairs, loss_below, False),
+    ]
+    rows = []
+    for cid, text, metric, definition, values, labels, threshold, above in claims:
+        (label, mean, low, high), holds, city = _decide(values, labels, threshold, above, resamples, rng)
+        share, s_low, s_high = share_ci(int(city.sum()), n_cities, LEVEL)
+        rows.append({"claim_id": cid, "claim": text, "metric": metric.format(label),
+                     "definition": f"{definition}; {ci}", "value": mean, "ci_low": low, "ci_high": high,
+                     "n_seeds": n_seeds, "holds": bool(holds), "source": "ours", "n_cities": n_cities,
+                     "share_of_cities_holding": share, "share_ci_low": s_low, "share_ci_high": s_high,
+                     "holds_at": ""})
+    return pd.DataFrame(rows, columns=list(COLUMNS))
