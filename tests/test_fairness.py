@@ -175,3 +175,46 @@ def test_fairness_table_known_answers():
     assert rl.loc[("regret_symmetric_rate", -1), "value"] == pytest.approx(regret.mean())
     assert (table.ci_low <= table.value).all() or table.ci_low.isna().any()
     assert isinstance(table, pd.DataFrame)
+
+
+# -- the Gymnasium environment's reward and what plug-ins see --------------------------------------
+
+def test_gym_symmetric_reward_is_the_slots_symmetric_rate(test_yaml_config, test_yaml_scenario):
+    pytest.importorskip("gymnasium")
+    from uavmaneuver.gym import UavNomaEnv
+
+    fair = UavNomaEnv(config=test_yaml_config, scenario=test_yaml_scenario, reward="symmetric_rate")
+    plain = UavNomaEnv(config=test_yaml_config, scenario=test_yaml_scenario)
+    fair.reset(seed=3)
+    plain.reset(seed=3)
+    for action in (0, 2, 3, 1, 1, 4):
+        _, reward, _, _, info = fair.step(action)
+        _, plain_reward, _, _, plain_info = plain.step(action)
+        assert info["rate"] == plain_info["rate"]  # the same flight and channel
+        penalty = info["rate"] - plain_reward
+        assert reward == pytest.approx(float(symmetric_rate(info["snr"])) - penalty, rel=1e-12, abs=1e-12)
+    with pytest.raises(ValueError, match="reward must be one of sum_rate, symmetric_rate"):
+        UavNomaEnv(config=test_yaml_config, scenario=test_yaml_scenario, reward="jain")
+
+
+class _Recorder:
+    """A plug-in that asks for the symmetric rates and hovers."""
+
+    seen = []
+
+    def __init__(self, n_cells, n_actions, rngs):
+        self.n = len(rngs)
+
+    def act(self, cells, rewards, symmetric_rates):
+        _Recorder.seen.append(np.array(symmetric_rates))
+        return np.zeros(self.n, dtype=int)
+
+
+def test_plugins_asking_for_it_see_the_symmetric_rate(short_scenario, channel, root_seed, scenario_name):
+    from uavmaneuver.plugins import PluginPolicy
+
+    _Recorder.seen.clear()
+    agent = PluginPolicy(_Recorder, short_scenario.grid.transitions(), 10.0)
+    env = Environment(short_scenario, channel, np.arange(2), root_seed, scenario_name)
+    out = simulate(agent, env, "recorder")
+    np.testing.assert_allclose(np.array(_Recorder.seen).T, user_rates(env, out["cell"])["symmetric_rate"], rtol=1e-6)

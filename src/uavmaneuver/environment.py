@@ -45,11 +45,16 @@ class Chunk:
         amplitude, scatter = (self.coefficients[:, j, None, None, None] for j in (1, 2))
         return self.shadowing * rician_gain(self.normals[:, :, 1], self.normals[:, :, 2], amplitude, scatter)
 
+    def user_snr(self, t, cells):
+        """Every user's received SNR (K, S) and LoS flag (K, S) at slot ``slot0 + t`` with the UAV
+        of every seed at `cells` (S,)."""
+        los = np.take(self.los[t], cells, axis=1)  # (K, S)
+        return np.take(self.mean_snr[t], cells, axis=1) * np.where(los, self.factors[1, t], self.factors[0, t]), los
+
     def measure(self, t, cells):
         """Measured sum rate (bps/Hz) and number of users in LoS of every seed at slot ``slot0 + t``
         with the UAV at `cells` (S,)."""
-        los = np.take(self.los[t], cells, axis=1)  # (K, S)
-        snr = np.take(self.mean_snr[t], cells, axis=1) * np.where(los, self.factors[1, t], self.factors[0, t])
+        snr, los = self.user_snr(t, cells)
         return np.log2(1.0 + snr.sum(axis=0)), los.sum(axis=0)
 
 

@@ -193,3 +193,11 @@ def fairness_claims(summaries, cfg, rng):
                      "share_of_cities_holding": share, "share_ci_low": s_low, "share_ci_high": s_high,
                      "holds_at": ""})
     return pd.DataFrame(rows, columns=list(COLUMNS))
+
+
+def append_fairness_claims(table, summaries, cfg, rng):
+    """The claims table `table` with :func:`fairness_claims` appended (ensembles without the fair
+    learners' runs, e.g. older batches, get none)."""
+    if not all(f"users__{p}" in summaries for p in SUM_RATE_DESIGNS + tuple(FAIR_COUNTERPART)):
+        return table
+    return pd.concat([table, fairness_claims(summaries, cfg, rng)], ignore_index=True)

@@ -326,3 +326,34 @@ def regime_map(table, cities, horizon_slots=None):
         axes[2].set_ylabel("claim 5 per city (bps/Hz)")
         axes[2].set_title("green: holds on the city")
     return fig
+
+
+def fig7_fairness(table, policies, horizon_slots=None):
+    """What each design gives its worst user: the worst user's average rate against the average sum
+    rate (one point per design, 95% nested CIs over cities and seeds as whiskers), and Jain's index
+    of the users' average rates."""
+    def metric(name):
+        return table[(table.metric == name) & (table.user == -1)].set_index("policy").reindex(policies)
+
+    total, worst, jain = metric("sum_rate"), metric("worst_user_rate"), metric("jain_index")
+    with plt.rc_context(STYLE):
+        fig, (left, right) = plt.subplots(1, 2, figsize=figsize("fig7_fairness"), layout=LAYOUT,
+                                          gridspec_kw={"width_ratios": [1.4, 1]})
+        for p in policies:
+            left.errorbar(total.value[p], worst.value[p], marker="o", markersize=4, capsize=2, linewidth=0.8,
+                          xerr=[[total.value[p] - total.ci_low[p]], [total.ci_high[p] - total.value[p]]],
+                          yerr=[[worst.value[p] - worst.ci_low[p]], [worst.ci_high[p] - worst.value[p]]],
+                          color=colour(p), label=SHORT_LABELS.get(p, p))
+        left.set_xlabel("average sum rate (bps/Hz)")
+        left.set_ylabel("worst user's average rate (bps/Hz)")
+        left.legend(loc="best", fontsize=6.5)
+        y = np.arange(len(policies))
+        right.errorbar(jain.value, y, xerr=[jain.value - jain.ci_low, jain.ci_high - jain.value], fmt="none",
+                       ecolor="k", capsize=2, linewidth=0.8)
+        right.scatter(jain.value, y, c=[colour(p) for p in policies], s=16, zorder=3)
+        right.set_yticks(y, [SHORT_LABELS.get(p, p) for p in policies])
+        right.invert_yaxis()
+        right.set_xlabel("Jain's index of the users' averages")
+        fig.suptitle(f"{int(table.n_cities.max())} cities; "
+                     + run_note(table.n_seeds, horizon_slots, "seeds per city"))
+    return fig

@@ -25,6 +25,9 @@ COLOURS = {
     "oracle": "#000000",
     "static_best": "#CC79A7",
     "random": "#999999",
+    "rl_fair": "#56B4E9",
+    "enhanced_fair": "#44AA99",
+    "oracle_fair": "#666666",
 }
 PLUGIN_COLOUR = "#882255"  # wine, from Paul Tol's colour-blind-safe palette
 LABELS = {
@@ -35,6 +38,9 @@ LABELS = {
     "oracle": "Oracle (clairvoyant DP)",
     "static_best": "Best static cell",
     "random": "Random walk",
+    "rl_fair": "Fair RL (zero Q-table)",
+    "enhanced_fair": "Fair enhanced RL, prob.-LoS expert",
+    "oracle_fair": "Fair oracle (clairvoyant DP)",
 }
 #: Labels for the half-width figures, where the long ones do not fit at print size.
 SHORT_LABELS = {
@@ -45,6 +51,9 @@ SHORT_LABELS = {
     "oracle": "Oracle (DP)",
     "static_best": "Best static",
     "random": "Random walk",
+    "rl_fair": "Fair RL",
+    "enhanced_fair": "Fair enh. RL",
+    "oracle_fair": "Fair oracle",
 }
 #: One colour per user in fig1 (its paths and LoS cells); fig3 draws users as numbered open
 #: circles instead, so that they cannot be mistaken for the learners' UAVs.
@@ -94,6 +103,7 @@ FIGURE_BOX = {
     "study_users": "fighalf",
     "study_density": "fighalf",
     "regime_map": "figwide",
+    "fig7_fairness": "figfull",
 }
 
 

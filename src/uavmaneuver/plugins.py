@@ -40,6 +40,10 @@ class Agent(Protocol):
             ``learning.offgrid_penalty`` if that action tried to leave the grid. None on the first
             slot, where there is no previous action.
 
+        An agent whose ``act`` also takes a ``symmetric_rates`` argument is given, as
+        ``symmetric_rates`` (S,) float64, the slot's symmetric rate measured at `cells` (bps/Hz,
+        :func:`~uavmaneuver.noma.symmetric_rate`, no penalty): the reward of the fair learners.
+
         Returns
         -------
         actions : ndarray of int, shape (S,)
@@ -128,6 +132,7 @@ class PluginPolicy:
     def start(self, rngs):
         self.agent = self.agent_class(self.next_cell.shape[0], N_ACTIONS, list(rngs), **self.params)
         self.prev_penalty = None  # penalty of each seed's previous action; None before the first
+        self.symmetric = "symmetric_rates" in inspect.signature(self.agent.act).parameters
 
     def prepare(self, slot0, n_slots):
         pass
@@ -139,10 +144,17 @@ class PluginPolicy:
             rate_out[t], cell_out[t] = rate, cells
             rewards = None if self.prev_penalty is None else rate - self.prev_penalty
             cells.setflags(write=False)
-            actions = checked_actions(self.agent.act(cells, rewards), len(cells), self.agent_class.__name__)
+            extra = {"symmetric_rates": self._symmetric_rates(chunk, t, cells)} if self.symmetric else {}
+            actions = checked_actions(self.agent.act(cells, rewards, **extra), len(cells), self.agent_class.__name__)
             self.prev_penalty = self.penalty[cells, actions]
             cells = self.next_cell[cells, actions]
         return cells
+
+    @staticmethod
+    def _symmetric_rates(chunk, t, cells):
+        from .noma import symmetric_rate
+
+        return symmetric_rate(chunk.user_snr(t, cells)[0].T)
 
     def final_tables(self):
         """The agent's ``final_tables()``, or None if it has none."""

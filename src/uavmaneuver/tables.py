@@ -119,6 +119,8 @@ def to_roman(number: int) -> str:
     -------
     str
     """
+    if isinstance(number, str) and not number.isdigit():  # a label such as "F1": its digits as numerals
+        return re.sub(r"\d+", lambda m: to_roman(int(m.group(0))), number)
     number = int(number)
     if number < 1:
         raise ValueError(f"Roman numerals need a positive integer, got {number}")
@@ -246,10 +248,12 @@ def _sorted_claims(df: pd.DataFrame) -> pd.DataFrame:
     if missing:
         raise ValueError(f"claims table lacks columns {missing}")
     out = df.copy()
-    out["claim_id"] = out["claim_id"].astype(int)
+    # numbered claims in order, then labelled ones (our fairness claims "F1", ...) in theirs
+    out["claim_id"] = [int(c) if str(c).isdigit() else str(c) for c in out["claim_id"]]
     if out["claim_id"].duplicated().any():
         raise ValueError("claim_id values must be unique")
-    return out.sort_values("claim_id", kind="stable").reset_index(drop=True)
+    order = sorted(range(len(out)), key=lambda i: (isinstance(out.claim_id.iat[i], str), str(out.claim_id.iat[i]).zfill(9)))
+    return out.iloc[order].reset_index(drop=True)
 
 
 def _ci_text(low: Any, high: Any) -> str:
@@ -298,7 +302,7 @@ def claims_to_markdown(df: pd.DataFrame) -> str:
     ]
     for r in rows.itertuples(index=False):
         lines.append(
-            f"| {int(r.claim_id)} | {cell(r.claim)} | {cell(r.metric)} "
+            f"| {r.claim_id} | {cell(r.claim)} | {cell(r.metric)} "
             f"| {format_number(r.value)} | {_ci_text(r.ci_low, r.ci_high)} "
             f"| {format_number(r.n_seeds)} | {_verdict(r.holds)} |"
             + (f" {r.source} |" if sourced else "") + (f" {_share_text(r)} |" if cities else "")

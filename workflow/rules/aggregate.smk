@@ -192,3 +192,20 @@ rule aggregate_regime_map:
         root_seed=config["root_seed"],
     script:
         "../scripts/tables/regime_map.py"
+
+
+rule aggregate_fairness:
+    input:
+        batches=city_batches(CITIES["headline"]),
+        code=code("tables/fairness.py"),
+    output:
+        results("aggregates/fairness.csv"),
+    log:
+        logs("aggregate/fairness.log"),
+    localrule: True
+    params:
+        policies=FAIR_TABLE_POLICIES,
+        resamples=config["claims"]["bootstrap_resamples"],
+        root_seed=config["root_seed"],
+    script:
+        "../scripts/tables/fairness.py"

@@ -93,6 +93,8 @@ MAIN = names.MAIN_SCENARIO
 CONVERGENCE_POLICIES = names.CONVERGENCE_POLICIES + tuple(PLUGINS)
 DURATION_POLICIES = names.DURATION_POLICIES + tuple(PLUGINS)
 ALL_POLICIES = names.POLICIES + tuple(PLUGINS)
+# Designs of the fairness table and fig7: the city ensemble's, the fair ones, the plug-ins.
+FAIR_TABLE_POLICIES = names.CITY_POLICIES + names.FAIR_POLICIES + tuple(PLUGINS)
 MAIN_SCENARIO_FILE = results(f"scenarios/{MAIN}.npz")
 STUDIES = config["studies"]
 FIG = config["figures"]

@@ -188,3 +188,19 @@ rule regime_map:
 rule studies:
     input:
         figure_files(f for f in names.FIGURES if f.startswith("study")),
+
+
+rule fig7:
+    input:
+        table=results("aggregates/fairness.csv"),
+        code=code("figures/fig7_fairness.py"),
+    output:
+        **figure_outputs("fig7"),
+    log:
+        logs("figures/fig7_fairness.log"),
+    localrule: True
+    params:
+        policies=FAIR_TABLE_POLICIES,
+        horizon_slots=config["horizon_slots"],
+    script:
+        "../scripts/figures/fig7_fairness.py"

@@ -17,7 +17,8 @@ from ..artifacts import load_npz
 from ..channel import rician_gain
 from ..configuration import channel_model, learning_params, scenario_section
 from ..environment import Environment
-from ..names import MAIN_SCENARIO
+from ..names import MAIN_SCENARIO, REWARDS
+from ..noma import symmetric_rate
 from ..scenario import Scenario, build_scenario
 from ..validation import layered_config
 
@@ -99,9 +100,16 @@ class Flight:
         bps/Hz subtracted from the reward of a move that tries to leave the grid.
     chunk_slots : int
         Slots of channel draws held at once; does not change any number.
+    reward : {"sum_rate", "symmetric_rate"}
+        What a step rewards: the measured sum rate (the paper's), or the slot's symmetric rate
+        (:func:`~uavmaneuver.noma.symmetric_rate`, the fair learners').
     """
 
-    def __init__(self, scenario, channel, root_seed, scenario_name, offgrid_penalty, chunk_slots=512):
+    def __init__(self, scenario, channel, root_seed, scenario_name, offgrid_penalty, chunk_slots=512,
+                 reward="sum_rate"):
+        if reward not in REWARDS:
+            raise ValueError(f"reward must be one of {', '.join(REWARDS)}, got {reward!r}")
+        self.reward = reward
         if scenario.n_slots < 2:
             raise ValueError(f"an episode needs a horizon of at least 2 slots, the scenario has {scenario.n_slots}")
         self.scenario, self.channel, self.scenario_name = scenario, channel, scenario_name
@@ -132,7 +140,8 @@ class Flight:
 
         Returns
         -------
-        reward : ndarray, shape (S,)  rate minus the off-grid penalty of the action, bps/Hz
+        reward : ndarray, shape (S,)  rate (sum or symmetric, as `reward` says) minus the off-grid
+            penalty of the action, bps/Hz
         rate, los_users, snr : as :func:`measure`
         """
         if self.slot is None or self.done:
@@ -143,16 +152,17 @@ class Flight:
         if self.slot == self._chunk.slot0 + self._chunk.n_slots:
             self._chunk = next(self._chunks)
         rate, los_users, snr = measure(self._chunk, self.slot - self._chunk.slot0, self.cells)
-        return rate - penalty, rate, los_users, snr
+        gained = rate if self.reward == "sum_rate" else symmetric_rate(snr.T)
+        return gained - penalty, rate, los_users, snr
 
 
-def flight_from(config=None, scenario=None, scenario_name=None):
+def flight_from(config=None, scenario=None, scenario_name=None, reward="sum_rate"):
     """A :class:`Flight` built from a config (see :func:`load_config`) and a scenario (see
     :func:`load_scenario`); the penalty is the config's ``learning.offgrid_penalty``."""
     config = load_config(config)
     scenario, scenario_name = load_scenario(scenario, config, scenario_name)
     return Flight(scenario, channel_model(config), int(config["root_seed"]), scenario_name,
-                  learning_params(config).offgrid_penalty, int(config.get("chunk_slots", 512)))
+                  learning_params(config).offgrid_penalty, int(config.get("chunk_slots", 512)), reward)
 
 
 def draw_seed(rng):

@@ -30,6 +30,10 @@ class UavNomaEnv(gymnasium.Env):
     scenario_name : str, optional
         Keys the channel streams; default ``"paper"`` (or the name a cached file records).
     observation : {"cell", "rich"}
+    reward : {"sum_rate", "symmetric_rate"}
+        ``"symmetric_rate"`` rewards the slot's symmetric (max-min) rate instead of the sum rate,
+        what the fair learners ``rl_fair`` and ``enhanced_fair`` are given; info's ``rate`` stays the
+        sum rate, and ``snr`` gives every user's rate (:func:`uavmaneuver.noma.max_min_rates`).
     render_mode : {None, "rgb_array"}
         ``"rgb_array"``: the grid seen from above (buildings grey, users blue, UAV red).
 
@@ -42,8 +46,9 @@ class UavNomaEnv(gymnasium.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
-    def __init__(self, config=None, scenario=None, scenario_name=None, observation="cell", render_mode=None):
-        self.flight = flight_from(config, scenario, scenario_name)
+    def __init__(self, config=None, scenario=None, scenario_name=None, observation="cell", render_mode=None,
+                 reward="sum_rate"):
+        self.flight = flight_from(config, scenario, scenario_name, reward)
         self.scenario = self.flight.scenario
         self.observation_kind = observation
         self.observation_space = observation_space(observation, self.scenario)

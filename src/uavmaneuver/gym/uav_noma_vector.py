@@ -25,7 +25,7 @@ class UavNomaVectorEnv(VectorEnv):
     ----------
     num_envs : int
         S, the number of seeds.
-    config, scenario, scenario_name, observation
+    config, scenario, scenario_name, observation, reward
         As :class:`~uavmaneuver.gym.UavNomaEnv`.
 
     Attributes
@@ -38,13 +38,13 @@ class UavNomaVectorEnv(VectorEnv):
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
     def __init__(self, num_envs=1, config=None, scenario=None, scenario_name=None, observation="cell",
-                 render_mode=None):
+                 render_mode=None, reward="sum_rate"):
         if int(num_envs) != num_envs or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         if render_mode is not None:
             raise ValueError("the vector environment does not render; use UavNomaEnv(render_mode='rgb_array')")
         self.num_envs, self.render_mode = int(num_envs), None
-        self.flight = flight_from(config, scenario, scenario_name)
+        self.flight = flight_from(config, scenario, scenario_name, reward)
         self.scenario = self.flight.scenario
         self.observation_kind = observation
         self.single_observation_space = observation_space(observation, self.scenario)

@@ -1,0 +1,13 @@
+"""Every design's fairness over the headline city ensemble: each user's average rate, the worst
+user's, Jain's index, the regrets for both objectives, with nested CIs over cities and seeds."""
+from uavmaneuver.artifacts import load_npz, write_table
+from uavmaneuver.ensemble import merge_batches
+from uavmaneuver.fairness import fairness_table
+from uavmaneuver.progress import log_to
+from uavmaneuver.streams import stream
+
+log_to(snakemake.log[0])
+p = snakemake.params
+summaries = merge_batches([load_npz(path)[0] for path in snakemake.input.batches])
+write_table(fairness_table(summaries, p.policies, p.resamples, stream(p.root_seed, "fairness table", "bootstrap")),
+            snakemake.output[0])
