@@ -27,6 +27,7 @@ rule all:
     input:
         ALL_FIGURES,
         CLAIMS_OUTPUTS,
+        results("aggregates/fairness_illustrative.csv"),
         NOTEBOOK_OUTPUTS,
 
 

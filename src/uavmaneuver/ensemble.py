@@ -44,7 +44,7 @@ from .configuration import channel_model, expert_model, learning_params, learnin
 from .environment import Environment
 from .fairness import FAIR_SUMMARIES, fair_summaries, user_rates
 from .geometry import N_ACTIONS
-from .learning import pretrain, pretrain_rng
+from .learning import fair_expert_key, pretrain, pretrain_rng
 from .names import (CITY_LEARNERS, DEFAULT_EXPERT, FAIR_LEARNERS, FAIR_ORACLE, FAIR_POLICIES, FITTED_EXPERT,
                     FITTED_LEARNER, LEARNERS, PAPER_LEARNING_SET, REFERENCES, SHOWCASE_LEARNER, SWEEP_PREFIX)
 from .oracle import expected_rates
@@ -152,7 +152,7 @@ def run_city(config, family, index, seeds):
         if expert == "none":
             return np.zeros((sc.grid.n_cells, N_ACTIONS))
         q, _ = pretrain(sc, channel, experts[expert], learning_params(config, set_name), cc["pretrain_method"],
-                        config["pretrain"], pretrain_rng(root, name, expert, set_name), reward)
+                        config["pretrain"], pretrain_rng(root, name, fair_expert_key(expert, reward), set_name), reward)
         clock("pretrain")
         return q
 
@@ -170,11 +170,12 @@ def run_city(config, family, index, seeds):
         run = simulate(agent, env, stream_key)
         for summary, values in summarise(run["rate"], run["los_users"], durations, block, sc.n_users).items():
             out[f"{summary}__{key}"] = values
-        for summary, values in fair_summaries(user_rates(env, run["cell"]), block).items():
-            out[f"{summary}__{key}"] = values
         if key == "heuristic":
             properties = city_properties(sc, agent.targets)
         clock(key)
+        for summary, values in fair_summaries(user_rates(env, run["cell"]), block).items():
+            out[f"{summary}__{key}"] = values
+        clock("user rates")
     out.update(cities=index, **properties, fit_C=fit_c, fit_D=fit_d)
     return out, clock.stages
 

@@ -69,18 +69,49 @@ def fair_summaries(rates, block_slots):
     return {"users": rates["user_rate"], "users_sic": rates["user_rate_sic"], "symmetric": blocks.astype(np.float32)}
 
 
-def design_metrics(summaries, policy):
-    """Per (city, seed) fairness metrics of one design from the ensemble summaries, each (B, S):
-    average sum rate, worst user's average rate, its share of an equal split, Jain's index of the
-    users' averages, average symmetric rate (bps/Hz except the two ratios)."""
-    users = summaries[f"users__{policy}"]  # (B, S, K)
-    total = summaries[f"prefix__{policy}"][..., -1]  # horizon average of the recorded sum rate
+def metrics(users, total, symmetric):
+    """Fairness metrics of one design, per seed (any leading axes, e.g. (B, S) or (S,)): average
+    sum rate, worst user's average rate, its share of an equal split, Jain's index of the users'
+    averages, average symmetric rate (bps/Hz except the two ratios).
+
+    users : (..., K) every user's average rate; total : (...) average sum rate; symmetric : (...)
+    """
     worst = users.min(axis=-1)
     return {"sum_rate": total, "worst_user_rate": worst, "equal_share_ratio": worst / (total / users.shape[-1]),
-            "jain_index": jain_index(users), "symmetric_rate": summaries[f"symmetric__{policy}"].mean(axis=-1)}
+            "jain_index": jain_index(users), "symmetric_rate": symmetric}
+
+
+def design_metrics(summaries, policy):
+    """:func:`metrics` per (city, seed) of one design from the ensemble summaries, each (B, S); the
+    sum rate is the horizon average of the recorded rate."""
+    return metrics(summaries[f"users__{policy}"], summaries[f"prefix__{policy}"][..., -1],
+                   summaries[f"symmetric__{policy}"].mean(axis=-1))
 
 
 UNITS = {"equal_share_ratio": "ratio", "jain_index": "index"}
+
+
+def _table(designs, ci, n_cities, n_seeds):
+    """Tidy rows (:data:`TABLE_COLUMNS`) from {policy: (metrics, users, users_sic)}, `ci(values)`
+    giving (mean, low, high) over the seed axes."""
+    rows = []
+
+    def add(policy, metric, values, user=-1):
+        rows.append((policy, metric, user, *ci(values), UNITS.get(metric, "bps/Hz"), n_cities, n_seeds))
+
+    for policy, (values, users, users_sic) in designs.items():
+        for metric, v in values.items():
+            add(policy, metric, v)
+        for metric, per_user in (("user_rate", users), ("user_rate_sic", users_sic)):
+            for k in range(per_user.shape[-1]):
+                add(policy, metric, per_user[..., k], k)
+        rows.append((policy, "p5_user_rate", -1, float(np.percentile(users, 5)), np.nan, np.nan, "bps/Hz",
+                     n_cities, n_seeds))
+        for ref, metric, objective in (("oracle", "regret_sum_rate", "sum_rate"),
+                                       (FAIR_ORACLE, "regret_symmetric_rate", "symmetric_rate")):
+            if ref != policy and ref in designs:
+                add(policy, metric, designs[ref][0][objective] - values[objective])
+    return pd.DataFrame(rows, columns=list(TABLE_COLUMNS))
 
 
 def fairness_table(summaries, policies, resamples, rng):
@@ -98,32 +129,26 @@ def fairness_table(summaries, policies, resamples, rng):
     Returns
     -------
     pandas.DataFrame
-        Columns :data:`TABLE_COLUMNS`: per design the metrics of :func:`design_metrics`, each
-        user's average rate at the max-min point and under strongest-first SIC (``user`` 0..K-1),
-        the 5th percentile of the users' averages over users, cities and seeds (no CI), and the
-        regrets against the oracle (sum rate) and the fair oracle (symmetric rate) when present.
+        Columns :data:`TABLE_COLUMNS`: per design the :func:`metrics`, each user's average rate
+        at the max-min point and under strongest-first SIC (``user`` 0..K-1), the 5th percentile
+        of the users' averages over users, cities and seeds (no CI), and the regrets against the
+        oracle (sum rate) and the fair oracle (symmetric rate) when present.
     """
-    rows = []
+    designs = {p: (design_metrics(summaries, p), summaries[f"users__{p}"], summaries[f"users_sic__{p}"])
+               for p in policies}
     n_cities, n_seeds = summaries[f"users__{policies[0]}"].shape[:2]
+    return _table(designs, lambda v: nested_mean_ci(v, LEVEL, resamples, rng), n_cities, n_seeds)
 
-    def add(policy, metric, values, user=-1):
-        mean, low, high = nested_mean_ci(values, LEVEL, resamples, rng)
-        rows.append((policy, metric, user, mean, low, high, UNITS.get(metric, "bps/Hz"), n_cities, n_seeds))
 
-    for policy in policies:
-        metrics = design_metrics(summaries, policy)
-        for metric, values in metrics.items():
-            add(policy, metric, values)
-        for key, metric in (("users", "user_rate"), ("users_sic", "user_rate_sic")):
-            for k in range(summaries[f"{key}__{policy}"].shape[-1]):
-                add(policy, metric, summaries[f"{key}__{policy}"][..., k], k)
-        p5 = float(np.percentile(summaries[f"users__{policy}"], 5))
-        rows.append((policy, "p5_user_rate", -1, p5, np.nan, np.nan, "bps/Hz", n_cities, n_seeds))
-        for ref, metric, objective in (("oracle", "regret_sum_rate", "sum_rate"),
-                                       (FAIR_ORACLE, "regret_symmetric_rate", "symmetric_rate")):
-            if ref != policy and f"users__{ref}" in summaries:
-                add(policy, metric, design_metrics(summaries, ref)[objective] - metrics[objective])
-    return pd.DataFrame(rows, columns=list(TABLE_COLUMNS))
+def illustrative_table(runs):
+    """:func:`fairness_table` for the runs of one scenario (the illustrative city), with t-based
+    95% CIs over seeds; `runs` maps policy -> run dict with ``rate``, ``user_rate``,
+    ``user_rate_sic`` and ``symmetric_rate`` (:func:`~uavmaneuver.artifacts.load_runs`)."""
+    designs = {p: (metrics(r["user_rate"], r["rate"].mean(axis=1, dtype=np.float64),
+                           r["symmetric_rate"].mean(axis=1, dtype=np.float64)), r["user_rate"], r["user_rate_sic"])
+               for p, r in runs.items()}
+    n_seeds = len(next(iter(runs.values()))["rate"])
+    return _table(designs, lambda v: mean_ci(v, axis=0, level=LEVEL)[:3], 1, n_seeds)
 
 
 def _decide(values, labels, threshold, above, resamples, rng):
@@ -160,8 +185,8 @@ def fairness_claims(summaries, cfg, rng):
     from .ensemble_claims import COLUMNS
 
     resamples = int(cfg["bootstrap_resamples"])
-    metrics = {p: design_metrics(summaries, p) for p in SUM_RATE_DESIGNS + tuple(FAIR_COUNTERPART)}
-    n_cities, n_seeds = metrics["rl"]["sum_rate"].shape
+    measured = {p: design_metrics(summaries, p) for p in SUM_RATE_DESIGNS + tuple(FAIR_COUNTERPART)}
+    n_cities, n_seeds = measured["rl"]["sum_rate"].shape
     pairs = list(FAIR_COUNTERPART.items())
     share_below, loss_below = float(cfg["fair_equal_share_below"]), float(cfg["fair_sum_rate_loss_below"])
     ci = (f"pooled: 95% CI by a two-stage bootstrap (cities, then seeds within each; {resamples} resamples); "
@@ -171,17 +196,17 @@ def fairness_claims(summaries, cfg, rng):
          "worst user's share of an equal split, {}",
          "per seed, the worst user's average rate (max-min point) over the average sum rate / K; "
          f"holds if the CI's upper bound of every sum-rate design is below {share_below:g}",
-         [metrics[p]["equal_share_ratio"] for p in SUM_RATE_DESIGNS], list(SUM_RATE_DESIGNS), share_below, False),
+         [measured[p]["equal_share_ratio"] for p in SUM_RATE_DESIGNS], list(SUM_RATE_DESIGNS), share_below, False),
         ("F2", "The fair learners raise the worst user's average rate over their sum-rate counterparts.",
          "paired gain in the worst user's average rate, {0[0]} - {0[1]}, bps/Hz",
          "per seed, difference of the worst user's average rates; holds if the lower CI bound of both pairs "
-         "is above 0", [metrics[f]["worst_user_rate"] - metrics[s]["worst_user_rate"] for f, s in pairs], pairs,
+         "is above 0", [measured[f]["worst_user_rate"] - measured[s]["worst_user_rate"] for f, s in pairs], pairs,
          0.0, True),
         ("F3", f"Fairness costs the fair learners less than {loss_below:g} of their counterparts' sum rate.",
          "relative sum-rate loss, 1 - {0[0]} / {0[1]}",
          "per seed, 1 - average sum rate of the fair learner / that of its counterpart; holds if the CI's "
          f"upper bound of both pairs is below {loss_below:g}",
-         [1 - metrics[f]["sum_rate"] / metrics[s]["sum_rate"] for f, s in pairs], pairs, loss_below, False),
+         [1 - measured[f]["sum_rate"] / measured[s]["sum_rate"] for f, s in pairs], pairs, loss_below, False),
     ]
     rows = []
     for cid, text, metric, definition, values, labels, threshold, above in claims:

@@ -15,6 +15,8 @@ from .geometry import N_ACTIONS
 from .streams import stream
 
 PRETRAIN_METHODS = ("q_learning", "value_iteration")
+#: Marks the pre-training of a fair learner on an expert: ``plos.fair``.
+FAIR_SUFFIX = ".fair"
 
 
 @dataclass(frozen=True)
@@ -127,3 +129,9 @@ def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng, rewar
 def pretrain_rng(root_seed, scenario_name, expert_name, set_name):
     """The pre-training's own stream, named by what it trains for."""
     return stream(root_seed, scenario_name, "pretrain", expert_name, set_name)
+
+
+def fair_expert_key(expert_name, reward):
+    """What names a pre-training's stream and table: the expert, with the reward if it is not the
+    sum rate (``plos.fair``), so the fair pre-training draws none of the others' numbers."""
+    return expert_name if reward == "sum_rate" else f"{expert_name}{FAIR_SUFFIX}"

@@ -87,7 +87,8 @@ CITY_FIGURES = ("regime_map",)
 STUDY_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("study"))
 
 #: Aggregate tables of the main scenario (results/aggregates/<name>.csv), one rule each.
-TABLES = ("convergence", "duration", "regret", "learning", "locations", "occupancy", "regime_map", "fairness")
+TABLES = ("convergence", "duration", "regret", "learning", "locations", "occupancy", "regime_map", "fairness",
+          "fairness_illustrative")
 
 #: Sensitivity studies and the quantity each varies (axis label of its figure).
 STUDIES = {

@@ -79,8 +79,11 @@ def symmetric_rate(snr):
     -------
     ndarray, shape (...)
     """
-    _, capacity = _weakest_first(snr)
-    return np.min(capacity[..., 1:] / np.arange(1, capacity.shape[-1]), axis=-1)
+    snr = np.asarray(snr, float)
+    if snr.shape[-1] == 0:
+        raise ValueError("snr needs at least one user (last axis of length K >= 1)")
+    prefix = np.cumsum(np.sort(snr, axis=-1), axis=-1)
+    return np.min(np.log2(1.0 + prefix, out=prefix) / np.arange(1, snr.shape[-1] + 1), axis=-1)
 
 
 def max_min_rates(snr):

@@ -14,6 +14,7 @@ from .environment import fading
 from .jit import njit
 from .names import REWARDS
 from .streams import states
+from .symmetric import symmetric_point
 
 
 class OnlineQLearner:
@@ -89,7 +90,7 @@ def _learn_chunk(q, cells, prev, prev_penalty, mean_snr, los, normals, shadowing
             r = np.log2(1.0 + snr)
             rate_out[t, s], cell_out[t, s], los_out[t, s] = r, c, in_los
             if symmetric:
-                r = _symmetric_rate(user_snr)
+                r = symmetric_point(user_snr)
             best = _row_max(q, s, c)
             if prev[s, 0] >= 0:  # Bellman update of the previous action, reward r (eq. 6)
                 pc, pa = prev[s, 0], prev[s, 1]
@@ -122,19 +123,3 @@ def _row_max(q, s, c):  # pragma: no cover (compiled)
         best = max(best, q[s, c, a])
     return best
 
-
-@njit(cache=True)
-def _symmetric_rate(snr):  # pragma: no cover (compiled)
-    """:func:`~uavmaneuver.noma.symmetric_rate` of one point: ``min_j log2(1 + sum of the j weakest) / j``.
-    Sorts `snr` (K,) in place (an insertion sort: K is a handful)."""
-    for i in range(1, snr.shape[0]):
-        x, j = snr[i], i - 1
-        while j >= 0 and snr[j] > x:
-            snr[j + 1] = snr[j]
-            j -= 1
-        snr[j + 1] = x
-    total, best = 0.0, np.inf
-    for j in range(snr.shape[0]):
-        total += snr[j]
-        best = min(best, np.log2(1.0 + total) / (j + 1))
-    return best

@@ -7,8 +7,6 @@ expectation from the same start cell, which makes it an upper bound for regret.
 
 import numpy as np
 
-from .noma import symmetric_rate
-
 
 def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress=None, symmetric=False):
     """Monte-Carlo estimate of E[sum rate] per (slot, cell) and its standard error.
@@ -33,7 +31,10 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
     f_nlos = channel.nlos.random_factor(z[0], z[1], z[2])
     mean = np.empty((scenario.n_slots, scenario.grid.n_cells))
     stderr = np.empty_like(mean)
-    fair = np.empty_like(mean) if symmetric else None
+    if symmetric:
+        from .symmetric import mean_symmetric  # compiled: only the jobs that plan for fairness load it
+
+        fair = np.empty_like(mean)
     for lo in range(0, scenario.n_slots, chunk_slots):
         slots = np.arange(lo, min(lo + chunk_slots, scenario.n_slots))
         los = np.moveaxis(scenario.los[slots], 1, -1)  # (T, C, K)
@@ -46,9 +47,8 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
         rate_mean = rates.mean(axis=-1, keepdims=True)  # std would compute it again, the same way
         mean[slots] = rate_mean[..., 0]
         stderr[slots] = rates.std(axis=-1, ddof=1, mean=rate_mean) / np.sqrt(n_samples)
-        if symmetric:  # per-user SNRs of every sample: (T, C, M, K)
-            user = np.where(los, snr0, 0.0)[:, :, None] * f_los + np.where(los, 0.0, snr0)[:, :, None] * f_nlos
-            fair[slots] = symmetric_rate(user).mean(axis=-1)
+        if symmetric:
+            mean_symmetric(los, snr0, f_los, f_nlos, fair[slots[0]:slots[-1] + 1])
         if progress is not None:
             progress(slots[-1] + 1, scenario.n_slots)
     return (mean, stderr, fair) if symmetric else (mean, stderr)

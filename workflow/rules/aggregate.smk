@@ -209,3 +209,18 @@ rule aggregate_fairness:
         root_seed=config["root_seed"],
     script:
         "../scripts/tables/fairness.py"
+
+
+rule aggregate_fairness_illustrative:
+    input:
+        **main_runs(MAIN_FAIR_POLICIES),
+        code=code("tables/fairness_illustrative.py"),
+    output:
+        results("aggregates/fairness_illustrative.csv"),
+    log:
+        logs("aggregate/fairness_illustrative.log"),
+    localrule: True
+    params:
+        policies=MAIN_FAIR_POLICIES,
+    script:
+        "../scripts/tables/fairness_illustrative.py"

@@ -10,6 +10,7 @@ from snakemake.utils import validate
 from uavmaneuver import configuration as conf
 from uavmaneuver import names
 from uavmaneuver import validation
+from uavmaneuver.learning import FAIR_SUFFIX, fair_expert_key
 from uavmaneuver.sources import script_sources
 
 # config/config.yaml is the base (Snakefile); --configfile files and --config values layer over it.
@@ -83,7 +84,7 @@ wildcard_constraints:
     scenario=r"[A-Za-z0-9.]+",
     expert=r"[A-Za-z0-9.]+",
     lset=r"[A-Za-z0-9.]+",
-    policy="|".join([*names.POLICIES, *PLUGINS]),
+    policy="|".join([*names.POLICIES, *names.FAIR_POLICIES, *PLUGINS]),
     first=r"\d+",
     last=r"\d+",
 
@@ -95,6 +96,7 @@ DURATION_POLICIES = names.DURATION_POLICIES + tuple(PLUGINS)
 ALL_POLICIES = names.POLICIES + tuple(PLUGINS)
 # Designs of the fairness table and fig7: the city ensemble's, the fair ones, the plug-ins.
 FAIR_TABLE_POLICIES = names.CITY_POLICIES + names.FAIR_POLICIES + tuple(PLUGINS)
+MAIN_FAIR_POLICIES = ALL_POLICIES + names.FAIR_POLICIES
 MAIN_SCENARIO_FILE = results(f"scenarios/{MAIN}.npz")
 STUDIES = config["studies"]
 FIG = config["figures"]
@@ -158,9 +160,9 @@ def simulate_inputs(w):
     """The scenario, what the policy starts from, and the code it runs: the online learner is
     loaded only for learners, a plug-in's module only for that plug-in, so editing either reruns
     only their jobs."""
-    learner = w.policy in names.LEARNERS
+    learner = w.policy in names.LEARNERS + names.FAIR_LEARNERS
     run_time = (
-        ["online", "learning"]
+        ["online", "learning", "symmetric"]
         if learner
         else ["plugins"] if w.policy in PLUGINS else []
     )
@@ -170,9 +172,11 @@ def simulate_inputs(w):
     }
     if w.policy in PLUGINS:
         inputs["agent"] = conf.plugin_source(PLUGINS[w.policy]["entry"])
-    if learner and w.policy != "rl":
-        inputs["q0"] = results(f"pretrain/{w.scenario}/{w.expert}/{w.lset}.npz")
-    if w.policy in names.CLAIRVOYANT:
+    if learner and w.policy not in ("rl", "rl_fair"):
+        reward = "symmetric_rate" if w.policy in names.FAIR_LEARNERS else "sum_rate"
+        expert = fair_expert_key(w.expert, reward)
+        inputs["q0"] = results(f"pretrain/{w.scenario}/{expert}/{w.lset}.npz")
+    if w.policy in names.CLAIRVOYANT + (names.FAIR_ORACLE,):
         inputs["expected"] = results(f"expected/{w.scenario}.npz")
     return inputs
 

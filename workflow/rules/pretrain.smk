@@ -13,7 +13,10 @@ rule pretrain:
         benchmarks("pretrain/{scenario}/{expert}/{lset}.tsv")
     params:
         channel=config["channel"],
-        expert=lambda w: EXPERTS[w.expert],
+        expert=lambda w: EXPERTS[w.expert.removesuffix(FAIR_SUFFIX)],
+        reward=lambda w: (
+            "symmetric_rate" if w.expert.endswith(FAIR_SUFFIX) else "sum_rate"
+        ),
         learning=lambda w: conf.learning_section(config, w.lset),
         pretrain=config["pretrain"],
         root_seed=config["root_seed"],

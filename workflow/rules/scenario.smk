@@ -21,7 +21,7 @@ rule scenario:
 rule expected_rate:
     input:
         scenario=results("scenarios/{scenario}.npz"),
-        code=code("expected_rate.py"),
+        code=code("expected_rate.py", "symmetric"),
     output:
         results("expected/{scenario}.npz"),
     log:

@@ -14,10 +14,11 @@ log_to(snakemake.log[0])
 p, name = snakemake.params, snakemake.wildcards.scenario
 sc = Scenario.load(snakemake.input.scenario)
 t0 = time.perf_counter()
-mean, stderr = expected_rates(sc, SegmentedChannel.from_config(p.channel), stream(p.root_seed, name, "expected_rate"),
-                              int(p.mc_samples), progress=Progress(f"expected rates of {name}"))
+mean, stderr, fair = expected_rates(sc, SegmentedChannel.from_config(p.channel),
+                                    stream(p.root_seed, name, "expected_rate"), int(p.mc_samples),
+                                    progress=Progress(f"expected rates of {name}"), symmetric=True)
 log.info("expected rates %s: M=%d, standard error max %.4f, mean %.4f bps/Hz (%.1f s)",
          name, p.mc_samples, stderr.max(), stderr.mean(), time.perf_counter() - t0)
 save_npz(snakemake.output[0],
-         {"mean": mean, "stderr_max": np.float64(stderr.max()), "stderr_mean": np.float64(stderr.mean())},
+         {"mean": mean, "symmetric_mean": fair, "stderr_max": np.float64(stderr.max()), "stderr_mean": np.float64(stderr.mean())},
          provenance({"channel": p.channel, "mc_samples": p.mc_samples, "root_seed": p.root_seed, "name": name}))

@@ -13,7 +13,8 @@ sc = Scenario.load(snakemake.input.scenario)
 t0 = time.perf_counter()
 q, info = pretrain(sc, SegmentedChannel.from_config(p.channel), ExpertModel.from_config(p.expert),
                    QLearningParams(**p.learning), p.pretrain["method"], p.pretrain,
-                   pretrain_rng(p.root_seed, w.scenario, w.expert, w.lset))
+                   pretrain_rng(p.root_seed, w.scenario, w.expert, w.lset), p.reward)
 log.info("pre-trained %s/%s/%s: %s (%.1f s)", w.scenario, w.expert, w.lset, info, time.perf_counter() - t0)
 save_npz(snakemake.output[0], {"q": q}, provenance({"expert": p.expert, "learning": p.learning,
-                                                    "pretrain": p.pretrain, "info": info, "scenario": w.scenario}))
+                                                    "pretrain": p.pretrain, "info": info, "scenario": w.scenario,
+                                                    "reward": p.reward}))

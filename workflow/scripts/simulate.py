@@ -11,7 +11,8 @@ log_to(snakemake.log[0])
 i, p, w = snakemake.input, snakemake.params, snakemake.wildcards
 sc = Scenario.load(i.scenario)
 q0 = load_npz(i.q0)[0]["q"] if "q0" in i.keys() else None
-expected = load_npz(i.expected)[0]["mean"] if "expected" in i.keys() else None
+table = "symmetric_mean" if w.policy == "oracle_fair" else "mean"  # the fair oracle plans on the symmetric rate
+expected = load_npz(i.expected)[0][table] if "expected" in i.keys() else None
 expert = ExpertModel.from_config(p.expert) if p.expert else None
 seeds = np.asarray(p.seeds)
 channel, progress = SegmentedChannel.from_config(p.channel), Progress(f"{w.policy} on {w.scenario}", len(seeds))
