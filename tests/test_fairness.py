@@ -161,7 +161,7 @@ def test_share_of_cities_counts_the_cities_where_the_rule_holds():
 
 def test_fairness_table_known_answers():
     s = synthetic()
-    table = fairness_table(s, ["rl", "rl_fair"], 100, np.random.default_rng(0))
+    table = fairness_table(s, ["rl", "rl_fair", "oracle", "oracle_fair"], 100, np.random.default_rng(0))
     rl = table[table.policy == "rl"].set_index(["metric", "user"])
     users = s["users__rl"]
     assert rl.loc[("sum_rate", -1), "value"] == pytest.approx(users.sum(-1).mean())

@@ -245,13 +245,13 @@ def policy_names(config):
 def check_plugins(config):
     """Each plug-in imports and has the agent interface, under a name of its own (a built-in's
     name would share that policy's random stream); a ValueError naming the entry otherwise."""
-    from .names import CITY_POLICIES
+    from .names import CITY_POLICIES, FAIR_POLICIES
     from .plugins import check_entry
 
-    names = policy_names(config)
+    names, built_in = policy_names(config), CITY_POLICIES + FAIR_POLICIES
     for name, spec in plugin_policies(config).items():
-        if name in CITY_POLICIES or names.count(name) > 1:
-            raise ValueError(f"policies: plug-in name {name!r} is taken (built-in: {', '.join(CITY_POLICIES)})")
+        if name in built_in or names.count(name) > 1:
+            raise ValueError(f"policies: plug-in name {name!r} is taken (built-in: {', '.join(built_in)})")
         try:
             check_entry(spec["entry"], spec["params"])
         except ValueError as err:
