@@ -218,3 +218,23 @@ def test_plugins_asking_for_it_see_the_symmetric_rate(short_scenario, channel, r
     env = Environment(short_scenario, channel, np.arange(2), root_seed, scenario_name)
     out = simulate(agent, env, "recorder")
     np.testing.assert_allclose(np.array(_Recorder.seen).T, user_rates(env, out["cell"])["symmetric_rate"], rtol=1e-6)
+
+
+@pytest.mark.parametrize("k", [1, 2, 3, 6])
+def test_compiled_user_rates_equal_the_numpy_definitions(k):
+    from uavmaneuver.symmetric import accumulate_user_rates, mean_symmetric
+
+    rng = np.random.default_rng(k)
+    snr = rng.lognormal(0.0, 3.0, (40, 5, k))
+    snr[0, 0] = 2.0  # ties: strongest-first decodes the earlier of equal users first
+    snr[1, 1, : min(k, 2)] = 5.0
+    users, sic, symmetric = np.zeros((5, k)), np.zeros((5, k)), np.empty((40, 5))
+    accumulate_user_rates(snr, users, sic, symmetric)
+    np.testing.assert_allclose(users, max_min_rates(snr).sum(axis=0), rtol=1e-12)
+    np.testing.assert_allclose(sic, sic_rates(snr, "strongest_first").sum(axis=0), rtol=1e-12)
+    np.testing.assert_allclose(symmetric, symmetric_rate(snr), rtol=1e-12)
+    los, f_los, f_nlos = rng.random((3, 4, k)) < 0.5, rng.lognormal(0, 1, (16, k)), rng.lognormal(0, 1, (16, k))
+    snr0, out = rng.lognormal(0, 3, (3, 4, k)), np.empty((3, 4))
+    mean_symmetric(los, snr0, f_los, f_nlos, out)
+    user = np.where(los, snr0, 0.0)[:, :, None] * f_los + np.where(los, 0.0, snr0)[:, :, None] * f_nlos
+    np.testing.assert_allclose(out, symmetric_rate(user).mean(axis=-1), rtol=1e-12)

@@ -4,7 +4,8 @@ The sum rate hides who gets it. A second pass over a run's flown cells regenerat
 SNR from the same name-keyed channel streams (:meth:`~uavmaneuver.environment.Environment.chunks`
 draws each seed's stream from its start), so it consumes no draw of any policy and changes no
 recorded number. Per slot it takes each user's rate at the lexicographic max-min point
-(:func:`~uavmaneuver.noma.max_min_rates`) and under SIC decoding the strongest user first, and
+(:func:`~uavmaneuver.noma.max_min_rates`) and under SIC decoding the strongest user first (both
+compiled, :func:`~uavmaneuver.symmetric.accumulate_user_rates`), and
 keeps per-user horizon averages and the per-slot symmetric (minimum) rate, not a K-times larger
 array.
 
@@ -18,7 +19,6 @@ import numpy as np
 import pandas as pd
 
 from .names import FAIR_COUNTERPART, FAIR_ORACLE, SUM_RATE_DESIGNS
-from .noma import max_min_rates, sic_rates
 from .stats import jain_index, mean_ci, nested_mean_ci, share_ci
 
 #: Per-run summaries of every user's rates the city ensemble keeps (see :func:`fair_summaries`).
@@ -44,20 +44,20 @@ def user_rates(env, cells):
     ``user_rate_sic`` (S, K) float64: the same under SIC with the strongest user decoded first,
     ``symmetric_rate`` (S, N) float32: the slot's symmetric rate (every user's at least), bps/Hz
     """
-    from .policies import path_snr  # loads the simulation code: table steps use the rest of this module
+    # compiled and simulation code: table steps use the rest of this module without loading it
+    from .policies import path_snr
+    from .symmetric import accumulate_user_rates
 
     cells = np.asarray(cells, dtype=np.intp)
     n_seeds, n_slots = cells.shape
     users = np.zeros((n_seeds, env.scenario.n_users))
     sic = np.zeros_like(users)
-    symmetric = np.empty((n_seeds, n_slots), dtype=np.float32)
+    symmetric = np.empty((n_slots, n_seeds))
     for chunk in env.chunks():
         window = slice(chunk.slot0, chunk.slot0 + chunk.n_slots)
-        snr = np.moveaxis(path_snr(chunk, cells[:, window].T)[0], 1, -1)  # (T, S, K)
-        point = max_min_rates(snr)
-        users += point.sum(axis=0)
-        sic += sic_rates(snr, "strongest_first").sum(axis=0)
-        symmetric[:, window] = point.min(axis=-1).T
+        snr = np.ascontiguousarray(np.moveaxis(path_snr(chunk, cells[:, window].T)[0], 1, -1))  # (T, S, K)
+        accumulate_user_rates(snr, users, sic, symmetric[window])
+    symmetric = symmetric.T.astype(np.float32)
     return {"user_rate": users / n_slots, "user_rate_sic": sic / n_slots, "symmetric_rate": symmetric}
 
 

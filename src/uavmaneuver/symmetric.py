@@ -60,3 +60,50 @@ def mean_symmetric(los, snr0, f_los, f_nlos, out):  # pragma: no cover (compiled
                     user[k] = snr0[t, c, k] * (f_los[m, k] if los[t, c, k] else f_nlos[m, k])
                 total += symmetric_point(user)
             out[t, c] = total / n_samples
+
+
+@njit(cache=True)
+def accumulate_user_rates(snr, users, sic, symmetric):  # pragma: no cover (compiled)
+    """Every user's rate at every point of `snr` (T, S, K): adds the max-min rates
+    (:func:`~uavmaneuver.noma.max_min_rates`) into `users` (S, K) and the strongest-first SIC
+    rates (:func:`~uavmaneuver.noma.sic_rates`) into `sic` (S, K), and writes each point's
+    symmetric rate into `symmetric` (T, S).
+
+    Per point the users are sorted by SNR once: strongest-first SIC gives the j-th weakest
+    ``log2(1 + snr / (1 + the weaker users' sum))``, and the max-min rates are the slopes of the
+    lower convex hull of the prefix capacities, as in :func:`~uavmaneuver.noma.max_min_rates`.
+    """
+    n_slots, n_seeds, n_users = snr.shape
+    order = np.empty(n_users, np.int64)
+    capacity = np.empty(n_users + 1)
+    capacity[0] = 0.0
+    for t in range(n_slots):
+        for s in range(n_seeds):
+            x = snr[t, s]
+            for k in range(n_users):  # insertion argsort, weakest first; among equals the later user
+                order[k] = k  # first, so that strongest-first SIC decodes the earlier one first
+            for i in range(1, n_users):
+                o, j = order[i], i - 1
+                while j >= 0 and x[order[j]] >= x[o]:
+                    order[j + 1] = order[j]
+                    j -= 1
+                order[j + 1] = o
+            total = 0.0
+            for j in range(n_users):
+                sic[s, order[j]] += np.log2(1.0 + x[order[j]] / (1.0 + total))
+                total += x[order[j]]
+                capacity[j + 1] = np.log2(1.0 + total)
+            done = 0
+            while done < n_users:
+                rate = np.inf
+                for e in range(done + 1, n_users + 1):
+                    rate = min(rate, (capacity[e] - capacity[done]) / (e - done))
+                end = done + 1
+                for e in range(done + 1, n_users + 1):  # the largest minimiser, ties within rounding
+                    if (capacity[e] - capacity[done]) / (e - done) <= rate * (1 + 1e-12):
+                        end = e
+                if done == 0:
+                    symmetric[t, s] = rate
+                for j in range(done, end):
+                    users[s, order[j]] += rate
+                done = end
