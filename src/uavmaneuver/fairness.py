@@ -19,7 +19,9 @@ import numpy as np
 import pandas as pd
 
 from .names import FAIR_COUNTERPART, FAIR_ORACLE, SUM_RATE_DESIGNS
+from .policies import path_snr
 from .stats import jain_index, mean_ci, nested_mean_ci, share_ci
+from .symmetric import accumulate_user_rates
 
 #: Per-run summaries of every user's rates the city ensemble keeps (see :func:`fair_summaries`).
 FAIR_SUMMARIES = ("users", "users_sic", "symmetric")
@@ -44,10 +46,6 @@ def user_rates(env, cells):
     ``user_rate_sic`` (S, K) float64: the same under SIC with the strongest user decoded first,
     ``symmetric_rate`` (S, N) float32: the slot's symmetric rate (every user's at least), bps/Hz
     """
-    # compiled and simulation code: table steps use the rest of this module without loading it
-    from .policies import path_snr
-    from .symmetric import accumulate_user_rates
-
     cells = np.asarray(cells, dtype=np.intp)
     n_seeds, n_slots = cells.shape
     users = np.zeros((n_seeds, env.scenario.n_users))

@@ -3,7 +3,7 @@
 
 rule city_batch:
     input:
-        code=code("city_batch.py", "online", "symmetric"),
+        code=code("city_batch.py", "online"),
         agents=[conf.plugin_source(p["entry"]) for p in PLUGINS.values()],
     output:
         results("cities/{family}/cities{first}-{last}.npz"),

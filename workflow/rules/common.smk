@@ -162,7 +162,7 @@ def simulate_inputs(w):
     only their jobs."""
     learner = w.policy in names.LEARNERS + names.FAIR_LEARNERS
     run_time = (
-        ["online", "learning", "symmetric"]
+        ["online", "learning"]
         if learner
         else ["plugins"] if w.policy in PLUGINS else []
     )
