@@ -136,8 +136,7 @@ def test_city_properties_against_brute_force():
 def test_summary_names_shapes_and_types(batch, config, tmp_path):
     runs = run_keys(config)
     assert runs == CITY_LEARNERS + REFERENCES + ("sweep.alpha0.1", "sweep.alpha0.6", "sweep.gamma0.5",
-                                                 "sweep.gamma0.99", "sweep.epsilon0.5", "sweep.epsilon0.1",
-                                                 "rl_fair", "enhanced_fair", "oracle_fair")
+                                                 "sweep.gamma0.99", "sweep.epsilon0.5", "sweep.epsilon0.1")
     assert batch["policies"].tolist() == list(runs) and batch["policies"].dtype.kind == "U"
     assert str(batch["family"]) == FAMILY and int(batch["block_slots"]) == 10
     np.testing.assert_array_equal(batch["seeds"], SEEDS)

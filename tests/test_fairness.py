@@ -238,3 +238,15 @@ def test_compiled_user_rates_equal_the_numpy_definitions(k):
     mean_symmetric(los, snr0, f_los, f_nlos, out)
     user = np.where(los, snr0, 0.0)[:, :, None] * f_los + np.where(los, 0.0, snr0)[:, :, None] * f_nlos
     np.testing.assert_allclose(out, symmetric_rate(user).mean(axis=-1), rtol=1e-12)
+
+
+def test_the_fair_designs_run_in_the_families_that_decide_the_fairness_claims(test_yaml_config):
+    from uavmaneuver.configuration import city_config, city_families
+    from uavmaneuver.ensemble import run_keys
+    from uavmaneuver.names import FAIR_POLICIES
+
+    headline = test_yaml_config["cities"]["headline"]
+    other = next(f for f in city_families(test_yaml_config) if f != headline)
+    with_fair, without = run_keys(city_config(test_yaml_config, headline)), run_keys(city_config(test_yaml_config, other))
+    assert with_fair[-3:] == FAIR_POLICIES and with_fair[:-3] == without
+    assert not set(FAIR_POLICIES) & set(without)

@@ -228,7 +228,8 @@ def city_config(config, family):
             "learning_sweep", "pretrain", "policies")
     cities = {k: v for k, v in config["cities"].items() if k in ("mc_samples", "pretrain_method", "block_slots")}
     return {**{k: config[k] for k in keys}, "figures": {"durations": config["figures"]["durations"]},
-            "cities": {**cities, "families": {family: city_families(config)[family][0]}}}
+            "cities": {**cities, "families": {family: city_families(config)[family][0]},
+                       "fairness": family == config["cities"]["headline"]}}
 
 
 def plugin_policies(config):

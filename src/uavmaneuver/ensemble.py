@@ -28,6 +28,7 @@ Config read (besides the main sections ``scenario``, ``channel``, ``experts``, `
       mc_samples: 16                 # Monte-Carlo draws per (slot, cell) of the expected rates
       pretrain_method: value_iteration
       block_slots: 10                # optional, default 10; must divide horizon_slots
+      fairness: true                 # optional, default false: also run the fair learners and oracle
 
 The section's other keys (``headline``, ``count``, ``seeds``, ``cities_per_job``, ``map``) say which
 cities the pipeline runs, and are not read here.
@@ -75,13 +76,14 @@ def _runs(config):
     """(run key, policy to build, key of its stream, expert, learning set) of every run of a city:
     the policies, then the learning sweep without the paper's set. ``enhanced_fitted`` is the
     showcase learner started from the fitted expert's table, on its own stream; the fairness-aware
-    designs come last."""
+    designs come last, in the families that decide the fairness claims (``cities.fairness``)."""
     builds = {FITTED_LEARNER: SHOWCASE_LEARNER}
     runs = [(p, builds.get(p, p), p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in CITY_LEARNERS + REFERENCES]
     runs += [(name, PLUGIN, name, "none", PAPER_LEARNING_SET) for name in plugin_policies(config)]
     runs += [(sweep_key(s), SHOWCASE_LEARNER, SHOWCASE_LEARNER, DEFAULT_EXPERT[SHOWCASE_LEARNER], s)
              for s in config["learning_sweep"] if s != PAPER_LEARNING_SET]
-    return runs + [(p, p, p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in FAIR_POLICIES]
+    fair = FAIR_POLICIES if config["cities"].get("fairness", False) else ()
+    return runs + [(p, p, p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in fair]
 
 
 def run_keys(config):
@@ -141,8 +143,9 @@ def run_city(config, family, index, seeds):
     experts = {e: expert_model(config, e) for e in config["experts"]}
     experts[FITTED_EXPERT] = replace(experts[FITTED_BASE], C=fit_c, D=fit_d)
     clock("LoS fit")
-    expected, _, expected_fair = expected_rates(sc, channel, stream(root, name, "expected_rate"),
-                                                int(cc["mc_samples"]), symmetric=True)  # (N, C) each
+    fair = bool(cc.get("fairness", False))  # the fair oracle's table from the same draws, if it runs
+    expected, _, *expected_fair = expected_rates(sc, channel, stream(root, name, "expected_rate"),
+                                                 int(cc["mc_samples"]), symmetric=fair)  # (N, C) each
     clock("expected rates")
     env = Environment(sc, channel, seeds, root, name, int(config.get("chunk_slots", 512)))
     clock("environment")
@@ -166,7 +169,7 @@ def run_city(config, family, index, seeds):
             reward = "symmetric_rate" if policy in FAIR_LEARNERS else "sum_rate"
             q0 = learner_table(expert, set_name, reward) if policy in LEARNERS + FAIR_LEARNERS else None
             agent = make_policy(policy, sc, channel, params=learning_section(config, set_name), q0=q0,
-                                expert=experts.get(expert), expected=expected_fair if policy == FAIR_ORACLE else expected)
+                                expert=experts.get(expert), expected=expected_fair[0] if policy == FAIR_ORACLE else expected)
         run = simulate(agent, env, stream_key)
         for summary, values in summarise(run["rate"], run["los_users"], durations, block, sc.n_users).items():
             out[f"{summary}__{key}"] = values
