@@ -34,7 +34,7 @@ def built_report(pipeline_run, tmp_path_factory):
         if shutil.which(tool) is None:
             pytest.skip(f"{tool} not found; install TeX with paper/install-tex.sh")
     work = wh.copy_finished_run(pipeline_run.workdir, tmp_path_factory.mktemp("paper") / "wf")
-    proc = wh.run_snakemake(work, "paper", env=wh.env_for(work, package_of=pipeline_run.workdir))
+    proc = wh.run_snakemake(work, "paper")
     if proc.returncode != 0:
         logs = "".join(f"\n--- {p} ---\n{p.read_text(errors='replace')[-4000:]}"
                        for p in sorted((work / "logs" / "test" / "report").rglob("*.log")))
@@ -53,7 +53,7 @@ def test_report_contains_every_claim(built_report):
     text, claims = built_report
     flat = normalise(text)
     assert len(claims) > 0
-    missing = [int(r.claim_id) for r in claims.itertuples() if normalise(str(r.claim)) not in flat]
+    missing = [str(r.claim_id) for r in claims.itertuples() if normalise(str(r.claim)) not in flat]
     assert not missing, f"claims missing from the PDF text: {missing}"
 
 

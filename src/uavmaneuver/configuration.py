@@ -221,15 +221,17 @@ def city_families(config):
     return families
 
 
-def city_config(config, family):
+def city_config(config, family, fairness=True):
     """What a city batch of `family` depends on, as the config dict the ensemble reads: a changed
-    city count or an unrelated key reruns no batch."""
+    city count or an unrelated key reruns no batch. ``cities.fairness`` (the fair designs and
+    per-user rates) is on for the headline family only, and off everywhere with ``fairness=False``
+    (the multiverse's specifications, which decide the paper's claims and ours, not fairness)."""
     keys = ("root_seed", "horizon_slots", "chunk_slots", "scenario", "channel", "experts", "learning",
             "learning_sweep", "pretrain", "policies")
     cities = {k: v for k, v in config["cities"].items() if k in ("mc_samples", "pretrain_method", "block_slots")}
     return {**{k: config[k] for k in keys}, "figures": {"durations": config["figures"]["durations"]},
             "cities": {**cities, "families": {family: city_families(config)[family][0]},
-                       "fairness": family == config["cities"]["headline"]}}
+                       "fairness": fairness and family == config["cities"]["headline"]}}
 
 
 def plugin_policies(config):

@@ -41,6 +41,15 @@ $defs:
   policy:
     type: string
     description: "a policy name; the names are checked against uavmaneuver.names.POLICIES"
+  plugin:
+    type: object
+    additionalProperties: false
+    required: [name, entry]
+    description: "a plug-in agent (README, Bring your own agent)"
+    properties:
+      name: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "the policy's name in every table and figure"}
+      entry: {type: string, description: "module.path:ClassName, importable from the workflow's root folder or PYTHONPATH"}
+      params: {type: object, description: "keyword arguments of the agent's constructor"}
 required: [horizon_slots, seeds, scenario, channel, experts, learning, policies]
 properties:
   run: {type: string, pattern: "^[A-Za-z0-9._-]+$", description: "name of this run's results folder, results/<run>/ (default: paper for config/config.yaml itself, else derived from the config)"}
@@ -130,6 +139,7 @@ properties:
       tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-4}
       check_every: {type: integer, minimum: 1, default: 20}
       max_episodes: {type: integer, minimum: 1, default: 200000}
+      budget_episodes: {type: ["null", integer], minimum: 1, description: "null: train as the method says; an integer: exactly that many Q-learning episodes of episode_slots, converged or not (the multiverse's finite pre-training)"}
   oracle:
     type: object
     additionalProperties: false
@@ -141,17 +151,14 @@ properties:
     items:
       anyOf:
         - {$ref: "#/$defs/policy"}
-        - type: object
-          additionalProperties: false
-          required: [name, entry]
-          description: "a plug-in agent (README, Bring your own agent)"
-          properties:
-            name: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "the policy's name in every table and figure"}
-            entry: {type: string, description: "module.path:ClassName, importable from the repository root"}
-            params: {type: object, description: "keyword arguments of the agent's constructor"}
+        - {$ref: "#/$defs/plugin"}
     minItems: 1
     uniqueItems: true
-    description: "policies to run on the main scenario"
+    description: "policies to run on the main scenario (replaces the base config's list)"
+  plugins:
+    type: [array, "null"]
+    items: {$ref: "#/$defs/plugin"}
+    description: "plug-in agents added after policies (a layered config adds them to the inherited built-ins)"
   figures:
     type: object
     additionalProperties: false
@@ -251,11 +258,11 @@ properties:
       choices:
         type: object
         description: "simulation choices: config key path -> list of readings, the pre-registered reading first"
-        additionalProperties: {type: array, minItems: 2}
+        additionalProperties: {type: [array, "null"], minItems: 2}
       analysis:
         type: object
         description: "analysis-only choices (recomputed from stored curves): key path -> readings, pre-registered first"
-        additionalProperties: {type: array, minItems: 2}
+        additionalProperties: {type: [array, "null"], minItems: 2}
       joint:
         type: object
         additionalProperties: false
