@@ -5,6 +5,7 @@ import pandas as pd
 import pytest
 
 import workflow_helpers as wh
+from uavmaneuver.claims import series
 from uavmaneuver.multiverse import CLAIM_COLUMNS, ROBUSTNESS_COLUMNS, Choices
 
 pytestmark = pytest.mark.workflow
@@ -33,6 +34,7 @@ def test_specifications_have_the_agreed_columns_and_designs(multiverse_run, test
 
 def test_the_preregistered_specification_is_the_headline_table(multiverse_run):
     claims = pd.read_csv(multiverse_run / "claims" / "claims.csv", dtype={"claim_id": str})
+    claims = claims[claims.claim_id.map(series) == ""].reset_index(drop=True)  # F1-F3: not the multiverse's
     table = pd.read_csv(multiverse_run / "multiverse" / "specifications.csv", dtype={"claim_id": str})
     pre = table[table.design == "preregistered"].reset_index(drop=True)
     columns = ["claim_id", "source", "value", "ci_low", "ci_high", "holds", "n_cities", "n_seeds",

@@ -9,7 +9,8 @@ cities). Simulation choices change what is simulated; analysis-only choices only
 computed from the stored per-seed curves. Specifications change no random stream (their cities,
 walks, channel and exploration draws are keyed by the same names), so they are paired; every
 specification's claims use the headline's bootstrap stream, so the pre-registered specification
-gives the headline's table number for number. The choices, readings and designs were committed
+gives the headline's table number for number (its numbered claims: the fairness claims F1-F3 are
+decided on the headline's fair runs, which no specification runs). The choices, readings and designs were committed
 (commit f667654) before any multiverse run.
 
 Specifications are named by a hash of their readings (:func:`~uavmaneuver.keypaths.spec_id`)
