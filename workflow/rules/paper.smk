@@ -6,7 +6,7 @@ import os
 PAPER_FIGURES = [
     f for t, f in names.FIGURES.items() if t not in names.MULTIVERSE_FIGURES
 ]
-PAPER_GENERATED = ["params", "claims", "illustrative", "numbers", "paths"]
+PAPER_GENERATED = ["params", "claims", "numbers", "paths"]
 PAPER_GENERATED_DIR = results("report/generated")
 
 
@@ -20,6 +20,8 @@ rule paper_inputs:
         illustrative=results("claims/illustrative.csv"),
         regime_map=results("aggregates/regime_map.csv"),
         cities=results("aggregates/city_effects.csv"),
+        locations=results("aggregates/locations.csv"),
+        studies=expand(results("aggregates/study_{study}.csv"), study=names.STUDIES),
         code=code("paper_inputs.py"),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},
@@ -28,6 +30,9 @@ rule paper_inputs:
     localrule: True
     params:
         config=config,
+        durations=FIG["durations"],
+        studies=list(names.STUDIES),
+        plugins=list(PLUGINS),
     script:
         "../scripts/paper_inputs.py"
 
