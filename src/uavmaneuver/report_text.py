@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from uavmaneuver import tables
-from uavmaneuver.claims import is_part, sort_key, split_id
+from uavmaneuver.claims import is_part, series, sort_key, split_id
 from uavmaneuver.tables import format_number, latex_escape, parse_bool
 
 __all__ = [
@@ -48,9 +48,9 @@ claim_suffix = tables.claim_suffix
 
 
 def claim_label(claim_id: Any) -> str:
-    """How the prose names a claim: "V" for 5, "V(a)" for 5a."""
+    """How the prose names a claim: "V" for 5, "V(a)" for 5a, "FII" for F2."""
     number, part = split_id(claim_id)
-    return tables.to_roman(number) + (f"({part})" if part else "")
+    return series(claim_id) + tables.to_roman(number) + (f"({part})" if part else "")
 
 
 def _rows(claims: pd.DataFrame) -> pd.DataFrame:
@@ -321,7 +321,8 @@ def _id_span(ids: Sequence[str], order: Sequence[str]) -> str:
     runs: list[list[str]] = []
     for c in ids:
         last = runs[-1][-1] if runs else None
-        if last is not None and position[c] == position[last] + 1 and split_id(c)[0] - split_id(last)[0] <= 1:
+        if (last is not None and position[c] == position[last] + 1 and series(c) == series(last)
+                and split_id(c)[0] - split_id(last)[0] <= 1):
             runs[-1].append(c)
         else:
             runs.append([c])
