@@ -347,3 +347,14 @@ def test_claims2_3_are_paired_across_designs():
     assert (rows["2"].value, rows["2"].ci_low, rows["2"].ci_high) == (180, 180, 180)  # ... its gain is not
     assert (rows["3"].value, rows["3"].ci_low, rows["3"].ci_high) == (20, 20, 20)
     assert rows["2"].holds and rows["3"].holds
+
+
+def test_a_lettered_series_sorts_after_the_numbered_claims_and_is_ours():
+    from uavmaneuver.claims import parent, series, sort_key, source
+    from uavmaneuver.tables import claim_suffix
+
+    ids = ["F2", "10", "5a", "F1", "1", "5"]
+    assert sorted(ids, key=sort_key) == ["1", "5", "5a", "10", "F1", "F2"]
+    assert [series(c) for c in ("F1", "5a")] == ["F", ""] and parent("F1") == "F1"
+    assert source("F1") == "ours" and source("1") == "paper"
+    assert claim_suffix("F2") == "FII" and claim_suffix("2") == "II"

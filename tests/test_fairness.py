@@ -250,3 +250,22 @@ def test_the_fair_designs_run_in_the_families_that_decide_the_fairness_claims(te
     with_fair, without = run_keys(city_config(test_yaml_config, headline)), run_keys(city_config(test_yaml_config, other))
     assert with_fair[-3:] == FAIR_POLICIES and with_fair[:-3] == without
     assert not set(FAIR_POLICIES) & set(without)
+
+
+def test_the_multiverse_specifications_run_no_fair_design(test_yaml_config):
+    """The multiverse's batches take the headline's config with fairness off: the same runs as a
+    regime-map family, and no per-user summaries kept."""
+    from uavmaneuver.configuration import city_config
+    from uavmaneuver.ensemble import run_keys, summary_parts
+    from uavmaneuver.fairness import FAIR_SUMMARIES
+    from uavmaneuver.names import FAIR_POLICIES
+    from uavmaneuver.specification import CitySpec
+
+    headline = test_yaml_config["cities"]["headline"]
+    multiverse = CitySpec.from_config(city_config(test_yaml_config, headline, fairness=False), headline,
+                                      [("learning.offgrid_penalty", 1)])
+    headline_spec = CitySpec.from_config(test_yaml_config, headline)
+    assert headline_spec.fairness and not multiverse.fairness
+    assert run_keys(multiverse) == run_keys(headline_spec)[:-len(FAIR_POLICIES)]
+    assert not set(FAIR_SUMMARIES) & set(summary_parts(multiverse))
+    assert set(FAIR_SUMMARIES) <= set(summary_parts(headline_spec))
