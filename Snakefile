@@ -35,6 +35,7 @@ rule all:
     input:
         ALL_FIGURES,
         CLAIMS_OUTPUTS,
+        results("aggregates/fairness_illustrative.csv"),
         NOTEBOOK_OUTPUTS,
 
 

@@ -3,7 +3,9 @@
 Claims 1-8 are the paper's (Section IV), the rest ours. A claim that is a conjunction ("every RL
 design ... at every duration", "beat ..., most for short durations") is also decided part by part:
 its parts are rows ``5a``, ``5b``, ... right after it, and it holds when every part does. A claim
-id is therefore a string label ("1", ..., "5", "5a", "5b", "6", ...), sorted by :func:`sort_key`.
+id is therefore a string label ("1", ..., "5", "5a", "5b", "6", ...), sorted by :func:`sort_key`;
+a series of claims of their own (the fairness claims "F1", "F2", ...) carries a capital letter
+before its number and comes after the numbered claims.
 The rules that decide them live in :mod:`uavmaneuver.ensemble_claims`.
 """
 
@@ -75,7 +77,7 @@ PARTS = {"5": ("5a", "5b"), "6": ("6a", "6b")}
 #: Claims 1-8 are the paper's (Section IV); the rest are ours.
 N_PAPER_CLAIMS = 8
 
-_ID = re.compile(r"(\d+)([a-z]*)")
+_ID = re.compile(r"([A-Z]?)(\d+)([a-z]*)")
 
 
 def describe(text, ci, **fields):
@@ -84,22 +86,34 @@ def describe(text, ci, **fields):
     return claim, metric, "; ".join(part for part in (measure, ci, rule) if part)
 
 
-def split_id(claim_id):
-    """(number, part letter) of a claim id: ``"5a"`` -> ``(5, "a")``, ``5`` -> ``(5, "")``."""
+def _match(claim_id):
     match = _ID.fullmatch(str(claim_id).strip())
     if match is None:
-        raise ValueError(f"claim_id {claim_id!r} is not a claim number with an optional part letter (e.g. 5, 5a)")
-    return int(match.group(1)), match.group(2)
+        raise ValueError(f"claim_id {claim_id!r} is not a claim number with an optional series letter before it "
+                         "and part letter after it (e.g. 5, 5a, F1)")
+    return match
+
+
+def split_id(claim_id):
+    """(number, part letter) of a claim id: ``"5a"`` -> ``(5, "a")``, ``5`` -> ``(5, "")``, ``"F2"`` -> ``(2, "")``."""
+    match = _match(claim_id)
+    return int(match.group(2)), match.group(3)
+
+
+def series(claim_id):
+    """The series letter of a claim id: "" for the numbered claims, ``"F"`` for ``"F2"``."""
+    return _match(claim_id).group(1)
 
 
 def sort_key(claim_id):
-    """Table order of a claim id: by number, a claim before its parts ("5" < "5a" < "5b" < "6" < "10")."""
-    return split_id(claim_id)
+    """Table order of a claim id: by number, a claim before its parts ("5" < "5a" < "5b" < "6" < "10"),
+    a lettered series after the numbered claims ("10" < "F1")."""
+    return (series(claim_id), *split_id(claim_id))
 
 
 def parent(claim_id):
     """The whole claim a part belongs to ("5" for "5a"); a whole claim is its own parent."""
-    return str(split_id(claim_id)[0])
+    return series(claim_id) + str(split_id(claim_id)[0])
 
 
 def is_part(claim_id):
@@ -109,9 +123,11 @@ def is_part(claim_id):
 
 def source(claim_id):
     """"paper" for the paper's claims 1-8 and their parts, "ours" for the rest."""
-    return "paper" if split_id(claim_id)[0] <= N_PAPER_CLAIMS else "ours"
+    return "paper" if not series(claim_id) and split_id(claim_id)[0] <= N_PAPER_CLAIMS else "ours"
 
 
 def unit(claim_id):
     """Unit of a claim's value: convergence claims count slots, claim 4 is a share of slots."""
+    if series(claim_id):
+        return "bps/Hz"
     return {1: "slots", 2: "slots", 3: "slots", 4: "share"}.get(split_id(claim_id)[0], "bps/Hz")

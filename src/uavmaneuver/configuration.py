@@ -221,14 +221,17 @@ def city_families(config):
     return families
 
 
-def city_config(config, family):
+def city_config(config, family, fairness=True):
     """What a city batch of `family` depends on, as the config dict the ensemble reads: a changed
-    city count or an unrelated key reruns no batch."""
+    city count or an unrelated key reruns no batch. ``cities.fairness`` (the fair designs and
+    per-user rates) is on for the headline family only, and off everywhere with ``fairness=False``
+    (the multiverse's specifications, which decide the paper's claims and ours, not fairness)."""
     keys = ("root_seed", "horizon_slots", "chunk_slots", "scenario", "channel", "experts", "learning",
             "learning_sweep", "pretrain", "policies")
     cities = {k: v for k, v in config["cities"].items() if k in ("mc_samples", "pretrain_method", "block_slots")}
     return {**{k: config[k] for k in keys}, "figures": {"durations": config["figures"]["durations"]},
-            "cities": {**cities, "families": {family: city_families(config)[family][0]}}}
+            "cities": {**cities, "families": {family: city_families(config)[family][0]},
+                       "fairness": fairness and family == config["cities"]["headline"]}}
 
 
 def plugin_policies(config):
@@ -245,13 +248,13 @@ def policy_names(config):
 def check_plugins(config):
     """Each plug-in imports and has the agent interface, under a name of its own (a built-in's
     name would share that policy's random stream); a ValueError naming the entry otherwise."""
-    from .names import CITY_POLICIES
+    from .names import CITY_POLICIES, FAIR_POLICIES
     from .plugins import check_entry
 
-    names = policy_names(config)
+    names, built_in = policy_names(config), CITY_POLICIES + FAIR_POLICIES
     for name, spec in plugin_policies(config).items():
-        if name in CITY_POLICIES or names.count(name) > 1:
-            raise ValueError(f"policies: plug-in name {name!r} is taken (built-in: {', '.join(CITY_POLICIES)})")
+        if name in built_in or names.count(name) > 1:
+            raise ValueError(f"policies: plug-in name {name!r} is taken (built-in: {', '.join(built_in)})")
         try:
             check_entry(spec["entry"], spec["params"])
         except ValueError as err:

@@ -14,7 +14,9 @@ at once to summaries small enough to keep for every city, and dropped:
   which any moving average whose window is a multiple of the block, and convergence slots at block
   resolution, can be recomputed;
 - ``majority`` (S, N / block) float32: share of the block's slots with at least K // 2 + 1 users
-  in LoS of the UAV.
+  in LoS of the UAV;
+- ``users``, ``users_sic`` (S, K) and ``symmetric`` (S, N / block), with ``fairness`` only (below):
+  every user's average rate and the symmetric rate per block (:func:`~uavmaneuver.fairness.fair_summaries`).
 
 What a batch depends on arrives as a :class:`~uavmaneuver.specification.CitySpec`, parsed and
 checked once from the config (a config dict is parsed into one). :func:`run_specs` runs several
@@ -22,6 +24,11 @@ specifications of one family on the same cities, every specification of a city i
 their runs share (the city's build and LoS flags, its mean SNR, the channel draws, the
 expected-rate table, the heuristic's targets, whole runs whose inputs agree) is made once
 (:class:`Shared`), and each result equals the specification's own :func:`run_cities`.
+
+A specification with ``fairness`` (``cities.fairness``, which
+:func:`~uavmaneuver.configuration.city_config` sets for the headline family, the one that
+decides the fairness claims) also runs the fair learners and oracle, and keeps every run's
+per-user summaries; the regime map's families and the multiverse's specifications run without.
 """
 
 import time
@@ -32,10 +39,11 @@ import numpy as np
 from .channel import fit_los_probability
 from .cities import build_city, city_name, city_properties
 from .environment import Environment
+from .fairness import FAIR_SUMMARIES, fair_summaries, user_rates
 from .geometry import N_ACTIONS
-from .learning import pretrain, pretrain_rng
-from .names import (CITY_LEARNERS, DEFAULT_EXPERT, FITTED_EXPERT, FITTED_LEARNER, LEARNERS, PAPER_LEARNING_SET,
-                    REFERENCES, SHOWCASE_LEARNER, SWEEP_PREFIX)
+from .learning import fair_expert_key, pretrain, pretrain_rng
+from .names import (CITY_LEARNERS, DEFAULT_EXPERT, FAIR_LEARNERS, FAIR_ORACLE, FAIR_POLICIES, FITTED_EXPERT,
+                    FITTED_LEARNER, LEARNERS, PAPER_LEARNING_SET, REFERENCES, SHOWCASE_LEARNER, SWEEP_PREFIX)
 from .oracle import expected_rates
 from .plugins import PluginPolicy, load_agent
 from .policies import make_policy, simulate
@@ -66,12 +74,24 @@ def sweep_key(set_name):
 def _runs(spec):
     """(run key, policy to build, key of its stream, expert, learning set) of every run of a city:
     the policies, then the learning sweep without the paper's set. ``enhanced_fitted`` is the
-    showcase learner started from the fitted expert's table, on its own stream."""
+    showcase learner started from the fitted expert's table, on its own stream; the fairness-aware
+    designs come last, in the families that decide the fairness claims (``cities.fairness``)."""
     builds = {FITTED_LEARNER: SHOWCASE_LEARNER}
     runs = [(p, builds.get(p, p), p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in CITY_LEARNERS + REFERENCES]
     runs += [(name, PLUGIN, name, "none", PAPER_LEARNING_SET) for name in spec.plugins]
-    return runs + [(sweep_key(s), SHOWCASE_LEARNER, SHOWCASE_LEARNER, DEFAULT_EXPERT[SHOWCASE_LEARNER], s)
-                   for s in spec.learning if s != PAPER_LEARNING_SET]
+    runs += [(sweep_key(s), SHOWCASE_LEARNER, SHOWCASE_LEARNER, DEFAULT_EXPERT[SHOWCASE_LEARNER], s)
+             for s in spec.learning if s != PAPER_LEARNING_SET]
+    fair = FAIR_POLICIES if spec.fairness else ()
+    return runs + [(p, p, p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in fair]
+
+
+def summary_parts(spec):
+    """The summaries kept of every run of `spec`: the per-user ones too where it decides fairness."""
+    return SUMMARIES + (FAIR_SUMMARIES if spec.fairness else ())
+
+
+def _reward(policy):
+    return "symmetric_rate" if policy in FAIR_LEARNERS else "sum_rate"
 
 
 def _spec(config, family):
@@ -181,12 +201,13 @@ def _run_key(spec, city, seeds, experts, run):
     key, policy, stream_key, expert, set_name = run
     if policy == PLUGIN:
         built = (repr(spec.plugins[key]), spec.offgrid_penalty)
-    elif policy in LEARNERS:
-        built = (spec.learning[set_name], *((experts[expert], spec.pretrain) if expert != "none" else ()))
+    elif policy in LEARNERS + FAIR_LEARNERS:
+        built = (spec.learning[set_name], _reward(policy),
+                 *((experts[expert], spec.pretrain) if expert != "none" else ()))
     else:
         built = {"heuristic": (experts.get(expert),), "random": ()}.get(policy, (spec.mc_samples,))
     return ("run", key, stream_key, city, spec.channel, seeds, spec.chunk_slots, spec.durations, spec.block_slots,
-            *built)
+            spec.fairness, *built)
 
 
 def share_finished(shared, spec, batch, index):
@@ -199,7 +220,7 @@ def share_finished(shared, spec, batch, index):
     shared(("fit", city), lambda: fit)
     properties = {k: batch[k][position].item() for k in CITY_KEYS if k not in ("cities", "fit_C", "fit_D")}
     for run in _runs(spec):
-        summary = {part: batch[f"{part}__{run[0]}"][position] for part in SUMMARIES}
+        summary = {part: batch[f"{part}__{run[0]}"][position] for part in summary_parts(spec)}
         if run[0] == "heuristic":
             summary["properties"] = properties
         shared(_run_key(spec, city, seeds, _experts(spec, *fit), run), lambda: summary)
@@ -230,19 +251,23 @@ def run_city(config, family, index, seeds, shared=None):
                  lambda: ReplayedEnvironment(sc, channel, seeds, root, name, spec.chunk_slots, mean_snr))
     clock("environment")
 
-    def expected():
-        table = shared(("expected", city, channel, spec.mc_samples),
-                       lambda: expected_rates(sc, channel, stream(root, name, "expected_rate"), spec.mc_samples,
-                                              mean_snr=mean_snr, stderr=False)[0])  # (N, C)
+    def expected(policy):
+        """The expected-rate table `policy` plans on (N, C): the fair oracle's comes from the same
+        draws, in the same pass, computed only where the specification decides fairness."""
+        tables = shared(("expected", city, channel, spec.mc_samples, spec.fairness),
+                        lambda: expected_rates(sc, channel, stream(root, name, "expected_rate"), spec.mc_samples,
+                                               mean_snr=mean_snr, stderr=False, symmetric=spec.fairness))
         clock("expected rates")
-        return table
+        return tables[2] if policy == FAIR_ORACLE else tables[0]
 
-    def learner_table(expert, set_name):
+    def learner_table(expert, set_name, reward):
         if expert == "none":
             return np.zeros((sc.grid.n_cells, N_ACTIONS))
-        key = ("pretrain", city, experts[expert], spec.learning[set_name], spec.pretrain, expert, set_name)
+        key = ("pretrain", city, experts[expert], spec.learning[set_name], spec.pretrain, expert, set_name, reward)
         q = shared(key, lambda: pretrain(sc, channel, experts[expert], spec.learning[set_name], spec.pretrain.method,
-                                         spec.pretrain.section(), pretrain_rng(root, name, expert, set_name))[0])
+                                         spec.pretrain.section(),
+                                         pretrain_rng(root, name, fair_expert_key(expert, reward), set_name),
+                                         reward)[0])
         clock("pretrain")
         return q
 
@@ -251,13 +276,13 @@ def run_city(config, family, index, seeds, shared=None):
             plugin = spec.plugins[key]
             return PluginPolicy(load_agent(plugin["entry"]), sc.grid.transitions(), spec.offgrid_penalty,
                                 plugin["params"])
-        if policy in LEARNERS:
+        if policy in LEARNERS + FAIR_LEARNERS:
             return make_policy(policy, sc, channel, params=spec.learning_section(set_name),
-                               q0=learner_table(expert, set_name))
+                               q0=learner_table(expert, set_name, _reward(policy)))
         made = {"heuristic": (city, experts.get(expert)), "random": (city,)}
         inputs = made.get(policy, (city, channel, spec.mc_samples))
         return shared(("agent", policy, *inputs), lambda: make_policy(
-            policy, sc, channel, expert=experts.get(expert), expected=expected() if policy not in made else None))
+            policy, sc, channel, expert=experts.get(expert), expected=expected(policy) if policy not in made else None))
 
     out = {}
     for key, policy, stream_key, expert, set_name in _runs(spec):
@@ -267,10 +292,12 @@ def run_city(config, family, index, seeds, shared=None):
             summary = summarise(records["rate"], records["los_users"], spec.durations, spec.block_slots, sc.n_users)
             if key == "heuristic":
                 summary["properties"] = city_properties(sc, agent.targets)
+            if spec.fairness:  # every user's rates, from the run's own channel draws
+                summary.update(fair_summaries(user_rates(env, records["cell"]), spec.block_slots))
             return summary
 
         summary = shared(_run_key(spec, city, seeds, experts, (key, policy, stream_key, expert, set_name)), run)
-        for part in SUMMARIES:
+        for part in summary_parts(spec):
             out[f"{part}__{key}"] = summary[part]
         if key == "heuristic":
             properties = summary["properties"]
@@ -352,7 +379,7 @@ def run_specs(specs, indices, seeds, progress=None, finished=()):
     out = {}
     for name, spec in specs.items():
         runs = run_keys(spec)
-        keys = [f"{s}__{run}" for run in runs for s in SUMMARIES] + list(CITY_KEYS)
+        keys = [f"{s}__{run}" for run in runs for s in summary_parts(spec)] + list(CITY_KEYS)
         batch = {k: np.stack([np.asarray(city[k]) for city in per_city[name]]) for k in keys}
         batch.update(family=np.array(spec.family), seeds=seeds, policies=np.array(runs),
                      durations=np.asarray(spec.durations, dtype=np.int64), block_slots=np.int64(spec.block_slots))

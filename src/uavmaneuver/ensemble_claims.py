@@ -27,7 +27,7 @@ import pandas as pd
 
 from .claims import PARTS, TEXT, describe, source as claim_source, unit
 from .names import CITY_POLICIES as POLICIES, ENHANCED, FITTED_LEARNER as FITTED, LEARNERS, PAPER_LEARNING_SET
-from .names import SWEEP_PREFIX
+from .names import FAIR_POLICIES, SWEEP_PREFIX
 from .progress import log
 from .stats import bootstrap, convergence_slot, mean_ci, moving_average, nested_mean_ci, share_ci
 
@@ -239,7 +239,8 @@ def _records(summaries, durations, block_slots, cfg, rng):
     else:
         conv_ci = f"on the seed-mean curves; 95% CI by a paired bootstrap over seeds ({resamples} resamples)"
         pooled_ci = f"95% CI by a bootstrap over seeds ({resamples} resamples)"
-    plugins = [str(p) for p in s.get("policies", []) if str(p) not in POLICIES and not str(p).startswith(SWEEP_PREFIX)]
+    plugins = [str(p) for p in s.get("policies", [])
+               if str(p) not in POLICIES + FAIR_POLICIES and not str(p).startswith(SWEEP_PREFIX)]
     present = [p for p in POLICIES if f"prefix__{p}" in s] + plugins  # the registry's, then plug-ins
     horizon = {p: s[f"prefix__{p}"][..., -1] for p in present}  # (B, S) each
     rows = []

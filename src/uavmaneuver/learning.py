@@ -15,6 +15,8 @@ from .geometry import N_ACTIONS
 from .streams import stream
 
 PRETRAIN_METHODS = ("q_learning", "value_iteration")
+#: Marks the pre-training of a fair learner on an expert: ``plos.fair``.
+FAIR_SUFFIX = ".fair"
 
 
 @dataclass(frozen=True)
@@ -102,11 +104,12 @@ def pretrain_q_learning(rewards, transitions, params, start_cell, rng, episode_s
     )
 
 
-def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng):
+def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng, reward="sum_rate"):
     """The enhanced learners' initial Q-table: trained on the expert's rates at the users' initial
     positions (paper Section III-B), by Q-learning episodes or exactly by value iteration; an
     integer ``pretrain_cfg["budget_episodes"]`` runs exactly that many Q-learning episodes instead,
-    whatever `method` says.
+    whatever `method` says. The fair learner's is trained on the expert's symmetric rate
+    (``reward="symmetric_rate"``).
 
     Returns
     -------
@@ -116,7 +119,7 @@ def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng):
     if method not in PRETRAIN_METHODS:
         raise ValueError(f"pretrain.method must be one of {PRETRAIN_METHODS}, got {method!r}")
     transitions = scenario.grid.transitions()
-    rates = expert_rates(scenario, channel.snr_scale, expert, [0])[0]
+    rates = expert_rates(scenario, channel.snr_scale, expert, [0], reward)[0]
     rewards = action_rewards(rates, transitions, params.offgrid_penalty)
     budget = pretrain_cfg.get("budget_episodes")
     if budget is not None:
@@ -138,3 +141,9 @@ def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng):
 def pretrain_rng(root_seed, scenario_name, expert_name, set_name):
     """The pre-training's own stream, named by what it trains for."""
     return stream(root_seed, scenario_name, "pretrain", expert_name, set_name)
+
+
+def fair_expert_key(expert_name, reward):
+    """What names a pre-training's stream and table: the expert, with the reward if it is not the
+    sum rate (``plos.fair``), so the fair pre-training draws none of the others' numbers."""
+    return expert_name if reward == "sum_rate" else f"{expert_name}{FAIR_SUFFIX}"

@@ -8,7 +8,8 @@ expectation from the same start cell, which makes it an upper bound for regret.
 import numpy as np
 
 
-def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress=None, mean_snr=None, stderr=True):
+def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress=None, mean_snr=None, stderr=True,
+                   symmetric=False):
     """Monte-Carlo estimate of E[sum rate] per (slot, cell) and its standard error.
 
     The same `n_samples` shadowing/fading draws are used for every (slot, cell), which keeps the
@@ -20,9 +21,14 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
     at hand (an :class:`~uavmaneuver.environment.Environment` holds it); ``stderr=False`` skips
     the standard error (returned as None). Neither changes the mean.
 
+    With `symmetric`, the same draws also give E[symmetric rate] per (slot, cell) (the fair
+    oracle's table, :func:`~uavmaneuver.noma.symmetric_rate`), returned third; the sum-rate
+    estimate is computed exactly as without it.
+
     Returns
     -------
     mean, stderr : ndarray, shape (N, C), bps/Hz
+    symmetric_mean : ndarray, shape (N, C), bps/Hz (only with `symmetric`)
     """
     k = scenario.n_users
     z = rng.standard_normal((3, n_samples, k))
@@ -30,6 +36,10 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
     f_nlos = channel.nlos.random_factor(z[0], z[1], z[2])
     mean = np.empty((scenario.n_slots, scenario.grid.n_cells))
     error = np.empty_like(mean) if stderr else None
+    if symmetric:
+        from .symmetric import mean_symmetric  # compiled: only the jobs that plan for fairness load it
+
+        fair = np.empty_like(mean)
     for lo in range(0, scenario.n_slots, chunk_slots):
         slots = np.arange(lo, min(lo + chunk_slots, scenario.n_slots))
         los = np.moveaxis(scenario.los[slots], 1, -1)  # (T, C, K)
@@ -44,13 +54,16 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
         mean[slots] = rate_mean[..., 0]
         if stderr:
             error[slots] = rates.std(axis=-1, ddof=1, mean=rate_mean) / np.sqrt(n_samples)
+        if symmetric:
+            mean_symmetric(los, snr0, f_los, f_nlos, fair[slots[0]:slots[-1] + 1])
         if progress is not None:
             progress(slots[-1] + 1, scenario.n_slots)
-    return mean, error
+    return (mean, error, fair) if symmetric else (mean, error)
 
 
 def plan_oracle(expected, transitions):
-    """Finite-horizon DP: the action maximising the expected sum rate to the end, per (slot, cell).
+    """Finite-horizon DP: the action maximising the expected total reward (sum rate, or symmetric
+    rate for the fair oracle) to the end, per (slot, cell).
 
     ``V_n(c) = E r_n(c) + max_a V_{n+1}(next(c, a))`` with ``V_N = 0``.
 

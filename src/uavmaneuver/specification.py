@@ -49,7 +49,8 @@ class CitySpec:
 
     ``learning`` maps every learning set (the paper's first, then the sweep's) to its parameters;
     ``experts`` the configured experts; ``plugins`` the plug-in agents (name -> entry and params);
-    ``readings`` the multiverse readings applied, as (key path, value) pairs.
+    ``readings`` the multiverse readings applied, as (key path, value) pairs; ``fairness``
+    (``cities.fairness``) adds the fair designs and every run's per-user rates.
     """
 
     family: str
@@ -67,6 +68,7 @@ class CitySpec:
     block_slots: int
     mc_samples: int
     readings: tuple = field(default=())
+    fairness: bool = False
 
     @classmethod
     def from_config(cls, config, family, readings=()):
@@ -103,7 +105,8 @@ class CitySpec:
                                   float(pre["tolerance"]), int(pre.get("check_every", 20)),
                                   int(pre.get("max_episodes", 200_000)), pre.get("budget_episodes")),
             plugins=plugin_policies(section), durations=durations, block_slots=block,
-            mc_samples=int(section["cities"]["mc_samples"]), readings=readings)
+            mc_samples=int(section["cities"]["mc_samples"]), readings=readings,
+            fairness=bool(section["cities"].get("fairness", False)))
 
     @property
     def offgrid_penalty(self):

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .claims import is_part, sort_key, split_id
+from .claims import is_part, series, sort_key, split_id
 
 __all__ = [
     "CLAIM_COLUMNS",
@@ -135,7 +135,8 @@ def to_roman(number: int) -> str:
 
 
 def claim_suffix(claim_id: Any) -> str:
-    """Roman numeral of a claim id, with its part letter: ``"5"`` -> ``V``, ``"5a"`` -> ``Va``.
+    """Roman numeral of a claim id, with its series and part letters: ``"5"`` -> ``V``, ``"5a"`` -> ``Va``,
+    ``"F2"`` -> ``FII``.
 
     Used in the report's tables and in macro names (``\\ClaimHoldsVa``), which take letters only.
 
@@ -149,7 +150,7 @@ def claim_suffix(claim_id: Any) -> str:
     str
     """
     number, part = split_id(claim_id)
-    return to_roman(number) + part
+    return series(claim_id) + to_roman(number) + part
 
 
 def macro_name(*parts: Any) -> str:

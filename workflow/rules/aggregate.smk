@@ -229,3 +229,35 @@ rule aggregate_ensemble_duration:
         root_seed=config["root_seed"],
     script:
         "../scripts/tables/ensemble_duration.py"
+
+
+rule aggregate_fairness:
+    input:
+        batches=city_batches(CITIES["headline"]),
+        code=code("tables/fairness.py"),
+    output:
+        results("aggregates/fairness.csv"),
+    log:
+        logs("aggregate/fairness.log"),
+    localrule: True
+    params:
+        policies=FAIR_TABLE_POLICIES,
+        resamples=config["claims"]["bootstrap_resamples"],
+        root_seed=config["root_seed"],
+    script:
+        "../scripts/tables/fairness.py"
+
+
+rule aggregate_fairness_illustrative:
+    input:
+        **main_runs(MAIN_FAIR_POLICIES),
+        code=code("tables/fairness_illustrative.py"),
+    output:
+        results("aggregates/fairness_illustrative.csv"),
+    log:
+        logs("aggregate/fairness_illustrative.log"),
+    localrule: True
+    params:
+        policies=MAIN_FAIR_POLICIES,
+    script:
+        "../scripts/tables/fairness_illustrative.py"

@@ -23,7 +23,7 @@ rule multiverse_batch:
     wildcard_constraints:
         design="one_at_a_time|joint",
     params:
-        config=conf.city_config(config, MV_HEADLINE),
+        config=conf.city_config(config, MV_HEADLINE, fairness=False),
         family=MV_HEADLINE,
         specs=lambda w: mv_readings(MV_GROUPS[w.design][w.group]),
         seeds=lambda w: MV_CITIES[w.design][2],
@@ -40,7 +40,7 @@ use rule multiverse_batch as multiverse_favourable_batch with:
         design="favourable_fresh",
         group=MV_FRESH,
     params:
-        config=conf.city_config(config, MV_HEADLINE),
+        config=conf.city_config(config, MV_HEADLINE, fairness=False),
         family=MV_HEADLINE,
         specs=mv_readings(MV_SIMULATED["joint"]),
         seeds=MV_CITIES["favourable_fresh"][2],

@@ -35,11 +35,16 @@ class UavNomaEnv(gymnasium.Env):
     scenario_name : str, optional
         Keys the channel streams; default ``"paper"`` (or the name a cached file records).
     observation : {"cell", "rich", "flat"}
+    reward : {"sum_rate", "symmetric_rate"}
+        ``"symmetric_rate"`` rewards the slot's symmetric (max-min) rate instead of the sum rate,
+        what the fair learners ``rl_fair`` and ``enhanced_fair`` are given; info's ``rate`` stays the
+        sum rate, and ``snr`` gives every user's rate (:func:`uavmaneuver.noma.max_min_rates`).
     render_mode : {None, "rgb_array"}
         ``"rgb_array"``: the grid seen from above (buildings grey, users blue, UAV red). There is
         no ``"human"`` window: it is refused.
     reward_scale : float
-        Multiplies every reward (1: bps/Hz, as the paper's learners see it); gradient learners such
+        Multiplies every reward, after `reward` computed it (1: bps/Hz, as the paper's learners see
+        it); gradient learners such
         as PPO want smaller returns than an episode's thousands of bps/Hz (README: Stable-Baselines3).
 
     Attributes
@@ -52,9 +57,9 @@ class UavNomaEnv(gymnasium.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(self, config=None, scenario=None, scenario_name=None, observation="cell", render_mode=None,
-                 reward_scale=1.0):
+                 reward_scale=1.0, reward="sum_rate"):
         self.reward_scale = checked_scale(reward_scale)
-        self.flight = flight_from(config, scenario, scenario_name)
+        self.flight = flight_from(config, scenario, scenario_name, reward)
         self.scenario = self.flight.scenario
         self.observation_kind = observation
         self.observation_space = observation_space(observation, self.scenario)
