@@ -7,7 +7,8 @@ import pytest
 
 from uavmaneuver.ensemble_claims import COLUMNS
 from uavmaneuver.environment import Environment
-from uavmaneuver.fairness import design_metrics, fair_summaries, fairness_claims, fairness_table, user_rates
+from uavmaneuver.fairness import design_metrics, fairness_claims, fairness_table
+from uavmaneuver.per_user import fair_summaries, user_rates
 from uavmaneuver.geometry import N_ACTIONS
 from uavmaneuver.names import FAIR_COUNTERPART, SUM_RATE_DESIGNS
 from uavmaneuver.noma import max_min_rates, sic_rates, symmetric_rate
@@ -257,7 +258,7 @@ def test_the_multiverse_specifications_run_no_fair_design(test_yaml_config):
     regime-map family, and no per-user summaries kept."""
     from uavmaneuver.configuration import city_config
     from uavmaneuver.ensemble import run_keys, summary_parts
-    from uavmaneuver.fairness import FAIR_SUMMARIES
+    from uavmaneuver.per_user import FAIR_SUMMARIES
     from uavmaneuver.names import FAIR_POLICIES
     from uavmaneuver.specification import CitySpec
 

@@ -16,7 +16,7 @@ at once to summaries small enough to keep for every city, and dropped:
 - ``majority`` (S, N / block) float32: share of the block's slots with at least K // 2 + 1 users
   in LoS of the UAV;
 - ``users``, ``users_sic`` (S, K) and ``symmetric`` (S, N / block), with ``fairness`` only (below):
-  every user's average rate and the symmetric rate per block (:func:`~uavmaneuver.fairness.fair_summaries`).
+  every user's average rate and the symmetric rate per block (:func:`~uavmaneuver.per_user.fair_summaries`).
 
 What a batch depends on arrives as a :class:`~uavmaneuver.specification.CitySpec`, parsed and
 checked once from the config (a config dict is parsed into one). :func:`run_specs` runs several
@@ -39,7 +39,7 @@ import numpy as np
 from .channel import fit_los_probability
 from .cities import build_city, city_name, city_properties
 from .environment import Environment
-from .fairness import FAIR_SUMMARIES, fair_summaries, user_rates
+from .per_user import FAIR_SUMMARIES, fair_summaries, user_rates
 from .geometry import N_ACTIONS
 from .learning import fair_expert_key, pretrain, pretrain_rng
 from .names import (CITY_LEARNERS, DEFAULT_EXPERT, FAIR_LEARNERS, FAIR_ORACLE, FAIR_POLICIES, FITTED_EXPERT,

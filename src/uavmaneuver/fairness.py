@@ -1,13 +1,6 @@
-"""Every user's rate along the flown paths, fairness metrics per design, and fairness claims F1-F3.
+"""Fairness metrics per design, their tables, and fairness claims F1-F3.
 
-The sum rate hides who gets it. A second pass over a run's flown cells regenerates every user's
-SNR from the same name-keyed channel streams (:meth:`~uavmaneuver.environment.Environment.chunks`
-draws each seed's stream from its start), so it consumes no draw of any policy and changes no
-recorded number. Per slot it takes each user's rate at the lexicographic max-min point
-(:func:`~uavmaneuver.noma.max_min_rates`) and under SIC decoding the strongest user first (both
-compiled, :func:`~uavmaneuver.symmetric.accumulate_user_rates`), and
-keeps per-user horizon averages and the per-slot symmetric (minimum) rate, not a K-times larger
-array.
+They read every user's rates that each run records (:mod:`~uavmaneuver.per_user`).
 
 The claims (config/README.md, "Fairness claims (ours, pre-registered)") are decided on the city
 ensemble's summaries ``users__<run>`` (B, S, K), ``prefix__<run>`` (B, S, D) and
@@ -19,52 +12,11 @@ import numpy as np
 import pandas as pd
 
 from .names import FAIR_COUNTERPART, FAIR_ORACLE, SUM_RATE_DESIGNS
-from .policies import path_snr
 from .stats import jain_index, mean_ci, nested_mean_ci, share_ci
-from .symmetric import accumulate_user_rates
 
-#: Per-run summaries of every user's rates the city ensemble keeps (see :func:`fair_summaries`).
-FAIR_SUMMARIES = ("users", "users_sic", "symmetric")
 LEVEL = 0.95
 #: Columns of :func:`fairness_table`.
 TABLE_COLUMNS = ("policy", "metric", "user", "value", "ci_low", "ci_high", "unit", "n_cities", "n_seeds")
-
-
-def user_rates(env, cells):
-    """Every user's rates along the cells a run flew, from the run's own channel draws.
-
-    Parameters
-    ----------
-    env : :class:`~uavmaneuver.environment.Environment`
-        The environment the run was simulated in (same scenario, channel, seeds and streams).
-    cells : ndarray of int, shape (S, N)
-        The UAV's cell of every seed and slot (a run's ``cell`` record).
-
-    Returns
-    -------
-    dict with ``user_rate`` (S, K) float64: each user's horizon-average rate at the max-min point,
-    ``user_rate_sic`` (S, K) float64: the same under SIC with the strongest user decoded first,
-    ``symmetric_rate`` (S, N) float32: the slot's symmetric rate (every user's at least), bps/Hz
-    """
-    cells = np.asarray(cells, dtype=np.intp)
-    n_seeds, n_slots = cells.shape
-    users = np.zeros((n_seeds, env.scenario.n_users))
-    sic = np.zeros_like(users)
-    symmetric = np.empty((n_slots, n_seeds))
-    for chunk in env.chunks():
-        window = slice(chunk.slot0, chunk.slot0 + chunk.n_slots)
-        snr = np.ascontiguousarray(np.moveaxis(path_snr(chunk, cells[:, window].T)[0], 1, -1))  # (T, S, K)
-        accumulate_user_rates(snr, users, sic, symmetric[window])
-    symmetric = symmetric.T.astype(np.float32)
-    return {"user_rate": users / n_slots, "user_rate_sic": sic / n_slots, "symmetric_rate": symmetric}
-
-
-def fair_summaries(rates, block_slots):
-    """The city ensemble's summaries of :func:`user_rates`: ``users`` and ``users_sic`` (S, K)
-    float64, and ``symmetric`` (S, N / block) float32, the mean symmetric rate per block."""
-    symmetric = rates["symmetric_rate"]
-    blocks = symmetric.reshape(symmetric.shape[0], -1, block_slots).mean(axis=2, dtype=np.float64)
-    return {"users": rates["user_rate"], "users_sic": rates["user_rate_sic"], "symmetric": blocks.astype(np.float32)}
 
 
 def metrics(users, total, symmetric):

@@ -3,7 +3,7 @@
 import numpy as np
 
 from .environment import Environment
-from .fairness import user_rates
+from .per_user import user_rates
 from .geometry import N_ACTIONS
 from .policies import check_policy, make_policy, simulate
 
@@ -23,7 +23,7 @@ def run_agent(agent, policy_key, scenario, channel, seeds, *, root_seed, scenari
               progress=None):
     """Simulate a built policy object (built-in or plug-in) for `seeds`, its own draws from the
     stream `policy_key`; the arrays a run artifact holds: :func:`~uavmaneuver.policies.simulate`'s,
-    every user's rates (:func:`~uavmaneuver.fairness.user_rates`), and ``q_final`` when the agent
+    every user's rates (:func:`~uavmaneuver.per_user.user_rates`), and ``q_final`` when the agent
     has final tables."""
     env = Environment(scenario, channel, seeds, root_seed, scenario_name, chunk_slots)
     out = simulate(agent, env, policy_key, progress=progress)

@@ -32,5 +32,6 @@ rule expected_rate:
         channel=config["channel"],
         mc_samples=config["oracle"]["mc_samples"],
         root_seed=config["root_seed"],
+        symmetric=lambda w: w.scenario == MAIN,  # the fair oracle flies the main scenario only
     script:
         "../scripts/expected_rate.py"
