@@ -206,26 +206,48 @@ def workflow_snapshot(tmp_path_factory):
     return Path(_once(tmp_path_factory, "snapshot", lambda folder: str(wh.snapshot(folder / "wf"))))
 
 
-@pytest.fixture(scope="session")
-def pipeline_run(workflow_snapshot, tmp_path_factory):
-    """`snakemake -j2 --configfile config/test.yaml` (the whole DAG) on a fresh copy, shared by the
-    workflow, report and SLURM tests so the suite runs the DAG from scratch as few times as it can."""
+def _session_run(tmp_path_factory, name, prepare, *targets):
+    """Snakemake `targets` (the default target if none) once per test session, in the workflow copy
+    `prepare(folder)` makes, by the first worker that asks; every worker gets the same
+    :class:`workflow_helpers.Run`."""
     import subprocess
 
     import workflow_helpers as wh
 
     def make(folder):
-        workdir = wh.copy_workflow(folder / "wf", workflow_snapshot)
-        run = wh.run_in(workdir)
+        workdir = prepare(folder / "wf")
+        run = wh.run_in(workdir, *targets)
         (folder / "stdout.txt").write_text(run.proc.stdout)
         return {"workdir": str(workdir), "returncode": run.proc.returncode, "elapsed_s": run.elapsed_s,
                 "args": run.proc.args}
 
-    done = _once(tmp_path_factory, "full", make)
-    stdout = (_shared_root(tmp_path_factory) / "full" / "stdout.txt").read_text()
-    run = wh.Run(Path(done["workdir"]), subprocess.CompletedProcess(done["args"], done["returncode"], stdout),
-                 done["elapsed_s"])
+    done = _once(tmp_path_factory, name, make)
+    stdout = (_shared_root(tmp_path_factory) / name / "stdout.txt").read_text()
+    return wh.Run(Path(done["workdir"]), subprocess.CompletedProcess(done["args"], done["returncode"], stdout),
+                  done["elapsed_s"])
+
+
+@pytest.fixture(scope="session")
+def pipeline_run(workflow_snapshot, tmp_path_factory):
+    """`snakemake -j2 --configfile config/test.yaml` (the whole DAG) on a fresh copy, shared by the
+    workflow, report and SLURM tests so the suite runs the DAG from scratch as few times as it can."""
+    import workflow_helpers as wh
+
+    run = _session_run(tmp_path_factory, "full", lambda wf: wh.copy_workflow(wf, workflow_snapshot))
     wh.assert_ok(run.proc, "the full run on config/test.yaml")
+    return run
+
+
+@pytest.fixture(scope="session")
+def multiverse_run(pipeline_run, tmp_path_factory):
+    """`snakemake multiverse` on a copy of the session's finished full run (the multiverse takes the
+    headline's city batches as its pre-registered runs), shared by the multiverse and report tests:
+    the report's multiverse section reads its tables."""
+    import workflow_helpers as wh
+
+    run = _session_run(tmp_path_factory, "multiverse",
+                       lambda wf: wh.copy_finished_run(pipeline_run.workdir, wf), "multiverse")
+    wh.assert_ok(run.proc, "snakemake multiverse on the full run of config/test.yaml")
     return run
 
 

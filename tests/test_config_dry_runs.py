@@ -136,9 +136,9 @@ def test_a_key_typo_names_the_key_and_the_closest_one_without_a_schema_dump(fres
 
 
 def test_an_unknown_target_lists_the_valid_ones(fresh_copy):
-    proc = _dry_run(fresh_copy, "fig7")
+    proc = _dry_run(fresh_copy, "fig9")
     out = proc.stdout + proc.stderr
-    assert proc.returncode != 0 and "unknown target 'fig7'" in out and "fig6" in out and "claims" in out, wh.tail(out)
+    assert proc.returncode != 0 and "unknown target 'fig9'" in out and "fig7" in out and "claims" in out, wh.tail(out)
 
 
 def test_overriding_a_multiverse_reading_keeps_the_workflow_and_explains_the_multiverse(fresh_copy):
@@ -151,6 +151,10 @@ def test_overriding_a_multiverse_reading_keeps_the_workflow_and_explains_the_mul
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0 and "the multiverse is not defined for this config" in out, wh.tail(out)
     assert "learning.offgrid_penalty" in out, wh.tail(out)
+    report = _dry_run(fresh_copy, "paper", configfile="config/penalty.yaml")  # the report, without the multiverse
+    assert report.returncode == 0, wh.tail(report.stdout + report.stderr)
+    jobs = wh.job_counts(report.stdout)
+    assert "paper" in jobs and not any(job.startswith("multiverse") for job in jobs), jobs
 
 
 # ----------------------------------------------------------------------------------------------

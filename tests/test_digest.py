@@ -119,3 +119,14 @@ def test_robustness_words_follow_the_preregistered_wording():
     assert robustness_words(digest_rows, "3") == "2 of 4; depends on `learning.offgrid_penalty`"
     assert robustness_words(digest_rows, "4") == "3 of 4; depends on combinations of choices"
     assert robustness_words(digest_rows, "9") == "not run"
+
+
+def test_glance_adds_our_fairness_claims_as_a_second_table_only_when_the_table_has_them():
+    table = claims()
+    assert "fairness" not in glance_markdown(table)
+    fair = pd.DataFrame([{"claim_id": "F2", "source": "ours", "claim": "Fair beats unfair.", "value": 0.16,
+                          "ci_low": 0.05, "ci_high": 0.28, "holds": True}])
+    text = glance_markdown(pd.concat([table, fair], ignore_index=True))
+    first, _, second = text.partition("fairness claims")
+    assert "Fair beats unfair." not in first
+    assert "| F2 | Fair beats unfair. | holds | 0.16 [0.05, 0.28] |" in second

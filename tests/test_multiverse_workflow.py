@@ -1,5 +1,6 @@
-"""`snakemake multiverse` on config/test.yaml: the tables and the figure it writes, with the columns
-other code reads, and the pre-registered specification equal to the headline claims table."""
+"""`snakemake multiverse` on config/test.yaml (on the session's full run, ``multiverse_run``): the
+tables and the figure it writes, with the columns other code reads, and the pre-registered
+specification equal to the headline claims table."""
 
 import pandas as pd
 import pytest
@@ -12,15 +13,18 @@ pytestmark = pytest.mark.workflow
 
 
 @pytest.fixture(scope="module")
-def multiverse_run(workflow_snapshot, tmp_path_factory):
-    workdir = wh.copy_workflow(tmp_path_factory.mktemp("multiverse") / "wf", workflow_snapshot)
-    run = wh.run_in(workdir, "multiverse", "claims")
-    wh.assert_ok(run.proc, "snakemake multiverse claims on config/test.yaml")
-    return workdir / wh.RESULTS
+def results(multiverse_run):
+    return multiverse_run.workdir / wh.RESULTS
 
 
-def test_specifications_have_the_agreed_columns_and_designs(multiverse_run, test_yaml_config):
-    table = pd.read_csv(multiverse_run / "multiverse" / "specifications.csv", dtype={"claim_id": str})
+def test_the_multiverse_runs_only_its_own_jobs_on_a_finished_run(multiverse_run):
+    """It reuses the full run's headline batches and claims: nothing of the default DAG reruns."""
+    jobs = set(wh.job_counts(multiverse_run.proc.stdout))
+    assert jobs and all(job.startswith("multiverse") for job in jobs), jobs
+
+
+def test_specifications_have_the_agreed_columns_and_designs(results, test_yaml_config):
+    table = pd.read_csv(results / "multiverse" / "specifications.csv", dtype={"claim_id": str})
     choices = Choices.from_config(test_yaml_config)
     assert list(table.columns) == ["spec_id", "design", *choices.keys, *CLAIM_COLUMNS]
     assert set(table.design) == {"preregistered", "one_at_a_time", "joint", "favourable_fresh"}
@@ -32,21 +36,21 @@ def test_specifications_have_the_agreed_columns_and_designs(multiverse_run, test
     assert set(fresh.n_cities) == {test_yaml_config["multiverse"]["favourable"]["cities"]}
 
 
-def test_the_preregistered_specification_is_the_headline_table(multiverse_run):
-    claims = pd.read_csv(multiverse_run / "claims" / "claims.csv", dtype={"claim_id": str})
+def test_the_preregistered_specification_is_the_headline_table(results):
+    claims = pd.read_csv(results / "claims" / "claims.csv", dtype={"claim_id": str})
     claims = claims[claims.claim_id.map(series) == ""].reset_index(drop=True)  # F1-F3: not the multiverse's
-    table = pd.read_csv(multiverse_run / "multiverse" / "specifications.csv", dtype={"claim_id": str})
+    table = pd.read_csv(results / "multiverse" / "specifications.csv", dtype={"claim_id": str})
     pre = table[table.design == "preregistered"].reset_index(drop=True)
     columns = ["claim_id", "source", "value", "ci_low", "ci_high", "holds", "n_cities", "n_seeds",
                "share_of_cities_holding"]
     pd.testing.assert_frame_equal(pre[columns], claims[columns])
 
 
-def test_robustness_tables_and_figure(multiverse_run):
-    robustness = pd.read_csv(multiverse_run / "multiverse" / "robustness.csv", dtype={"claim_id": str})
+def test_robustness_tables_and_figure(results):
+    robustness = pd.read_csv(results / "multiverse" / "robustness.csv", dtype={"claim_id": str})
     assert list(robustness.columns)[: len(ROBUSTNESS_COLUMNS)] == list(ROBUSTNESS_COLUMNS)
-    text = (multiverse_run / "multiverse" / "robustness.md").read_text()
+    text = (results / "multiverse" / "robustness.md").read_text()
     for row in robustness.itertuples():
         assert f"- Claim {row.claim_id} {row.wording}." in text
     for ext in ("pdf", "png", "csv"):
-        assert (multiverse_run / "figures" / f"multiverse.{ext}").stat().st_size > 0
+        assert (results / "figures" / f"multiverse.{ext}").stat().st_size > 0

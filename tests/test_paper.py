@@ -1,8 +1,8 @@
 """End to end: the pipeline builds the reproduction report on config/test.yaml.
 
-Builds ``snakemake paper`` on top of the session's pipeline run and reads the PDF
-back as text: every claim and every figure caption must be in it, every verdict word
-must be the claims table's, and the report must stay short.
+Builds ``snakemake paper`` on top of the session's pipeline and multiverse runs and
+reads the PDF back as text: every claim and every figure caption must be in it, every
+verdict word must be the claims table's or the multiverse's, and the report must stay short.
 """
 
 import re
@@ -13,12 +13,14 @@ import pandas as pd
 import pytest
 
 import workflow_helpers as wh
-from uavmaneuver import report_text as rt
+from uavmaneuver import names, report_text as rt
 
-N_FIGURES = 10
-#: The report fits in about 12 pages (the claims table once ran over 9 pages on its own); 14 with the
-#: ensemble versions of Figs. 2 and 4.
-MAX_PAGES = 14
+#: Every figure of the pipeline is in the report (the test config has a multiverse).
+N_FIGURES = len(names.FIGURES)
+#: The report stays short (the claims table once ran over 9 pages on its own): about 12 pages of
+#: results and discussion, plus every user's rate and the multiverse's section with its
+#: specification curve on a page of its own.
+MAX_PAGES = 16
 
 pytestmark = pytest.mark.paper
 
@@ -32,13 +34,13 @@ def normalise(text: str) -> str:
 
 
 @pytest.fixture(scope="module")
-def built_report(pipeline_run, tmp_path_factory):
-    """`snakemake paper` on a copy of the session's finished pipeline run: only the report's own
-    jobs run. Returns the PDF's text and the claims table."""
+def built_report(multiverse_run, tmp_path_factory):
+    """`snakemake paper` on a copy of the session's finished pipeline and multiverse run: only the
+    report's own jobs run. Returns the PDF's text, the claims table and the PDF's path."""
     for tool in ("latexmk", "pdflatex", "pdftotext", "pdfinfo"):
         if shutil.which(tool) is None:
             pytest.skip(f"{tool} not found; install TeX with paper/install-tex.sh")
-    work = wh.copy_finished_run(pipeline_run.workdir, tmp_path_factory.mktemp("paper") / "wf")
+    work = wh.copy_finished_run(multiverse_run.workdir, tmp_path_factory.mktemp("paper") / "wf")
     proc = wh.run_snakemake(work, "paper")
     if proc.returncode != 0:
         logs = "".join(f"\n--- {p} ---\n{p.read_text(errors='replace')[-4000:]}"
@@ -103,6 +105,33 @@ def test_every_verdict_sentence_agrees_with_the_claims_table(built_report):
             if local != rt.verdict_word(illus[r.claim]):
                 wrong.append((r.claim_id, "illustrative", local))
     assert not wrong, f"verdict words that disagree with the claims tables: {wrong}"
+
+
+def test_every_fairness_verdict_sentence_agrees_with_the_claims_table(built_report):
+    """Our fairness claims (the F series) are quoted with their verdicts: "Claim FI: <text> It holds"."""
+    text, claims, _ = built_report
+    flat = normalise(text)
+    fair = claims[claims.claim_id.str.startswith("F")]
+    assert len(fair) == 3
+    for r in fair.itertuples():
+        item = normalise(f"Claim {rt.claim_label(r.claim_id)}: {r.claim} It")
+        assert item in flat, f"no verdict sentence for claim {r.claim_id}"
+        assert verdict_after(flat, item) == rt.verdict_word(r.holds), r.claim_id
+
+
+def test_the_multiverse_section_quotes_each_claims_robustness(built_report):
+    """Each of the original's claims appears in the robustness table with the multiverse's own
+    pre-registered verdict and wording."""
+    text, claims, pdf = built_report
+    robustness = pd.read_csv(pdf.parents[1] / "multiverse" / "robustness.csv", dtype={"claim_id": str})
+    assert re.search(r"Table \d+: The original's claims under the multiverse", text)
+    flat = normalise(text[text.index("Would the verdicts survive"):])
+    paper = claims[claims.source == "paper"].claim_id
+    for r in robustness[robustness.claim_id.isin(paper)].itertuples():
+        row = normalise(f"{rt.claim_label(r.claim_id)} {rt.verdict_word(r.holds_preregistered)} "
+                        f"{int(r.joint_holding)} of {int(r.joint_total)}")
+        assert row in flat, f"claim {r.claim_id}: no robustness row {row!r}"
+        assert normalise(str(r.wording).replace("`", "")) in flat, r.claim_id
 
 
 def test_every_verdict_macro_agrees_with_the_claims_table(built_report):

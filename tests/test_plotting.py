@@ -26,7 +26,7 @@ from uavmaneuver.scenario import Scenario
 
 REPORT_TEX = Path(__file__).parents[1] / "paper" / "report.tex"
 #: The figures of the default run and the report (the multiverse's come with its own target).
-PLOTTED = [f for t, f in names.FIGURES.items() if t not in names.MULTIVERSE_FIGURES]
+PLOTTED = list(names.FIGURES.values())
 N_SEEDS, HORIZON = 5, 60  # main scenario
 N_CITIES, CITY_SEEDS = 6, 4  # the headline city ensemble
 STUDY_SEEDS, STUDY_HORIZON = 3, 40
@@ -115,6 +115,41 @@ def locations_inputs(sc):
     return locations_table(sc, runs, [30, 45, 52, 59], SEED_SHOWN), occupancy_table(sc, runs["enhanced_plos"], 30)
 
 
+FAIR_DESIGNS = list(names.CITY_POLICIES + names.FAIR_POLICIES)
+
+
+def fairness_table():
+    """The fairness table's design totals (uavmaneuver.fairness.TABLE_COLUMNS) for every design."""
+    rows = []
+    for p in FAIR_DESIGNS:
+        for metric, centre in (("sum_rate", 9.0), ("worst_user_rate", 1.5), ("jain_index", 0.8)):
+            v = centre + rng.normal(0, 0.1 * centre)
+            rows.append({"policy": p, "metric": metric, "user": -1, "value": v, "ci_low": v - 0.05 * centre,
+                         "ci_high": v + 0.05 * centre, "unit": "", "n_cities": N_CITIES, "n_seeds": CITY_SEEDS})
+    return pd.DataFrame(rows)
+
+
+MV_SPECS, MV_CITIES, MV_SEEDS = 64, 8, 8  # the multiverse's joint design
+
+
+def specification_curve_inputs():
+    """A curve table (:func:`~uavmaneuver.multiverse.curve_table`) of the default config's choices:
+    every paper claim under 64 joint specifications with random readings and effects."""
+    from uavmaneuver.multiverse import PAPER_CLAIMS, Choices
+    from uavmaneuver.validation import layered_config
+
+    choices = Choices.from_config(layered_config())
+    every = {**choices.simulation, **choices.analysis}
+    picks = {path: [values[i] for i in rng.integers(0, len(values), MV_SPECS)] for path, values in every.items()}
+    rows = []
+    for claim in PAPER_CLAIMS:
+        value = np.sort(rng.normal(0, 1, MV_SPECS))
+        rows.append(pd.DataFrame({"claim_id": claim, "rank": np.arange(MV_SPECS), "spec_id": [f"s{i}" for i in range(MV_SPECS)],
+                                  "value": value, "ci_low": value - 0.5, "ci_high": value + 0.5, "holds": value > 0.5,
+                                  **picks}))
+    return pd.concat(rows, ignore_index=True), choices
+
+
 def build(name):
     sc = scenario()
     main = {"horizon_slots": HORIZON}
@@ -151,6 +186,11 @@ def build(name):
         return plotting.study_density(study("density", [0.25, 0.5, 1.0], n=2 * STUDY_SEEDS), layouts=2, **studies)
     if name == "regime_map":
         return plotting.regime_map(regime_table(), **main)
+    if name == "fig7_fairness":
+        return plotting.fig7_fairness(fairness_table(), FAIR_DESIGNS, **main)
+    if name == "multiverse":
+        table, choices = specification_curve_inputs()
+        return plotting.specification_curve(table, choices, n_cities=MV_CITIES, n_seeds=MV_SEEDS, **main)
     raise KeyError(f"no synthetic inputs for figure {name}: add them to tests/test_plotting.py")
 
 
@@ -191,7 +231,7 @@ def report_boxes():
         macros[m[1]] = [float(m[2] or 1), float(m[3])]
     pair = re.search(r"\\begin\{minipage\}\[t\]\{([\d.]+)\\linewidth\}\s*\\centering\\fighalf", tex)
     macros["fighalf"][0] *= float(pair[1])
-    used = {m[2]: m[1] for m in re.finditer(r"\\(figfull|figwide)\{(\w+)\}", tex)}
+    used = {m[2]: m[1] for m in re.finditer(r"\\(figfull|figwide|figpage)\{(\w+)\}", tex)}
     used |= {m[1]: "fighalf" for m in re.finditer(r"\\figpair\{(\w+)\}", tex)}
     used |= {m[1]: "fighalf" for m in re.finditer(r"\}\{fig:\w+\}\s*\{(\w+)\}", tex)}
     return macros, used
@@ -224,8 +264,10 @@ def test_states_n_and_horizon(figures, name):
         horizon = HORIZON  # flown on the main scenario's horizon
     if name == "study_density":
         n = 2 * STUDY_SEEDS  # seeds x layouts, from the table's n_seeds
-    if name in names.CITY_FIGURES:
+    if name in names.CITY_FIGURES or name == "fig7_fairness":
         n = rf"{N_CITIES} cities \u00d7 {CITY_SEEDS} seeds"
+    if name == "multiverse":
+        n, horizon = rf"{MV_CITIES} cities \u00d7 {MV_SEEDS} seeds", HORIZON
     if name == "regime_map":  # each level's own n, under its share
         n = "|".join(rf"{a:g}\n{c} \u00d7 {s}\b" for a, c, s in LEVELS)
         assert len(re.findall(n, "\n".join(t for _, t, _ in drawn))) == len(LEVELS), text[:300]

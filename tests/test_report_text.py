@@ -123,3 +123,67 @@ def test_illustrative_rows_are_matched_by_claim_text_not_by_number():
     assert row.endswith("holds \\\\") and "does not hold" not in row.split("& D")[0]
     assert row.rstrip(" \\").endswith("1.5 [0.5, 2.5], holds")
     assert next(line for line in latex.splitlines() if line.startswith("XIV &")).endswith("&  \\\\")
+
+
+# -- every user's rate and the multiverse ---------------------------------------------------------
+
+def fairness_rows(values):
+    return pd.DataFrame([{"policy": p, "metric": m, "user": u, "value": v, "ci_low": v - 0.1, "ci_high": v + 0.1,
+                          "unit": "ratio", "n_cities": 32, "n_seeds": 16} for p, m, u, v in values])
+
+
+def test_fairness_phrase_quotes_the_design_totals_in_the_order_asked_and_skips_missing_designs():
+    table = fairness_rows([("rl", "jain_index", -1, 0.5), ("rl", "jain_index", 0, 9.0),  # a per-user row: not quoted
+                           ("rl_fair", "jain_index", -1, 0.75), ("rl", "sum_rate", -1, 8.0)])
+    text = rt.fairness_phrase(table, "jain_index", ["rl_fair", "oracle", "rl"])
+    assert text == "0.75 [0.65, 0.85] for fair zero-Q learning and 0.5 [0.4, 0.6] for zero-Q learning"
+
+
+def robustness_rows(rows):
+    """robustness.csv rows from (claim, holds pre-registered, k, flipped_by, fresh, wording)."""
+    return pd.DataFrame([{"claim_id": c, "holds_preregistered": h, "joint_holding": k, "joint_total": 64,
+                          "joint_share_ci_low": k / 64 - 0.05, "joint_share_ci_high": k / 64 + 0.05,
+                          "flipped_by": f, "favourable_spec_id": "spec-b", "holds_favourable_fresh": fresh,
+                          "wording": w} for c, h, k, f, fresh, w in rows])
+
+
+MV = robustness_rows([
+    ("5", False, 0, "", False, "fails under every reading"),
+    ("5a", False, 0, "", False, "fails under every reading"),
+    ("6", False, 3, "", False, "depends on combinations of choices"),
+    ("7", False, 0, "", False, "fails under every reading"),
+    ("9", True, 64, "", True, "holds under every reading"),
+    ("8", True, 20, "a.b;c.d", True, "depends on `a.b`, `c.d`"),  # not in TABLE: left out
+])
+
+
+def test_robustness_phrase_groups_the_papers_whole_claims_by_their_wording_in_table_order():
+    assert rt.robustness_phrase(MV, TABLE) == ("claims V and VII fail under every reading; "
+                                               "claim VI depends on combinations of choices")
+
+
+def test_robustness_table_has_one_row_per_paper_claim_and_part_with_counts_and_flipping_keys():
+    tex = rt.robustness_table_latex(MV.assign(claim_id=["5", "5a", "6", "7", "9", "8"]), TABLE, "cap", "tab:r")
+    rows = [line for line in tex.splitlines() if line.endswith(r"\\") and line[:1] in "V"]
+    assert [r.split(" & ")[0] for r in rows] == ["V", "V(a)", "VI", "VII"]
+    assert rows[2].split(" & ")[2].startswith("3 of 64 [")
+    assert rows[0].split(" & ")[1] == "does not hold"
+
+
+def test_ours_robustness_phrase_counts_our_rows_by_wording():
+    assert rt.ours_robustness_phrase(MV, TABLE) == ("of our 1 numbered checks, 1 holds under every reading, "
+                                                    "0 fail under every reading and 0 depend on the choices")
+
+
+def test_favourable_phrase_names_the_choices_it_changes_and_both_counts():
+    keys = ["a.b", "c.d"]
+    rows = []
+    for spec, design, a, held in (("spec-a", "preregistered", 1, {"5": False, "6": False, "7": False}),
+                                  ("spec-b", "joint", 2, {"5": True, "6": True, "7": False}),
+                                  ("spec-b", "favourable_fresh", 2, {"5": True, "6": False, "7": False})):
+        for cid, h in held.items():  # c.d is missing (the null reading) in both: the same reading
+            rows.append({"spec_id": spec, "design": design, "a.b": a, "c.d": float("nan"), "claim_id": cid, "holds": h,
+                         "n_cities": 32 if design == "favourable_fresh" else 8})
+    text = rt.favourable_phrase(pd.DataFrame(rows), MV, TABLE, keys)
+    assert text == (r"it differs from the pre-registered reading in \texttt{a.b} = 2 (pre-registered 1); under it "
+                    "2 of the original's 3 claims hold on the joint design's cities and 1 on 32 fresh cities")

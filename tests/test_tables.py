@@ -1,4 +1,4 @@
-"""Tests of the report's table and macro rendering (uavmaneuver.tables)."""
+"""Tests of the report's table and macro rendering (uavmaneuver.tables, uavmaneuver.report_text)."""
 
 import re
 
@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavmaneuver import tables
+from uavmaneuver import report_text as rt, tables
 
 
 def make_claims(n=10, holds=None):
@@ -161,15 +161,19 @@ def test_duplicate_claim_ids_raise():
         tables.claims_to_markdown(df)
 
 
-# -- numbers -------------------------------------------------------------------------
+# -- numbers: the report's macros (uavmaneuver.report_text) ---------------------------------------------
 
 def macros(text):
     return dict(re.findall(r"\\newcommand\{\\([A-Za-z]+)\}(?:\[\d\])?\{(.*)\}$", text, re.M))
 
 
+def numbers_latex(df, extra=None):
+    return rt.macros_to_latex({**rt.claim_macros(df), **(extra or {})})
+
+
 def test_numbers_macros_per_claim_with_roman_suffixes():
     df = make_claims(12, holds=[True] * 6 + [False] * 6)
-    out = macros(tables.numbers_to_latex(df, {"NSeeds": 32, "HorizonSlots": 10000}))
+    out = macros(numbers_latex(df, {"NSeeds": 32, "HorizonSlots": 10000}))
     for i in range(1, 13):
         r = tables.to_roman(i)
         for stem in ("ClaimValue", "ClaimCIlow", "ClaimCIhigh", "ClaimHolds", "ClaimText"):
@@ -179,27 +183,26 @@ def test_numbers_macros_per_claim_with_roman_suffixes():
     assert out["ClaimIfHoldsI"] == "#1" and out["ClaimIfHoldsXII"] == "#2"
     assert out["NSeeds"] == "32" and out["HorizonSlots"] == "10000"
     assert out["NClaims"] == "12" and out["NClaimsHold"] == "6" and out["NClaimsFail"] == "6"
-    assert out["ClaimIdsFail"] == "VII, VIII, IX, X, XI, XII"
 
 
 def test_numbers_values_match_claims():
     df = make_claims(3)
     df["value"] = [0.123456, 12.3456, 1234.5]  # claim ids 3, 2, 1
-    out = macros(tables.numbers_to_latex(df))
+    out = macros(numbers_latex(df))
     assert out["ClaimValueIII"] == "0.123"
     assert out["ClaimValueII"] == "12.3"
     assert out["ClaimValueI"] == "1235"  # half away from zero
 
 
-def test_numbers_escape_text_and_reject_bad_names():
-    out = tables.numbers_to_latex(make_claims(1), {"Label": "a_b 5%"})
-    assert r"\newcommand{\Label}{a\_b 5\%}" in out
+def test_numbers_take_latex_strings_as_they_are_and_reject_bad_names():
+    out = numbers_latex(make_claims(1), {"Label": r"a\_b 5\%", "Ratio": 0.25})
+    assert r"\newcommand{\Label}{a\_b 5\%}" in out and r"\newcommand{\Ratio}{0.25}" in out
     with pytest.raises(ValueError):
-        tables.numbers_to_latex(make_claims(1), {"Seeds2": 3})
+        numbers_latex(make_claims(1), {"Seeds2": 3})
 
 
 def test_numbers_have_no_digits_in_macro_names():
-    text = tables.numbers_to_latex(make_claims(10))
+    text = numbers_latex(make_claims(10))
     names = re.findall(r"\\newcommand\{\\([^}]*)\}", text)
     assert names and all(re.fullmatch(r"[A-Za-z]+", n) for n in names)
 
@@ -234,13 +237,13 @@ def test_flatten_config_paths():
     assert len(flat) == 15
 
 
-def test_params_latex_one_row_per_leaf_escaped_with_units():
-    latex = tables.params_to_latex(CONFIG, skip=["outputs"])
+def test_params_latex_one_row_per_section_escaped_with_units():
+    latex = rt.params_table_latex(CONFIG, caption="c", label="tab:p", skip=["outputs"])
     rows = body_rows(latex)
-    assert len(rows) == 14
-    assert r"\texttt{scenario.uav\_height\_m} & 100 & m \\" in latex
-    assert r"\texttt{channel.noise\_dbm} & -80 & dBm \\" in latex
-    assert r"\texttt{channel.los.beta\_db} & -30 & dB \\" in latex
+    assert len(rows) == 6  # (top level), scenario, scenario.users, channel, channel.los, learning
+    assert r"\texttt{uav\_\allowbreak{}height\_\allowbreak{}m} = 100~m" in latex
+    assert r"\texttt{noise\_\allowbreak{}dbm} = -80~dBm" in latex
+    assert r"\texttt{beta\_\allowbreak{}db} = -30~dB" in latex
     assert "[-95, -95]" in latex
     assert "(2 entries)" in latex          # list of dicts summarised
     assert "(20 items)" in latex           # long list shortened
@@ -248,9 +251,8 @@ def test_params_latex_one_row_per_leaf_escaped_with_units():
 
 
 def test_params_latex_escapes_values():
-    latex = tables.params_to_latex({"tag_x": "a_b & 5%"})
+    latex = rt.params_table_latex({"tag_x": "a_b & 5%"}, caption="c", label="tab:p")
     assert r"a\_b \& 5\%" in latex
-
 
 
 # -- conjunctive claims: parts after their parent ----------------------------------------------------
@@ -275,8 +277,8 @@ def test_parts_follow_their_parent_in_every_table():
 
 
 def test_numbers_count_whole_claims_and_name_parts_by_letter():
-    out = macros(tables.numbers_to_latex(with_parts()))
+    out = macros(numbers_latex(with_parts()))
     assert out["ClaimHoldsVa"] == "does not hold" and out["ClaimHoldsVb"] == "holds"
     assert out["ClaimHoldsVIa"] == "holds" and out["ClaimIfHoldsVIb"] == "#2"
-    assert out["NClaims"] == "4" and out["NClaimsHold"] == "2" and out["ClaimIdsHold"] == "IV, VII"
-    assert out["ClaimIdsFail"] == "V, VI" and out["NPaperClaims"] == "4" and out["PaperClaimIdsHold"] == "IV, VII"
+    assert out["NClaims"] == "4" and out["NClaimsHold"] == "2" and out["NPaperClaims"] == "4"
+    assert out["PaperClaimsHoldPhrase"] == "claims IV and VII hold and the other 2 do not"

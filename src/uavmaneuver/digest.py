@@ -11,7 +11,7 @@ same and every value within `tolerance` half-widths of the committed CI) or *dif
 import numpy as np
 import pandas as pd
 
-from .claims import is_part, parent, sort_key
+from .claims import is_part, parent, series, sort_key
 
 COLUMNS = ("claim_id", "source", "claim", "value", "ci_low", "ci_high", "holds")
 OPTIONAL = ("n_cities", "n_seeds", "share_of_cities_holding", "share_ci_low", "share_ci_high", "holds_at")
@@ -112,7 +112,27 @@ def glance_markdown(claims, regime=None, robustness=None):
         if robustness is not None:
             line += f" {robustness_words(robustness, r.claim_id)} |"
         lines.append(line)
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines + fairness_lines(rows)) + "\n"
+
+
+def fairness_lines(rows):
+    """Our fairness claims (the F series, pre-registered in config/README.md) as a second table,
+    with the same verdict, effect and cities columns; none when the table has no F rows."""
+    fair = rows[rows.claim_id.map(series) == "F"]
+    if fair.empty:
+        return []
+    over_cities = "n_cities" in fair.columns and int(fair.n_cities.max()) > 1
+    lines = ["", "Our fairness claims on every user's rate (the paper's future work; thresholds fixed before the "
+             "first run), on the same cities:", "",
+             "| # | our claim | verdict | effect [95% CI] |" + (" cities where it holds |" if over_cities else ""),
+             "|---:|---|---|---|" + ("---|" if over_cities else "")]
+    for r in fair.itertuples(index=False):
+        line = f"| {r.claim_id} | {r.claim} | {verdict_words(r)} | {r.value:.3g} [{r.ci_low:.3g}, {r.ci_high:.3g}] |"
+        if over_cities:
+            line += (f" {r.share_of_cities_holding:.0%} of {int(r.n_cities)} "
+                     f"[{r.share_ci_low:.0%}, {r.share_ci_high:.0%}] |")
+        lines.append(line)
+    return lines
 
 
 def robustness_words(robustness, claim_id):

@@ -62,7 +62,7 @@ def _convergence(name, table, policies, title):
             if d.empty:
                 continue
             ax.plot(d.slot, d.throughput_bps_hz_mean, color=colour(policy), linestyle=LINESTYLES.get(policy, "-"),
-                    linewidth=1.2, label=label(policy, per_curve and per_curve[policy]))
+                    linewidth=1.2, label=label(policy, per_curve and per_curve[policy], short=True))
             ax.fill_between(d.slot, d.throughput_bps_hz_ci_low, d.throughput_bps_hz_ci_high, color=colour(policy),
                             alpha=0.2, linewidth=0)
         ax.set_xlabel("slot n")
@@ -76,7 +76,7 @@ def fig2_convergence(table, policies, horizon_slots=None):
     """Moving-average throughput vs slot on the illustrative city, mean and 95% CI over seeds."""
     drawn = table[table.policy.isin(policies)]
     return _convergence("fig2_convergence", table, policies,
-                        f"Mean and 95% CI over seeds ({run_note(drawn.n_seeds, horizon_slots)})")
+                        f"Mean and 95% CI over seeds\n({run_note(drawn.n_seeds, horizon_slots)})")
 
 
 def fig2_ensemble(table, policies, horizon_slots=None):
@@ -175,7 +175,7 @@ def _duration(name, table, policies, title):
     """Average throughput vs flight duration N with 95% CI whiskers, one line per policy."""
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=figsize(name), layout=LAYOUT)
-        _errorbar_lines(ax, table, "duration_slots", policies)
+        _errorbar_lines(ax, table, "duration_slots", policies, short=True)
         ax.set_xscale("log")
         durations = sorted(table.duration_slots.unique())
         ax.set_xticks(durations, [f"{n:g}" for n in durations])  # the durations flown, not powers of ten
@@ -190,7 +190,7 @@ def fig4_duration(table, policies, horizon_slots=None):
     """Average throughput vs flight duration N on the illustrative city, mean and 95% CI over seeds."""
     drawn = table[table.policy.isin(policies)]
     return _duration("fig4_duration", table, policies,
-                     f"Mean and 95% CI over seeds ({run_note(drawn.n_seeds, horizon_slots)})")
+                     f"Mean and 95% CI over seeds\n({run_note(drawn.n_seeds, horizon_slots)})")
 
 
 def fig4_ensemble(table, policies, horizon_slots=None):
@@ -378,49 +378,62 @@ def regime_map(table, horizon_slots=None, wrap=50):
     return fig
 
 
-def specification_curve(table, choices):
+#: Short names of the multiverse's choices for the indicator panels (the key path's last part
+#: where a choice has none here).
+CHOICE_LABELS = {"learning.epsilon_decay_per_slot": "eps. decay", "learning.offgrid_penalty": "off-grid pen.",
+                 "channel.los.rician_k_db": "LoS K dB", "channel.shadowing_spread": "shadowing",
+                 "scenario.users.speed_m_per_slot": "speed", "pretrain.budget_episodes": "pretrain ep.",
+                 "claims.convergence_tolerance": "conv. tol.", "figures.moving_average_slots": "smoothing",
+                 "claims.final_window_slots": "final window"}
+
+
+def specification_curve(table, choices, n_cities=None, n_seeds=None, horizon_slots=None):
     """The multiverse's specification curve: for each claim of `table`
     (:func:`~uavmaneuver.multiverse.curve_table`), the joint specifications' effects sorted with
     their CIs, coloured by verdict, over an indicator panel (one row per reading of every choice,
-    a mark where a specification used it)."""
+    a mark where a specification used it). Drawn for a full report page (four claims per row);
+    the legend's title says on how many cities and seeds each specification ran."""
     from .multiverse import PAPER_CLAIMS, same_reading
 
     holds_colour, fails_colour = "#009E73", "#D55E00"
     claims = [c for c in PAPER_CLAIMS if c in set(table["claim_id"])]
     readings = [(path, value) for path, values in {**choices.simulation, **choices.analysis}.items() for value in values]
+    ncols, nrows = min(len(claims), 4), int(np.ceil(len(claims) / 4))
     with plt.rc_context(STYLE):
-        fig = plt.figure(figsize=(2.4 * min(len(claims), 4) + 1.6, 4.6 * int(np.ceil(len(claims) / 4))),
-                         layout="constrained")
-        grid = fig.add_gridspec(2 * int(np.ceil(len(claims) / 4)), min(len(claims), 4),
-                                height_ratios=[1, 1.6] * int(np.ceil(len(claims) / 4)))
+        fig = plt.figure(figsize=figsize("multiverse"), layout="constrained")
+        grid = fig.add_gridspec(2 * nrows, ncols, height_ratios=[1, 0.12 * len(readings)] * nrows)
         for i, claim in enumerate(claims):
             rows = table[table["claim_id"] == claim].sort_values("rank")
             top = fig.add_subplot(grid[2 * (i // 4), i % 4])
             low = fig.add_subplot(grid[2 * (i // 4) + 1, i % 4], sharex=top)
             x = rows["rank"].to_numpy()
             colours = [holds_colour if h else fails_colour for h in rows["holds"].astype(bool)]
-            top.vlines(x, rows["ci_low"], rows["ci_high"], colors=colours, linewidth=0.8)
-            top.scatter(x, rows["value"], c=colours, s=6, zorder=3)
+            top.vlines(x, rows["ci_low"], rows["ci_high"], colors=colours, linewidth=0.6)
+            top.scatter(x, rows["value"], c=colours, s=3, zorder=3)
             top.set_title(f"claim {claim}")
             top.tick_params(labelbottom=False)
             for j, (path, value) in enumerate(readings):
                 used = [same_reading(v, value) for v in rows[path]]
-                low.scatter(x[used], np.full(int(np.sum(used)), j), marker="s", s=9, color="0.2", linewidths=0)
+                low.scatter(x[used], np.full(int(np.sum(used)), j), marker="s", s=2.5, color="0.2", linewidths=0)
             low.set_yticks(range(len(readings)))
-            low.set_yticklabels([f"{p.split('.')[-1]}={v}" if i % 4 == 0 else "" for p, v in readings], fontsize=5)
-            low.invert_yaxis()
-            low.set_xlabel("joint specifications, by effect")
+            low.set_yticklabels([f"{CHOICE_LABELS.get(p, p.split('.')[-1])} {v}" if i % 4 == 0 else ""
+                                 for p, v in readings], fontsize=7)
+            low.set_ylim(len(readings) - 0.5, -0.5)
             low.xaxis.get_major_locator().set_params(integer=True)
+        fig.supxlabel("joint specifications, ranked by the claim's effect", fontsize=8)
+        n = f"n = {n_cities} cities \u00d7 {n_seeds} seeds each" if n_cities is not None else ""
+        note = ", ".join(s for s in (n, run_note(None, horizon_slots)) if s)
         fig.legend(handles=[plt.Line2D([], [], color=holds_colour, marker="o", ls="", label="holds"),
                             plt.Line2D([], [], color=fails_colour, marker="o", ls="", label="fails")],
-                   loc="outside upper center", ncols=2, frameon=False)
+                   loc="outside upper center", ncols=2, frameon=False,
+                   title=f"{table['spec_id'].nunique()} joint specifications ({note})" if note else None)
     return fig
 
 
 def fig7_fairness(table, policies, horizon_slots=None):
     """What each design gives its worst user: the worst user's average rate against the average sum
     rate (one point per design, 95% nested CIs over cities and seeds as whiskers), and Jain's index
-    of the users' average rates."""
+    of the users' average rates; the legend sits below both panels, clear of the points."""
     def metric(name):
         return table[(table.metric == name) & (table.user == -1)].set_index("policy").reindex(policies)
 
@@ -435,7 +448,6 @@ def fig7_fairness(table, policies, horizon_slots=None):
                           color=colour(p), label=SHORT_LABELS.get(p, p))
         left.set_xlabel("average sum rate (bps/Hz)")
         left.set_ylabel("worst user's average rate (bps/Hz)")
-        left.legend(loc="best", fontsize=6.5)
         y = np.arange(len(policies))
         right.errorbar(jain.value, y, xerr=[jain.value - jain.ci_low, jain.ci_high - jain.value], fmt="none",
                        ecolor="k", capsize=2, linewidth=0.8)
@@ -443,6 +455,6 @@ def fig7_fairness(table, policies, horizon_slots=None):
         right.set_yticks(y, [SHORT_LABELS.get(p, p) for p in policies])
         right.invert_yaxis()
         right.set_xlabel("Jain's index of the users' averages")
-        fig.suptitle(f"{int(table.n_cities.max())} cities; "
-                     + run_note(table.n_seeds, horizon_slots, "seeds per city"))
+        fig.legend(*left.get_legend_handles_labels(), loc="outside lower center", ncols=4)
+        fig.suptitle(ensemble_title(table, horizon_slots))
     return fig

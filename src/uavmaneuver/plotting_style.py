@@ -47,6 +47,7 @@ SHORT_LABELS = {
     "rl": "RL (zero Q)",
     "enhanced_plos": "Enh. RL, p-LoS",
     "enhanced_los": "Enh. RL, LoS",
+    "enhanced_fitted": "Enh. RL, fitted",
     "heuristic": "Heuristic",
     "oracle": "Oracle (DP)",
     "static_best": "Best static",
@@ -90,13 +91,13 @@ TEXT_WIDTH_IN = (210 - 2 * 25) / 25.4
 TEXT_HEIGHT_IN = (297 - 2 * 25) / 25.4
 #: report.tex's figure macros: (share of \textwidth, share of \textheight) of the box a figure is
 #: scaled into. fighalf: the full \linewidth of one of \figpair's 0.485\linewidth minipages.
-PRINT_BOXES = {"figfull": (0.8, 0.32), "figwide": (1.0, 0.5), "fighalf": (0.485, 0.28)}
+PRINT_BOXES = {"figfull": (0.8, 0.32), "figwide": (1.0, 0.5), "fighalf": (0.485, 0.28), "figpage": (1.0, 0.86)}
 #: The macro report.tex includes each figure with.
 FIGURE_BOX = {
     "fig1_setup": "figfull",
-    "fig2_convergence": "figfull",
+    "fig2_convergence": "fighalf",
     "fig3_locations": "figwide",
-    "fig4_duration": "figfull",
+    "fig4_duration": "fighalf",
     "fig5_learning": "fighalf",
     "fig6_regret": "fighalf",
     "study_mismatch": "fighalf",
@@ -104,9 +105,10 @@ FIGURE_BOX = {
     "study_users": "fighalf",
     "study_density": "fighalf",
     "regime_map": "figwide",
-    "fig2_ensemble": "figfull",
-    "fig4_ensemble": "figfull",
+    "fig2_ensemble": "fighalf",
+    "fig4_ensemble": "fighalf",
     "fig7_fairness": "figfull",
+    "multiverse": "figpage",
 }
 
 
@@ -187,8 +189,8 @@ def ensemble_title(table, horizon_slots):
     """The title of a figure over a city ensemble: what the CI is over, how many cities and
     seeds per city (from the table's ``n_cities`` and ``n_seeds``), and the horizon."""
     n = f"n = {count_text(table.n_cities)} cities \u00d7 {count_text(table.n_seeds)} seeds each"
-    horizon = f", horizon {int(horizon_slots)} slots" if horizon_slots is not None else ""
-    return f"Mean and 95% CI over cities, then seeds in each city\n({n}{horizon})"
+    horizon = f",\nhorizon {int(horizon_slots)} slots" if horizon_slots is not None else ""
+    return f"Mean and 95% CI over cities, then seeds\n({n}{horizon})"
 
 
 def draw_city(ax, scenario, grid_lines=True, axis_labels=True):

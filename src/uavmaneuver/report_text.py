@@ -399,8 +399,8 @@ def params_table_latex(config: Mapping[str, Any], caption: str, label: str, skip
         if any(path == s or path.startswith(s + ".") for s in skip):
             continue
         section, _, key = path.rpartition(".")
-        unit = tables._unit_of(path)  # noqa: SLF001 (the one reading of units from key names)
-        text = tables._value_text(value, max_items=12)  # noqa: SLF001
+        unit = tables.unit_of(path)
+        text = tables.value_text(value, max_items=12)
         grouped.setdefault(section or "(top level)", []).append(
             f"\\texttt{{{latex_escape(key, breakable=True)}}} = {latex_escape(text)}" + (f"~{unit}" if unit else ""))
     spec = f"@{{}}{_WRAP}p{{0.29\\linewidth}}{_WRAP}p{{0.69\\linewidth}}@{{}}"
@@ -501,3 +501,116 @@ def agreement_phrase(ensemble: pd.DataFrame, illustrative: pd.DataFrame) -> str:
     differ = [claim_label(c) for c, h in zip(paper.claim_id, paper.holds) if c in illus and parse_bool(h) != illus[c]]
     text = f"{len(paper) - len(differ)} of the original's {len(paper)} claims"
     return text + (f" (all but {join_words(differ)})" if differ else "")
+
+
+# ----------------------------------------------------------------------------- every user's rate
+
+#: How the report's prose names the designs of the fairness table.
+DESIGN_WORDS = {"rl": "zero-Q learning", "enhanced_plos": "the probabilistic-LoS enhanced learner",
+                "enhanced_los": "the pure-LoS enhanced learner", "enhanced_fitted": "the city-fitted enhanced learner",
+                "heuristic": "the heuristic", "oracle": "the oracle", "static_best": "the best static cell",
+                "random": "the random walk", "rl_fair": "fair zero-Q learning",
+                "enhanced_fair": "the fair enhanced learner", "oracle_fair": "the fair oracle"}
+
+
+def fairness_phrase(table: pd.DataFrame, metric: str, designs: Sequence[str]) -> str:
+    """One metric of the fairness table for `designs` (in this order, those it has), e.g.
+    "0.3 [0.27, 0.33] for zero-Q learning and 0.86 [0.83, 0.89] for the fair enhanced learner"."""
+    rows = table[(table.metric == metric) & (table.user == -1)].set_index("policy")
+    return join_words([f"{latex_escape(format_number(rows.loc[p, 'value']))} {_ci(rows.loc[p])} for "
+                       f"{DESIGN_WORDS.get(p, latex_escape(p))}" for p in designs if p in rows.index])
+
+
+# ----------------------------------------------------------------------------- the multiverse
+
+def _paper_whole(robustness: pd.DataFrame, claims: pd.DataFrame) -> pd.DataFrame:
+    """The robustness rows of the original's claims, parts included, in claims-table order."""
+    paper = _rows(claims)
+    paper = paper[paper.source == "paper"]
+    table = robustness.assign(claim_id=robustness.claim_id.astype(str)).set_index("claim_id")
+    return table.loc[[c for c in paper.claim_id if c in table.index]].reset_index()
+
+
+def _keys_text(flipped: Any) -> str:
+    keys = [k for k in str(flipped).split(";") if k and k != "nan"]
+    return ", ".join(f"\\texttt{{{latex_escape(k, breakable=True)}}}" for k in keys) if keys else "none"
+
+
+def robustness_table_latex(robustness: pd.DataFrame, claims: pd.DataFrame, caption: str, label: str) -> str:
+    """The multiverse's verdicts of the original's claims: pre-registered verdict, how many joint
+    readings it holds in (with the CI of that share), the choices whose single change flips it,
+    the favourable reading's verdict on fresh cities and the pre-registered wording."""
+    rows = _paper_whole(robustness, claims)
+    spec = (f"@{{}}l l {_WRAP}p{{0.17\\linewidth}}{_WRAP}p{{0.27\\linewidth}} l "
+            f"{_WRAP}p{{0.22\\linewidth}}@{{}}")
+    header = (r"\# & Pre-reg. & Joint: holds in [95\,\% CI of share] & Flipped by (one at a time) & "
+              r"Fresh cities & Robustness \\")
+    out = _longtable(spec, header, caption, label)
+    for r in rows.itertuples(index=False):
+        share = latex_escape(f"[{r.joint_share_ci_low:.2f}, {r.joint_share_ci_high:.2f}]")
+        wording = latex_escape(str(r.wording).replace("`", ""), breakable=True)
+        out.append(f"{claim_label(r.claim_id)} & {verdict_word(r.holds_preregistered)} & "
+                   f"{int(r.joint_holding)} of {int(r.joint_total)} {share} & {_keys_text(r.flipped_by)} & "
+                   f"{verdict_word(r.holds_favourable_fresh)} & {wording} \\\\")
+    out += [r"\end{longtable}", r"\endgroup"]
+    return "\n".join(out) + "\n"
+
+
+def robustness_phrase(robustness: pd.DataFrame, claims: pd.DataFrame) -> str:
+    """The original's whole claims grouped by their pre-registered robustness wording, e.g.
+    "claims I, IV and V fail under every reading; claim II depends on ..."."""
+    rows = _paper_whole(robustness, claims)
+    rows = rows[~rows.claim_id.map(is_part)]
+    groups: dict[str, list[str]] = {}
+    for r in rows.itertuples(index=False):
+        groups.setdefault(str(r.wording), []).append(claim_label(r.claim_id))
+    parts = []
+    for wording, labels in groups.items():
+        text = latex_escape(wording.replace("`", ""), breakable=True)
+        if len(labels) > 1:  # "fails" -> "fail", "depends" -> "depend", "holds" -> "hold"
+            text = re.sub(r"^(fail|depend|hold)s\b", r"\1", text)
+        parts.append(f"{'claim' if len(labels) == 1 else 'claims'} {join_words(labels)} {text}")
+    return "; ".join(parts)
+
+
+def favourable_phrase(specifications: pd.DataFrame, robustness: pd.DataFrame, claims: pd.DataFrame,
+                      keys: Sequence[str]) -> str:
+    """The favourable reading: where it differs from the pre-registered one, and how many of the
+    original's whole claims hold under it in the joint search and on the fresh cities (the honest
+    count, free of the search's selection)."""
+    from .multiverse import same_reading
+
+    rows = _paper_whole(robustness, claims)
+    whole = [c for c in rows.claim_id if not is_part(c)]
+    spec_id = str(rows.favourable_spec_id.iloc[0])
+    t = specifications.assign(claim_id=specifications.claim_id.astype(str))
+    mine, pre = t[t.spec_id == spec_id], t[t.design == "preregistered"]
+
+    def text(value):
+        return "null" if value is None or (isinstance(value, float) and np.isnan(value)) else latex_escape(str(value))
+
+    differs = [f"\\texttt{{{latex_escape(k, breakable=True)}}} = {text(mine[k].iloc[0])} "
+               f"(pre-registered {text(pre[k].iloc[0])})"
+               for k in keys if not same_reading(mine[k].iloc[0], pre[k].iloc[0])]
+    joint, fresh = (mine[(mine.design == d) & mine.claim_id.isin(whole)] for d in ("joint", "favourable_fresh"))
+    held = lambda part: sum(parse_bool(h) is True for h in part.holds)  # noqa: E731
+    n_fresh = int(fresh.n_cities.iloc[0]) if len(fresh) else 0
+    return (f"it differs from the pre-registered reading in {join_words(differs) if differs else 'no choice'}; "
+            f"under it {held(joint)} of the original's {len(whole)} claims hold on the joint design's cities "
+            f"and {held(fresh)} on {n_fresh} fresh cities")
+
+
+def ours_robustness_phrase(robustness: pd.DataFrame, claims: pd.DataFrame) -> str:
+    """How our own numbered checks fare in the multiverse: how many hold, fail or depend."""
+    rows = _rows(claims)
+    ours = [c for c, s in zip(rows.claim_id, rows.source) if s != "paper" and not is_part(c)]
+    table = robustness.assign(claim_id=robustness.claim_id.astype(str)).set_index("claim_id")
+    words = [str(table.loc[c, "wording"]) for c in ours if c in table.index]
+    counts = {w: sum(x.startswith(w) for x in words) for w in ("holds under every", "fails under every", "depends")}
+
+    def verb(n, one, many):
+        return f"{n} {one if n == 1 else many}"
+
+    return (f"of our {len(words)} numbered checks, {verb(counts['holds under every'], 'holds', 'hold')} under every "
+            f"reading, {verb(counts['fails under every'], 'fails', 'fail')} under every reading and "
+            f"{verb(counts['depends'], 'depends', 'depend')} on the choices")

@@ -1,8 +1,8 @@
-"""Render the claims table, the setup table and the quoted numbers for the report.
+"""Render the claims tables (Markdown and LaTeX) and the pieces every rendering shares: LaTeX
+escaping, number formatting, claim suffixes, macro names and the config flattened to key paths.
 
-Every number the report prints comes from here, so that no figure in the text is
-typed by hand. The functions are pure (strings in, strings out) and know nothing
-of Snakemake; ``workflow/scripts/paper_inputs.py`` calls them.
+The report's own wording and tables (:mod:`uavmaneuver.report_text`) are built from these. The
+functions are pure (strings in, strings out) and know nothing of Snakemake.
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from decimal import ROUND_HALF_UP, Decimal
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -27,10 +27,10 @@ __all__ = [
     "format_number",
     "latex_escape",
     "macro_name",
-    "numbers_to_latex",
-    "params_to_latex",
     "parse_bool",
     "to_roman",
+    "unit_of",
+    "value_text",
 ]
 
 #: Columns of ``results/claims/claims.csv``, in order.
@@ -418,7 +418,7 @@ def flatten_config(config: Mapping[str, Any], prefix: str = "") -> list[tuple[st
     return pairs
 
 
-def _unit_of(path: str) -> str:
+def unit_of(path: str) -> str:
     leaf = path.rsplit(".", 1)[-1].lower()
     for suffix, unit in _UNIT_SUFFIXES:
         if leaf.endswith(suffix) and len(leaf) > len(suffix):
@@ -426,7 +426,7 @@ def _unit_of(path: str) -> str:
     return ""
 
 
-def _value_text(value: Any, max_items: int = 6, max_chars: int = 48) -> str:
+def value_text(value: Any, max_items: int = 6, max_chars: int = 48) -> str:
     if isinstance(value, str):
         return value if len(value) <= max_chars else value[: max_chars - 3] + "..."
     if isinstance(value, (list, tuple)):
@@ -444,131 +444,3 @@ def _caption_lines(caption: str | None, label: str | None) -> list[str]:
     if caption is None:
         return []
     return [f"\\caption{{{caption}}}" + (f"\\label{{{label}}}" if label else "") + r"\\"]
-
-
-def params_to_latex(config: Mapping[str, Any], skip: Iterable[str] = (),
-                    caption: str | None = None, label: str | None = None) -> str:
-    """Render the run's configuration as a three-column booktabs ``longtable``.
-
-    The table is generated from the config the pipeline actually ran with, so
-    the setup printed in the report cannot drift from the setup simulated. Rows
-    are ``key path | value | unit``; the unit is read off the key's suffix
-    (``_m``, ``_dbm``, ...), and a rule separates top-level sections.
-
-    Parameters
-    ----------
-    config : Mapping
-        The Snakemake config (nested dicts of scalars and short lists).
-    skip : iterable of str
-        Top-level keys or dotted paths to leave out (e.g. output folders).
-    caption, label : str, optional
-        LaTeX caption text (not escaped) and ``\\label`` key.
-
-    Returns
-    -------
-    str
-        A complete ``longtable`` environment.
-    """
-    skip = tuple(skip)
-    pairs = [(p, v) for p, v in flatten_config(config)
-             if not any(p == s or p.startswith(s + ".") for s in skip)]
-    spec = (r"@{}>{\raggedright\arraybackslash}p{0.5\linewidth}"
-            r">{\raggedright\arraybackslash}p{0.34\linewidth}l@{}")
-    header = r"Key & Value & Unit \\"
-    out = [f"\\begin{{longtable}}{{{spec}}}", *_caption_lines(caption, label),
-           r"\toprule", header, r"\midrule",
-           r"\endfirsthead", r"\toprule", header, r"\midrule", r"\endhead",
-           r"\bottomrule", r"\endlastfoot"]
-    section = None
-    for path, value in pairs:
-        top = path.split(".", 1)[0]
-        if section is not None and top != section:
-            out.append(r"\midrule")
-        section = top
-        out.append(f"\\texttt{{{latex_escape(path)}}} & "
-                   f"{latex_escape(_value_text(value))} & {latex_escape(_unit_of(path))} \\\\")
-    out.append(r"\end{longtable}")
-    return "\n".join(out) + "\n"
-
-
-def _macro_value(value: Any) -> str:
-    if isinstance(value, str):
-        return latex_escape(value)
-    if isinstance(value, (list, tuple)):
-        return latex_escape(_value_text(value))
-    return latex_escape(format_number(value))
-
-
-def numbers_to_latex(df: pd.DataFrame, extra: Mapping[str, Any] | None = None, prefix: str = "") -> str:
-    """Define one macro per quoted number, so the text never types a number.
-
-    Per claim ``k`` (suffix ``R`` = :func:`claim_suffix` of ``k``: ``V``, ``Va``) this defines
-    ``\\ClaimTextR``, ``\\ClaimMetricR``, ``\\ClaimValueR``, ``\\ClaimCIlowR``,
-    ``\\ClaimCIhighR``, ``\\ClaimNSeedsR``, ``\\ClaimHoldsR`` (``holds`` /
-    ``does not hold`` / ``n/a``) and ``\\ClaimIfHoldsR{yes}{no}``, which picks
-    its first argument when the claim holds, so verdict sentences follow the
-    data. Totals, over whole claims (not their parts): ``\\NClaims``, ``\\NClaimsHold``, ``\\NClaimsFail``,
-    ``\\ClaimIdsHold`` and ``\\ClaimIdsFail`` (lists of Roman numerals).
-
-    Parameters
-    ----------
-    df : pandas.DataFrame
-        Columns :data:`CLAIM_COLUMNS`.
-    extra : Mapping, optional
-        More macros, ``name -> value``; names must be letters only and values
-        are formatted with :func:`format_number` or escaped when strings.
-
-    Returns
-    -------
-    str
-        ``\\newcommand`` lines, one per macro.
-    """
-    rows = _sorted_claims(df)
-    lines = ["% Generated from the claims table and the config; do not edit."]
-
-    def define(name: str, body: str, nargs: int = 0) -> None:
-        name = prefix + name if not (extra and name in extra) else name
-        if not re.fullmatch(r"[A-Za-z]+", name):
-            raise ValueError(f"TeX macro names must be letters only: {name!r}")
-        arg = f"[{nargs}]" if nargs else ""
-        lines.append(f"\\newcommand{{\\{name}}}{arg}{{{body}}}")
-
-    held, failed = [], []
-    for r in rows.itertuples(index=False):
-        suffix = claim_suffix(r.claim_id)
-        flag = parse_bool(r.holds)
-        if flag is True and not is_part(r.claim_id):
-            held.append(suffix)
-        elif flag is False and not is_part(r.claim_id):
-            failed.append(suffix)
-        define(f"ClaimText{suffix}", latex_escape(r.claim))
-        define(f"ClaimMetric{suffix}", latex_escape(r.metric, breakable=True))
-        define(f"ClaimValue{suffix}", latex_escape(format_number(r.value)))
-        define(f"ClaimCIlow{suffix}", latex_escape(format_number(r.ci_low)))
-        define(f"ClaimCIhigh{suffix}", latex_escape(format_number(r.ci_high)))
-        define(f"ClaimNSeeds{suffix}", latex_escape(format_number(r.n_seeds)))
-        define(f"ClaimHolds{suffix}", _verdict(r.holds))
-        define(f"ClaimIfHolds{suffix}", "#1" if flag else "#2", nargs=2)
-        if "share_of_cities_holding" in rows.columns:  # decided over cities: where it holds
-            define(f"ClaimShare{suffix}", latex_escape(format_number(100 * r.share_of_cities_holding)))
-            define(f"ClaimShareLow{suffix}", latex_escape(format_number(100 * r.share_ci_low)))
-            define(f"ClaimShareHigh{suffix}", latex_escape(format_number(100 * r.share_ci_high)))
-            define(f"ClaimNCities{suffix}", latex_escape(format_number(r.n_cities)))
-            at = r.holds_at if isinstance(r.holds_at, str) and r.holds_at else "none"
-            define(f"ClaimHoldsAt{suffix}", latex_escape(at))
-    whole = rows[~rows.claim_id.map(is_part)]
-    define("NClaims", str(len(whole)))
-    define("NClaimsHold", str(len(held)))
-    define("NClaimsFail", str(len(failed)))
-    define("ClaimIdsHold", ", ".join(held) if held else "none")
-    define("ClaimIdsFail", ", ".join(failed) if failed else "none")
-    if "source" in rows.columns:  # the paper's own claims, apart from the checks we added
-        paper = whole[whole.source == "paper"]
-        paper_held = [claim_suffix(c) for c, h in zip(paper.claim_id, paper.holds) if parse_bool(h) is True]
-        define("NPaperClaims", str(len(paper)))
-        define("NPaperClaimsHold", str(len(paper_held)))
-        define("PaperClaimIdsHold", ", ".join(paper_held) if paper_held else "none")
-        define("NOurClaims", str(len(whole) - len(paper)))
-    for name, value in (extra or {}).items():
-        define(name, _macro_value(value))
-    return "\n".join(lines) + "\n"

@@ -105,7 +105,7 @@ rule multiverse_figure:
     localrule: True
     params:
         multiverse=config["multiverse"],
-        block_slots=CITIES["block_slots"],
+        horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/multiverse.py"
 

@@ -3,10 +3,15 @@
 
 import os
 
+# The multiverse's section reads its tables and figure where this config has a multiverse (its
+# readings are the config's own values); otherwise the section says why it is absent.
+PAPER_MULTIVERSE = multiverse_unavailable() is None
 PAPER_FIGURES = [
-    f for t, f in names.FIGURES.items() if t not in names.MULTIVERSE_FIGURES
+    f
+    for t, f in names.FIGURES.items()
+    if PAPER_MULTIVERSE or t not in names.MULTIVERSE_FIGURES
 ]
-PAPER_GENERATED = ["params", "claims", "numbers", "paths"]
+PAPER_GENERATED = ["params", "claims", "numbers", "paths", "robustness"]
 PAPER_GENERATED_DIR = results("report/generated")
 
 
@@ -22,6 +27,11 @@ rule paper_inputs:
         cities=results("aggregates/city_effects.csv"),
         locations=results("aggregates/locations.csv"),
         studies=expand(results("aggregates/study_{study}.csv"), study=names.STUDIES),
+        fairness=results("aggregates/fairness.csv"),
+        robustness=results("multiverse/robustness.csv") if PAPER_MULTIVERSE else [],
+        specifications=(
+            results("multiverse/specifications.csv") if PAPER_MULTIVERSE else []
+        ),
         code=code("paper_inputs.py"),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},
@@ -33,6 +43,7 @@ rule paper_inputs:
         durations=FIG["durations"],
         studies=list(names.STUDIES),
         plugins=list(PLUGINS),
+        multiverse_absent=multiverse_unavailable(),
     script:
         "../scripts/paper_inputs.py"
 

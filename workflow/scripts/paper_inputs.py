@@ -68,6 +68,35 @@ causal = [q for q in (*names.POLICIES, *names.CITY_LEARNERS) if q not in names.C
 for study, path in zip(p.studies, i.studies):
     numbers[tables.macro_name("study", "finding", study)] = tables.latex_escape(
         rt.study_finding(pd.read_csv(path), causal, names.STUDIES[study]))
+# Every user's rate (ours): the fairness table of the headline ensemble.
+fair = pd.read_csv(i.fairness)
+numbers["FairSharePhrase"] = rt.fairness_phrase(fair, "equal_share_ratio", [*names.SUM_RATE_DESIGNS, "oracle"])
+numbers["FairSharePhraseFair"] = rt.fairness_phrase(fair, "equal_share_ratio", names.FAIR_POLICIES)
+numbers["FairJainPhrase"] = rt.fairness_phrase(fair, "jain_index", ["rl", *names.FAIR_LEARNERS])
+numbers["FairSumRatePhrase"] = rt.fairness_phrase(fair, "sum_rate", [*names.FAIR_COUNTERPART.values(), *names.FAIR_LEARNERS])
+# The multiverse: would the verdicts survive another reading of the original? Where this config has one.
+mv = config["multiverse"]
+if p.multiverse_absent is None:
+    robustness, specs = pd.read_csv(i.robustness), pd.read_csv(i.specifications)
+    keys = [*mv["choices"], *mv["analysis"]]
+    numbers.update({
+        "MvNChoices": len(mv["choices"]), "MvNAnalysis": len(mv["analysis"]),
+        "MvNReadings": sum(len(v) for v in mv["choices"].values() if v) + sum(len(v) for v in mv["analysis"].values()),
+        "MvNJoint": mv["joint"]["samples"], "MvJointCities": mv["joint"]["cities"], "MvJointSeeds": mv["joint"]["seeds"],
+        "MvFreshCities": mv["favourable"]["cities"], "MvFreshSeeds": mv["favourable"]["seeds"],
+        "MvPaperPhrase": rt.robustness_phrase(robustness, claims),
+        "MvFavourablePhrase": rt.favourable_phrase(specs, robustness, claims, keys),
+        "MvOursPhrase": rt.ours_robustness_phrase(robustness, claims),
+    })
+    write_text(out.robustness, rt.robustness_table_latex(
+        robustness, claims, label="tab:robustness",
+        caption=rf"The original's claims under the multiverse: verdict at the pre-registered reading (the "
+                rf"headline table), in how many of the {mv['joint']['samples']} joint readings the claim holds "
+                r"(each on its own cities and seeds), which single choice changed one at a time on the headline "
+                r"ensemble flips the verdict, and the favourable reading's verdict on fresh cities."))
+else:
+    numbers["MvAbsent"] = tables.latex_escape(p.multiverse_absent)
+    write_text(out.robustness, "% Generated: this configuration has no multiverse.\n")
 macros = {**rt.claim_macros(claims, durations=durations),
           **rt.claim_macros(rt.align_ids(illustrative, claims), prefix="Illus", durations=durations), **numbers}
 

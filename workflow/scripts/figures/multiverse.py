@@ -8,7 +8,10 @@ from uavmaneuver.multiverse import Choices, curve_table
 from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
-choices, out = Choices.parse(snakemake.params.multiverse), snakemake.output
+p, out = snakemake.params, snakemake.output
+choices, joint = Choices.parse(p.multiverse), p.multiverse["joint"]
 table = curve_table(pd.read_csv(snakemake.input.specifications, dtype={"claim_id": str}), choices)
 write_table(table, out.csv)
-plotting.save_figure(plotting.specification_curve(table, choices), out.pdf, out.png)
+figure = plotting.specification_curve(table, choices, n_cities=joint["cities"], n_seeds=joint["seeds"],
+                                      horizon_slots=p.horizon_slots)
+plotting.save_figure(figure, out.pdf, out.png)
