@@ -187,3 +187,9 @@ def test_favourable_phrase_names_the_choices_it_changes_and_both_counts():
     text = rt.favourable_phrase(pd.DataFrame(rows), MV, TABLE, keys)
     assert text == (r"it differs from the pre-registered reading in \texttt{a.b} = 2 (pre-registered 1); under it "
                     "2 of the original's 3 claims hold on the joint design's cities and 1 on 32 fresh cities")
+
+
+def test_choices_phrase_names_known_choices_in_words_and_others_by_key():
+    assert rt.choices_phrase(["channel.los.rician_k_db", "learning.offgrid_penalty"]) == (
+        "the LoS Rician factor and the out-of-grid penalty")
+    assert rt.choices_phrase(["a.new_key"]) == r"\texttt{a.new\_\allowbreak{}key}"

@@ -284,7 +284,7 @@ def test_mc_samples_reruns_expected_rates_and_references_only(full_run):
     for rule in ("scenario", "pretrain"):
         assert rule not in run.counts, run.counts
     assert run.counts.get("expected_rate") == full_run.counts["expected_rate"], run.counts
-    references = {"oracle", "static_best"}
+    references = {"oracle", "static_best", names.FAIR_ORACLE}
     planned = wh.outputs_of(run.jobs, "simulate")
     assert planned == full_run.simulate_outputs(references), planned
     assert {"aggregate_duration", "aggregate_regret", "fig4", "fig6", "claims_illustrative", "all"} <= set(run.counts), \
@@ -316,7 +316,7 @@ def test_editing_the_online_learner_reruns_only_the_learners_jobs(full_run):
     for rule in ("scenario", "expected_rate", "pretrain"):
         assert rule not in run.counts, run.counts
     planned = set(wh.outputs_of(run.jobs, "simulate"))
-    learners = set(full_run.simulate_outputs(names.LEARNERS))
+    learners = set(full_run.simulate_outputs(names.LEARNERS + names.FAIR_LEARNERS))
     assert learners and planned == learners, sorted(planned ^ learners)
 
 
@@ -326,7 +326,7 @@ def test_editing_pretraining_reruns_pretrain_and_learners_not_references(full_ru
         assert rule not in run.counts, run.counts
     assert run.counts.get("pretrain") == full_run.counts["pretrain"], run.counts
     planned = set(wh.outputs_of(run.jobs, "simulate"))
-    assert planned == set(full_run.simulate_outputs(names.LEARNERS)), planned
+    assert planned == set(full_run.simulate_outputs(names.LEARNERS + names.FAIR_LEARNERS)), planned
 
 
 # ----------------------------------------------------------------------------------------------

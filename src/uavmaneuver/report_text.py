@@ -523,6 +523,23 @@ def fairness_phrase(table: pd.DataFrame, metric: str, designs: Sequence[str]) ->
 
 # ----------------------------------------------------------------------------- the multiverse
 
+#: How the report's prose names the multiverse's choices (a key path without words here is printed as it is).
+CHOICE_WORDS = {"learning.epsilon_decay_per_slot": "the exploration decay",
+                "learning.offgrid_penalty": "the out-of-grid penalty",
+                "channel.los.rician_k_db": "the LoS Rician factor",
+                "channel.shadowing_spread": "whether the shadowing spread is a variance or a standard deviation",
+                "scenario.users.speed_m_per_slot": "how slow the users walk",
+                "pretrain.budget_episodes": "how long pre-training runs",
+                "claims.convergence_tolerance": "the convergence tolerance",
+                "figures.moving_average_slots": "the smoothing window",
+                "claims.final_window_slots": "the final window"}
+
+
+def choices_phrase(keys: Iterable[str]) -> str:
+    """The multiverse's choices in words, e.g. "the exploration decay and the LoS Rician factor"."""
+    return join_words([CHOICE_WORDS.get(k, f"\\texttt{{{latex_escape(k, breakable=True)}}}") for k in keys])
+
+
 def _paper_whole(robustness: pd.DataFrame, claims: pd.DataFrame) -> pd.DataFrame:
     """The robustness rows of the original's claims, parts included, in claims-table order."""
     paper = _rows(claims)

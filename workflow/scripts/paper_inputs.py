@@ -77,15 +77,17 @@ numbers["FairSumRatePhrase"] = rt.fairness_phrase(fair, "sum_rate", [*names.FAIR
 # The multiverse: would the verdicts survive another reading of the original? Where this config has one.
 mv = config["multiverse"]
 if p.multiverse_absent is None:
-    robustness, specs = pd.read_csv(i.robustness), pd.read_csv(i.specifications)
-    keys = [*mv["choices"], *mv["analysis"]]
+    from uavmaneuver.multiverse import Choices
+
+    robustness, specs, choices = pd.read_csv(i.robustness), pd.read_csv(i.specifications), Choices.parse(mv)
     numbers.update({
-        "MvNChoices": len(mv["choices"]), "MvNAnalysis": len(mv["analysis"]),
-        "MvNReadings": sum(len(v) for v in mv["choices"].values() if v) + sum(len(v) for v in mv["analysis"].values()),
+        "MvNChoices": len(choices.simulation), "MvNAnalysis": len(choices.analysis),
+        "MvChoicesPhrase": rt.choices_phrase(choices.simulation), "MvAnalysisPhrase": rt.choices_phrase(choices.analysis),
+        "MvNReadings": sum(len(v) for v in {**choices.simulation, **choices.analysis}.values()),
         "MvNJoint": mv["joint"]["samples"], "MvJointCities": mv["joint"]["cities"], "MvJointSeeds": mv["joint"]["seeds"],
         "MvFreshCities": mv["favourable"]["cities"], "MvFreshSeeds": mv["favourable"]["seeds"],
         "MvPaperPhrase": rt.robustness_phrase(robustness, claims),
-        "MvFavourablePhrase": rt.favourable_phrase(specs, robustness, claims, keys),
+        "MvFavourablePhrase": rt.favourable_phrase(specs, robustness, claims, [*choices.simulation, *choices.analysis]),
         "MvOursPhrase": rt.ours_robustness_phrase(robustness, claims),
     })
     write_text(out.robustness, rt.robustness_table_latex(
