@@ -124,7 +124,7 @@ def test_the_multiverse_section_quotes_each_claims_robustness(built_report):
     pre-registered verdict and wording."""
     text, claims, pdf = built_report
     robustness = pd.read_csv(pdf.parents[1] / "multiverse" / "robustness.csv", dtype={"claim_id": str})
-    assert re.search(r"Table \d+: The original's claims under the multiverse", text)
+    assert re.search(r"Table\d+:" + re.escape(normalise("The original's claims under the multiverse")), normalise(text))
     flat = normalise(text[text.index("Would the verdicts survive"):])
     paper = claims[claims.source == "paper"].claim_id
     for r in robustness[robustness.claim_id.isin(paper)].itertuples():
