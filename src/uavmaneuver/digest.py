@@ -84,6 +84,15 @@ def verdict_words(row, parts=()):
     return "does not hold" + (": " + "; ".join(part_words(p) for p in parts) if len(parts) else "")
 
 
+def _claim_cells(r, verdict, over_cities):
+    """A glance row's first cells: id, claim, verdict, effect with its CI and, over cities, the share of
+    cities where it holds with its CI."""
+    line = f"| {r.claim_id} | {r.claim} | {verdict} | {r.value:.3g} [{r.ci_low:.3g}, {r.ci_high:.3g}] |"
+    if over_cities:
+        line += f" {r.share_of_cities_holding:.0%} of {int(r.n_cities)} [{r.share_ci_low:.0%}, {r.share_ci_high:.0%}] |"
+    return line
+
+
 def glance_markdown(claims, regime=None, robustness=None):
     """One line per paper claim: verdict (part by part when it is a conjunction), effect with its CI
     and, over cities, the share of cities where it holds; with the regime map, the built-up shares
@@ -101,10 +110,7 @@ def glance_markdown(claims, regime=None, robustness=None):
              + ("---|" if robustness is not None else "")]
     for r in paper.itertuples(index=False):
         verdict = verdict_words(r, list(parts[parts.claim_id.map(parent) == r.claim_id].itertuples(index=False)))
-        line = f"| {r.claim_id} | {r.claim} | {verdict} | {r.value:.3g} [{r.ci_low:.3g}, {r.ci_high:.3g}] |"
-        if over_cities:
-            line += (f" {r.share_of_cities_holding:.0%} of {int(r.n_cities)} "
-                     f"[{r.share_ci_low:.0%}, {r.share_ci_high:.0%}] |")
+        line = _claim_cells(r, verdict, over_cities)
         if mapped:
             levels = regime[(regime.claim_id.astype(str) == r.claim_id)
                             & (regime.holds.astype(str) == "True")].built_share
@@ -127,10 +133,7 @@ def fairness_lines(rows):
              "| # | our claim | verdict | effect [95% CI] |" + (" cities where it holds |" if over_cities else ""),
              "|---:|---|---|---|" + ("---|" if over_cities else "")]
     for r in fair.itertuples(index=False):
-        line = f"| {r.claim_id} | {r.claim} | {verdict_words(r)} | {r.value:.3g} [{r.ci_low:.3g}, {r.ci_high:.3g}] |"
-        if over_cities:
-            line += (f" {r.share_of_cities_holding:.0%} of {int(r.n_cities)} "
-                     f"[{r.share_ci_low:.0%}, {r.share_ci_high:.0%}] |")
+        line = _claim_cells(r, verdict_words(r), over_cities)
         lines.append(line)
     return lines
 

@@ -17,6 +17,7 @@ from .names import PAPER_LEARNING_SET, STUDIES
 from .plotting_style import (  # noqa: F401  (re-exported: notebooks use plotting.<name>)
     COLOURS, LABELS, LAYOUT, LINESTYLES, SHORT_LABELS, STYLE, UAV_MARKERS, USER_COLOURS, building_patch, colour,
     draw_city, ensemble_title, figsize, label, learning_labels, n_text, run_note, save_figure, seeds_per_curve,
+    seeds_title,
 )
 
 
@@ -74,9 +75,8 @@ def _convergence(name, table, policies, title):
 
 def fig2_convergence(table, policies, horizon_slots=None):
     """Moving-average throughput vs slot on the illustrative city, mean and 95% CI over seeds."""
-    drawn = table[table.policy.isin(policies)]
-    return _convergence("fig2_convergence", table, policies,
-                        f"Mean and 95% CI over seeds\n({run_note(drawn.n_seeds, horizon_slots)})")
+    return _convergence("fig2_convergence", table, policies, seeds_title(table[table.policy.isin(policies)],
+                                                                          horizon_slots))
 
 
 def fig2_ensemble(table, policies, horizon_slots=None):
@@ -188,9 +188,8 @@ def _duration(name, table, policies, title):
 
 def fig4_duration(table, policies, horizon_slots=None):
     """Average throughput vs flight duration N on the illustrative city, mean and 95% CI over seeds."""
-    drawn = table[table.policy.isin(policies)]
-    return _duration("fig4_duration", table, policies,
-                     f"Mean and 95% CI over seeds\n({run_note(drawn.n_seeds, horizon_slots)})")
+    return _duration("fig4_duration", table, policies, seeds_title(table[table.policy.isin(policies)],
+                                                                     horizon_slots))
 
 
 def fig4_ensemble(table, policies, horizon_slots=None):

@@ -185,6 +185,11 @@ def run_note(n_seeds, horizon_slots, unit="seeds"):
     return ", ".join(parts)
 
 
+def seeds_title(table, horizon_slots):
+    """The title of a figure of one scenario: the CI is over seeds, how many and the horizon."""
+    return f"Mean and 95% CI over seeds\n({run_note(table.n_seeds, horizon_slots)})"
+
+
 def ensemble_title(table, horizon_slots):
     """The title of a figure over a city ensemble: what the CI is over, how many cities and
     seeds per city (from the table's ``n_cities`` and ``n_seeds``), and the horizon."""

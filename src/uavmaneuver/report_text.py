@@ -540,12 +540,18 @@ def choices_phrase(keys: Iterable[str]) -> str:
     return join_words([CHOICE_WORDS.get(k, f"\\texttt{{{latex_escape(k, breakable=True)}}}") for k in keys])
 
 
-def _paper_whole(robustness: pd.DataFrame, claims: pd.DataFrame) -> pd.DataFrame:
-    """The robustness rows of the original's claims, parts included, in claims-table order."""
-    paper = _rows(claims)
-    paper = paper[paper.source == "paper"]
+def _robustness_rows(robustness: pd.DataFrame, claims: pd.DataFrame, paper: bool = True) -> pd.DataFrame:
+    """The robustness rows of the original's claims (parts included), or with ``paper=False`` of our
+    own whole claims, in claims-table order."""
+    rows = _rows(claims)
+    rows = rows[rows.source == "paper"] if paper else rows[(rows.source != "paper") & ~rows.claim_id.map(is_part)]
     table = robustness.assign(claim_id=robustness.claim_id.astype(str)).set_index("claim_id")
-    return table.loc[[c for c in paper.claim_id if c in table.index]].reset_index()
+    return table.loc[[c for c in rows.claim_id if c in table.index]].reset_index()
+
+
+def _agreeing(text: str, n: int) -> str:
+    """`text`, a robustness wording of one claim ("fails under ..."), for `n` claims ("fail under ...")."""
+    return text if n == 1 else re.sub(r"^(fail|depend|hold)s\b", r"\1", text)
 
 
 def _keys_text(flipped: Any) -> str:
@@ -557,7 +563,7 @@ def robustness_table_latex(robustness: pd.DataFrame, claims: pd.DataFrame, capti
     """The multiverse's verdicts of the original's claims: pre-registered verdict, how many joint
     readings it holds in (with the CI of that share), the choices whose single change flips it,
     the favourable reading's verdict on fresh cities and the pre-registered wording."""
-    rows = _paper_whole(robustness, claims)
+    rows = _robustness_rows(robustness, claims)
     spec = (f"@{{}}l l {_WRAP}p{{0.17\\linewidth}}{_WRAP}p{{0.27\\linewidth}} l "
             f"{_WRAP}p{{0.22\\linewidth}}@{{}}")
     header = (r"\# & Pre-reg. & Joint: holds in [95\,\% CI of share] & Flipped by (one at a time) & "
@@ -576,16 +582,14 @@ def robustness_table_latex(robustness: pd.DataFrame, claims: pd.DataFrame, capti
 def robustness_phrase(robustness: pd.DataFrame, claims: pd.DataFrame) -> str:
     """The original's whole claims grouped by their pre-registered robustness wording, e.g.
     "claims I, IV and V fail under every reading; claim II depends on ..."."""
-    rows = _paper_whole(robustness, claims)
+    rows = _robustness_rows(robustness, claims)
     rows = rows[~rows.claim_id.map(is_part)]
     groups: dict[str, list[str]] = {}
     for r in rows.itertuples(index=False):
         groups.setdefault(str(r.wording), []).append(claim_label(r.claim_id))
     parts = []
     for wording, labels in groups.items():
-        text = latex_escape(wording.replace("`", ""), breakable=True)
-        if len(labels) > 1:  # "fails" -> "fail", "depends" -> "depend", "holds" -> "hold"
-            text = re.sub(r"^(fail|depend|hold)s\b", r"\1", text)
+        text = _agreeing(latex_escape(wording.replace("`", ""), breakable=True), len(labels))
         parts.append(f"{'claim' if len(labels) == 1 else 'claims'} {join_words(labels)} {text}")
     return "; ".join(parts)
 
@@ -597,7 +601,7 @@ def favourable_phrase(specifications: pd.DataFrame, robustness: pd.DataFrame, cl
     count, free of the search's selection)."""
     from .multiverse import same_reading
 
-    rows = _paper_whole(robustness, claims)
+    rows = _robustness_rows(robustness, claims)
     whole = [c for c in rows.claim_id if not is_part(c)]
     spec_id = str(rows.favourable_spec_id.iloc[0])
     t = specifications.assign(claim_id=specifications.claim_id.astype(str))
@@ -619,15 +623,10 @@ def favourable_phrase(specifications: pd.DataFrame, robustness: pd.DataFrame, cl
 
 def ours_robustness_phrase(robustness: pd.DataFrame, claims: pd.DataFrame) -> str:
     """How our own numbered checks fare in the multiverse: how many hold, fail or depend."""
-    rows = _rows(claims)
-    ours = [c for c, s in zip(rows.claim_id, rows.source) if s != "paper" and not is_part(c)]
-    table = robustness.assign(claim_id=robustness.claim_id.astype(str)).set_index("claim_id")
-    words = [str(table.loc[c, "wording"]) for c in ours if c in table.index]
-    counts = {w: sum(x.startswith(w) for x in words) for w in ("holds under every", "fails under every", "depends")}
-
-    def verb(n, one, many):
-        return f"{n} {one if n == 1 else many}"
-
-    return (f"of our {len(words)} numbered checks, {verb(counts['holds under every'], 'holds', 'hold')} under every "
-            f"reading, {verb(counts['fails under every'], 'fails', 'fail')} under every reading and "
-            f"{verb(counts['depends'], 'depends', 'depend')} on the choices")
+    words = [str(w) for w in _robustness_rows(robustness, claims, paper=False).wording]
+    counts = [(sum(w.startswith(head) for w in words), said) for head, said in
+              (("holds under every", "holds under every reading"), ("fails under every", "fails under every reading"),
+               ("depends", "depends on the choices"))]
+    (held, held_text), (failed, failed_text), (depend, depend_text) = counts
+    return (f"of our {len(words)} numbered checks, {held} {_agreeing(held_text, held)}, "
+            f"{failed} {_agreeing(failed_text, failed)} and {depend} {_agreeing(depend_text, depend)}")
