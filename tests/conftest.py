@@ -160,7 +160,7 @@ def rng():
 # computed once, and the dry runs in the shared run's folder (test_workflow.py) run one after another.
 
 #: Heavy modules first, so each starts as early as it can on a worker of its own.
-FIRST = ("test_workflow.py", "test_interrupt.py", "test_slurm.py", "test_paper.py", "test_config_dry_runs.py",
+FIRST = ("test_workflow.py", "test_slurm.py", "test_interrupt.py", "test_paper.py", "test_config_dry_runs.py",
          "test_readme.py")
 
 

@@ -236,9 +236,25 @@ def test_compiled_user_rates_equal_the_numpy_definitions(k):
     np.testing.assert_allclose(symmetric, symmetric_rate(snr), rtol=1e-12)
     los, f_los, f_nlos = rng.random((3, 4, k)) < 0.5, rng.lognormal(0, 1, (16, k)), rng.lognormal(0, 1, (16, k))
     snr0, out = rng.lognormal(0, 3, (3, 4, k)), np.empty((3, 4))
+    los[0, 0], snr0[0, 0], f_los[0] = True, 2.0, 1.5  # every user tied in one draw
     mean_symmetric(los, snr0, f_los, f_nlos, out)
     user = np.where(los, snr0, 0.0)[:, :, None] * f_los + np.where(los, 0.0, snr0)[:, :, None] * f_nlos
     np.testing.assert_allclose(out, symmetric_rate(user).mean(axis=-1), rtol=1e-12)
+    assert np.array_equal(out, _mean_of_points(user))  # bit for bit: the fair oracle's tables
+
+
+def _mean_of_points(user):
+    """The mean symmetric rate of each (slot, cell) of `user` (T, C, M, K), point by point in
+    :func:`symmetric_point` and summed in draw order: what :func:`mean_symmetric` vectorises."""
+    from uavmaneuver.symmetric import symmetric_point
+
+    out = np.empty(user.shape[:2])
+    for index in np.ndindex(*out.shape):
+        total = 0.0
+        for point in user[index]:
+            total += symmetric_point(point.copy())
+        out[index] = total / user.shape[2]
+    return out
 
 
 def test_the_fair_designs_run_in_the_families_that_decide_the_fairness_claims(test_yaml_config):

@@ -111,7 +111,10 @@ def diagnostics(info, workdir: Path, queue: str | None = None) -> str:
     return "\n".join(parts)
 
 
-def test_slurm_run_matches_local_run(pipeline_run, workflow_snapshot, tmp_path):
+def test_slurm_run_matches_local_run(workflow_snapshot, tmp_path, request):
+    """The local run is asked for only once the SLURM run is done: the two run at the same time,
+    and the SLURM run, which spends much of its time waiting for the scheduler, costs the suite
+    little more than its own jobs."""
     try:
         cluster.check_available()
     except cluster.SlurmUnavailable as exc:
@@ -145,6 +148,7 @@ def test_slurm_run_matches_local_run(pipeline_run, workflow_snapshot, tmp_path):
     print(f"{len(submitted)} SLURM jobs submitted, {len(completed)} completed, {len(slurm_logs)} job logs")
 
     # every file the SLURM run wrote equals the local run's
+    pipeline_run = request.getfixturevalue("pipeline_run")
     slurm_files, local_files = wh.result_files(workdir), wh.result_files(pipeline_run.workdir)
     assert slurm_files, "the SLURM run wrote no result files"
     missing = sorted(set(slurm_files) - set(local_files))

@@ -65,9 +65,16 @@ def _module_files(modules):
         if name in seen or not (_HERE / f"{name}.py").is_file():
             continue  # already seen, or a package attribute (e.g. __version__), not a module
         seen.add(name)
-        todo += _package_imports(ast.parse((_HERE / f"{name}.py").read_text()), relative=True)
+        todo += _module_imports(name)
     seen.add("__init__")
     return tuple(sorted(str(_HERE / f"{m}.py") for m in seen))
+
+
+@lru_cache(maxsize=None)
+def _module_imports(name):
+    """The package modules module `name` imports at its top level: each module parsed once while
+    the workflow asks for the sources of every rule's script."""
+    return tuple(_package_imports(ast.parse((_HERE / f"{name}.py").read_text()), relative=True))
 
 
 def script_sources(script, *extra_modules):

@@ -1,7 +1,6 @@
 """Statistics over seeds: t-based confidence intervals, moving averages, convergence slots."""
 
 import numpy as np
-from scipy import stats as _st
 
 
 def mean_ci(x, axis=0, level=0.95):
@@ -11,7 +10,9 @@ def mean_ci(x, axis=0, level=0.95):
     mean = x.mean(axis=axis)
     if n < 2:
         return mean, mean * np.nan, mean * np.nan, n
-    half = _st.t.ppf(0.5 + level / 2, n - 1) * x.std(axis=axis, ddof=1) / np.sqrt(n)
+    from scipy.stats import t  # here, not at the top: the workflow imports this module while it builds the DAG
+
+    half = t.ppf(0.5 + level / 2, n - 1) * x.std(axis=axis, ddof=1) / np.sqrt(n)
     return mean, mean - half, mean + half, n
 
 
@@ -199,7 +200,9 @@ def share_ci(successes, n, confidence=0.95):
     if not 0 < confidence < 1:
         raise ValueError(f"share_ci: confidence must lie in (0, 1), got {confidence}")
     k, n = int(successes), int(n)
-    z = float(_st.norm.ppf(0.5 + confidence / 2))
+    from scipy.stats import norm  # as in mean_ci: importing scipy.stats takes seconds
+
+    z = float(norm.ppf(0.5 + confidence / 2))
     p = k / n
     denom = 1 + z * z / n
     centre = (p + z * z / (2 * n)) / denom

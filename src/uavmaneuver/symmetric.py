@@ -48,8 +48,14 @@ def mean_symmetric(los, snr0, f_los, f_nlos, out):  # pragma: no cover (compiled
 
     los, snr0 : (T, C, K)  link states and SNRs without fading or shadowing
     f_los, f_nlos : (M, K)  each draw's shadowing x fading factor in either state
+
+    Three users (every scenario the fair oracle flies) take :func:`_mean_symmetric3`, the same
+    numbers three times faster; other K a loop of :func:`symmetric_point`.
     """
     n_slots, n_cells, n_users = snr0.shape
+    if n_users == 3:
+        _mean_symmetric3(los, snr0, np.ascontiguousarray(f_los.T), np.ascontiguousarray(f_nlos.T), out)
+        return
     n_samples = f_los.shape[0]
     user = np.empty(n_users)
     for t in range(n_slots):
@@ -59,6 +65,39 @@ def mean_symmetric(los, snr0, f_los, f_nlos, out):  # pragma: no cover (compiled
                 for k in range(n_users):
                     user[k] = snr0[t, c, k] * (f_los[m, k] if los[t, c, k] else f_nlos[m, k])
                 total += symmetric_point(user)
+            out[t, c] = total / n_samples
+
+
+@njit(cache=True)
+def _mean_symmetric3(los, snr0, f_los, f_nlos, out):  # pragma: no cover (compiled)
+    """:func:`mean_symmetric` for K = 3, with the factors as (K, M) rows: :func:`symmetric_point`'s
+    arithmetic bit for bit, in a form the compiler vectorises across the draws (the three users
+    sorted by compare-exchanges, the powers spelled out, the logarithms in a loop of their own)."""
+    n_slots, n_cells, _ = snr0.shape
+    n_samples = f_los.shape[1]
+    best, size = np.empty(n_samples), np.empty(n_samples)
+    for t in range(n_slots):
+        for c in range(n_cells):
+            s0, s1, s2 = snr0[t, c, 0], snr0[t, c, 1], snr0[t, c, 2]
+            g0 = f_los[0] if los[t, c, 0] else f_nlos[0]
+            g1 = f_los[1] if los[t, c, 1] else f_nlos[1]
+            g2 = f_los[2] if los[t, c, 2] else f_nlos[2]
+            for m in range(n_samples):
+                a, b, d = s0 * g0[m], s1 * g1[m], s2 * g2[m]
+                low, high = min(a, b), max(a, b)
+                middle, top = min(high, d), max(high, d)
+                weakest, second = min(low, middle), max(low, middle)
+                one, two = 1.0 + weakest, 1.0 + (weakest + second)
+                three = 1.0 + ((weakest + second) + top)
+                pair = two < one * one  # two^(1/2) < one
+                best[m] = two if pair else one
+                power = three * three if pair else three
+                every = power < best[m] * best[m] * best[m]  # three^(1/3) < best^(1/size)
+                best[m] = three if every else best[m]
+                size[m] = 3.0 if every else (2.0 if pair else 1.0)
+            total = 0.0
+            for m in range(n_samples):
+                total += np.log2(best[m]) / size[m]
             out[t, c] = total / n_samples
 
 

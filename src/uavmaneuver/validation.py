@@ -40,17 +40,25 @@ def merge(base, overlay):
     return out
 
 
+def read_yaml(path):
+    """A YAML file's content, read with libyaml's safe loader where PyYAML has it (the workflow
+    reads the config and its schema every time it starts: the pure-Python loader takes a tenth of
+    a second for each), else the pure-Python one; both build the same objects."""
+    import yaml
+
+    return yaml.load(Path(path).read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+
+
 def layered_config(*overlays, base=None):
     """The config the pipeline would see for ``--configfile`` `overlays` (YAML paths or dicts)
     over the paper's: for using a run's config from Python (notebooks, the Gymnasium env)."""
-    import yaml
 
     def read(source):
         if isinstance(source, dict):
             return source
         if not Path(source).is_file():
             raise FileNotFoundError(f"config file {str(source)!r} does not exist")
-        return yaml.safe_load(Path(source).read_text()) or {}
+        return read_yaml(source) or {}
 
     base = PAPER_CONFIG if base is None else base
     if not Path(base).is_file():

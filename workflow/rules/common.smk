@@ -4,7 +4,6 @@ import copy
 import os
 import sys
 
-import yaml
 from snakemake.utils import validate
 
 from uavmaneuver import configuration as conf
@@ -14,8 +13,8 @@ from uavmaneuver.learning import FAIR_SUFFIX, fair_expert_key
 from uavmaneuver.sources import script_sources
 
 # config/config.yaml is the base (Snakefile); --configfile files and --config values layer over it.
-BASE_CONFIG = yaml.safe_load(open(f"{workflow.basedir}/config/config.yaml"))
-SCHEMA = yaml.safe_load(open(f"{workflow.basedir}/workflow/schemas/config.schema.yaml"))
+BASE_CONFIG = validation.read_yaml(f"{workflow.basedir}/config/config.yaml")
+SCHEMA = validation.read_yaml(f"{workflow.basedir}/workflow/schemas/config.schema.yaml")
 validation.coerce_strings(config, SCHEMA)
 RUN = validation.run_name(copy.deepcopy(config), BASE_CONFIG)
 validation.drop_removed_entries(config)
