@@ -56,16 +56,18 @@ def test_dry_run_lists_jobs_and_writes_nothing(fresh_copy):
     assert not (workdir / "results").exists(), sorted(wh.result_files(workdir))
 
 
-def test_dry_run_needs_neither_numba_nor_matplotlib(fresh_copy, tmp_path):
-    """Planning imports no compiled or plotting code: a dry run works where neither can load."""
+def test_dry_run_needs_neither_numba_matplotlib_nor_scipy(fresh_copy, tmp_path):
+    """Planning imports no compiled, plotting or statistics code (scipy.stats alone takes seconds
+    to import, and every Snakemake start plans, SLURM jobs included): a dry run works where none
+    of them can load."""
     blocked = tmp_path / "blocked"
-    for module in ("numba", "matplotlib"):
+    for module in ("numba", "matplotlib", "scipy"):
         (blocked / module).mkdir(parents=True)
         (blocked / module / "__init__.py").write_text(f"raise ImportError('{module} is blocked by the test')\n")
     env = wh.env_for(fresh_copy)
     env["PYTHONPATH"] = os.pathsep.join([str(blocked), env["PYTHONPATH"]])
     proc = wh.run_snakemake(fresh_copy, "-n", env=env)
-    wh.assert_ok(proc, "the dry run without numba and matplotlib")
+    wh.assert_ok(proc, "the dry run without numba, matplotlib and scipy")
     assert "Job stats:" in proc.stdout
 
 

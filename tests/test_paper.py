@@ -20,7 +20,7 @@ N_FIGURES = len(names.FIGURES)
 #: The report stays short (the claims table once ran over 9 pages on its own): about 12 pages of
 #: results and discussion, plus every user's rate and the multiverse's section with its
 #: specification curve on a page of its own.
-MAX_PAGES = 16
+MAX_PAGES = 14
 
 pytestmark = pytest.mark.paper
 

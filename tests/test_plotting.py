@@ -469,3 +469,17 @@ def test_fig4_gives_every_policy_its_own_colour_and_ticks_at_the_durations():
     assert len(colours) == len(policies) == len(set(colours))
     assert [t.get_text() for t in ax.get_xticklabels()] == ["10", "25", "40", "60"]
     plotting_style.plt.close(fig)
+
+
+def test_specification_curve_names_every_reading_and_the_budget_run_to_tolerance(figures):
+    """The indicator panel's labels (first column) give every reading of every choice, a null
+    pre-training budget as run to its tolerance rather than as "None"."""
+    from uavmaneuver.multiverse import Choices
+    from uavmaneuver.validation import layered_config
+
+    choices = Choices.from_config(layered_config())
+    every = {**choices.simulation, **choices.analysis}
+    first_indicator = figures["multiverse"][0].axes[1]  # after the first claim's curve
+    labels = [t.get_text() for t in first_indicator.get_yticklabels()]
+    assert len(labels) == sum(len(values) for values in every.values())
+    assert "pretrain ep. to tol." in labels and not any("None" in label for label in labels), labels

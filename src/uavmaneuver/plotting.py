@@ -386,6 +386,12 @@ CHOICE_LABELS = {"learning.epsilon_decay_per_slot": "eps. decay", "learning.offg
                  "claims.final_window_slots": "final window"}
 
 
+def _reading_label(path, value):
+    """One reading on the indicator axis: its choice's short name and value; a null episode budget
+    is the pre-training run to its tolerance."""
+    return f"{CHOICE_LABELS.get(path, path.split('.')[-1])} {'to tol.' if value is None else value}"
+
+
 def specification_curve(table, choices, n_cities=None, n_seeds=None, horizon_slots=None):
     """The multiverse's specification curve: for each claim of `table`
     (:func:`~uavmaneuver.multiverse.curve_table`), the joint specifications' effects sorted with
@@ -415,8 +421,7 @@ def specification_curve(table, choices, n_cities=None, n_seeds=None, horizon_slo
                 used = [same_reading(v, value) for v in rows[path]]
                 low.scatter(x[used], np.full(int(np.sum(used)), j), marker="s", s=2.5, color="0.2", linewidths=0)
             low.set_yticks(range(len(readings)))
-            low.set_yticklabels([f"{CHOICE_LABELS.get(p, p.split('.')[-1])} {v}" if i % 4 == 0 else ""
-                                 for p, v in readings], fontsize=7)
+            low.set_yticklabels([_reading_label(p, v) if i % 4 == 0 else "" for p, v in readings], fontsize=7)
             low.set_ylim(len(readings) - 0.5, -0.5)
             low.xaxis.get_major_locator().set_params(integer=True)
         fig.supxlabel("joint specifications, ranked by the claim's effect", fontsize=8)
