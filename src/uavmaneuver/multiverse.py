@@ -128,14 +128,19 @@ class Choices:
     def keys(self):
         return (*self.simulation, *self.analysis)
 
+    @property
+    def readings(self):
+        """Every choice, key path -> readings: the simulation choices, then the analysis-only ones."""
+        return {**self.simulation, **self.analysis}
+
     def preregistered(self):
-        return Specification("preregistered", tuple((k, v[0]) for k, v in {**self.simulation, **self.analysis}.items()))
+        return Specification("preregistered", tuple((k, v[0]) for k, v in self.readings.items()))
 
     def one_at_a_time(self):
         """Every non-pre-registered reading of every choice, the others pre-registered."""
         base = dict(self.preregistered().readings)
         return [Specification("one_at_a_time", tuple({**base, path: value}.items()))
-                for path, values in {**self.simulation, **self.analysis}.items() for value in values[1:]]
+                for path, values in self.readings.items() for value in values[1:]]
 
     def joint_sample(self, root_seed):
         """``joint.samples`` combinations of the simulation choices drawn without replacement

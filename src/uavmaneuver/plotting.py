@@ -402,7 +402,7 @@ def specification_curve(table, choices, n_cities=None, n_seeds=None, horizon_slo
 
     holds_colour, fails_colour = "#009E73", "#D55E00"
     claims = [c for c in PAPER_CLAIMS if c in set(table["claim_id"])]
-    readings = [(path, value) for path, values in {**choices.simulation, **choices.analysis}.items() for value in values]
+    readings = [(path, value) for path, values in choices.readings.items() for value in values]
     ncols, nrows = min(len(claims), 4), int(np.ceil(len(claims) / 4))
     with plt.rc_context(STYLE):
         fig = plt.figure(figsize=figsize("multiverse"), layout="constrained")

@@ -624,9 +624,12 @@ def favourable_phrase(specifications: pd.DataFrame, robustness: pd.DataFrame, cl
 def ours_robustness_phrase(robustness: pd.DataFrame, claims: pd.DataFrame) -> str:
     """How our own numbered checks fare in the multiverse: how many hold, fail or depend."""
     words = [str(w) for w in _robustness_rows(robustness, claims, paper=False).wording]
-    counts = [(sum(w.startswith(head) for w in words), said) for head, said in
-              (("holds under every", "holds under every reading"), ("fails under every", "fails under every reading"),
-               ("depends", "depends on the choices"))]
-    (held, held_text), (failed, failed_text), (depend, depend_text) = counts
-    return (f"of our {len(words)} numbered checks, {held} {_agreeing(held_text, held)}, "
-            f"{failed} {_agreeing(failed_text, failed)} and {depend} {_agreeing(depend_text, depend)}")
+
+    def counted(head, said):
+        """How many of the wordings begin with `head`, and `said` agreeing with that number."""
+        n = sum(w.startswith(head) for w in words)
+        return f"{n} {_agreeing(said, n)}"
+
+    return (f"of our {len(words)} numbered checks, {counted('holds under every', 'holds under every reading')}, "
+            f"{counted('fails under every', 'fails under every reading')} and "
+            f"{counted('depends', 'depends on the choices')}")

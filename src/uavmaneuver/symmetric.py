@@ -87,8 +87,8 @@ def _mean_symmetric3(los, snr0, f_los, f_nlos, out):  # pragma: no cover (compil
                 low, high = min(a, b), max(a, b)
                 middle, top = min(high, d), max(high, d)
                 weakest, second = min(low, middle), max(low, middle)
-                one, two = 1.0 + weakest, 1.0 + (weakest + second)
-                three = 1.0 + ((weakest + second) + top)
+                both = weakest + second
+                one, two, three = 1.0 + weakest, 1.0 + both, 1.0 + (both + top)
                 pair = two < one * one  # two^(1/2) < one
                 best[m] = two if pair else one
                 power = three * three if pair else three

@@ -83,7 +83,7 @@ if p.multiverse_absent is None:
     numbers.update({
         "MvNChoices": len(choices.simulation), "MvNAnalysis": len(choices.analysis),
         "MvChoicesPhrase": rt.choices_phrase(choices.simulation), "MvAnalysisPhrase": rt.choices_phrase(choices.analysis),
-        "MvNReadings": sum(len(v) for v in {**choices.simulation, **choices.analysis}.values()),
+        "MvNReadings": sum(len(v) for v in choices.readings.values()),
         "MvNJoint": mv["joint"]["samples"], "MvJointCities": mv["joint"]["cities"], "MvJointSeeds": mv["joint"]["seeds"],
         "MvFreshCities": mv["favourable"]["cities"], "MvFreshSeeds": mv["favourable"]["seeds"],
         "MvPaperPhrase": rt.robustness_phrase(robustness, claims),
