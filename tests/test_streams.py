@@ -115,6 +115,34 @@ def test_editing_any_module_moves_the_compiled_code_cache(tmp_path):
     assert cache_dir() != first
 
 
+def test_a_copy_of_the_same_sources_finds_their_compiled_code(tmp_path):
+    """The cache path holds the sources' hash, not their folder: a second copy of the package in
+    another folder loads what the first compiled, and an edited copy compiles afresh."""
+    import shutil
+
+    import uavmaneuver
+
+    def copy(name):
+        dest = tmp_path / name / "uavmaneuver"
+        shutil.copytree(Path(uavmaneuver.__file__).parent, dest, ignore=shutil.ignore_patterns("__pycache__"))
+        return dest
+
+    def hits_and_misses(package):
+        code = ("from uavmaneuver.draws import standard_normal_block as f; from uavmaneuver.streams import "
+                "states, stream; f(states([stream(1, 'z')]), 4); print(sum(f.stats.cache_hits.values()), "
+                "sum(f.stats.cache_misses.values()))")
+        env = {**os.environ, "PYTHONPATH": str(package.parent), "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+        return tuple(int(n) for n in out.stdout.split())
+
+    first, second, edited = copy("a"), copy("b"), copy("c")
+    with open(edited / "streams.py", "a") as f:
+        f.write("\n# an edit to a helper module\n")
+    assert hits_and_misses(first) == (0, 1)
+    assert hits_and_misses(second) == (1, 0)
+    assert hits_and_misses(edited) == (0, 1)
+
+
 def test_compiled_normals_are_standard_normal():
     z = standard_normal_block(states([stream(5, "z")]), 200_000)[:, 0]
     assert stats.kstest(z, "norm").pvalue > 1e-3

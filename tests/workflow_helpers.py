@@ -48,6 +48,11 @@ WORKFLOW_ITEMS = ("Snakefile", "workflow", "config", "profiles", "notebooks", "p
                   "expected", "README.md", "LICENSE", "pyproject.toml", "benchmarks/bench_online.py")
 _IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints", ".snakemake", "results", "logs")
 
+#: Where the jobs of every copy keep their compiled code: the repository package's own cache,
+#: which the tests in this process fill too. It holds a folder per source hash
+#: (``uavmaneuver.jit``), so a copy with an edited module compiles afresh.
+NUMBA_CACHE = PACKAGE_SRC / "__pycache__"
+
 #: Seconds one Snakemake invocation may take before the test gives up on it.
 RUN_TIMEOUT_S = float(os.environ.get("UAVMANEUVER_WORKFLOW_TIMEOUT", 900))
 
@@ -117,13 +122,14 @@ def _edited(path: Path, workdir: Path):
 
 
 def env_for(workdir: Path, base: dict[str, str] | None = None) -> dict[str, str]:
-    """Environment for Snakemake in ``workdir``: the copy's own package first on PYTHONPATH, and
-    the venv's ``bin`` first on PATH."""
+    """Environment for Snakemake in ``workdir``: the copy's own package first on PYTHONPATH, the
+    venv's ``bin`` first on PATH, and the shared compiled-code cache (``NUMBA_CACHE``)."""
     env = dict(os.environ if base is None else base)
     package = package_dir(workdir).parent
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(package), env.get("PYTHONPATH")]))
     env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
     env.setdefault("MPLBACKEND", "Agg")
+    env.setdefault("NUMBA_CACHE_DIR", str(NUMBA_CACHE))
     return env
 
 
@@ -234,12 +240,14 @@ def wait_for(predicate, timeout: float, poll: float = 0.2) -> bool:
     return predicate()
 
 
-def running_simulations(workdir: Path) -> list[str]:
-    """Simulation jobs under way: their log exists, their output does not yet."""
-    root = Path(workdir)
-    log_dir = root / "logs" / "test" / "simulate"
-    return [str(log) for log in log_dir.rglob("*.log")
-            if not (root / RESULTS / "runs" / log.relative_to(log_dir)).with_suffix(".npz").exists()]
+def running_jobs(workdir: Path) -> list[str]:
+    """Outputs of the jobs under way: Snakemake marks a job's outputs incomplete
+    (``.snakemake/incomplete/<base64 of the path>``) when it starts the job and clears the mark
+    when the job has finished, whatever the rule."""
+    import base64
+
+    marks = Path(workdir) / ".snakemake" / "incomplete"
+    return sorted(base64.b64decode(p.name).decode() for p in marks.glob("*") if p.is_file()) if marks.is_dir() else []
 
 
 def assert_ok(proc: subprocess.CompletedProcess, what: str = "snakemake") -> None:

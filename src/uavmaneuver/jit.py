@@ -3,8 +3,10 @@
 Compiled code is cached under a hash of this package's sources. numba revalidates a cached
 function against its own file only, while our loops inline compiled helpers from other modules
 (streams, environment): after editing a helper, a stale cache would run the old code. A directory
-per source hash makes every edit recompile. Importing this module sets that directory, before any
-function is decorated; modules that compile nothing never import numba.
+per source hash makes every edit recompile. Since that hash says which code a directory holds,
+the folder the sources sit in is left out of the cache path (:class:`SourceKeyedLocator`): a
+moved or copied checkout finds the code compiled for it. Importing this module sets both, before
+any function is decorated; modules that compile nothing never import numba.
 """
 
 import hashlib
@@ -13,6 +15,7 @@ from pathlib import Path
 
 import numba
 from numba import njit
+from numba.core.caching import UserProvidedCacheLocator
 
 __all__ = ["njit"]
 
@@ -28,4 +31,15 @@ def _source_keyed_cache_dir():
     return str(Path(base) / f"uavmaneuver-{digest.hexdigest()[:16]}")
 
 
+class SourceKeyedLocator(UserProvidedCacheLocator):
+    """numba's locator for ``numba.config.CACHE_DIR``, with the source's folder name in the cache
+    path where numba puts a hash of its whole path."""
+
+    @classmethod
+    def get_suitable_cache_subpath(cls, py_file):
+        return os.path.basename(os.path.dirname(os.path.abspath(py_file)))
+
+
 numba.config.CACHE_DIR = _source_keyed_cache_dir()
+if not os.environ.get("NUMBA_CACHE_LOCATOR_CLASSES"):  # numba's own locators if ours cannot write
+    numba.config.CACHE_LOCATOR_CLASSES = f"{__name__}.SourceKeyedLocator,InTreeCacheLocator,UserWideCacheLocator"
