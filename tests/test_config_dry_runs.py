@@ -8,8 +8,6 @@ list) and bad configs, each rejected before any job, naming the key. Run with::
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -77,8 +75,7 @@ def test_dry_run_needs_neither_numba_matplotlib_nor_scipy(fresh_copy, tmp_path):
 
 
 def _dry_run(workdir, *args, configfile=None):
-    cmd = [sys.executable, "-m", "snakemake", "-n", *args] + (["--configfile", configfile] if configfile else [])
-    return subprocess.run(cmd, cwd=workdir, env=wh.env_for(workdir), capture_output=True, text=True, timeout=300)
+    return wh.dry_run(workdir, "-n", *args, *(["--configfile", configfile] if configfile else []), timeout=300)
 
 
 def test_a_partial_config_layers_over_the_default_and_gets_its_own_folder(fresh_copy):

@@ -2,8 +2,6 @@
 
 import re
 import shlex
-import subprocess
-import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -65,8 +63,7 @@ def readme_dry_runs(workflow_snapshot, tmp_path_factory):
     at a time, since each mostly waits on one core while Snakemake builds its DAG."""
     def dry_run(i, command):
         workdir = wh.copy_workflow(tmp_path_factory.mktemp(f"readme{i}") / "wf", workflow_snapshot)
-        return subprocess.run([sys.executable, "-m", "snakemake", "-n", *shlex.split(command)[1:]], cwd=workdir,
-                              env=wh.env_for(workdir), capture_output=True, text=True, timeout=300)
+        return wh.dry_run(workdir, "-n", *shlex.split(command)[1:], timeout=300)
 
     commands = [c for c in readme_snakemake_commands() if skip_reason(c) is None]
     with ThreadPoolExecutor(max_workers=2) as pool:

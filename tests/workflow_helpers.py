@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import os
+import queue
 import re
 import shutil
 import signal
@@ -192,8 +193,10 @@ def run_snakemake(workdir: Path, *args: str, configfile: str | list[str] = TEST_
                   python: str = sys.executable) -> subprocess.CompletedProcess:
     """Run Snakemake in ``workdir`` with ``python``; stdout and stderr are merged into ``.stdout``.
     On a timeout the whole process group (Snakemake and its jobs) is killed and ``TimeoutExpired``
-    raised."""
+    raised. A dry run (``-n``) in the usual environment goes through :func:`dry_run`."""
     cmd = snakemake_cmd(*args, configfile=configfile, jobs=jobs, python=python)
+    if "-n" in args and env is None and python == sys.executable:
+        return dry_run(workdir, *cmd[3:], timeout=timeout)
     env = env_for(workdir) if env is None else env
     with subprocess.Popen(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                           text=True, start_new_session=True) as proc:
@@ -204,6 +207,41 @@ def run_snakemake(workdir: Path, *args: str, configfile: str | list[str] = TEST_
             out, _ = proc.communicate()
             raise subprocess.TimeoutExpired(cmd, timeout, output=out) from None
     return subprocess.CompletedProcess(cmd, proc.returncode, out)
+
+
+#: Idle servers of :func:`dry_run` (``forked_snakemake.py``), started as needed.
+_dry_run_servers: queue.SimpleQueue = queue.SimpleQueue()
+
+
+def dry_run(workdir: Path, *args: str, timeout: float = RUN_TIMEOUT_S) -> subprocess.CompletedProcess:
+    """``snakemake ARGS`` (a dry run: ARGS hold ``-n``) in ``workdir`` with :func:`env_for`'s
+    environment, in a fresh process forked from a server that has imported Snakemake already
+    (``forked_snakemake.py``): what ``python -m snakemake ARGS`` does, without importing
+    Snakemake again. stdout and stderr are merged into ``.stdout``. Safe to call from several
+    threads: each call takes an idle server, or starts one."""
+    import select
+    import tempfile
+
+    assert "-n" in args, args
+    cmd = [sys.executable, "-m", "snakemake", *args]
+    try:
+        server = _dry_run_servers.get_nowait()
+    except queue.Empty:
+        server = subprocess.Popen([sys.executable, str(Path(__file__).with_name("forked_snakemake.py"))],
+                                  stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, start_new_session=True)
+    with tempfile.NamedTemporaryFile("r", suffix=".log") as output:
+        request = {"args": list(args), "cwd": str(workdir), "env": env_for(workdir), "output": output.name}
+        server.stdin.write(json.dumps(request) + "\n")
+        server.stdin.flush()
+        if not select.select([server.stdout], [], [], timeout)[0]:
+            os.killpg(server.pid, signal.SIGKILL)
+            server.wait()
+            raise subprocess.TimeoutExpired(cmd, timeout, output=output.read())
+        reply = server.stdout.readline()
+        if not reply:
+            raise RuntimeError(f"the dry-run server stopped (exit code {server.wait()}) during {cmd}")
+        _dry_run_servers.put(server)
+        return subprocess.CompletedProcess(cmd, json.loads(reply)["code"], output.read(), "")
 
 
 def start_snakemake(workdir: Path, *args: str, log_path: Path, configfile: str = TEST_CONFIG,
