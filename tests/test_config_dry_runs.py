@@ -8,6 +8,9 @@ list) and bad configs, each rejected before any job, naming the key. Run with::
 from __future__ import annotations
 
 import os
+import re
+import subprocess
+import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -67,6 +70,28 @@ def test_dry_run_needs_neither_numba_matplotlib_nor_scipy(fresh_copy, tmp_path):
     proc = wh.run_snakemake(fresh_copy, "-n", env=env)
     wh.assert_ok(proc, "the dry run without numba, matplotlib and scipy")
     assert "Job stats:" in proc.stdout
+
+
+#: The time stamp Snakemake prints above each planned job.
+STAMP = re.compile(r"\[\w{3} \w{3} +\d+ [\d:]+ \d{4}\]")
+
+
+def test_a_forked_dry_run_says_what_a_subprocess_says(fresh_copy):
+    """``wh.dry_run`` (a process forked from one that imported Snakemake) plans what ``python -m
+    snakemake`` plans: the same lines, apart from the dates and the workflow id. Only orders
+    may differ: of the two streams' lines (merged in it), and of the files a reason lists (a set,
+    whose order changes from one process to the next)."""
+    def lines(text):
+        return sorted(sorted(re.split(r"[\s,;]+", line.strip())) for line in text.splitlines()
+                      if not line.strip().startswith(("Date:", "Workflow ID:")) and not STAMP.fullmatch(line))
+
+    args = ("-n", "fig2", "--configfile", wh.TEST_CONFIG)
+    forked = wh.dry_run(fresh_copy, *args)
+    spawned = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=fresh_copy, env=wh.env_for(fresh_copy),
+                             capture_output=True, text=True, timeout=300)
+    assert forked.returncode == spawned.returncode == 0, wh.tail(forked.stdout)
+    assert "Job stats:" in forked.stdout
+    assert lines(forked.stdout) == lines(spawned.stdout + spawned.stderr)
 
 
 # ----------------------------------------------------------------------------------------------
