@@ -10,7 +10,6 @@ each and their ratio. The first forked run, which starts the server, is not time
 """
 
 import argparse
-import subprocess
 import sys
 import tempfile
 import time
@@ -32,14 +31,13 @@ def main():
         best = {"subprocess": float("inf"), "forked": float("inf")}
         for _ in range(args.repeats):
             start = time.perf_counter()
-            spawned = subprocess.run([sys.executable, "-m", "snakemake", *plan], cwd=workdir,
-                                     env=wh.env_for(workdir), capture_output=True, text=True)
+            spawned = wh.spawn_snakemake(workdir, *plan)
             best["subprocess"] = min(best["subprocess"], time.perf_counter() - start)
             start = time.perf_counter()
             forked = wh.dry_run(workdir, *plan)
             best["forked"] = min(best["forked"], time.perf_counter() - start)
             if spawned.returncode or forked.returncode:
-                sys.exit(f"a dry run failed:\n{wh.tail(spawned.stdout + spawned.stderr)}\n{wh.tail(forked.stdout)}")
+                sys.exit(f"a dry run failed:\n{wh.tail(spawned.stdout)}\n{wh.tail(forked.stdout)}")
     print(f"dry run of {' '.join(args.targets) or 'the whole DAG'} on {wh.TEST_CONFIG}, fastest of {args.repeats}: "
           f"new process {best['subprocess']:.2f} s, forked from the server {best['forked']:.2f} s, "
           f"ratio {best['subprocess'] / best['forked']:.2f}")

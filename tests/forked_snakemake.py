@@ -5,9 +5,10 @@ its plug-ins, and the suite makes dozens. Run as a script, this module is a smal
 does that once, then forks a new process for every request, which does what ``python -m
 snakemake ARGS`` does in the workflow copy: ``snakemake.cli.main(ARGS)`` with the copy as working
 directory, the given environment, the working directory and ``PYTHONPATH`` first on
-``sys.path``, and ``sys.argv`` as ``-m`` sets it. The server imports nothing of the package, so every run imports the copy's own, as
-a subprocess does. :func:`workflow_helpers.dry_run` is the client; a run that checks what
-planning imports, or that needs another interpreter, still uses a real subprocess.
+``sys.path``, and ``sys.argv`` as ``-m`` sets it. The server imports nothing of the package, so
+every run imports the copy's own, as a subprocess does. :func:`workflow_helpers.dry_run` is the
+client; a run that checks what planning imports, or that needs another interpreter, still uses a
+real subprocess (:func:`workflow_helpers.spawn_snakemake`).
 
 Protocol, one JSON object per line: the request ``{"args", "cwd", "env", "output"}`` on stdin,
 the reply ``{"code"}`` on stdout once the run has ended; its stdout and stderr, merged, are in

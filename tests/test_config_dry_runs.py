@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import os
 import re
-import subprocess
-import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -79,7 +77,7 @@ STAMP = re.compile(r"\[\w{3} \w{3} +\d+ [\d:]+ \d{4}\]")
 def test_a_forked_dry_run_says_what_a_subprocess_says(fresh_copy):
     """``wh.dry_run`` (a process forked from one that imported Snakemake) plans what ``python -m
     snakemake`` plans: the same lines, apart from the dates and the workflow id. Only orders
-    may differ: of the two streams' lines (merged in it), and of the files a reason lists (a set,
+    may differ: of the two streams' lines (merged as they come), and of the files a reason lists (a set,
     whose order changes from one process to the next)."""
     def lines(text):
         return sorted(sorted(re.split(r"[\s,;]+", line.strip())) for line in text.splitlines()
@@ -87,11 +85,10 @@ def test_a_forked_dry_run_says_what_a_subprocess_says(fresh_copy):
 
     args = ("-n", "fig2", "--configfile", wh.TEST_CONFIG)
     forked = wh.dry_run(fresh_copy, *args)
-    spawned = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=fresh_copy, env=wh.env_for(fresh_copy),
-                             capture_output=True, text=True, timeout=300)
+    spawned = wh.spawn_snakemake(fresh_copy, *args, timeout=300)
     assert forked.returncode == spawned.returncode == 0, wh.tail(forked.stdout)
     assert "Job stats:" in forked.stdout
-    assert lines(forked.stdout) == lines(spawned.stdout + spawned.stderr)
+    assert lines(forked.stdout) == lines(spawned.stdout)
 
 
 # ----------------------------------------------------------------------------------------------

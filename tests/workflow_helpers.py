@@ -191,12 +191,21 @@ def install_checkout(workdir: Path) -> dict[str, str]:
 def run_snakemake(workdir: Path, *args: str, configfile: str | list[str] = TEST_CONFIG, jobs: int = 2,
                   timeout: float = RUN_TIMEOUT_S, env: dict[str, str] | None = None,
                   python: str = sys.executable) -> subprocess.CompletedProcess:
-    """Run Snakemake in ``workdir`` with ``python``; stdout and stderr are merged into ``.stdout``.
-    On a timeout the whole process group (Snakemake and its jobs) is killed and ``TimeoutExpired``
-    raised. A dry run (``-n``) in the usual environment goes through :func:`dry_run`."""
-    cmd = snakemake_cmd(*args, configfile=configfile, jobs=jobs, python=python)
+    """Run Snakemake in ``workdir`` with ``python``, ``-j jobs`` and the config files; stdout and
+    stderr are merged into ``.stdout``. A dry run (``-n``) in the usual environment goes through
+    :func:`dry_run`, anything else through :func:`spawn_snakemake`."""
+    args = snakemake_cmd(*args, configfile=configfile, jobs=jobs, python=python)[3:]  # after "python -m snakemake"
     if "-n" in args and env is None and python == sys.executable:
-        return dry_run(workdir, *cmd[3:], timeout=timeout)
+        return dry_run(workdir, *args, timeout=timeout)
+    return spawn_snakemake(workdir, *args, timeout=timeout, env=env, python=python)
+
+
+def spawn_snakemake(workdir: Path, *args: str, timeout: float = RUN_TIMEOUT_S, env: dict[str, str] | None = None,
+                    python: str = sys.executable) -> subprocess.CompletedProcess:
+    """``python -m snakemake ARGS`` in ``workdir`` as a new process in its own process group, with
+    `env` (default :func:`env_for`); stdout and stderr are merged into ``.stdout``. On a timeout
+    the whole group (Snakemake and its jobs) is killed and ``TimeoutExpired`` raised."""
+    cmd = [python, "-m", "snakemake", *args]
     env = env_for(workdir) if env is None else env
     with subprocess.Popen(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                           text=True, start_new_session=True) as proc:
@@ -216,8 +225,8 @@ _dry_run_servers: queue.SimpleQueue = queue.SimpleQueue()
 def dry_run(workdir: Path, *args: str, timeout: float = RUN_TIMEOUT_S) -> subprocess.CompletedProcess:
     """``snakemake ARGS`` (a dry run: ARGS hold ``-n``) in ``workdir`` with :func:`env_for`'s
     environment, in a fresh process forked from a server that has imported Snakemake already
-    (``forked_snakemake.py``): what ``python -m snakemake ARGS`` does, without importing
-    Snakemake again. stdout and stderr are merged into ``.stdout``. Safe to call from several
+    (``forked_snakemake.py``): what :func:`spawn_snakemake` does, without importing Snakemake
+    again. stdout and stderr are merged into ``.stdout``. Safe to call from several
     threads: each call takes an idle server, or starts one."""
     import select
     import tempfile
