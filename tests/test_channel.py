@@ -141,6 +141,21 @@ def test_segmented_channel_from_config_hand_values(channel):
     assert LinkState(-30.0, 2.0, 1.0, None).mean_gain(10.0) == pytest.approx(1e-5)
 
 
+
+@pytest.mark.parametrize("shape", [(7, 3, 40), (40,)])
+def test_mean_snr_equals_both_states_then_choose_bit_for_bit(channel, shape):
+    """Evaluating each link's path loss in its own state only is the same number as evaluating
+    both and picking one: the stored runs and tables do not move."""
+    rng = np.random.default_rng(3)
+    los, distance = rng.random(shape) < 0.3, rng.uniform(100.0, 300.0, shape)
+    both = channel.snr_scale * np.where(los, channel.los.mean_gain(distance), channel.nlos.mean_gain(distance))
+    assert np.array_equal(channel.mean_snr(los, distance), both)
+    # the flags broadcast against the distances, as np.where lets them
+    row = los[..., :1]
+    assert np.array_equal(channel.mean_snr(row, distance),
+                          channel.snr_scale * np.where(row, channel.los.mean_gain(distance),
+                                                       channel.nlos.mean_gain(distance)))
+
 def test_environment_mean_snr_and_rates_match_a_direct_computation(scenario, channel, root_seed, scenario_name):
     env = Environment(scenario, channel, [0, 1, 2], root_seed, scenario_name, chunk_slots=64)
     rng = np.random.default_rng(3)

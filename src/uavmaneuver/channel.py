@@ -198,8 +198,16 @@ class SegmentedChannel:
         return np.array([self.nlos.factor_coefficients(), self.los.factor_coefficients()])
 
     def mean_snr(self, los, distance_m):
-        """Received SNR without shadowing and fading, given LoS flags and 3D distances."""
-        return self.snr_scale * np.where(los, self.los.mean_gain(distance_m), self.nlos.mean_gain(distance_m))
+        """Received SNR without shadowing and fading, given LoS flags and 3D distances.
+
+        Each link's path loss is evaluated in its own state only: the power function is most of
+        the cost, and evaluating both states for every link (then choosing) does it twice.
+        """
+        los, distance_m = np.broadcast_arrays(np.asarray(los, bool), np.asarray(distance_m, float))
+        gain = np.empty(distance_m.shape)
+        gain[los] = self.los.mean_gain(distance_m[los])
+        gain[~los] = self.nlos.mean_gain(distance_m[~los])
+        return self.snr_scale * gain
 
     @classmethod
     def from_config(cls, cfg):
