@@ -9,26 +9,15 @@ CPU time (``time.process_time``), fastest of the repeats, and the two taken in t
 may be shared, and its speed drifts between minutes.
 """
 
-import argparse
 import time
 from dataclasses import replace
 
-from uavmaneuver.configuration import city_config
+from headline_city import headline_city
 from uavmaneuver.ensemble import run_city
-from uavmaneuver.specification import CitySpec
-from uavmaneuver.validation import layered_config
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--config", action="append", default=[], help="config files layered over config/config.yaml")
-    parser.add_argument("--city", type=int, default=0)
-    parser.add_argument("--seeds", type=int, default=16)
-    parser.add_argument("--repeats", type=int, default=3)
-    args = parser.parse_args()
-    config = layered_config(*args.config)
-    family, seeds = config["cities"]["headline"], list(range(args.seeds))
-    fair = CitySpec.from_config(city_config(config, family), family)
+    args, family, seeds, fair = headline_city(__doc__.splitlines()[0])
     plain = replace(fair, fairness=False)
     run_city(fair, family, args.city, seeds[:2])  # compile the loops first
     best = {"without": (float("inf"), {}), "with": (float("inf"), {})}
