@@ -8,12 +8,12 @@ and the sizes of their inputs. The workflow's profile sets a longer span. This b
 same DAG from scratch in two fresh copies of the workflow, one with Snakemake's default and one
 with the profile's value, in turns, and prints the CPU time of Snakemake's own process (the
 planning; jobs run in child processes), the CPU time of the jobs and the wall time of each, and
-the ratios. The copies share the package's compiled code, so a first run that compiles it is
-repeated (``--warm-up``) before the two are timed.
+the ratios. The copies are made and run as the workflow tests make and run theirs
+(``tests/workflow_helpers.py``) and share the package's compiled code: where it is not compiled
+yet, ``--warm-up`` runs once first, untimed.
 """
 
 import argparse
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -23,6 +23,9 @@ from pathlib import Path
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+import workflow_helpers as wh  # noqa: E402
+
 #: Snakemake's own process, reporting its CPU time (planning) and its children's (the jobs).
 RUNNER = """
 import atexit, resource, sys
@@ -34,15 +37,14 @@ sys.argv[0] = "snakemake"
 from snakemake.cli import main
 main()
 """
-SKIP = ("results", "logs", ".snakemake", ".venv", ".git", "__pycache__", "*.egg-info")
 
 
 def run(folder, args):
     """One run from scratch in a fresh copy: (planning CPU-s, jobs CPU-s, wall s)."""
-    workdir = folder / "wf"
-    shutil.copytree(ROOT, workdir, ignore=shutil.ignore_patterns(*SKIP))
+    workdir = wh.snapshot(folder / "wf")
     start = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-c", RUNNER, *args], cwd=workdir, capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, "-c", RUNNER, *args], cwd=workdir, env=wh.env_for(workdir),
+                          capture_output=True, text=True)
     wall = time.perf_counter() - start
     if proc.returncode != 0:
         sys.exit(f"snakemake {' '.join(args)} failed:\n{proc.stderr[-3000:]}")

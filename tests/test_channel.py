@@ -141,7 +141,6 @@ def test_segmented_channel_from_config_hand_values(channel):
     assert LinkState(-30.0, 2.0, 1.0, None).mean_gain(10.0) == pytest.approx(1e-5)
 
 
-
 @pytest.mark.parametrize("shape", [(7, 3, 40), (40,)])
 def test_mean_snr_equals_both_states_then_choose_bit_for_bit(channel, shape):
     """Evaluating each link's path loss in its own state only is the same number as evaluating
@@ -155,6 +154,7 @@ def test_mean_snr_equals_both_states_then_choose_bit_for_bit(channel, shape):
     assert np.array_equal(channel.mean_snr(row, distance),
                           channel.snr_scale * np.where(row, channel.los.mean_gain(distance),
                                                        channel.nlos.mean_gain(distance)))
+
 
 def test_environment_mean_snr_and_rates_match_a_direct_computation(scenario, channel, root_seed, scenario_name):
     env = Environment(scenario, channel, [0, 1, 2], root_seed, scenario_name, chunk_slots=64)
