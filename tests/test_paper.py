@@ -17,10 +17,9 @@ from uavmaneuver import names, report_text as rt
 
 #: Every figure of the pipeline is in the report (the test config has a multiverse).
 N_FIGURES = len(names.FIGURES)
-#: The report stays short (the claims table once ran over 9 pages on its own): about 12 pages of
-#: results and discussion, plus every user's rate and the multiverse's section with its
-#: specification curve on a page of its own.
-MAX_PAGES = 14
+#: The report stays short (the claims table once ran over 9 pages on its own, and it had 14 pages
+#: before each number was given once): about 12 pages, 13 with the multiverse's section.
+MAX_PAGES = 13
 
 pytestmark = pytest.mark.paper
 

@@ -57,8 +57,8 @@ def test_durations_and_levels_in_words():
     assert rt.durations_phrase("N >= 100", [100, 500]) == "at every flight duration"
     assert rt.durations_phrase("N >= 2,000", [100, 2000, 4000]) == "from a flight of N = 2,000 slots on"
     assert rt.durations_phrase("100, 300", [100, 300, 600]) == "only at N = 100 and 300 slots"
-    assert rt.levels_phrase([], [0.1, 0.5]) == "at no built-up share of the map"
-    assert rt.levels_phrase([0.5, 0.1], [0.1, 0.5]) == "at every built-up share of the map"
+    assert rt.levels_phrase([], [0.1, 0.5]) == "at no built-up share"
+    assert rt.levels_phrase([0.5, 0.1], [0.1, 0.5]) == "at every built-up share"
     assert rt.levels_phrase([0.3, 0.1], [0.1, 0.3, 0.5]) == "at built-up shares 0.1 and 0.3"
 
 

@@ -113,9 +113,9 @@ def levels_phrase(levels: Iterable[float], all_levels: Sequence[float]) -> str:
     """The built-up shares at which a claim holds, in words."""
     held = sorted(float(a) for a in levels)
     if not held:
-        return "at no built-up share of the map"
+        return "at no built-up share"
     if len(held) == len(all_levels):
-        return "at every built-up share of the map"
+        return "at every built-up share"
     return ("at built-up share " if len(held) == 1 else "at built-up shares ") + join_words([f"{a:g}" for a in held])
 
 

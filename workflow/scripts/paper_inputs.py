@@ -30,7 +30,7 @@ numbers = {
     "CILevelPct": 95, "NUsers": n_users(config), "UavHeightM": scenario["uav_height_m"],
     "AreaSizeM": scenario["area_m"], "GridCells": scenario["grid_cells"], "StepM": scenario["step_m"],
     "BuildingHeightM": float(sc.buildings[:, 4].max()) if len(sc.buildings) else 0,
-    "EpsilonInit": learning["epsilon"], "EpsilonDecay": learning["epsilon_decay_per_slot"],
+    "EpsilonInit": learning["epsilon"],
     "LoSSharePct": 100 * sc.los_fraction(),
     "StudySeeds": config["studies"]["seeds"], "StudyHorizonSlots": config["studies"]["horizon_slots"],
 }
