@@ -6,7 +6,7 @@ run: test
 root_seed: 7
 horizon_slots: 600
 seeds: 4
-seeds_per_job: 2
+seeds_per_job: 4             # one job per run: tests/test_streams.py checks that batching changes no seed's numbers
 chunk_slots: 128
 
 scenario:

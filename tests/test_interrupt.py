@@ -21,7 +21,7 @@ pytestmark = pytest.mark.workflow
 #: also checks that results do not depend on how many jobs run at once.
 RESUME_JOBS = int(os.environ.get("UAVMANEUVER_WORKFLOW_RESUME_JOBS", 1))
 #: What the interrupted run builds: every kind of job (scenario, expected rates, pre-training,
-#: simulations in two seed batches, city batches, the claims' bootstrap, a figure and the rendered
+#: simulations, city batches, the claims' bootstrap, a figure and the rendered
 #: notebooks) in about a quarter of the whole DAG's jobs; ``$UAVMANEUVER_INTERRUPT_TARGET`` (space
 #: separated, e.g. ``all``) builds others.
 TARGETS = tuple(os.environ.get("UAVMANEUVER_INTERRUPT_TARGET", "").split()) or (

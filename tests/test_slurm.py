@@ -43,7 +43,7 @@ CLUSTER_MODULE = REPO / "tests" / "slurm" / "cluster.py"
 TEST_PROFILE = REPO / "tests" / "slurm" / "profile"
 
 #: What goes through SLURM by default: two figures, whose DAG has every kind of heavy job
-#: (scenario, expected rates, pre-training, simulations of six policies in two seed batches).
+#: (scenario, expected rates, pre-training, simulations of seven policies).
 TARGETS = ("fig2", "fig4")
 #: Seconds the Snakemake run may take before it is stopped.
 SNAKEMAKE_TIMEOUT = float(os.environ.get("UAVMANEUVER_SLURM_TIMEOUT", 30 * 60))
