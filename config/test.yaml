@@ -1,6 +1,6 @@
 # A tiny run for tests and CI, layered over config/config.yaml (which it inherits wherever it is
 # silent): the same city, faster users, a short horizon, few seeds and small studies, so the whole
-# DAG runs in about a minute. Its results go to results/test/. Keys: config/README.md.
+# DAG runs in about two minutes. Its results go to results/test/. Keys: config/README.md.
 
 run: test
 root_seed: 7
