@@ -57,32 +57,80 @@ def skip_reason(command):
     return next((why for flag, why in SKIPPED_COMMANDS.items() if flag in command), None)
 
 
+#: Options of the README's commands that take values, and how many: "*" and "+" take every word
+#: up to the next option, as Snakemake's argparse does (so targets come before them).
+OPTION_VALUES = {"--config": "*", "--configfile": "+", "--workflow-profile": 1, "--profile": 1, "--report": 1}
+
+
+def options_and_targets(command):
+    """A README command's options (with their values, as written) and its targets."""
+    words, options, targets = shlex.split(command)[1:], [], []
+    while words:
+        word = words.pop(0)
+        if not word.startswith("-"):
+            targets.append(word)
+            continue
+        name = word.split("=", 1)[0]
+        takes = OPTION_VALUES.get(name, 0) if "=" not in word else 0
+        if name not in OPTION_VALUES and (name.startswith("--") or not re.fullmatch(r"-[jn]\d*", name)):
+            raise ValueError(f"README command {command!r}: option {name} is not in OPTION_VALUES; add it")
+        options.append(word)
+        values = 0
+        while words and not words[0].startswith("-") and (takes in ("*", "+") or values < takes):
+            options.append(words.pop(0))
+            values += 1
+    return tuple(options), targets
+
+
 @pytest.fixture(scope="module")
 def readme_dry_runs(workflow_snapshot, tmp_path_factory):
-    """Every README command as written, with -n added, each in its own copy of the workflow; two
-    at a time, since each mostly waits on one core while Snakemake builds its DAG."""
-    def dry_run(i, command):
-        workdir = wh.copy_workflow(tmp_path_factory.mktemp(f"readme{i}") / "wf", workflow_snapshot)
-        return wh.dry_run(workdir, "-n", *shlex.split(command)[1:], timeout=300)
+    """Every README command, with -n added, each in a fresh copy of the workflow; two at a time.
 
-    commands = [c for c in readme_snakemake_commands() if skip_reason(c) is None]
+    Commands that differ only by their targets share one dry run with all their targets: each
+    target is still asked for as written, and its jobs must be in that run's plan (the test
+    below), for a third of the Snakemake starts. A command without targets (the default
+    target) runs on its own."""
+    groups = {}
+    for command in readme_snakemake_commands():
+        if skip_reason(command) is None:
+            options, targets = options_and_targets(command)
+            groups.setdefault((options, bool(targets)), []).append((command, targets))
+
+    def dry_run(i, key):
+        options, _ = key
+        targets = list(dict.fromkeys(t for _, ts in groups[key] for t in ts))
+        workdir = wh.copy_workflow(tmp_path_factory.mktemp(f"readme{i}") / "wf", workflow_snapshot)
+        return wh.dry_run(workdir, "-n", *targets, *options, timeout=300)
+
     with ThreadPoolExecutor(max_workers=2) as pool:
-        return dict(zip(commands, pool.map(dry_run, range(len(commands)), commands)))
+        procs = dict(zip(groups, pool.map(dry_run, range(len(groups)), groups)))
+    return {command: (procs[key], targets) for key, members in groups.items() for command, targets in members}
 
 
 @pytest.mark.workflow
 @pytest.mark.parametrize("command", readme_snakemake_commands())
 def test_every_readme_snakemake_command_works_as_a_dry_run(command, readme_dry_runs):
-    """Each command as written, with -n added: the config it names, the targets it asks for."""
+    """Each command with -n added: the config it names, the targets it asks for, planned."""
     if skip_reason(command):
         pytest.skip(skip_reason(command))
-    proc = readme_dry_runs[command]
-    assert proc.returncode == 0, f"{command}:\n{wh.tail(proc.stdout + proc.stderr)}"
+    proc, targets = readme_dry_runs[command]
+    assert proc.returncode == 0, f"{proc.args}:\n{wh.tail(proc.stdout + proc.stderr)}"
+    jobs = wh.planned_jobs(proc.stdout)
+    rules, outputs = {j["rule"] for j in jobs}, {o.strip() for j in jobs for o in j.get("output", "").split(",")}
+    missing = [t for t in targets if t not in rules and t not in outputs]
+    assert not missing, f"{command}: no job planned for {missing} in {proc.args}"
 
 
-def test_readme_lists_commands_to_test():
-    commands = readme_snakemake_commands()
-    assert "snakemake -j2" in commands and any("--configfile" in c for c in commands), commands
+def test_readme_options_and_targets_are_told_apart():
+    assert options_and_targets("snakemake -j2 fig6 regime_map") == (("-j2",), ["fig6", "regime_map"])
+    assert options_and_targets("snakemake -j2 fig2 --configfile config/test.yaml") == (
+        ("-j2", "--configfile", "config/test.yaml"), ["fig2"])
+    assert options_and_targets('snakemake -j2 --config "learning={alpha: 0.5}"') == (
+        ("-j2", "--config", "learning={alpha: 0.5}"), [])
+    assert options_and_targets("snakemake --workflow-profile profiles/slurm") == (
+        ("--workflow-profile", "profiles/slurm"), [])
+    with pytest.raises(ValueError, match="--forcerun"):
+        options_and_targets("snakemake --forcerun simulate")
 
 
 def glance_rows():
