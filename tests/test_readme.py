@@ -121,6 +121,11 @@ def test_every_readme_snakemake_command_works_as_a_dry_run(command, readme_dry_r
     assert not missing, f"{command}: no job planned for {missing} in {proc.args}"
 
 
+def test_readme_lists_commands_to_test():
+    commands = readme_snakemake_commands()
+    assert "snakemake -j2" in commands and any("--configfile" in c for c in commands), commands
+
+
 def test_readme_options_and_targets_are_told_apart():
     assert options_and_targets("snakemake -j2 fig6 regime_map") == (("-j2",), ["fig6", "regime_map"])
     assert options_and_targets("snakemake -j2 fig2 --configfile config/test.yaml") == (
