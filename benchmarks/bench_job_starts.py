@@ -11,12 +11,23 @@ loads the compiled loops. The difference over the six starts saved is the start-
 """
 
 import argparse
+import json
 import os
 import resource
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+from uavmaneuver import configuration as conf
+from uavmaneuver import names
+from uavmaneuver.artifacts import save_npz
+from uavmaneuver.channel import ExpertModel, SegmentedChannel
+from uavmaneuver.learning import QLearningParams, pretrain, pretrain_rng
+from uavmaneuver.oracle import expected_rates
+from uavmaneuver.scenario import build_scenario
+from uavmaneuver.streams import stream
+from uavmaneuver.validation import layered_config
 
 #: The imports of workflow/scripts/simulate.py: what every simulate job loads before it works.
 WORKER = """
@@ -33,7 +44,7 @@ for policy in policies:
     expert = spec["expert_of"][policy]
     sc = Scenario.load(f"{folder}/scenario.npz")
     q0 = load_npz(f"{folder}/q0_{expert}.npz")[0]["q"] if policy.startswith("enhanced") else None
-    expected = load_npz(f"{folder}/expected.npz")[0]["mean"]
+    expected = load_npz(f"{folder}/expected.npz")[0]["mean"] if policy in spec["clairvoyant"] else None
     out = run_policy(policy, sc, SegmentedChannel.from_config(spec["channel"]), np.arange(spec["seeds"]),
                      root_seed=spec["root_seed"], scenario_name="paper", params=spec["learning"], q0=q0,
                      expert=ExpertModel.from_config(spec["experts"][expert]) if expert != "none" else None,
@@ -44,17 +55,6 @@ for policy in policies:
 
 def prepare(folder, config, seeds):
     """The inputs the seven simulate jobs read: scenario, pre-trained tables, expected rates."""
-    import json
-
-    from uavmaneuver import configuration as conf
-    from uavmaneuver import names
-    from uavmaneuver.artifacts import save_npz
-    from uavmaneuver.channel import ExpertModel, SegmentedChannel
-    from uavmaneuver.learning import QLearningParams, pretrain, pretrain_rng
-    from uavmaneuver.oracle import expected_rates
-    from uavmaneuver.scenario import build_scenario
-    from uavmaneuver.streams import stream
-
     root, channel = config["root_seed"], SegmentedChannel.from_config(config["channel"])
     sc = build_scenario(config["scenario"], config["horizon_slots"], root, names.MAIN_SCENARIO)
     sc.save(folder / "scenario.npz", {})
@@ -69,7 +69,8 @@ def prepare(folder, config, seeds):
     save_npz(folder / "expected.npz", {"mean": mean}, {})
     spec = {"channel": config["channel"], "learning": learning, "experts": experts, "root_seed": root,
             "seeds": seeds, "chunk_slots": config["chunk_slots"],
-            "expert_of": {p: names.DEFAULT_EXPERT[p] for p in names.POLICIES}}
+            "expert_of": {p: names.DEFAULT_EXPERT[p] for p in names.POLICIES},
+            "clairvoyant": list(names.CLAIRVOYANT)}  # the designs whose job reads the expected rates
     (folder / "spec.json").write_text(json.dumps(spec))
     return list(names.POLICIES)
 
@@ -95,8 +96,6 @@ def main():
     parser.add_argument("--seeds", type=int, default=4)
     parser.add_argument("--repeats", type=int, default=2)
     args = parser.parse_args()
-    from uavmaneuver.validation import layered_config
-
     config = layered_config(*(args.config or [Path(__file__).resolve().parents[1] / "config" / "test.yaml"]))
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
