@@ -6,7 +6,8 @@ function against its own file only, while our loops inline compiled helpers from
 per source hash makes every edit recompile. Since that hash says which code a directory holds,
 the folder the sources sit in is left out of the cache path (:class:`SourceKeyedLocator`): a
 moved or copied checkout finds the code compiled for it. Importing this module sets both, before
-any function is decorated; modules that compile nothing never import numba.
+any function is decorated, and loads numba's numpy support without a probe our loops do not need
+(:func:`_skip_blas_probe`); modules that compile nothing never import numba.
 """
 
 import hashlib
@@ -43,3 +44,29 @@ class SourceKeyedLocator(UserProvidedCacheLocator):
 numba.config.CACHE_DIR = _source_keyed_cache_dir()
 if not os.environ.get("NUMBA_CACHE_LOCATOR_CLASSES"):  # numba's own locators if ours cannot write
     numba.config.CACHE_LOCATOR_CLASSES = f"{__name__}.SourceKeyedLocator,InTreeCacheLocator,UserWideCacheLocator"
+
+
+def _skip_blas_probe():
+    """Load numba's numpy support without its probe for SciPy's BLAS.
+
+    When the first compiled function loads, numba imports its numpy support, which imports
+    scipy.linalg (0.4 CPU-s, a fifth of a pipeline job's start) to learn whether np.dot of two
+    vectors may call BLAS; without it that product is a plain loop. None of our compiled loops
+    calls np.dot, np.vdot or np.linalg (``tests/test_jit.py`` checks), so nothing they compute
+    changes. np.linalg in compiled code still finds SciPy, which it looks for when it compiles.
+    """
+    import numba.np.linalg as linalg
+
+    probe = linalg.ensure_blas
+
+    def unavailable():
+        raise ImportError("the BLAS probe is skipped (uavmaneuver.jit)")
+
+    linalg.ensure_blas = unavailable
+    try:
+        import numba.np.arraymath  # noqa: F401  binds ensure_blas at import and runs it once
+    finally:
+        linalg.ensure_blas = probe
+
+
+_skip_blas_probe()
