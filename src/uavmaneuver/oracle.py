@@ -65,22 +65,20 @@ def plan_oracle(expected, transitions):
     """Finite-horizon DP: the action maximising the expected total reward (sum rate, or symmetric
     rate for the fair oracle) to the end, per (slot, cell).
 
-    ``V_n(c) = E r_n(c) + max_a V_{n+1}(next(c, a))`` with ``V_N = 0``.
+    ``V_n(c) = E r_n(c) + max_a V_{n+1}(next(c, a))`` with ``V_N = 0``, ties to the first action
+    (compiled: :func:`~uavmaneuver.backward_induction.backward_induction`).
 
     Returns
     -------
     policy : ndarray of int8, shape (N, C)
     value : ndarray, shape (C,)  expected total rate from slot 0 per start cell
     """
+    from .backward_induction import backward_induction  # compiled: only the jobs that plan load it
+
     nxt, _ = transitions
-    n_slots, n_cells = expected.shape
-    policy = np.empty((n_slots, n_cells), dtype=np.int8)
-    value = np.zeros(n_cells)
-    cells = np.arange(n_cells)
-    for n in range(n_slots - 1, -1, -1):
-        ahead = value[nxt]  # (C, A)
-        policy[n] = best = ahead.argmax(axis=1)
-        value = expected[n] + ahead[cells, best]  # the maximum, without a second pass over `ahead`
+    expected = np.ascontiguousarray(expected, dtype=float)
+    policy = np.empty(expected.shape, dtype=np.int8)
+    value = backward_induction(expected, np.ascontiguousarray(nxt, dtype=np.int64), policy)
     return policy, value
 
 
