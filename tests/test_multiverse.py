@@ -178,6 +178,43 @@ def test_a_finished_batch_serves_the_runs_it_shares(small, paired):
             np.testing.assert_array_equal(out[key], paired["penalty"][key], err_msg=key)
 
 
+def test_value_iteration_tables_are_shared_where_gamma_and_penalty_agree(small, monkeypatch):
+    """The exact pre-training depends on gamma and the penalty only: the paper's set and alpha0.1
+    share a table, and so does a specification that changes epsilon's decay, whose results still
+    equal its own run alone; a changed penalty trains its own tables, and episodes (a budget) are
+    never shared between sets."""
+    import uavmaneuver.ensemble as ensemble
+
+    calls = []
+    real = ensemble.pretrain
+
+    def counting(scenario, channel, expert, params, *args, **kwargs):
+        calls.append((expert, params))
+        return real(scenario, channel, expert, params, *args, **kwargs)
+
+    monkeypatch.setattr(ensemble, "pretrain", counting)
+    base = CitySpec.from_config(small, FAMILY)
+    decay = CitySpec.from_config(small, FAMILY, [("learning.epsilon_decay_per_slot", 0.002)])
+    run_specs({"base": base}, [0], [0])
+    alone = len(calls)
+    assert alone == 3  # plos (paper and alpha0.1), los, fitted
+    calls.clear()
+    shared = run_specs({"base": base, "decay": decay}, [0], [0])
+    assert len(calls) == alone
+    monkeypatch.setattr(ensemble, "pretrain", real)
+    own = run_specs({"decay": decay}, [0], [0])["decay"]
+    for key in own:
+        np.testing.assert_array_equal(own[key], shared["decay"][key], err_msg=key)
+    monkeypatch.setattr(ensemble, "pretrain", counting)
+    calls.clear()
+    run_specs({"base": base, "penalty": CitySpec.from_config(small, FAMILY, [("learning.offgrid_penalty", 1)])},
+              [0], [0])
+    assert len(calls) == 2 * alone
+    calls.clear()
+    run_specs({"budget": CitySpec.from_config(small, FAMILY, [("pretrain.budget_episodes", 2)])}, [0], [0])
+    assert len(calls) == alone + 1  # alpha0.1 trains episodes of its own
+
+
 def test_a_pretraining_budget_runs_exactly_its_episodes(small):
     from uavmaneuver.cities import build_city
     from uavmaneuver.learning import pretrain
