@@ -123,10 +123,11 @@ class Heuristic(TargetFollower):
     for the current user positions, then take the action that moves toward that cell.
 
     The targets are computed `chunk_slots` slots at a time; they do not depend on the chunk size,
-    and small chunks keep the temporaries in the processor's cache.
+    and small chunks keep the temporaries in the processor's cache (on a headline city, 16 slots
+    took four fifths of the CPU time of 64; 8 and 4 took more again).
     """
 
-    def __init__(self, scenario, snr_scale, expert, chunk_slots=64):
+    def __init__(self, scenario, snr_scale, expert, chunk_slots=16):
         targets = np.concatenate([
             expert_rates(scenario, snr_scale, expert, np.arange(lo, min(lo + chunk_slots, scenario.n_slots))).argmax(axis=1)
             for lo in range(0, scenario.n_slots, chunk_slots)
