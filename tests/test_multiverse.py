@@ -179,10 +179,11 @@ def test_a_finished_batch_serves_the_runs_it_shares(small, paired):
 
 
 def test_value_iteration_tables_are_shared_where_gamma_and_penalty_agree(small, monkeypatch):
-    """The exact pre-training depends on gamma and the penalty only: the paper's set and alpha0.1
-    share a table, and so does a specification that changes epsilon's decay, whose results still
-    equal its own run alone; a changed penalty trains its own tables, and episodes (a budget) are
-    never shared between sets."""
+    """No pre-training depends on epsilon, and the exact one only on gamma and the penalty: the
+    paper's set and alpha0.1 share a table, and so does a specification that changes epsilon's
+    decay, whose results still equal its own run alone; a changed penalty trains its own tables;
+    episodes (a budget) are shared between specifications that differ in epsilon only, never
+    between sets (each has its own stream)."""
     import uavmaneuver.ensemble as ensemble
 
     calls = []
@@ -210,9 +211,16 @@ def test_value_iteration_tables_are_shared_where_gamma_and_penalty_agree(small, 
     run_specs({"base": base, "penalty": CitySpec.from_config(small, FAMILY, [("learning.offgrid_penalty", 1)])},
               [0], [0])
     assert len(calls) == 2 * alone
+    budget = CitySpec.from_config(small, FAMILY, [("pretrain.budget_episodes", 2)])
+    budget_decay = CitySpec.from_config(small, FAMILY, [("pretrain.budget_episodes", 2),
+                                                        ("learning.epsilon_decay_per_slot", 0.002)])
     calls.clear()
-    run_specs({"budget": CitySpec.from_config(small, FAMILY, [("pretrain.budget_episodes", 2)])}, [0], [0])
-    assert len(calls) == alone + 1  # alpha0.1 trains episodes of its own
+    shared = run_specs({"budget": budget, "budget_decay": budget_decay}, [0], [0])
+    assert len(calls) == alone + 1  # alpha0.1 trains episodes of its own; epsilon changes none
+    monkeypatch.setattr(ensemble, "pretrain", real)
+    own = run_specs({"budget_decay": budget_decay}, [0], [0])["budget_decay"]
+    for key in own:
+        np.testing.assert_array_equal(own[key], shared["budget_decay"][key], err_msg=key)
 
 
 def test_a_pretraining_budget_runs_exactly_its_episodes(small):

@@ -1,9 +1,10 @@
 """The oracle's finite-horizon DP as a compiled loop (:func:`~uavmaneuver.oracle.plan_oracle`).
 
-numpy makes a few passes over a (cells, actions) array per slot: 0.35 CPU-s for 10,000 slots,
-once per city and channel; this loop takes a sixth of that (``benchmarks/bench_compiled_starts.py``). It makes the
-same additions and picks the same (first) maximising action as numpy's ``argmax``, so the plan
-and the values are bit for bit those of the numpy recursion. Only jobs that plan load it.
+numpy makes a few passes over a (cells, actions) array per slot: 0.23 to 0.35 CPU-s for 10,000
+slots, once per city and channel; this loop takes a quarter to a sixth of that
+(``benchmarks/bench_compiled_starts.py``). It makes the same additions and picks the same (first)
+maximising action as numpy's ``argmax``, so the plan and the values are bit for bit those of the
+numpy recursion. Only jobs that plan load it.
 """
 
 import numpy as np

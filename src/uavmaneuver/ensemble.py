@@ -263,13 +263,14 @@ def run_city(config, family, index, seeds, shared=None):
     def learner_table(expert, set_name, reward):
         if expert == "none":
             return np.zeros((sc.grid.n_cells, N_ACTIONS))
+        # What the table depends on, so that sets and specifications that agree on it share it:
+        # never epsilon (the pre-training explores uniformly); the exact fixed point only on gamma
+        # and the penalty; Q-learning episodes also on alpha and on this expert's and set's stream.
         params = spec.learning[set_name]
         if spec.pretrain.method == "value_iteration" and spec.pretrain.budget_episodes is None:
-            # the fixed point depends on gamma and the penalty only: sets and specifications that
-            # differ in alpha or epsilon share it
             inputs = ("value_iteration", params.gamma, params.offgrid_penalty)
-        else:  # Q-learning episodes: every parameter, on the stream of this expert and set
-            inputs = (params, spec.pretrain, expert, set_name)
+        else:
+            inputs = (spec.pretrain, params.alpha, params.gamma, params.offgrid_penalty, expert, set_name)
         key = ("pretrain", city, channel.snr_scale, experts[expert], reward, *inputs)
         q = shared(key, lambda: pretrain(sc, channel, experts[expert], spec.learning[set_name], spec.pretrain.method,
                                          spec.pretrain.section(),
