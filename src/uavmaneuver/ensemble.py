@@ -41,7 +41,7 @@ from .cities import build_city, city_name, city_properties
 from .environment import Environment
 from .per_user import FAIR_SUMMARIES, fair_summaries, user_rates
 from .geometry import N_ACTIONS
-from .learning import fair_expert_key, pretrain, pretrain_rng
+from .learning import fair_expert_key, pretrain, pretrain_inputs, pretrain_rng
 from .names import (CITY_LEARNERS, DEFAULT_EXPERT, FAIR_LEARNERS, FAIR_ORACLE, FAIR_POLICIES, FITTED_EXPERT,
                     FITTED_LEARNER, LEARNERS, PAPER_LEARNING_SET, REFERENCES, SHOWCASE_LEARNER, SWEEP_PREFIX)
 from .oracle import expected_rates
@@ -263,15 +263,10 @@ def run_city(config, family, index, seeds, shared=None):
     def learner_table(expert, set_name, reward):
         if expert == "none":
             return np.zeros((sc.grid.n_cells, N_ACTIONS))
-        # What the table depends on, so that sets and specifications that agree on it share it:
-        # never epsilon (the pre-training explores uniformly); the exact fixed point only on gamma
-        # and the penalty; Q-learning episodes also on alpha and on this expert's and set's stream.
-        params = spec.learning[set_name]
-        if spec.pretrain.method == "value_iteration" and spec.pretrain.budget_episodes is None:
-            inputs = ("value_iteration", params.gamma, params.offgrid_penalty)
-        else:
-            inputs = (spec.pretrain, params.alpha, params.gamma, params.offgrid_penalty, expert, set_name)
-        key = ("pretrain", city, channel.snr_scale, experts[expert], reward, *inputs)
+        # sets and specifications that agree on what the table depends on share it
+        inputs, uses_stream = pretrain_inputs(spec.learning[set_name], spec.pretrain.method, spec.pretrain.section())
+        stream_of = (fair_expert_key(expert, reward), set_name) if uses_stream else ()
+        key = ("pretrain", city, channel.snr_scale, experts[expert], reward, *inputs, *stream_of)
         q = shared(key, lambda: pretrain(sc, channel, experts[expert], spec.learning[set_name], spec.pretrain.method,
                                          spec.pretrain.section(),
                                          pretrain_rng(root, name, fair_expert_key(expert, reward), set_name),

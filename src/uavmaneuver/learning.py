@@ -104,36 +104,56 @@ def pretrain_q_learning(rewards, transitions, params, start_cell, rng, episode_s
     )
 
 
+def pretrain_method(method, pretrain_cfg):
+    """The method :func:`pretrain` runs: an integer ``budget_episodes`` means that many Q-learning
+    episodes, whatever `method` says."""
+    if method not in PRETRAIN_METHODS:
+        raise ValueError(f"pretrain.method must be one of {PRETRAIN_METHODS}, got {method!r}")
+    return "q_learning" if pretrain_cfg.get("budget_episodes") is not None else method
+
+
+def pretrain_inputs(params, method, pretrain_cfg):
+    """What the table of :func:`pretrain` depends on besides the scenario, SNR scale, expert and
+    reward, so that runs which agree on it can share one table: never epsilon (the episodes
+    explore uniformly); the exact fixed point only gamma and the penalty; Q-learning episodes also
+    alpha, the episodes' settings and the random stream (`uses_stream`).
+
+    Returns
+    -------
+    inputs : tuple (hashable)
+    uses_stream : bool
+    """
+    if pretrain_method(method, pretrain_cfg) == "value_iteration":
+        return ("value_iteration", params.gamma, params.offgrid_penalty), False
+    settings = tuple(sorted(pretrain_cfg.items()))
+    return ("q_learning", params.alpha, params.gamma, params.offgrid_penalty, settings), True
+
+
 def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng, reward="sum_rate"):
     """The enhanced learners' initial Q-table: trained on the expert's rates at the users' initial
     positions (paper Section III-B), by Q-learning episodes or exactly by value iteration; an
     integer ``pretrain_cfg["budget_episodes"]`` runs exactly that many Q-learning episodes instead,
-    whatever `method` says. The fair learner's is trained on the expert's symmetric rate
-    (``reward="symmetric_rate"``).
+    whatever `method` says (:func:`pretrain_method`). The fair learner's is trained on the expert's
+    symmetric rate (``reward="symmetric_rate"``).
 
     Returns
     -------
     q : ndarray, shape (C, A)
     info : dict  (method, iterations or episodes)
     """
-    if method not in PRETRAIN_METHODS:
-        raise ValueError(f"pretrain.method must be one of {PRETRAIN_METHODS}, got {method!r}")
+    method = pretrain_method(method, pretrain_cfg)
     transitions = scenario.grid.transitions()
     rates = expert_rates(scenario, channel.snr_scale, expert, [0], reward)[0]
     rewards = action_rewards(rates, transitions, params.offgrid_penalty)
-    budget = pretrain_cfg.get("budget_episodes")
-    if budget is not None:
-        q, episodes = pretrain_q_learning(rewards, transitions, params, scenario.start_cell, rng,
-                                          int(pretrain_cfg["episode_slots"]), float(pretrain_cfg["tolerance"]),
-                                          budget_episodes=int(budget))
-        return q, {"method": "q_learning", "episodes": episodes}
     if method == "value_iteration":
         q, iterations = pretrain_value_iteration(rewards, transitions, params.gamma)
         return q, {"method": method, "iterations": iterations}
+    budget = pretrain_cfg.get("budget_episodes")
     q, episodes = pretrain_q_learning(
         rewards, transitions, params, scenario.start_cell, rng,
         int(pretrain_cfg["episode_slots"]), float(pretrain_cfg["tolerance"]),
         int(pretrain_cfg.get("check_every", 20)), int(pretrain_cfg.get("max_episodes", 200_000)),
+        budget_episodes=None if budget is None else int(budget),
     )
     return q, {"method": method, "episodes": episodes}
 
