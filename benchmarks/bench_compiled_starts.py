@@ -12,13 +12,13 @@
 """
 
 import argparse
-import resource
 import subprocess
 import sys
 import time
 
 import numpy as np
 
+from cpu_time import children_cpu_s
 from uavmaneuver.geometry import Grid
 from uavmaneuver.oracle import plan_oracle
 
@@ -28,15 +28,10 @@ LOOP = ("import numpy as np\n"
 PROBE_FIRST = "import numba.np.arraymath\n" + LOOP
 
 
-def children_cpu():
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
-
-
 def process_cpu(code):
-    before = children_cpu()
+    before = children_cpu_s()
     subprocess.run([sys.executable, "-c", code], check=True)
-    return children_cpu() - before
+    return children_cpu_s() - before
 
 
 def numpy_plan(expected, transitions):

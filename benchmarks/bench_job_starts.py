@@ -13,12 +13,12 @@ loads the compiled loops. The difference over the six starts saved is the start-
 import argparse
 import json
 import os
-import resource
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
+from cpu_time import children_cpu_s
 from uavmaneuver import configuration as conf
 from uavmaneuver import names
 from uavmaneuver.artifacts import save_npz
@@ -75,18 +75,13 @@ def prepare(folder, config, seeds):
     return list(names.POLICIES)
 
 
-def children_cpu():
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
-
-
 def run_workers(folder, groups):
     """CPU seconds of one worker process per group of policies, one after another."""
-    before = children_cpu()
+    before = children_cpu_s()
     for policies in groups:
         subprocess.run([sys.executable, "-c", WORKER, str(folder), *policies], check=True,
                        env={**os.environ, "PYTHONWARNINGS": "ignore"})
-    return children_cpu() - before
+    return children_cpu_s() - before
 
 
 def main():

@@ -11,9 +11,7 @@ the test cluster with the test's profile. For each it prints the CPU time the wh
 and the wall time; then the machine's CPU time per SLURM job beyond the local run's.
 """
 
-import os
 import re
-import resource
 import sys
 import tempfile
 import time
@@ -23,28 +21,17 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 import test_slurm as slurm  # noqa: E402
 import workflow_helpers as wh  # noqa: E402
-
-
-def machine_cpu_s():
-    """CPU seconds every processor of the machine has spent so far, idle and I/O wait excluded."""
-    fields = [int(v) for v in Path("/proc/stat").read_text().split("\n", 1)[0].split()[1:]]
-    return (sum(fields) - fields[3] - fields[4]) / os.sysconf("SC_CLK_TCK")
-
-
-def tree_cpu_s():
-    """CPU seconds of the processes this one has started and waited for."""
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
+from cpu_time import children_cpu_s, machine_cpu_s  # noqa: E402
 
 
 def timed(run):
     """(Snakemake's output, machine CPU-s, this process tree's CPU-s, wall s) of `run()`."""
-    machine, tree, start = machine_cpu_s(), tree_cpu_s(), time.perf_counter()
+    machine, tree, start = machine_cpu_s(), children_cpu_s(), time.perf_counter()
     proc = run()
     wall = time.perf_counter() - start
     if proc.returncode != 0:
         sys.exit(f"snakemake failed ({proc.returncode}):\n{wh.tail(proc.stdout)}")
-    return proc.stdout, machine_cpu_s() - machine, tree_cpu_s() - tree, wall
+    return proc.stdout, machine_cpu_s() - machine, children_cpu_s() - tree, wall
 
 
 def main():
@@ -59,9 +46,7 @@ def main():
         local_copy, slurm_copy = wh.copy_workflow(tmp / "local", snapshot), wh.copy_workflow(tmp / "slurm", snapshot)
         local = timed(lambda: wh.run_snakemake(local_copy, *targets))
         with slurm.cluster.slurm_cluster(tmp / "cluster") as info:
-            env = wh.env_for(slurm_copy, base=slurm.slurm_env(info.env()))
-            on_slurm = timed(lambda: wh.run_snakemake(slurm_copy, *targets, "--workflow-profile",
-                                                      str(slurm.TEST_PROFILE), jobs=slurm.PROFILE_JOBS, env=env))
+            on_slurm = timed(lambda: slurm.run_on_cluster(slurm_copy, info))
     n_jobs = len(re.findall(r"submitted with SLURM jobid \d+", on_slurm[0]))
     for name, (_, machine, tree, wall) in (("local -j2", local), ("SLURM", on_slurm)):
         print(f"{name:9s} {' '.join(targets)}: machine {machine:.1f} CPU-s, of which its own process tree "

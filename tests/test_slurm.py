@@ -76,6 +76,13 @@ def slurm_env(cluster_env: dict[str, str]) -> dict[str, str]:
     return {k: v for k, v in cluster_env.items() if not k.startswith(("SLURM_", "SBATCH_", "SRUN_")) or k == "SLURM_CONF"}
 
 
+def run_on_cluster(workdir: Path, info, timeout: float = SNAKEMAKE_TIMEOUT) -> subprocess.CompletedProcess:
+    """Snakemake :func:`targets` in the workflow copy `workdir` through the test cluster `info`,
+    with the test's profile (``benchmarks/bench_slurm_jobs.py`` runs it too)."""
+    return wh.run_snakemake(workdir, *targets(), "--workflow-profile", str(TEST_PROFILE), jobs=PROFILE_JOBS,
+                            env=wh.env_for(workdir, base=slurm_env(info.env())), timeout=timeout)
+
+
 def describe_difference(a: Path, b: Path) -> str:
     da, db = a.read_bytes(), b.read_bytes()
     first = next((i for i, (x, y) in enumerate(zip(da, db)) if x != y), min(len(da), len(db)))
@@ -127,8 +134,7 @@ def test_slurm_run_matches_local_run(workflow_snapshot, tmp_path, request):
     # The context manager stops every daemon it started, also when Snakemake fails.
     with cluster.slurm_cluster(tmp_path / "cluster") as info:
         try:
-            proc = wh.run_snakemake(workdir, *targets(), "--workflow-profile", str(TEST_PROFILE), jobs=PROFILE_JOBS,
-                                    env=wh.env_for(workdir, base=slurm_env(info.env())), timeout=SNAKEMAKE_TIMEOUT)
+            proc = run_on_cluster(workdir, info)
         except subprocess.TimeoutExpired as exc:
             pytest.fail(f"the SLURM run took more than {SNAKEMAKE_TIMEOUT:.0f} s (UAVMANEUVER_SLURM_TIMEOUT):\n"
                         f"{wh.tail(exc.output or '')}\n{diagnostics(info, workdir)}")
