@@ -15,7 +15,7 @@ Environment variables:
 ``UAVMANEUVER_SLURM_TARGET``
     Snakemake target(s) to build instead of ``TARGETS`` (space separated), e.g. ``all``.
 ``UAVMANEUVER_SLURM_TIMEOUT``
-    Time limit in seconds for the Snakemake run (default 1800; it takes about 2-5 min, but on a
+    Time limit in seconds for the Snakemake run (default 1800; it takes about 1-2 min, but on a
     saturated machine every job and every status poll of the executor plugin is slower).
 ``UAVMANEUVER_SLURM_START_TIMEOUT``
     Deadline in seconds of each step of the cluster's start (default 300; polled, so a quiet
@@ -42,9 +42,12 @@ REPO = Path(__file__).resolve().parents[1]
 CLUSTER_MODULE = REPO / "tests" / "slurm" / "cluster.py"
 TEST_PROFILE = REPO / "tests" / "slurm" / "profile"
 
-#: What goes through SLURM by default: two figures, whose DAG has every kind of heavy job
-#: (scenario, expected rates, pre-training, simulations of seven policies).
-TARGETS = ("fig2", "fig4")
+#: What goes through SLURM by default: the illustrative city's runs of a pre-trained learner and of
+#: the oracle, five jobs of every kind the profile submits (scenario, expected rates, pre-training,
+#: simulation), three deep. A SLURM job costs the machine about 8 CPU-s more than a local one
+#: (``benchmarks/bench_slurm_jobs.py``), so the test submits few; ``$UAVMANEUVER_SLURM_TARGET``
+#: builds others (``fig2 fig4``: 11 jobs).
+TARGETS = tuple(f"{wh.RESULTS}/runs/paper/paper/{run}/seeds0-3.npz" for run in ("enhanced_plos/plos", "oracle/none"))
 #: Seconds the Snakemake run may take before it is stopped.
 SNAKEMAKE_TIMEOUT = float(os.environ.get("UAVMANEUVER_SLURM_TIMEOUT", 30 * 60))
 #: Jobs queued at once, as the profile says (the helpers' -j2 would override it). More jobs than

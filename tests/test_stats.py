@@ -11,6 +11,7 @@ from uavmaneuver.stats import (
     mean_ci,
     moving_average,
     nested_mean_ci,
+    nested_mean_ci_curve,
     percentile_ci,
     share_ci,
 )
@@ -202,36 +203,47 @@ def test_nested_mean_ci_width_is_the_two_stage_bootstrap_variance(n_cities, n_se
         assert (high - low) / (2 * z) == pytest.approx(v.std() / np.sqrt(n_seeds), rel=0.04)
 
 
-def nested_coverage(n_cities, n_seeds, replications, seed, true_mean=3.0):
-    """Coverage of the true mean by nested_mean_ci and by the naive pooled t interval.
+def test_nested_mean_ci_curve_gives_every_point_the_interval_of_its_own_call():
+    # Its docstring's promise, on which the coverage tests below rely: point p of the curve gets
+    # the resamples a call of nested_mean_ci on values[:, :, p] draws from the same stream state.
+    values = np.random.default_rng(5).normal(3.0, 1.0, (7, 5, 4))  # (cities, seeds, points)
+    mean, low, high = nested_mean_ci_curve(values, resamples=300, rng=np.random.default_rng(9))
+    for p in range(values.shape[2]):
+        one = nested_mean_ci(values[:, :, p], resamples=300, rng=np.random.default_rng(9))
+        assert (mean[p], low[p], high[p]) == pytest.approx(one, rel=1e-12)
+    assert len(set(low)) == values.shape[2]  # the points are not one interval repeated
 
-    City effects N(0, 1), seed noise N(0, 0.3): most of the spread is between cities.
+
+def nested_coverage(n_cities, n_seeds, replications, seed, true_mean=3.0):
+    """Coverage of the true mean by the nested bootstrap CI and by the naive pooled t interval.
+
+    City effects N(0, 1), seed noise N(0, 0.3): most of the spread is between cities. The
+    replications are the points of one nested_mean_ci_curve call (each the interval of its own
+    nested_mean_ci call, test above): one matrix product instead of a call per replication.
     """
     g = np.random.default_rng(seed)
     data = (true_mean + g.normal(0.0, 1.0, (replications, n_cities, 1))
             + g.normal(0.0, 0.3, (replications, n_cities, n_seeds)))  # (replications, cities, seeds)
     boot = np.random.Generator(np.random.SFC64(seed))
-    hits = 0
-    for values in data:  # each call resamples 2000 times, vectorised
-        _, low, high = nested_mean_ci(values, resamples=2000, rng=boot)
-        hits += low <= true_mean <= high
+    _, low, high = nested_mean_ci_curve(np.moveaxis(data, 0, -1), resamples=2000, rng=boot)
+    nested = float(((low <= true_mean) & (true_mean <= high)).mean())
     _, low, high, _ = mean_ci(data.reshape(replications, -1), axis=1)  # all cities * seeds as one sample
     naive = float(((low <= true_mean) & (true_mean <= high)).mean())
-    return hits / replications, naive
+    return nested, naive
 
 
 def test_nested_mean_ci_covers_the_ensemble_mean():
     # 50 cities: the percentile interval's small-sample shortfall (factor sqrt((C-1)/C) on the
     # width, a normal instead of a t quantile) predicts 0.943; 1500 runs have a binomial sd of
-    # 0.006 (other seeds measured 0.928 to 0.954). With 20 cities the prediction, 0.929, is too
-    # close to 0.92 for a stable test (next test).
+    # 0.006 (seeds 20240600-09 measured 0.931 to 0.949). With 20 cities the prediction, 0.929, is
+    # too close to 0.92 for a stable test (next test).
     nested, naive = nested_coverage(50, 8, replications=1500, seed=20240607)
     assert 0.92 <= nested <= 0.98
     assert naive < 0.7  # treating seeds of one city as independent: about 0.5
 
 
 def test_nested_mean_ci_with_20_cities_and_the_naive_interval():
-    # With 20 cities the same theory predicts 0.929 (4000 runs measured 0.926): slightly short of
+    # With 20 cities the same theory predicts 0.929 (4000 runs measured 0.935): slightly short of
     # 0.95, as documented; the pooled interval is far off.
     nested, naive = nested_coverage(20, 8, replications=500, seed=20240608)
     assert 0.895 <= nested <= 0.965  # 0.929 +- 3 binomial sd
