@@ -159,9 +159,11 @@ def rng():
 # others (``_once``). Each module runs on one worker (``--dist loadfile``), so a module fixture is
 # computed once, and the dry runs in the shared run's folder (test_workflow.py) run one after another.
 
-#: Heavy modules first, so each starts as early as it can on a worker of its own.
+#: Heavy modules first, so each starts as early as it can on a worker of its own; then the slowest
+#: unit modules (compiling, drawing every figure), so that the last ones to run are short and
+#: neither worker waits long for the other at the end.
 FIRST = ("test_workflow.py", "test_slurm.py", "test_interrupt.py", "test_paper.py", "test_config_dry_runs.py",
-         "test_readme.py")
+         "test_readme.py", "test_streams.py", "test_plotting.py", "test_ensemble_claims.py")
 
 
 def pytest_collection_modifyitems(config, items):
