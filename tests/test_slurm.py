@@ -37,17 +37,28 @@ import pytest
 import yaml
 
 import workflow_helpers as wh
+from uavmaneuver import names
+from uavmaneuver.configuration import seed_batches
 
 REPO = Path(__file__).resolve().parents[1]
 CLUSTER_MODULE = REPO / "tests" / "slurm" / "cluster.py"
 TEST_PROFILE = REPO / "tests" / "slurm" / "profile"
 
+
+def first_batch_runs(*policies: str) -> tuple[str, ...]:
+    """The first seed batch's run files of `policies` on the test config's illustrative city."""
+    config = wh.load_test_config(REPO)
+    first, last = seed_batches(config["seeds"], config["seeds_per_job"])[0]
+    return tuple(f"{wh.RESULTS}/runs/{names.MAIN_SCENARIO}/{names.PAPER_LEARNING_SET}/{policy}/"
+                 f"{names.DEFAULT_EXPERT[policy]}/seeds{first}-{last}.npz" for policy in policies)
+
+
 #: What goes through SLURM by default: the illustrative city's runs of a pre-trained learner and of
 #: the oracle, five jobs of every kind the profile submits (scenario, expected rates, pre-training,
-#: simulation), three deep. A SLURM job costs the machine about 8 CPU-s more than a local one
+#: simulation), three deep. A SLURM job costs the machine about 9 CPU-s more than a local one
 #: (``benchmarks/bench_slurm_jobs.py``), so the test submits few; ``$UAVMANEUVER_SLURM_TARGET``
 #: builds others (``fig2 fig4``: 11 jobs).
-TARGETS = tuple(f"{wh.RESULTS}/runs/paper/paper/{run}/seeds0-3.npz" for run in ("enhanced_plos/plos", "oracle/none"))
+TARGETS = first_batch_runs("enhanced_plos", "oracle")
 #: Seconds the Snakemake run may take before it is stopped.
 SNAKEMAKE_TIMEOUT = float(os.environ.get("UAVMANEUVER_SLURM_TIMEOUT", 30 * 60))
 #: Jobs queued at once, as the profile says (the helpers' -j2 would override it). More jobs than
