@@ -12,7 +12,9 @@ snapshot of the repository (see ``workflow_helpers``), never in the repository. 
 
 from __future__ import annotations
 
+import io
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -350,3 +352,20 @@ def test_editing_claims_code_reruns_only_the_claims(full_run):
     run = dry_run_after_editing(full_run, "claims")
     claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1}
     assert run.counts == {**claims, "all": 1}, run.counts
+
+
+def test_target_costs_sum_the_benchmark_records_of_the_jobs_a_target_needs(full_run):
+    """``benchmarks/target_costs.py`` (the README's per-target costs): over the whole DAG it sums
+    every simulation job's recorded run time; a figure needs a part of them."""
+    proc = subprocess.run([sys.executable, str(wh.REPO / "benchmarks" / "target_costs.py"), "fig2", "all",
+                           "--configfile", wh.TEST_CONFIG], cwd=full_run.workdir, env=wh.env_for(full_run.workdir),
+                          capture_output=True, text=True, timeout=wh.RUN_TIMEOUT_S)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    rows = pd.read_csv(io.StringIO(proc.stdout), sep="\t", index_col="target")
+    records = [path for rule in ("scenario", "expected_rate", "pretrain", "simulate", "cities")
+               for path in (full_run.workdir / "benchmarks" / "test" / rule).rglob("*.tsv")]
+    assert rows.loc["all", "simulation_jobs"] == len(records) > 0
+    total = sum(pd.read_csv(path, sep="\t")["s"].iloc[0] for path in records)
+    assert rows.loc["all", "simulation_s"] == pytest.approx(total, abs=0.1)
+    assert 0 < rows.loc["fig2", "simulation_jobs"] < rows.loc["all", "simulation_jobs"]
+    assert rows.loc["all", "jobs"] == sum(full_run.counts.values())
