@@ -163,7 +163,7 @@ def rng():
 #: unit modules (compiling, drawing every figure), so that the last ones to run are short and
 #: neither worker waits long for the other at the end.
 FIRST = ("test_workflow.py", "test_slurm.py", "test_interrupt.py", "test_paper.py", "test_config_dry_runs.py",
-         "test_readme.py", "test_streams.py", "test_plotting.py", "test_ensemble_claims.py")
+         "test_readme.py", "test_streams.py", "test_plotting.py", "test_ensemble_claims.py", "test_sb3.py")
 
 
 def pytest_collection_modifyitems(config, items):

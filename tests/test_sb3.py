@@ -1,24 +1,36 @@
 """Stable-Baselines3 on the environment: the batched adapter gives what SB3's own DummyVecEnv of
 single environments gives, SB3's checker passes, and the worked example runs (needs the sb3 extra)."""
 
+import importlib.util
 import re
 import warnings
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 pytest.importorskip("gymnasium")
-pytest.importorskip("stable_baselines3", reason="needs the sb3 extra: pip install -e '.[sb3]'")
+pytestmark = pytest.mark.skipif(importlib.util.find_spec("stable_baselines3") is None,
+                                reason="needs the sb3 extra: pip install -e '.[sb3]'")
 
 import gymnasium  # noqa: E402
-from stable_baselines3.common.env_checker import check_env  # noqa: E402
-from stable_baselines3.common.vec_env import DummyVecEnv  # noqa: E402
 
 import uavmaneuver.gym  # noqa: E402
-from uavmaneuver.gym.sb3 import Sb3VecEnv  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def sb3():
+    """SB3's pieces, imported by the one worker that runs this module: importing them (PyTorch)
+    takes about 3 s, which every worker would pay at collection."""
+    from stable_baselines3.common.env_checker import check_env
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from uavmaneuver.gym.sb3 import Sb3VecEnv
+
+    return SimpleNamespace(check_env=check_env, DummyVecEnv=DummyVecEnv, Sb3VecEnv=Sb3VecEnv)
 
 
 @pytest.fixture(scope="module")
@@ -42,10 +54,10 @@ def assert_same(a, b):
 
 
 @pytest.mark.parametrize("observation", ["cell", "flat", "rich"])
-def test_adapter_equals_sb3s_dummy_vec_env_of_single_environments(config, scenario, observation):
+def test_adapter_equals_sb3s_dummy_vec_env_of_single_environments(sb3, config, scenario, observation):
     n_envs, kwargs = 3, dict(config=config, scenario=scenario, observation=observation, reward_scale=0.5)
-    ours = Sb3VecEnv(n_envs, **kwargs)
-    theirs = DummyVecEnv([lambda: gymnasium.make(uavmaneuver.gym.ENV_ID, **kwargs) for _ in range(n_envs)])
+    ours = sb3.Sb3VecEnv(n_envs, **kwargs)
+    theirs = sb3.DummyVecEnv([lambda: gymnasium.make(uavmaneuver.gym.ENV_ID, **kwargs) for _ in range(n_envs)])
     assert ours.observation_space == theirs.observation_space and ours.action_space == theirs.action_space
     ours.seed(20), theirs.seed(20)
     assert_same(ours.reset(), theirs.reset())
@@ -70,8 +82,8 @@ def test_adapter_equals_sb3s_dummy_vec_env_of_single_environments(config, scenar
     assert ends == 2
 
 
-def test_adapter_treats_its_sub_environments_as_one_simulation(config, scenario):
-    envs = Sb3VecEnv(2, config=config, scenario=scenario)
+def test_adapter_treats_its_sub_environments_as_one_simulation(sb3, config, scenario):
+    envs = sb3.Sb3VecEnv(2, config=config, scenario=scenario)
     assert envs.get_attr("reward_scale") == [1.0, 1.0] and envs.env_is_wrapped(gymnasium.Wrapper) == [False, False]
     envs.set_attr("reward_scale", 2.0)
     assert envs.venv.reward_scale == 2.0
@@ -83,11 +95,11 @@ def test_adapter_treats_its_sub_environments_as_one_simulation(config, scenario)
 
 
 @pytest.mark.parametrize("observation", ["cell", "flat"])
-def test_sb3s_checker_gives_no_warning(config, scenario, observation):
+def test_sb3s_checker_gives_no_warning(sb3, config, scenario, observation):
     env = gymnasium.make(uavmaneuver.gym.ENV_ID, config=config, scenario=scenario, observation=observation)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        check_env(env.unwrapped)
+        sb3.check_env(env.unwrapped)
     assert not caught, [str(w.message) for w in caught]
 
 
