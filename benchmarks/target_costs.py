@@ -13,10 +13,12 @@ in the checkout of the run.
 
 import argparse
 import csv
-import re
 import subprocess
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+import workflow_helpers as wh  # noqa: E402
 
 SIMULATION_RULES = ("scenario", "expected_rate", "pretrain", "simulate", "city_batch")
 README_TARGETS = ("fig1", "fig2", "fig2_ensemble", "fig3", "fig4", "fig4_ensemble", "fig5", "claims",
@@ -24,25 +26,22 @@ README_TARGETS = ("fig1", "fig2", "fig2_ensemble", "fig3", "fig4", "fig4_ensembl
 
 
 def planned_jobs(targets, configfiles=()):
-    """(rule, benchmark path or None) of every job a forced dry run of `targets` lists."""
+    """Every job a forced dry run of `targets` lists, as :func:`workflow_helpers.planned_jobs` parses it."""
     command = [sys.executable, "-m", "snakemake", "-n", "--forceall", *targets]
     if configfiles:
         command += ["--configfile", *configfiles]
     result = subprocess.run(command, capture_output=True, text=True)
     if result.returncode != 0:
         raise SystemExit(f"target_costs: the dry run of {' '.join(targets)} failed:\n{result.stdout}{result.stderr}")
-    jobs = []
-    for block in result.stdout.split("\nrule ")[1:]:
-        benchmark = re.search(r"^\s*benchmark: (\S+)", block, re.MULTILINE)
-        jobs.append((block.split(":", 1)[0].strip(), benchmark.group(1) if benchmark else None))
-    return jobs
+    return wh.planned_jobs(result.stdout)
 
 
 def cost(jobs):
     """(simulation jobs, their seconds, their cpu_time) from the benchmark records of `jobs`."""
     count, seconds, cpu = 0, 0.0, 0.0
-    for rule, path in jobs:
-        if rule not in SIMULATION_RULES or path is None:
+    for job in jobs:
+        path = job.get("benchmark")
+        if job["rule"] not in SIMULATION_RULES or path is None:
             continue
         if not Path(path).exists():
             raise SystemExit(f"target_costs: {path} is missing: run the target first (the benchmark records "

@@ -331,14 +331,15 @@ def job_counts(output: str) -> dict[str, int]:
 
 
 def planned_jobs(output: str) -> list[dict[str, str]]:
-    """Every job block of a dry run as {"rule": ..., "output": ..., "wildcards": ...}."""
+    """Every job block of a dry run as {"rule": ..., "output": ..., "wildcards": ..., "reason": ...,
+    "benchmark": ...} (the keys its block has)."""
     jobs: list[dict[str, str]] = []
     for line in output.splitlines():
         m = re.match(r"^(?:local)?rule (\w+):\s*$", line)
         if m:
             jobs.append({"rule": m.group(1)})
             continue
-        m = re.match(r"^\s+(output|wildcards|reason): (.*)$", line)
+        m = re.match(r"^\s+(output|wildcards|reason|benchmark): (.*)$", line)
         if m and jobs:
             jobs[-1].setdefault(m.group(1), m.group(2))
     return jobs
