@@ -76,12 +76,14 @@ def test_table_columns_and_ids():
     table = evaluate_city_claims(make_runs(), {"paper": make_runs()["enhanced_plos"], "fast": run(rate(-1))},
                                  DURATIONS, CFG, np.random.default_rng(0), N_USERS)
     assert list(table.columns) == ["claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high",
-                                   "n_seeds", "holds", "source", "holds_at"] == list(ONE_CITY_COLUMNS)
-    # 10 claims, the parts of 5 and 6 after them, then regrets against oracle (the 3 designs,
-    # heuristic, static_best, random) and static_best (the 3 designs, heuristic, random)
+                                   "n_seeds", "holds", "verdict", "source", "kind", "holds_at",
+                                   "censored_share"] == list(ONE_CITY_COLUMNS)
+    # 10 claims, the parts of 5 and 6 after them, then regrets against oracle (the 3 designs: 11-13,
+    # no fitted learner on one city: no 14; heuristic, static_best, random: 15-17) and static_best
+    # (heuristic, random: 18-19; the designs' are claim 10's pairs)
     assert table.claim_id.tolist() == ["1", "2", "3", "4", "5", "5a", "5b", "6", "6a", "6b",
-                                       *map(str, range(7, 22))]
-    assert (table.source == ["paper"] * 12 + ["ours"] * 13).all()
+                                       *map(str, [7, 8, 9, 10, 11, 12, 13, 15, 16, 17, 18, 19])]
+    assert (table.source == ["paper"] * 12 + ["ours"] * 10).all()
     assert "bootstrap over seeds" in table.definition[0] and "cities" not in table.definition.str.cat()
 
 

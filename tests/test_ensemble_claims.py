@@ -12,9 +12,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavmaneuver import ensemble_claims as engine
-from uavmaneuver.ensemble_claims import (CITY_COLUMNS, COLUMNS, _holds_at, city_effects_table, evaluate_city_claims,
+from uavmaneuver import convergence_claims, paper_claims, pooling, verdicts
+from uavmaneuver.ensemble_claims import (CITY_COLUMNS, COLUMNS, city_effects_table, evaluate_city_claims,
                                          evaluate_ensemble_claims, regime_map_table)
+from uavmaneuver.paper_claims import holds_at as _holds_at
 from uavmaneuver.names import LEARNERS
 from uavmaneuver.stats import mean_ci
 
@@ -65,16 +66,18 @@ def test_columns_ids_and_sources():
     df = table(ensemble(**{"sweep.fast": blocks(-1), "sweep.paper": blocks(0)}))
     assert tuple(df.columns) == COLUMNS
     # 10 claims with the parts of 5 and 6 after them, regrets against oracle (4 learners, heuristic,
-    # static_best, random) and static_best (4 learners, heuristic, random), then the fitted expert
-    # against the plos and the los expert
-    assert df.claim_id.tolist() == ["1", "2", "3", "4", "5", "5a", "5b", "6", "6a", "6b", *map(str, range(7, 26))]
+    # static_best, random: 11-17) and static_best (heuristic, random: 18-19; the learners' are
+    # claim 10's pairs), then the fitted expert against the plos and the los expert (20-21)
+    assert df.claim_id.tolist() == ["1", "2", "3", "4", "5", "5a", "5b", "6", "6a", "6b", *map(str, range(7, 22))]
     df = df.set_index("claim_id")
-    assert (df.source == ["paper"] * 12 + ["ours"] * 17).all()
+    assert (df.source == ["paper"] * 12 + ["ours"] * 13).all()
+    assert (df.kind == ["claim"] * 12 + ["sanity", "finding"] + ["sanity"] * 7 + ["finding"] * 4).all()
     assert (df.n_cities == B).all() and (df.n_seeds == S).all()
     assert "(fast)" in df.metric["8"]  # sweep.paper is enhanced_plos itself, not a set to beat
     over_durations = ["5", "5a", "5b", "6", "6a"]
     assert df.holds_at[over_durations].all() and not df.holds_at.drop(over_durations).any()
-    assert df.metric["24"] == "paired gain enhanced_fitted - enhanced_plos over the horizon, bps/Hz"
+    assert df.metric["20"] == "paired gain enhanced_fitted - enhanced_plos over the horizon, bps/Hz"
+    assert df.metric["18"] == "regret of heuristic against static_best, bps/Hz"
 
 
 def test_a_claim_true_in_every_city():
@@ -233,7 +236,7 @@ def test_city_effects_table_carries_each_citys_effect_and_properties():
     summaries = ensemble(enhanced_plos=blocks(effect[:, None, None], wobble=1))
     effects = city_effects_table(summaries, DURATIONS, BLOCK, CFG, np.random.default_rng(0))
     assert tuple(effects.columns) == CITY_COLUMNS
-    assert len(effects) == B * 28  # no learning sweep: no claim 8; the parts of 5 and 6
+    assert len(effects) == B * 24  # no learning sweep: no claim 8; the parts of 5 and 6
     seven = effects[effects.claim_id == "7"].reset_index(drop=True)
     assert seven.effect.to_numpy() == pytest.approx(effect)
     assert (seven.holds == (effect > 0)).all() and (seven.unit == "bps/Hz").all()
@@ -258,9 +261,10 @@ def test_tables_render_the_share_of_cities_holding():
 
     df = table(ensemble(enhanced_plos=blocks(0.25, wobble=1)))
     markdown = claims_to_markdown(df).splitlines()
-    assert markdown[0].endswith("| verdict | source | cities holding (95% CI) |")
+    assert markdown[0].endswith("| verdict | kind | censored | cities in its direction (95% CI) | "
+                                "cities holding (95% CI) | cities refuted (95% CI) |")
     assert markdown[2 + 10].startswith("| 7 |")
-    assert markdown[2 + 10].endswith("| holds | paper | 1 [0.676, 1] of 8 |")
+    assert markdown[2 + 10].endswith("| holds | claim |  | 1 [0.676, 1] of 8 | 1 [0.676, 1] of 8 | 0 [0, 0.324] of 8 |")
     body = claims_to_latex(df).split(r"\endlastfoot", 1)[1]
     assert all(line.count(" & ") == 7 for line in body.splitlines() if line.endswith("\\\\"))
 
@@ -363,18 +367,18 @@ def test_every_verdict_rule_gives_its_known_answer():
 
 
 PLANTED = {
-    "the lowest mean decides": ("deciding", lambda mean, low, axis=0: np.argmin(np.asarray(mean), axis=axis),
-                                "check_deciding_pair"),
-    ">= for >": ("above", lambda low, threshold=0.0: low >= threshold, "check_strict_threshold"),
-    "band: the lower bound only": ("inside", lambda low, high, band: band[0] <= low, "check_band"),
-    "band: an overlap is enough": ("inside", lambda low, high, band: (band[0] <= high) & (low <= band[1]),
-                                   "check_band"),
-    "band: the point value": ("inside", lambda low, high, band: (band[0] <= (low + high) / 2) & ((low + high) / 2
-                                                                                                 <= band[1]),
+    "the lowest mean decides": (pooling, "deciding", lambda mean, low, high=None, side="above", axis=0:
+                                np.argmin(np.asarray(mean), axis=axis), "check_deciding_pair"),
+    ">= for >": (verdicts, "above", lambda low, threshold=0.0: np.asarray(low) >= threshold, "check_strict_threshold"),
+    "band: the lower bound only": (convergence_claims, "inside", lambda low, high, band: band[0] <= low, "check_band"),
+    "band: an overlap is enough": (convergence_claims, "inside",
+                                   lambda low, high, band: (band[0] <= high) & (low <= band[1]), "check_band"),
+    "band: the point value": (convergence_claims, "inside",
+                              lambda low, high, band: (band[0] <= (low + high) / 2) & ((low + high) / 2 <= band[1]),
                               "check_band"),
-    "shrink reversed": ("shrink", lambda gain, short, long_: gain[..., long_] - gain[..., short],
+    "shrink reversed": (paper_claims, "shrink", lambda gain, short, long_: gain[..., long_] - gain[..., short],
                         "check_shrink_direction"),
-    "convergence block excluded": ("from_convergence",
+    "convergence block excluded": (paper_claims, "from_convergence",
                                    lambda n_blocks, start: np.arange(n_blocks) > np.asarray(start)[..., None],
                                    "check_post_convergence"),
 }
@@ -382,8 +386,8 @@ PLANTED = {
 
 @pytest.mark.parametrize("bug", PLANTED)
 def test_a_planted_bug_in_a_verdict_rule_is_caught(monkeypatch, bug):
-    rule, wrong, check = PLANTED[bug]
-    monkeypatch.setattr(engine, rule, wrong)
+    module, rule, wrong, check = PLANTED[bug]
+    monkeypatch.setattr(module, rule, wrong)
     failures = known_answer_failures()
     assert any(f.startswith(check + ":") for f in failures), failures
 

@@ -323,15 +323,17 @@ def test_robustness_table_finds_the_flipping_choice():
     choices = Choices.parse({"choices": {"a.x": [1, 2], "a.y": ["p", "q"]}, "analysis": {}, "joint": {},
                              "favourable": {}})
 
-    def row(design, x, y, holds, spec):
-        return {"spec_id": spec, "design": design, "a.x": x, "a.y": y, "claim_id": "1", "holds": holds,
-                "share_of_cities_holding": 1.0}
+    def row(design, x, y, verdict, spec):
+        return {"spec_id": spec, "design": design, "a.x": x, "a.y": y, "claim_id": "1", "holds": verdict == "holds",
+                "verdict": verdict, "share_of_cities_holding": 1.0}
 
-    table = pd.DataFrame([row("preregistered", 1, "p", True, "s0"), row("one_at_a_time", 2, "p", False, "s1"),
-                          row("one_at_a_time", 1, "q", True, "s2"), row("joint", 2, "q", True, "s3"),
-                          row("joint", 2, "p", False, "s1"), row("favourable_fresh", 2, "q", False, "s3")])
+    table = pd.DataFrame([row("preregistered", 1, "p", "holds", "s0"), row("one_at_a_time", 2, "p", "refuted", "s1"),
+                          row("one_at_a_time", 1, "q", "holds", "s2"), row("joint", 2, "q", "holds", "s3"),
+                          row("joint", 2, "p", "refuted", "s1"), row("favourable_fresh", 2, "q", "not shown", "s3")])
     r = robustness_table(table, choices).iloc[0]
     assert r.flipped_by == "a.x" and r.joint_holding == 1 and r.joint_total == 2
+    assert (r.joint_refuted, r.joint_not_shown) == (1, 0)
+    assert r.verdict_preregistered == "holds" and r.verdict_favourable_fresh == "not shown"
     assert r.favourable_spec_id == "s3" and not r.holds_favourable_fresh
     assert r.wording == "depends on `a.x`" and 0 < r.joint_share_ci_low < 0.5 < r.joint_share_ci_high < 1
 

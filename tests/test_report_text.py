@@ -13,6 +13,7 @@ def claims_table(rows):
         "definition": f"per seed, gain of rl over heuristic; pooled: 95% CI by a two-stage bootstrap "
                       f"(cities, then seeds within each; 50 resamples); per city: t-based CI; holds if above {cid}",
         "value": 1.5, "ci_low": 0.5, "ci_high": 2.5, "n_seeds": 16, "holds": holds,
+        "verdict": "holds" if str(holds) == "True" else "refuted",
         "source": "paper" if str(cid)[0] in "5678" else "ours", "n_cities": 32,
         "share_of_cities_holding": share, "share_ci_low": 0.1, "share_ci_high": 0.6, "holds_at": at,
     } for cid, holds, share, at in rows])
@@ -33,20 +34,20 @@ def test_verdict_macros_follow_holds_for_every_row_of_the_table():
     macros = rt.claim_macros(TABLE, durations=[100, 250, 500])
     for r in TABLE.itertuples():
         body = macros[f"ClaimHolds{rt.claim_suffix(r.claim_id)}"][1]
-        assert body == ("holds" if str(r.holds) == "True" else "does not hold"), r.claim_id
+        assert body == ("holds" if str(r.holds) == "True" else "is refuted"), r.claim_id
         assert macros[f"ClaimIfHolds{rt.claim_suffix(r.claim_id)}"] == (2, "#1" if str(r.holds) == "True" else "#2")
     assert macros["ClaimCitiesVb"][1] == "11 of 32"
     assert macros["NClaims"][1] == "4" and macros["NClaimsHold"][1] == "2"  # whole claims: 5, 6, 7, 9
     # the parts are not claims of the paper of their own: 5, 6, 7 are; of them only 7 holds
     assert macros["NPaperClaims"][1] == "3"
-    assert macros["PaperClaimsHoldPhrase"][1] == "claim VII holds and the other 2 do not"
+    assert macros["PaperClaimsHoldPhrase"][1] == "claim VII holds and claims V and VI are refuted"
     assert macros["PaperClaimItems"][1] == (r"\claimverdict{V}{V}\claimverdict{Va}{V(a)}"
                                             r"\claimverdict{Vb}{V(b)}\claimverdict{VI}{VI}\claimverdict{VII}{VII}")
 
 
 def test_parts_sentence_names_each_part_with_its_own_verdict():
     parts = rt.claim_macros(TABLE, durations=[100, 250, 500])["ClaimPartsV"][1]
-    assert "Part V(a), claim 5a says something, does not hold" in parts
+    assert "Part V(a), claim 5a says something, is refuted" in parts
     assert "Part V(b), claim 5b says something, holds" in parts
     assert "(by itself on 11 of 32 cities)" in parts
     assert "ClaimPartsVI" not in rt.claim_macros(TABLE)  # claim 6 has no part rows here
@@ -120,7 +121,7 @@ def test_illustrative_rows_are_matched_by_claim_text_not_by_number():
     assert dict(zip(aligned.claim_id, aligned.claim)) == {"13": "oracle beats a.", "15": "oracle beats b."}
     latex = rt.claims_table_latex(ensemble, [], "c", "tab:c", "tab:d", illustrative=local)
     row = next(line for line in latex.splitlines() if line.startswith("XV &"))
-    assert row.endswith("holds \\\\") and "does not hold" not in row.split("& D")[0]
+    assert row.endswith("holds \\\\") and "refuted" not in row.split("& D")[0]
     assert row.rstrip(" \\").endswith("1.5 [0.5, 2.5], holds")
     assert next(line for line in latex.splitlines() if line.startswith("XIV &")).endswith("&  \\\\")
 
@@ -144,6 +145,8 @@ def robustness_rows(rows):
     return pd.DataFrame([{"claim_id": c, "holds_preregistered": h, "joint_holding": k, "joint_total": 64,
                           "joint_share_ci_low": k / 64 - 0.05, "joint_share_ci_high": k / 64 + 0.05,
                           "flipped_by": f, "favourable_spec_id": "spec-b", "holds_favourable_fresh": fresh,
+                          "verdict_preregistered": "holds" if h else "refuted", "joint_refuted": 64 - k,
+                          "joint_not_shown": 0, "verdict_favourable_fresh": "holds" if fresh else "refuted",
                           "wording": w} for c, h, k, f, fresh, w in rows])
 
 
@@ -167,7 +170,7 @@ def test_robustness_table_has_one_row_per_paper_claim_and_part_with_counts_and_f
     rows = [line for line in tex.splitlines() if line.endswith(r"\\") and line[:1] in "V"]
     assert [r.split(" & ")[0] for r in rows] == ["V", "V(a)", "VI", "VII"]
     assert rows[2].split(" & ")[2].startswith("3 of 64 [")
-    assert rows[0].split(" & ")[1] == "does not hold"
+    assert rows[0].split(" & ")[1] == "refuted"
 
 
 def test_ours_robustness_phrase_counts_our_rows_by_wording():
@@ -183,7 +186,7 @@ def test_favourable_phrase_names_the_choices_it_changes_and_both_counts():
                                   ("spec-b", "favourable_fresh", 2, {"5": True, "6": False, "7": False})):
         for cid, h in held.items():  # c.d is missing (the null reading) in both: the same reading
             rows.append({"spec_id": spec, "design": design, "a.b": a, "c.d": float("nan"), "claim_id": cid, "holds": h,
-                         "n_cities": 32 if design == "favourable_fresh" else 8})
+                         "verdict": "holds" if h else "not shown", "n_cities": 32 if design == "favourable_fresh" else 8})
     text = rt.favourable_phrase(pd.DataFrame(rows), MV, TABLE, keys)
     assert text == (r"it differs from the pre-registered reading in \texttt{a.b} = 2 (pre-registered 1); under it "
                     "2 of the original's 3 claims hold on the joint design's cities and 1 on 32 fresh cities")

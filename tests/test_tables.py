@@ -9,6 +9,11 @@ import pytest
 from uavmaneuver import report_text as rt, tables
 
 
+def verdicts_of(holds):
+    """Verdict words of `holds` flags: a claim that does not hold is refuted here."""
+    return ["holds" if h else "refuted" for h in holds]
+
+
 def make_claims(n=10, holds=None):
     holds = holds if holds is not None else [i % 3 != 0 for i in range(1, n + 1)]
     return pd.DataFrame({
@@ -21,6 +26,7 @@ def make_claims(n=10, holds=None):
         "ci_high": np.linspace(0.6, 5.1, n),
         "n_seeds": [32] * n,
         "holds": list(reversed(holds)),
+        "verdict": verdicts_of(reversed(holds)),
     })
 
 
@@ -106,25 +112,25 @@ def test_claims_latex_one_row_per_claim_sorted():
 
 def test_claims_latex_renders_verdicts():
     df = make_claims(4, holds=[True, False, True, False])
+    df.loc[0, "verdict"] = "not shown"  # claim 4 (the table is unsorted)
     rows = body_rows(tables.claims_to_latex(df))
-    assert [r.rstrip(" \\").rsplit(" & ", 1)[1] for r in rows] == [
-        "holds", "does not hold", "holds", "does not hold"]
+    assert [r.rstrip(" \\").rsplit(" & ", 1)[1] for r in rows] == ["holds", "refuted", "holds", "not shown"]
 
 
-@pytest.mark.parametrize("true, false", [("True", "False"), ("true", "false"), (1, 0)])
-def test_holds_parsed_from_csv_strings(true, false):
+def test_the_markdown_verdict_is_the_verdict_column_not_the_flag():
     df = make_claims(2)
-    df["holds"] = pd.Series([false, true], dtype=object)  # claim 2 first (unsorted)
-    md = tables.claims_to_markdown(df)
-    lines = md.strip().splitlines()[2:]
-    assert lines[0].endswith("| holds |") and lines[1].endswith("| does not hold |")
+    df["verdict"] = ["not shown", "holds"]  # claim 2 first (unsorted)
+    lines = tables.claims_to_markdown(df).strip().splitlines()[2:]
+    assert lines[0].endswith("| holds |") and lines[1].endswith("| not shown |")
 
 
-def test_missing_verdict_is_na_not_false():
+def test_missing_verdict_is_na_and_an_unknown_word_is_an_error():
     df = make_claims(2)
-    df["holds"] = pd.Series([np.nan, "True"], dtype=object)
-    latex = tables.claims_to_latex(df)
-    assert "n/a" in body_rows(latex)[1]
+    df["verdict"] = pd.Series([np.nan, "holds"], dtype=object)
+    assert "n/a" in body_rows(tables.claims_to_latex(df))[1]
+    df["verdict"] = ["does not hold", "holds"]
+    with pytest.raises(ValueError, match="not a verdict"):
+        tables.claims_to_markdown(df)
 
 
 def test_claims_csv_round_trip_markdown_rows(tmp_path):
@@ -178,11 +184,12 @@ def test_numbers_macros_per_claim_with_roman_suffixes():
         r = tables.to_roman(i)
         for stem in ("ClaimValue", "ClaimCIlow", "ClaimCIhigh", "ClaimHolds", "ClaimText"):
             assert stem + r in out
-    assert out["ClaimHoldsI"] == "holds"
-    assert out["ClaimHoldsXII"] == "does not hold"
+    assert out["ClaimHoldsI"] == "holds" and out["ClaimVerdictI"] == "holds"
+    assert out["ClaimHoldsXII"] == "is refuted" and out["ClaimVerdictXII"] == "refuted"
     assert out["ClaimIfHoldsI"] == "#1" and out["ClaimIfHoldsXII"] == "#2"
     assert out["NSeeds"] == "32" and out["HorizonSlots"] == "10000"
-    assert out["NClaims"] == "12" and out["NClaimsHold"] == "6" and out["NClaimsFail"] == "6"
+    assert out["NClaims"] == "12" and out["NClaimsHold"] == "6" and out["NClaimsRefuted"] == "6"
+    assert out["NClaimsNotShown"] == "0"
 
 
 def test_numbers_values_match_claims():
@@ -263,6 +270,7 @@ def with_parts():
     df = make_claims(len(ids))
     df["claim_id"] = ids
     df["holds"] = [False, True, False, False, False, True, True, True]
+    df["verdict"] = ["refuted", "holds", "refuted", "not shown", "refuted", "holds", "holds", "holds"]
     df["source"] = "paper"
     return df
 
@@ -278,7 +286,7 @@ def test_parts_follow_their_parent_in_every_table():
 
 def test_numbers_count_whole_claims_and_name_parts_by_letter():
     out = macros(numbers_latex(with_parts()))
-    assert out["ClaimHoldsVa"] == "does not hold" and out["ClaimHoldsVb"] == "holds"
+    assert out["ClaimHoldsVa"] == "is not shown" and out["ClaimHoldsVb"] == "holds"
     assert out["ClaimHoldsVIa"] == "holds" and out["ClaimIfHoldsVIb"] == "#2"
     assert out["NClaims"] == "4" and out["NClaimsHold"] == "2" and out["NPaperClaims"] == "4"
-    assert out["PaperClaimsHoldPhrase"] == "claims IV and VII hold and the other 2 do not"
+    assert out["PaperClaimsHoldPhrase"] == "claims IV and VII hold and claims V and VI are refuted"

@@ -77,6 +77,20 @@ PARTS = {"5": ("5a", "5b"), "6": ("6a", "6b")}
 #: Claims 1-8 are the paper's (Section IV); the rest are ours.
 N_PAPER_CLAIMS = 8
 
+#: Our rows have fixed ids, so that an id names one claim in every table (a table without a
+#: design leaves its ids unused): 11-17 each design's regret against the oracle, 18-19 the
+#: regret against the best static cell of the designs claim 10 does not already compare with it
+#: (the RL designs' would repeat claim 10's pairs with the sign flipped), 20-21 the thesis rows,
+#: and from 22 two rows per plug-in (against the oracle, then against the best static cell).
+ORACLE_REGRET = ("rl", "enhanced_plos", "enhanced_los", "enhanced_fitted", "heuristic", "static_best", "random")
+STATIC_REGRET = ("heuristic", "random")
+THESIS_IDS = {"enhanced_plos": "20", "enhanced_los": "21"}
+FIRST_PLUGIN_ID = 22
+#: Rows true by construction (sanity checks, not findings): the clairvoyant oracle maximises the
+#: expected throughput over every flight the movement rule allows, static ones included, so its
+#: regret against any design is positive in expectation (claim 9 and the oracle's regret rows).
+SANITY_IDS = frozenset({"9", *(str(11 + i) for i in range(len(ORACLE_REGRET)))})
+
 _ID = re.compile(r"([A-Z]?)(\d+)([a-z]*)")
 
 
@@ -124,6 +138,26 @@ def is_part(claim_id):
 def source(claim_id):
     """"paper" for the paper's claims 1-8 and their parts, "ours" for the rest."""
     return "paper" if not series(claim_id) and split_id(claim_id)[0] <= N_PAPER_CLAIMS else "ours"
+
+
+def regret_id(reference, design, plugins=()):
+    """The fixed id of the row "`reference` does better than `design`" (`plugins`: the run's
+    plug-in names, in config order); None for a pair that gets no row."""
+    if design in plugins:
+        return str(FIRST_PLUGIN_ID + 2 * list(plugins).index(design) + (reference != "oracle"))
+    table = ORACLE_REGRET if reference == "oracle" else STATIC_REGRET
+    first = 11 if reference == "oracle" else 11 + len(ORACLE_REGRET)
+    return str(first + table.index(design)) if design in table else None
+
+
+def kind(claim_id):
+    """"claim" for the paper's claims and parts, "sanity" for our rows true by construction
+    (:data:`SANITY_IDS`, and each plug-in's row against the oracle), "finding" for the rest of ours."""
+    if source(claim_id) == "paper":
+        return "claim"
+    number = split_id(claim_id)[0]
+    plugin_oracle = not series(claim_id) and number >= FIRST_PLUGIN_ID and (number - FIRST_PLUGIN_ID) % 2 == 0
+    return "sanity" if str(claim_id) in SANITY_IDS or plugin_oracle else "finding"
 
 
 def unit(claim_id):

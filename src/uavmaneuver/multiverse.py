@@ -28,13 +28,16 @@ import pandas as pd
 from .keypaths import canonical, get_key_path, set_key_path, spec_id
 from .stats import share_ci
 from .streams import stream
+from .tables import latex_escape
+from .verdicts import NOT_SHOWN, REFUTED, counts, word
 
 DESIGNS = ("preregistered", "one_at_a_time", "joint", "favourable_fresh")
 #: Columns of ``specifications.csv`` after the one per choice.
-CLAIM_COLUMNS = ("claim_id", "source", "value", "ci_low", "ci_high", "holds", "n_cities", "n_seeds",
+CLAIM_COLUMNS = ("claim_id", "source", "value", "ci_low", "ci_high", "holds", "verdict", "n_cities", "n_seeds",
                  "share_of_cities_holding")
 ROBUSTNESS_COLUMNS = ("claim_id", "holds_preregistered", "joint_holding", "joint_total", "joint_share_ci_low",
-                      "joint_share_ci_high", "flipped_by", "favourable_spec_id", "holds_favourable_fresh")
+                      "joint_share_ci_high", "flipped_by", "favourable_spec_id", "holds_favourable_fresh",
+                      "verdict_preregistered", "joint_refuted", "joint_not_shown", "verdict_favourable_fresh")
 #: The paper's claims a favourable reading is picked by.
 PAPER_CLAIMS = tuple(str(i) for i in range(1, 9))
 #: Analysis-only keys and the key of the claims engine's settings each sets.
@@ -231,10 +234,14 @@ def robustness_table(specifications, choices):
         _, low, high = share_ci(k, n) if n else (np.nan, np.nan, np.nan)
         f = fresh[fresh["claim_id"] == claim]
         verdicts = [held, *one["holds"].astype(bool), *j["holds"].astype(bool)]
+        words = counts(j["verdict"])
         rows.append({"claim_id": claim, "holds_preregistered": held, "joint_holding": k, "joint_total": n,
                      "joint_share_ci_low": low, "joint_share_ci_high": high, "flipped_by": ";".join(flipped),
                      "favourable_spec_id": f["spec_id"].iloc[0] if len(f) else "",
                      "holds_favourable_fresh": bool(f["holds"].iloc[0]) if len(f) else np.nan,
+                     "verdict_preregistered": pre.loc[claim, "verdict"], "joint_refuted": words[REFUTED],
+                     "joint_not_shown": words[NOT_SHOWN],
+                     "verdict_favourable_fresh": f["verdict"].iloc[0] if len(f) else "",
                      "wording": wording(verdicts, flipped)})
     return pd.DataFrame(rows, columns=[*ROBUSTNESS_COLUMNS, "wording"])
 
@@ -314,48 +321,42 @@ def curve_table(specifications, choices):
     t = t[(t["design"] == "joint") & t["claim_id"].isin(PAPER_CLAIMS)].copy()
     t["rank"] = t.groupby("claim_id")["value"].rank(method="first").astype(int) - 1
     return t.sort_values(["claim_id", "rank"])[["claim_id", "rank", "spec_id", "value", "ci_low", "ci_high", "holds",
-                                                *choices.keys]]
-
-
-def _verdict(value):
-    return {True: "holds", False: "fails"}.get(bool(value) if isinstance(value, (bool, np.bool_)) else value, "")
+                                                "verdict", *choices.keys]]
 
 
 def robustness_markdown(robustness):
     """The robustness table in Markdown, then one sentence per claim in the pre-registered wording."""
-    lines = ["| claim | pre-registered | joint: holds in | flipped by (one at a time) | favourable reading, fresh cities |",
-             "|---|---|---|---|---|"]
+    lines = ["| claim | pre-registered | joint: holds in | joint: refuted in | flipped by (one at a time) | "
+             "favourable reading, fresh cities |", "|---|---|---|---|---|---|"]
     for r in robustness.itertuples():
         joint = (f"{r.joint_holding} of {r.joint_total} [{r.joint_share_ci_low:.2f}, {r.joint_share_ci_high:.2f}]"
                  if r.joint_total else "none run")
+        refuted = f"{r.joint_refuted} of {r.joint_total}" if r.joint_total else "none run"
         flipped = ", ".join(f"`{p}`" for p in r.flipped_by.split(";")) if r.flipped_by else "none"
-        fresh = f"{_verdict(r.holds_favourable_fresh)} (`{r.favourable_spec_id}`)" if r.favourable_spec_id else ""
-        lines.append(f"| {r.claim_id} | {_verdict(r.holds_preregistered)} | {joint} | {flipped} | {fresh} |")
+        fresh = f"{word(r.verdict_favourable_fresh)} (`{r.favourable_spec_id}`)" if r.favourable_spec_id else ""
+        lines.append(f"| {r.claim_id} | {word(r.verdict_preregistered)} | {joint} | {refuted} | {flipped} | {fresh} |")
     lines.append("")
     lines += [f"- Claim {r.claim_id} {r.wording}." for r in robustness.itertuples()]
     return "\n".join(lines) + "\n"
 
 
-def _tex(text):
-    return str(text).replace("\\", r"\textbackslash{}").replace("_", r"\_").replace("&", r"\&").replace("%", r"\%")
-
-
 def robustness_latex(robustness):
     """The robustness table as a LaTeX tabular (booktabs), the wording in its last column."""
     lines = [r"\begin{tabular}{lllll}", r"\toprule",
-             r"Claim & Pre-registered & Joint: holds in & Fresh cities & Robustness \\", r"\midrule"]
+             r"Claim & Pre-registered & Joint: holds / refuted in & Fresh cities & Robustness \\", r"\midrule"]
     for r in robustness.itertuples():
-        joint = f"{r.joint_holding} of {r.joint_total}" if r.joint_total else "--"
+        joint = f"{r.joint_holding} / {r.joint_refuted} of {r.joint_total}" if r.joint_total else "--"
         wording = r.wording.replace("`", "")
-        lines.append(f"{r.claim_id} & {_verdict(r.holds_preregistered)} & {joint} & "
-                     f"{_verdict(r.holds_favourable_fresh)} & {_tex(wording)} \\\\")
+        lines.append(f"{r.claim_id} & {word(r.verdict_preregistered)} & {joint} & "
+                     f"{word(r.verdict_favourable_fresh)} & {latex_escape(wording)} \\\\")
     lines += [r"\bottomrule", r"\end{tabular}"]
     return "\n".join(lines) + "\n"
 
 
 #: What ``expected/<run>-multiverse.csv`` commits of a run's robustness table: the verdict counts.
 DIGEST_COLUMNS = ("claim_id", "holds_preregistered", "joint_holding", "joint_total", "flipped_by",
-                  "favourable_spec_id", "holds_favourable_fresh")
+                  "favourable_spec_id", "holds_favourable_fresh", "verdict_preregistered", "joint_refuted",
+                  "joint_not_shown", "verdict_favourable_fresh")
 
 
 def robustness_digest(robustness):

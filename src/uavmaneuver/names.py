@@ -53,6 +53,13 @@ DEFAULT_EXPERT.update(rl_fair="none", enhanced_fair="plos", oracle_fair="none")
 #: Rewards a learner can be given: the paper's sum rate, or the slot's symmetric (max-min) rate.
 REWARDS = ("sum_rate", "symmetric_rate")
 
+#: How sentences name each design (a sentence starting with one capitalises its first letter).
+DESIGN_WORDS = {"rl": "zero-initialised Q-learning", "enhanced_plos": "the probabilistic-LoS enhanced learner",
+                "enhanced_los": "the pure-LoS enhanced learner", "enhanced_fitted": "the city-fitted enhanced learner",
+                "heuristic": "the heuristic", "oracle": "the oracle", "static_best": "the best static cell",
+                "random": "the random walk", "rl_fair": "fair zero-initialised Q-learning",
+                "enhanced_fair": "the fair enhanced learner", "oracle_fair": "the fair oracle"}
+
 #: Run keys of the showcase learner under the other learning sets: ``sweep.<set>``.
 SWEEP_PREFIX = "sweep."
 

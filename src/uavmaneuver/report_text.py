@@ -18,7 +18,9 @@ import pandas as pd
 
 from uavmaneuver import tables
 from uavmaneuver.claims import is_part, series, sort_key, split_id
-from uavmaneuver.tables import format_number, latex_escape, parse_bool
+from uavmaneuver.names import DESIGN_WORDS
+from uavmaneuver.tables import format_number, latex_escape
+from uavmaneuver.verdicts import HOLDS, NOT_SHOWN, REFUTED, parse_flag, predicate, word
 
 __all__ = [
     "claim_macros",
@@ -72,10 +74,10 @@ def align_ids(other: pd.DataFrame, claims: pd.DataFrame) -> pd.DataFrame:
     return out.reset_index(drop=True)
 
 
-def verdict_word(holds: Any) -> str:
-    """ "holds" or "does not hold" (or "is undecided" for an empty cell), from a ``holds`` cell."""
-    flag = parse_bool(holds)
-    return "is undecided" if flag is None else ("holds" if flag else "does not hold")
+def verdict_word(verdict: Any) -> str:
+    """A ``verdict`` cell as a sentence's predicate: "holds", "is refuted", "is not shown" (or "is
+    undecided" for an empty cell); :func:`uavmaneuver.verdicts.predicate`."""
+    return predicate(verdict)
 
 
 def join_words(words: Sequence[str], conjunction: str = "and") -> str:
@@ -159,14 +161,15 @@ def claim_macros(claims: pd.DataFrame, prefix: str = "", durations: Sequence[int
         out[prefix + name] = (nargs, body)
 
     for r in rows.itertuples(index=False):
-        s, flag = claim_suffix(r.claim_id), parse_bool(r.holds)
+        s, flag = claim_suffix(r.claim_id), parse_flag(r.holds)
         define(f"ClaimText{s}", latex_escape(r.claim))
         define(f"ClaimMetric{s}", latex_escape(r.metric, breakable=True))
         define(f"ClaimValue{s}", latex_escape(format_number(r.value)))
         define(f"ClaimCIlow{s}", latex_escape(format_number(r.ci_low)))
         define(f"ClaimCIhigh{s}", latex_escape(format_number(r.ci_high)))
         define(f"ClaimNSeeds{s}", latex_escape(format_number(r.n_seeds)))
-        define(f"ClaimHolds{s}", verdict_word(r.holds))
+        define(f"ClaimHolds{s}", verdict_word(r.verdict))
+        define(f"ClaimVerdict{s}", word(r.verdict))
         define(f"ClaimIfHolds{s}", "#1" if flag else "#2", nargs=2)
         if over_cities:
             define(f"ClaimCities{s}", count_phrase(r.share_of_cities_holding, r.n_cities))
@@ -180,34 +183,42 @@ def claim_macros(claims: pd.DataFrame, prefix: str = "", durations: Sequence[int
     for parent, part_rows in _parts(rows).items():
         define(f"ClaimParts{claim_suffix(parent)}", _parts_sentence(part_rows, over_cities, durations))
     whole_rows = rows[~rows.claim_id.map(is_part)]  # parts are not claims of their own
-    held = [h for h in whole_rows.holds if parse_bool(h) is True]
     define("NClaims", str(len(whole_rows)))
-    define("NClaimsHold", str(len(held)))
-    define("NClaimsFail", str(len(whole_rows) - len(held)))
+    for w, name in ((HOLDS, "Hold"), (REFUTED, "Refuted"), (NOT_SHOWN, "NotShown")):
+        define(f"NClaims{name}", str(sum(word(v) == w for v in whole_rows.verdict)))
     if "source" in rows.columns:
         paper = rows[rows.source == "paper"]
         whole = whole_rows[whole_rows.source == "paper"]
-        paper_held = [claim_label(c) for c, h in zip(whole.claim_id, whole.holds) if parse_bool(h) is True]
-        ours = whole_rows[whole_rows.source != "paper"]
         define("NPaperClaims", str(len(whole)))
-        define("NPaperClaimsHold", str(len(paper_held)))
-        define("PaperClaimsHoldPhrase", _which_hold(paper_held, len(whole)))
-        define("NOurClaims", str(len(ours)))
-        define("NOurClaimsHold", str(sum(parse_bool(h) is True for h in ours.holds)))
+        define("NPaperClaimsHold", str(sum(word(v) == HOLDS for v in whole.verdict)))
+        define("PaperClaimsHoldPhrase", verdicts_phrase(whole))
         items = "".join(f"\\claimverdict{{{claim_suffix(c)}}}{{{claim_label(c)}}}" for c in paper.claim_id)
         define("PaperClaimItems", items)
+        ours = whole_rows[whole_rows.source != "paper"]
+        kinds = ours.kind if "kind" in ours.columns else pd.Series("finding", index=ours.index)
+        findings, sanity = ours[kinds != "sanity"], ours[kinds == "sanity"]
+        define("NOurClaims", str(len(ours)))
+        define("NOurFindings", str(len(findings)))
+        define("OurFindingsPhrase", verdicts_phrase(findings, named=False))
+        define("NOurSanity", str(len(sanity)))
+        define("OurSanityPhrase", verdicts_phrase(sanity, named=False))
     return out
 
 
-def _which_hold(labels: Sequence[str], n: int) -> str:
-    """ "claim II holds and the other 7 do not" (of ``n`` claims)."""
-    if not labels:
-        return "none holds"
-    if len(labels) == n:
-        return "every one holds"
-    rest = n - len(labels)
-    held = (f"claim {labels[0]} holds" if len(labels) == 1 else f"claims {join_words(labels)} hold")
-    return held + (" and the other one does not" if rest == 1 else f" and the other {rest} do not")
+def verdicts_phrase(rows: pd.DataFrame, named: bool = True) -> str:
+    """Claims by verdict: "claim II holds, claims I, IV, V, VI and VIII are refuted and claims III
+    and VII are not shown" (``named``), or "1 holds, 5 are refuted and 2 are not shown"."""
+    parts = []
+    for w in (HOLDS, REFUTED, NOT_SHOWN):
+        ids = [c for c, v in zip(rows.claim_id, rows.verdict) if word(v) == w]
+        if not ids:
+            continue
+        if named:
+            parts.append(f"{'claim' if len(ids) == 1 else 'claims'} {join_words([claim_label(c) for c in ids])} "
+                         f"{predicate(w, len(ids))}")
+        else:
+            parts.append(f"{len(ids)} {predicate(w, len(ids))}")
+    return join_words(parts) if parts else "none is decided"
 
 
 def _parts(rows: pd.DataFrame) -> dict[str, list[Any]]:
@@ -222,9 +233,9 @@ def _parts(rows: pd.DataFrame) -> dict[str, list[Any]]:
 def _parts_sentence(part_rows: list[Any], over_cities: bool, durations: Sequence[int]) -> str:
     sentences = []
     for r in part_rows:
-        text = f"Part {claim_label(r.claim_id)}, {latex_escape(_lower_first(r.claim)).rstrip('.')}, {verdict_word(r.holds)}"
+        text = f"Part {claim_label(r.claim_id)}, {latex_escape(_lower_first(r.claim)).rstrip('.')}, {verdict_word(r.verdict)}"
         holds_at = getattr(r, "holds_at", None)
-        if parse_bool(r.holds) is not True and isinstance(holds_at, str) and holds_at and holds_at != "none":
+        if parse_flag(r.holds) is not True and isinstance(holds_at, str) and holds_at and holds_at != "none":
             text += f" as stated, but holds {durations_phrase(holds_at, durations)}"
         if over_cities:
             text += f" (by itself on {count_phrase(r.share_of_cities_holding, r.n_cities)} cities)"
@@ -370,9 +381,9 @@ def claims_table_latex(claims: pd.DataFrame, names: Iterable[str], caption: str,
         cities = count_phrase(r.share_of_cities_holding, r.n_cities) if "n_cities" in rows.columns else ""
         there = local.get(r.claim_id)
         extra = ("" if not local else " & " + ("" if there is None else
-                 f"{latex_escape(format_number(there.value))} {_ci(there)}, {verdict_word(there.holds)}"))
+                 f"{latex_escape(format_number(there.value))} {_ci(there)}, {word(there.verdict)}"))
         out.append(f"{claim_label(r.claim_id)} & {latex_escape(r.claim)} & {latex_escape(r.metric, breakable=True)} & "
-                   f"{latex_escape(format_number(r.value))} {_ci(r)} & {cities} & {verdict_word(r.holds)} & "
+                   f"{latex_escape(format_number(r.value))} {_ci(r)} & {cities} & {word(r.verdict)} & "
                    f"{key_of[r.claim_id]}{extra} \\\\")
     out += [r"\end{longtable}", r"\endgroup"]
     spec = f"@{{}}l{_WRAP}p{{0.14\\linewidth}}{_WRAP}p{{0.76\\linewidth}}@{{}}"
@@ -497,21 +508,13 @@ def agreement_phrase(ensemble: pd.DataFrame, illustrative: pd.DataFrame) -> str:
     a = _rows(ensemble)
     b = _rows(align_ids(illustrative, a))
     paper = a[(a.source == "paper") & ~a.claim_id.map(is_part)]
-    illus = dict(zip(b.claim_id, b.holds.map(parse_bool)))
-    differ = [claim_label(c) for c, h in zip(paper.claim_id, paper.holds) if c in illus and parse_bool(h) != illus[c]]
+    illus = dict(zip(b.claim_id, b.verdict.map(word)))
+    differ = [claim_label(c) for c, v in zip(paper.claim_id, paper.verdict) if c in illus and word(v) != illus[c]]
     text = f"{len(paper) - len(differ)} of the original's {len(paper)} claims"
     return text + (f" (all but {join_words(differ)})" if differ else "")
 
 
 # ----------------------------------------------------------------------------- every user's rate
-
-#: How the report's prose names the designs of the fairness table.
-DESIGN_WORDS = {"rl": "zero-Q learning", "enhanced_plos": "the probabilistic-LoS enhanced learner",
-                "enhanced_los": "the pure-LoS enhanced learner", "enhanced_fitted": "the city-fitted enhanced learner",
-                "heuristic": "the heuristic", "oracle": "the oracle", "static_best": "the best static cell",
-                "random": "the random walk", "rl_fair": "fair zero-Q learning",
-                "enhanced_fair": "the fair enhanced learner", "oracle_fair": "the fair oracle"}
-
 
 def fairness_phrase(table: pd.DataFrame, metric: str, designs: Sequence[str]) -> str:
     """One metric of the fairness table for `designs` (in this order, those it has), e.g.
@@ -572,9 +575,9 @@ def robustness_table_latex(robustness: pd.DataFrame, claims: pd.DataFrame, capti
     for r in rows.itertuples(index=False):
         share = latex_escape(f"[{r.joint_share_ci_low:.2f}, {r.joint_share_ci_high:.2f}]")
         wording = latex_escape(str(r.wording).replace("`", ""), breakable=True)
-        out.append(f"{claim_label(r.claim_id)} & {verdict_word(r.holds_preregistered)} & "
+        out.append(f"{claim_label(r.claim_id)} & {word(r.verdict_preregistered)} & "
                    f"{int(r.joint_holding)} of {int(r.joint_total)} {share} & {_keys_text(r.flipped_by)} & "
-                   f"{verdict_word(r.holds_favourable_fresh)} & {wording} \\\\")
+                   f"{word(r.verdict_favourable_fresh)} & {wording} \\\\")
     out += [r"\end{longtable}", r"\endgroup"]
     return "\n".join(out) + "\n"
 
@@ -614,7 +617,7 @@ def favourable_phrase(specifications: pd.DataFrame, robustness: pd.DataFrame, cl
                f"(pre-registered {text(pre[k].iloc[0])})"
                for k in keys if not same_reading(mine[k].iloc[0], pre[k].iloc[0])]
     joint, fresh = (mine[(mine.design == d) & mine.claim_id.isin(whole)] for d in ("joint", "favourable_fresh"))
-    held = lambda part: sum(parse_bool(h) is True for h in part.holds)  # noqa: E731
+    held = lambda part: sum(word(v) == HOLDS for v in part.verdict)  # noqa: E731
     n_fresh = int(fresh.n_cities.iloc[0]) if len(fresh) else 0
     return (f"it differs from the pre-registered reading in {join_words(differs) if differs else 'no choice'}; "
             f"under it {held(joint)} of the original's {len(whole)} claims hold on the joint design's cities "

@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from .claims import is_part, series, sort_key, split_id
+from .verdicts import word
 
 __all__ = [
     "CLAIM_COLUMNS",
@@ -27,17 +28,21 @@ __all__ = [
     "format_number",
     "latex_escape",
     "macro_name",
-    "parse_bool",
     "to_roman",
     "unit_of",
     "value_text",
 ]
 
-#: Columns of ``results/claims/claims.csv``, in order.
+#: Columns every claims table has (``results/<run>/claims/claims.csv`` has more).
 CLAIM_COLUMNS = (
     "claim_id", "claim", "metric", "definition",
-    "value", "ci_low", "ci_high", "n_seeds", "holds",
+    "value", "ci_low", "ci_high", "n_seeds", "holds", "verdict",
 )
+#: The share-of-cities columns of an ensemble's table, in the order the renderings show them:
+#: (header, share, low, high).
+CITY_SHARES = (("in its direction", "share_of_cities_in_direction", "direction_ci_low", "direction_ci_high"),
+               ("holding", "share_of_cities_holding", "share_ci_low", "share_ci_high"),
+               ("refuted", "share_of_cities_refuted", "refuted_ci_low", "refuted_ci_high"))
 
 _LATEX_SPECIALS = {
     "\\": r"\textbackslash{}",
@@ -227,42 +232,6 @@ def format_number(value: Any, digits: int = 3) -> str:
     return str(value)
 
 
-def parse_bool(value: Any) -> bool | None:
-    """Read a ``holds`` cell that may be a bool, a number or ``"True"``/``"False"``.
-
-    A CSV round trip turns booleans into strings when a column has gaps, so the
-    verdict must be parsed rather than trusted to be a Python bool.
-
-    Parameters
-    ----------
-    value : Any
-
-    Returns
-    -------
-    bool or None
-        None when the cell is empty or not recognised.
-    """
-    if value is None:
-        return None
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    if isinstance(value, (int, np.integer, float, np.floating)):
-        if isinstance(value, (float, np.floating)) and math.isnan(value):
-            return None
-        return bool(value)
-    text = str(value).strip().lower()
-    if text in {"true", "t", "yes", "1"}:
-        return True
-    if text in {"false", "f", "no", "0"}:
-        return False
-    return None
-
-
-def _verdict(value: Any) -> str:
-    flag = parse_bool(value)
-    return "n/a" if flag is None else ("holds" if flag else "does not hold")
-
-
 def _sorted_claims(df: pd.DataFrame) -> pd.DataFrame:
     missing = [c for c in CLAIM_COLUMNS if c not in df.columns]
     if missing:
@@ -283,9 +252,22 @@ def _pools_cities(df: pd.DataFrame) -> bool:
     return "share_of_cities_holding" in df.columns
 
 
-def _share_text(r: Any) -> str:
-    return (f"{format_number(r.share_of_cities_holding)} {_ci_text(r.share_ci_low, r.share_ci_high)}"
-            f" of {format_number(r.n_cities)}")
+def _share_cells(r: Any) -> list[str]:
+    """A row's shares of cities, each "0.34 [0.2, 0.52]", in :data:`CITY_SHARES` order."""
+    return [f"{format_number(getattr(r, share))} {_ci_text(getattr(r, low), getattr(r, high))}"
+            for _, share, low, high in CITY_SHARES]
+
+
+def _city_counts(r: Any) -> str:
+    """A row's cities as counts, "22 / 11 / 3 of 32" (in its direction / holding / refuted)."""
+    n = int(r.n_cities)
+    counts = " / ".join(str(int(round(float(getattr(r, share)) * n))) for _, share, _, _ in CITY_SHARES)
+    return f"{counts} of {n}"
+
+
+def _censored(r: Any) -> str:
+    value = getattr(r, "censored_share", np.nan)
+    return "" if pd.isna(value) else format_number(value)
 
 
 def claims_to_markdown(df: pd.DataFrame) -> str:
@@ -297,9 +279,10 @@ def claims_to_markdown(df: pd.DataFrame) -> str:
     Parameters
     ----------
     df : pandas.DataFrame
-        Columns :data:`CLAIM_COLUMNS`; with ``n_cities``, ``share_of_cities_holding``,
-        ``share_ci_low`` and ``share_ci_high`` (a city ensemble) a last column shows the share
-        of cities in which the claim holds, with its CI.
+        Columns :data:`CLAIM_COLUMNS`; ``kind`` and ``censored_share`` are shown when present; a
+        city ensemble's table (with ``n_cities`` and the :data:`CITY_SHARES` columns) also shows
+        the share of cities in which the claim's effect points its way, holds and is refuted,
+        each with its CI.
 
     Returns
     -------
@@ -312,19 +295,18 @@ def claims_to_markdown(df: pd.DataFrame) -> str:
     def cell(text: Any) -> str:
         return str(text).replace("\\", "\\\\").replace("|", "\\|").replace("\n", " ")
 
-    sourced = "source" in rows.columns
-    lines = [
-        "| id | claim | metric | value | 95% CI | seeds | verdict |" + (" source |" if sourced else "")
-        + (" cities holding (95% CI) |" if cities else ""),
-        "|---:|---|---|---:|---|---:|---|" + ("---|" if sourced else "") + ("---|" if cities else ""),
-    ]
+    kinds, censored = "kind" in rows.columns, "censored_share" in rows.columns
+    head = ["id", "claim", "metric", "value", "95% CI", "seeds", "verdict"] + (["kind"] if kinds else [])
+    head += ["censored"] if censored else []
+    head += [f"cities {h} (95% CI)" for h, *_ in CITY_SHARES] if cities else []
+    lines = ["| " + " | ".join(head) + " |",
+             "|---:|---|---|---:|---|---:|---|" + "---|" * (len(head) - 7)]
     for r in rows.itertuples(index=False):
-        lines.append(
-            f"| {r.claim_id} | {cell(r.claim)} | {cell(r.metric)} "
-            f"| {format_number(r.value)} | {_ci_text(r.ci_low, r.ci_high)} "
-            f"| {format_number(r.n_seeds)} | {_verdict(r.holds)} |"
-            + (f" {r.source} |" if sourced else "") + (f" {_share_text(r)} |" if cities else "")
-        )
+        cells = [r.claim_id, cell(r.claim), cell(r.metric), format_number(r.value), _ci_text(r.ci_low, r.ci_high),
+                 format_number(r.n_seeds), word(r.verdict)] + ([r.kind] if kinds else [])
+        cells += [_censored(r)] if censored else []
+        cells += [f"{c} of {format_number(r.n_cities)}" for c in _share_cells(r)] if cities else []
+        lines.append("| " + " | ".join(str(c) for c in cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -363,7 +345,7 @@ def claims_to_latex(df: pd.DataFrame, caption: str | None = None,
             f"r{wrap}p{{0.12\\linewidth}}r{wrap}p{{0.08\\linewidth}}"
             + (f"{wrap}p{{0.10\\linewidth}}" if cities else "") + "@{}")
     header = (f"\\# & Claim & Metric & Value & {latex_escape(format_number(ci_level_pct))}\\,\\% CI"
-              r" & $n$ & Verdict" + (r" & Cities holding" if cities else "") + r" \\")
+              r" & $n$ & Verdict" + (r" & Cities: its way / holding / refuted" if cities else "") + r" \\")
     out = [r"\begingroup\setlength{\tabcolsep}{4pt}",
            f"\\begin{{longtable}}{{{spec}}}", *_caption_lines(caption, label)]
     out += [r"\toprule", header, r"\midrule", r"\endfirsthead",
@@ -378,8 +360,8 @@ def claims_to_latex(df: pd.DataFrame, caption: str | None = None,
             f"{claim_suffix(r.claim_id)} & {latex_escape(r.claim)} & {metric} & "
             f"{latex_escape(format_number(r.value))} & "
             f"{latex_escape(_ci_text(r.ci_low, r.ci_high))} & "
-            f"{latex_escape(format_number(r.n_seeds))} & {_verdict(r.holds)}"
-            + (f" & {latex_escape(_share_text(r))}" if cities else "") + " \\\\"
+            f"{latex_escape(format_number(r.n_seeds))} & {word(r.verdict)}"
+            + (f" & {latex_escape(_city_counts(r))}" if cities else "") + " \\\\"
         )
         if i < len(rows) - 1:
             out.append(r"\addlinespace")

@@ -186,6 +186,7 @@ rule aggregate_regime_map:
     params:
         built_share=CITIES["map"]["built_share"],
         families=[conf.map_family(config, s) for s in CITIES["map"]["built_share"]],
+        headline=CITIES["headline"],
         durations=FIG["durations"],
         block_slots=CITIES["block_slots"],
         claims={**config["claims"], "moving_average_slots": FIG["moving_average_slots"]},

@@ -1,11 +1,18 @@
 # The paper's claims, measured over the city ensemble (claims.*) and on the illustrative city
 # (illustrative.*): results/<run>/claims/.
 
-CLAIMS_OUTPUTS = [
-    results(f"claims/{table}.{ext}")
-    for table in ("claims", "illustrative")
-    for ext in ("csv", "md", "tex")
-] + [results("claims/glance.md")]
+CLAIMS_OUTPUTS = (
+    [
+        results(f"claims/{table}.{ext}")
+        for table in ("claims", "illustrative")
+        for ext in ("csv", "md", "tex")
+    ]
+    + [
+        results(f"claims/{table}.csv")
+        for table in ("pairs", "censoring", "convergence_survival")
+    ]
+    + [results("claims/glance.md")]
+)
 
 
 rule claims:
@@ -20,6 +27,9 @@ rule claims:
         ),
         md=results("claims/claims.md"),
         tex=results("claims/claims.tex"),
+        pairs=results("claims/pairs.csv"),
+        censoring=results("claims/censoring.csv"),
+        survival=results("claims/convergence_survival.csv"),
     log:
         logs("claims/claims.log"),
     localrule: True
@@ -61,6 +71,7 @@ rule claims_illustrative:
 rule glance:
     input:
         claims=results("claims/claims.csv"),
+        censoring=results("claims/censoring.csv"),
         code=code("glance.py"),
     output:
         results("claims/glance.md"),

@@ -3,6 +3,7 @@ on an ensemble of that one city: value, CI over its seeds, verdict, part by part
 from uavmaneuver.artifacts import load_runs, write_table, write_text
 from uavmaneuver.claims import is_part
 from uavmaneuver.ensemble_claims import evaluate_city_claims
+from uavmaneuver.glance import tally
 from uavmaneuver.progress import log, log_to
 from uavmaneuver.streams import stream
 from uavmaneuver.tables import claims_to_latex, claims_to_markdown
@@ -16,4 +17,4 @@ write_table(df, out.csv)
 write_text(out.md, claims_to_markdown(df))
 write_text(out.tex, claims_to_latex(df))
 whole = df[~df.claim_id.map(is_part)]
-log.info("claims on the illustrative city: %d of %d hold", int(whole.holds.sum()), len(whole))
+log.info("claims on the illustrative city: %s", tally(whole))

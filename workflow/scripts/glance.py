@@ -2,8 +2,10 @@
 import pandas as pd
 
 from uavmaneuver.artifacts import write_text
-from uavmaneuver.digest import glance_markdown
+from uavmaneuver.glance import glance_markdown
 from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
-write_text(snakemake.output[0], glance_markdown(pd.read_csv(snakemake.input.claims)))
+i = snakemake.input
+claims, censoring = (pd.read_csv(path, dtype={"claim_id": str}) for path in (i.claims, i.censoring))
+write_text(snakemake.output[0], glance_markdown(claims, censoring=censoring))

@@ -51,7 +51,7 @@ numbers.update({
     "PaperPLoSMinPct": 100 * float(los_probability(elevation_deg(farthest, scenario["uav_height_m"]), plos["C"], plos["D"])),
 })
 for cid, rows in regime.groupby("claim_id"):  # the paper's claims, level by level
-    held = rows.built_share[rows.holds.astype(str) == "True"]
+    held = rows.built_share[rows.verdict == "holds"]
     numbers[f"MapHolds{rt.claim_suffix(cid)}"] = rt.levels_phrase(held, levels)
 for policy, row in full.iterrows():
     numbers[tables.macro_name("avg", policy)] = row.throughput_bps_hz_mean

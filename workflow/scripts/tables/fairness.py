@@ -9,5 +9,5 @@ from uavmaneuver.streams import stream
 log_to(snakemake.log[0])
 p = snakemake.params
 summaries = merge_batches([load_npz(path)[0] for path in snakemake.input.batches])
-write_table(fairness_table(summaries, p.policies, p.resamples, stream(p.root_seed, "fairness table", "bootstrap")),
+write_table(fairness_table(summaries, p.policies, p.resamples, stream(p.root_seed, "claims", "ensemble bootstrap")),
             snakemake.output[0])
