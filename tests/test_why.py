@@ -1,0 +1,82 @@
+"""The generated 'why' sentences quote the tables they describe, and say what the numbers show."""
+
+import numpy as np
+import pandas as pd
+
+from uavmaneuver.why import limits, mechanisms
+
+N = 32
+
+
+def claim(cid, verdict, value=1.0, low=0.5, high=1.5, direction=0.5, holding=0.25, refuted=0.125):
+    return {"claim_id": cid, "verdict": verdict, "value": value, "ci_low": low, "ci_high": high, "n_cities": N,
+            "share_of_cities_in_direction": direction, "share_of_cities_holding": holding,
+            "share_of_cities_refuted": refuted}
+
+
+def pair(cid, label, value, low, high, verdict, role="pair"):
+    return {"claim_id": cid, "pair": label, "value": value, "ci_low": low, "ci_high": high, "verdict": verdict,
+            "role": role}
+
+
+def test_a_claim_that_holds_gets_no_sentence_and_a_split_one_says_how_the_cities_split():
+    claims = pd.DataFrame([claim("2", "holds"), claim("7", "not shown", -0.07, -0.19, 0.05)])
+    pairs = pd.DataFrame([pair("7", "", -0.07, -0.19, 0.05, "not shown", "deciding")])
+    out = mechanisms(claims, pairs)
+    assert set(out) == {"7"}
+    assert out["7"] == ("Its pooled interval, -0.07 [-0.19, 0.05], straddles the threshold, and the cities split: "
+                        "in 16 of 32 cities the effect points the claim's way, it holds in 8 of them by itself and "
+                        "is refuted in 4.")
+
+
+def test_a_claim_over_pairs_names_its_refuting_pairs():
+    claims = pd.DataFrame([claim("8", "refuted", -0.13, -0.17, -0.1)])
+    pairs = pd.DataFrame([pair("8", "gamma0.5", -0.13, -0.17, -0.1, "refuted", "deciding"),
+                          pair("8", "alpha0.1", 0.02, -0.01, 0.05, "not shown")])
+    assert mechanisms(claims, pairs)["8"] == "1 of its 2 pairs lie wholly on the wrong side (gamma0.5: -0.13 [-0.17, -0.1])."
+
+
+def test_claim_4_says_whether_a_flight_with_most_users_in_los_exists():
+    claims = pd.DataFrame([claim("4", "refuted", 0.3, 0.24, 0.37)])
+    rows = [pair("4", "rl", 0.3, 0.24, 0.37, "refuted", "deciding"),
+            pair("4", "oracle (every slot)", 0.98, 0.97, 0.99, "holds", "context")]
+    text = mechanisms(claims, pd.DataFrame(rows))["4"]
+    assert "zero-initialised Q-learning 0.3 [0.24, 0.37]" in text and "the oracle 0.98 [0.97, 0.99]" in text
+    assert text.endswith("flights that keep most users in LoS exist in these cities, and the learners do not find them.")
+    rows[1] = pair("4", "oracle (every slot)", 0.4, 0.3, 0.45, "refuted", "context")
+    assert mechanisms(claims, pd.DataFrame(rows))["4"].endswith(
+        "in these cities even the clairvoyant flight does not keep most users in LoS.")
+
+
+def test_claim_6b_compares_the_lead_at_the_shortest_and_longest_duration():
+    claims = pd.DataFrame([claim("6b", "refuted", -1.3, -1.9, -0.7)])
+    pairs = pd.DataFrame([pair("6", "enhanced_plos at N=100", 1.4, 0.9, 1.9, "holds"),
+                          pair("6", "enhanced_plos at N=10000", 2.3, 2.0, 2.6, "holds")])
+    text = mechanisms(claims, pairs, durations=[100, 10000], exploration=0.81)["6b"]
+    assert "the probabilistic-LoS enhanced learner leads by 1.4 [0.9, 1.9] over the first 100 slots and by " \
+           "2.3 [2, 2.6] over the horizon" in text
+    assert text.endswith("explores with probability at least 0.81, so a pre-trained table can change little there.")
+
+
+def test_a_convergence_claim_quotes_its_censoring():
+    claims = pd.DataFrame([claim("1", "refuted", 9400, 9000, 9700)])
+    survival = pd.DataFrame({"policy": ["rl"], "censoring_slot": [9000], "censored_share": [0.75],
+                             "km_median_slot": [np.inf]})
+    censoring = pd.DataFrame({"claim_id": ["1"], "verdict": ["refuted"]})
+    text = mechanisms(claims, pd.DataFrame(columns=["claim_id"]), survival, censoring)["1"]
+    assert text == ("Zero-initialised Q-learning's convergence slot is censored in 75% of the cities (its curve has "
+                    "not stayed within the tolerance for a whole final window by slot 9,000); its Kaplan-Meier median "
+                    "is not reached by slot 9,000, and the censoring-aware reading of this claim is refuted.")
+
+
+def test_a_conjunction_points_at_its_parts():
+    claims = pd.DataFrame([claim("5", "refuted"), claim("5a", "refuted"), claim("5b", "not shown")])
+    text = mechanisms(claims, pd.DataFrame(columns=["claim_id", "pair", "verdict", "role"]))["5"]
+    assert text == "Its verdict is its parts': part 5a is refuted, part 5b is not shown."
+
+
+def test_limits_inverts_the_flipped_by_column():
+    robustness = pd.DataFrame({"claim_id": ["2", "3", "7", "8"],
+                               "flipped_by": ["a.speed", "a.speed;b.k", "b.k", np.nan]})
+    assert limits(robustness) == {"a.speed": ["2", "3"], "b.k": ["3", "7"]}
+    assert limits(robustness, ["7"]) == {"b.k": ["7"]}
