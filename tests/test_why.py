@@ -24,9 +24,13 @@ def test_a_claim_that_holds_gets_no_sentence_and_a_split_one_says_how_the_cities
     pairs = pd.DataFrame([pair("7", "", -0.07, -0.19, 0.05, "not shown", "deciding")])
     out = mechanisms(claims, pairs)
     assert set(out) == {"7"}
-    assert out["7"] == ("Its pooled interval, -0.07 [-0.19, 0.05], straddles the threshold, and the cities split: "
-                        "in 16 of 32 cities the effect points the claim's way, it holds in 8 of them by itself and "
-                        "is refuted in 4.")
+    assert out["7"] == "The cities disagree: it holds by itself in 8 of the 32 cities and is refuted in 4."
+    undecided = pd.DataFrame([claim("7", "not shown", -0.07, -0.19, 0.05, holding=0, refuted=0)])
+    assert mechanisms(undecided, pairs)["7"] == (
+        "The cities do not decide it either way: it holds by itself in 0 of the 32 cities and is refuted in 0, and its "
+        "pooled interval, -0.07 [-0.19, 0.05], straddles the threshold.")
+    refuted = pd.DataFrame([claim("20", "refuted", -0.1, -0.19, -0.03)])
+    assert mechanisms(refuted, pairs) == {}  # a refuted quantity's interval says it all
 
 
 def test_a_claim_over_pairs_names_its_refuting_pairs():

@@ -62,10 +62,16 @@ def convergence(r, survival, censoring, design="rl"):
 
 
 def one_quantity(r):
-    """A claim of one quantity: where its pooled interval lies, and how the cities split."""
+    """A claim of one quantity not shown: why its pooled interval straddles the threshold, from the
+    cities (None for one refuted: its interval says it all)."""
     if word(r.verdict) == REFUTED:
-        return f"Its pooled interval, {_ci(r)}, lies wholly on the wrong side of the threshold; {_cities(r)}."
-    return f"Its pooled interval, {_ci(r)}, straddles the threshold, and the cities split: {_cities(r)}."
+        return None
+    n = int(r.n_cities)
+    held, refuted = (int(round(float(x) * n)) for x in (r.share_of_cities_holding, r.share_of_cities_refuted))
+    if held and refuted:
+        return f"The cities disagree: it holds by itself in {held} of the {n} cities and is refuted in {refuted}."
+    return (f"The cities do not decide it either way: it holds by itself in {held} of the {n} cities and is refuted "
+            f"in {refuted}, and its pooled interval, {_ci(r)}, straddles the threshold.")
 
 
 def parent_of_parts(r, claims):
@@ -170,7 +176,7 @@ def mechanisms(claims, pairs, survival=None, censoring=None, durations=(), explo
             out[cid] = parent_of_parts(r, claims)
         elif cid in ("1", "2", "3") and survival is not None:
             out[cid] = convergence(r, survival, censoring, {"1": "rl", "2": "rl", "3": "enhanced_los"}[cid])
-            out[cid] += "" if cid == "1" else " " + one_quantity(r)
+            out[cid] += "" if cid == "1" or one_quantity(r) is None else " " + one_quantity(r)
         elif cid == "4":
             out[cid] = claim_4(r, pairs)
         elif cid in ("5a", "5b") and durations:
@@ -183,7 +189,7 @@ def mechanisms(claims, pairs, survival=None, censoring=None, durations=(), explo
             out[cid] = fairness_f1(r, pairs)
         elif verdict == REFUTED and len(_pairs(pairs, cid)) > 1:
             out[cid] = refuting_pairs(r, pairs)
-        else:
+        elif one_quantity(r) is not None:
             out[cid] = one_quantity(r)
     return out
 
