@@ -3,7 +3,7 @@
 import numpy as np
 import pandas as pd
 
-from uavmaneuver.why import limits, mechanisms
+from uavmaneuver.why import collapse, collapse_sentence, limits, mechanisms
 
 N = 32
 
@@ -84,3 +84,15 @@ def test_limits_inverts_the_flipped_by_column():
                                "flipped_by": ["a.speed", "a.speed;b.k", "b.k", np.nan]})
     assert limits(robustness) == {"a.speed": ["2", "3"], "b.k": ["3", "7"]}
     assert limits(robustness, ["7"]) == {"b.k": ["7"]}
+
+
+def test_a_collapse_is_the_longest_run_below_half_the_median():
+    slots = np.arange(0, 1000, 10)
+    values = np.full(slots.shape, 10.0)
+    values[20:25] = 4.0  # a short dip
+    values[80:95] = 0.05  # the collapse: slots 800 ... 940
+    table = pd.DataFrame({"policy": "heuristic", "slot": slots, "throughput_bps_hz_mean": values})
+    assert collapse(table) == (800, 940, 0.05, 10.0)
+    assert collapse_sentence(table) == ("The heuristic's smoothed throughput falls to 0.05 bps/Hz between slots 800 "
+                                        "and 940 (its median over the flight is 10 bps/Hz).")
+    assert collapse(table.assign(throughput_bps_hz_mean=10.0)) is None and collapse_sentence(table, "rl") == ""

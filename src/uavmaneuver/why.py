@@ -194,6 +194,41 @@ def mechanisms(claims, pairs, survival=None, censoring=None, durations=(), explo
     return out
 
 
+def collapse(convergence_table, policy="heuristic", below=0.5):
+    """Where a design's smoothed curve (the convergence table of one city: ``policy``, ``slot``,
+    ``throughput_bps_hz_mean``) falls below `below` times its median: (first slot, last slot,
+    lowest value, median) of its longest such run, or None where it never does."""
+    rows = convergence_table[convergence_table.policy == policy].sort_values("slot")
+    values, slots = rows.throughput_bps_hz_mean.to_numpy(float), rows.slot.to_numpy()
+    if not len(values):
+        return None
+    median = float(np.median(values))
+    low = values < below * median
+    best, start = None, None
+    for i, flag in enumerate(np.append(low, False)):
+        if flag and start is None:
+            start = i
+        elif not flag and start is not None:
+            if best is None or i - start > best[1] - best[0]:
+                best = (start, i)
+            start = None
+    if best is None:
+        return None
+    a, b = best
+    return int(slots[a]), int(slots[b - 1]), float(values[a:b].min()), median
+
+
+def collapse_sentence(convergence_table, policy="heuristic"):
+    """ "The heuristic's smoothed throughput falls to 0.05 bps/Hz between slots 8,510 and 9,990 (its
+    median is 10.6)", or "" where it never falls below half its median."""
+    found = collapse(convergence_table, policy)
+    if found is None:
+        return ""
+    first, last, lowest, median = found
+    return (f"{_capital(_name(policy))}'s smoothed throughput falls to {num(lowest)} bps/Hz between slots "
+            f"{first:,} and {last:,} (its median over the flight is {num(median)} bps/Hz).")
+
+
 def limits(robustness, claim_ids=None):
     """{choice key path: [claim ids]}: every choice whose single change (one at a time) flips a
     claim's pre-registered verdict, from the multiverse's robustness table."""
