@@ -94,3 +94,31 @@ def test_flags_are_parsed_from_what_a_csv_round_trip_leaves():
 def test_an_unknown_side_is_an_error():
     with pytest.raises(ValueError, match="side must be one of"):
         v.holds_beyond(0, 1, 0, "sideways")
+
+
+# -- the registered verdicts are kept ----------------------------------------------------------------
+
+REPO = __import__("pathlib").Path(__file__).resolve().parents[1]
+#: The one flag that the redrawn bootstrap (one interval per quantity, config/README.md) moved in
+#: the committed tables: on the test config's 3 cities x 3 seeds with 50 resamples, the fitted
+#: expert's gain over the paper's, 0.27 with interval [0.015, 0.58] before, [-0.059, 0.65] after.
+REDRAWN = {("test", "Beyond the paper: the expert fitted to each city beats the paper's probabilistic-LoS expert in "
+                    "average throughput.")}
+
+
+@__import__("pytest").mark.parametrize("run", ["paper", "test"])
+def test_every_committed_holds_flag_is_the_one_registered_before_the_three_verdicts(run):
+    import pandas as pd
+
+    before = pd.read_csv(REPO / "tests" / "data" / "holds_before_three_verdicts.csv")
+    before = before[before.run == run].set_index("claim")
+    now = pd.read_csv(REPO / "expected" / f"{run}.csv").set_index("claim")
+    common = [c for c in before.index if c in now.index]
+    # every claim kept its row but the regret rows that repeated claim 10's pairs with the sign flipped
+    dropped = [c for c in before.index if c not in now.index]
+    assert all(c.startswith("Beyond the paper: static_best does better than enhanced") or
+               c == "Beyond the paper: static_best does better than rl." for c in dropped), dropped
+    changed = {(run, c) for c in common if str(before.holds[c]) != str(now.holds[c])}
+    assert changed == {k for k in REDRAWN if k[0] == run}
+    # and every verdict word agrees with its flag: "holds" exactly where the registered rule says so
+    assert ((now.verdict == "holds") == now.holds.astype(str).eq("True")).all()

@@ -365,7 +365,12 @@ def robustness_digest(robustness):
 
 
 def compare_robustness(fresh, expected):
-    """('identical' | 'different', one line per claim whose verdicts or counts changed)."""
+    """('identical' | 'different', one line per claim whose verdicts or counts changed; an expected
+    table without a column the digest now has is different, with the column named)."""
+    missing = [c for c in DIGEST_COLUMNS if c not in expected.columns]
+    if missing:
+        return "different", [f"the expected digest lacks {missing}: commit a fresh one (python -m uavmaneuver.digest "
+                             "update results/<run>)"]
     fresh = robustness_digest(fresh).fillna("").astype(str).set_index("claim_id")
     expected = robustness_digest(expected).fillna("").astype(str).set_index("claim_id")
     if list(fresh.index) != list(expected.index):
