@@ -1,6 +1,5 @@
 """Artifacts: byte-reproducible, pickle-free .npz files written atomically, with provenance."""
 
-import hashlib
 import json
 import os
 import time
@@ -14,6 +13,7 @@ import uavmaneuver
 from uavmaneuver import artifacts
 from uavmaneuver.artifacts import atomic_path, load_npz, provenance, save_npz, write_text
 from uavmaneuver.scenario import Scenario
+from uavmaneuver.sources import tree_digest, tree_files
 
 ARRAYS = {
     "rate": np.linspace(0.0, 1.0, 12, dtype=np.float32).reshape(3, 4),
@@ -118,15 +118,14 @@ def test_atomic_path_success_replaces_the_file(tmp_path):
 
 
 def test_provenance_records_config_version_and_source_hash():
+    """The source hash is of every module of the package tree, the gym subpackage's included
+    (uavmaneuver.sources.tree_digest, checked against a known answer in test_sources.py)."""
     prov = provenance({"scenario": {"area_m": 60}})
     assert prov["config"] == {"scenario": {"area_m": 60}}
     assert prov["package_version"] == uavmaneuver.__version__
-    digest = hashlib.sha256()
-    for path in sorted(Path(artifacts.__file__).parent.glob("*.py")):
-        digest.update(path.name.encode())
-        digest.update(path.read_bytes())
-    assert prov["source_sha256"] == digest.hexdigest()
+    assert prov["source_sha256"] == tree_digest(Path(artifacts.__file__).parent)
     assert provenance({})["source_sha256"] == prov["source_sha256"]
+    assert "gym/flight.py" in tree_files(Path(artifacts.__file__).parent)
 
 
 def test_provenance_keeps_the_job_apart_from_the_config():

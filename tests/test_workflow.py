@@ -236,7 +236,7 @@ def test_nothing_to_do_after_a_full_run(full_run):
 def test_a_copied_checkout_keeps_its_cache(full_run, tmp_path):
     """The finished run copied elsewhere as a folder (results/ and .snakemake/ with it) and
     installed there into a fresh venv (``pip install -e``): Snakemake finds nothing to do, as the
-    rules track the package's files relative to the workflow."""
+    rules track the package's code by content."""
     copy = wh.copy_finished_run(full_run.workdir, tmp_path / "moved")
     env = wh.install_checkout(copy)
     python = str(copy / ".venv" / "bin" / "python")
@@ -246,6 +246,27 @@ def test_a_copied_checkout_keeps_its_cache(full_run, tmp_path):
     proc = wh.run_snakemake(copy, "-n", env=env, python=python)
     wh.assert_ok(proc, "the dry run in the copied checkout")
     assert wh.NOTHING_TO_DO in proc.stdout and wh.job_counts(proc.stdout) == {}, wh.tail(proc.stdout)
+
+
+def test_a_package_installed_without_e_keeps_the_cache_and_tracks_its_modules(full_run, tmp_path):
+    """The finished run with the same package installed as ``pip install .`` installs it (the
+    wheel's files in another folder, as a container build or a cluster's shared environment has
+    them): nothing to do; and an edit of one installed module plans exactly the jobs that import
+    it, as the same edit in the checkout does (``test_editing_claims_code_reruns_only_the_claims``)."""
+    copy = wh.copy_finished_run(full_run.workdir, tmp_path / "copy")
+    site = tmp_path / "site"
+    env = wh.install_package(copy, site)
+    where = subprocess.run([sys.executable, "-c", "import uavmaneuver; print(uavmaneuver.__file__)"], cwd=tmp_path,
+                           env=env, capture_output=True, text=True, check=True).stdout.strip()
+    assert Path(where) == site / "uavmaneuver" / "__init__.py", where  # the installed files, not the checkout's
+    proc = wh.run_snakemake(copy, "-n", env=env)
+    wh.assert_ok(proc, "the dry run with the package installed without -e")
+    assert wh.NOTHING_TO_DO in proc.stdout and wh.job_counts(proc.stdout) == {}, wh.tail(proc.stdout)
+    with wh.edited_module(copy, "claims", package=site / "uavmaneuver"):
+        edited = wh.run_snakemake(copy, "-n", env=env)
+    wh.assert_ok(edited, "the dry run after editing the installed claims.py")
+    claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1}
+    assert wh.job_counts(edited.stdout) == {**claims, "all": 1}, wh.tail(edited.stdout)
 
 
 # ----------------------------------------------------------------------------------------------

@@ -7,16 +7,15 @@ that all runs of one test session see the same code even if the repository chang
 (every artifact records a hash of the package source, and the runs are compared byte for byte).
 
 Each copy is laid out like a checkout: its own package source (``<copy>/src/uavmaneuver``) next
-to ``pyproject.toml``, so it can be installed (``pip install -e <copy>``), and by default put first
-on ``PYTHONPATH`` for Snakemake and every job it starts (the installed package is an editable
-install through a ``.pth`` path entry, which ``PYTHONPATH`` precedes). The rules list the package's
-source files as tracked ``code`` inputs, relative to the working directory (``uavmaneuver.sources``),
-so in a copy those are the copy's files, and a test can edit a module (:func:`edited_module`)
-without touching the repository's ``src/``: nothing outside the scratch folder changes, a crash
-cannot leave the repository edited, and other processes using the installed package are not
-disturbed. Only bumping a module's mtime would not do: Snakemake 9 records the checksums of input
-files (up to ``--max-checksum-file-size``, 1 MB) and does not rerun a job whose newer input has
-unchanged content, so the edit must change the bytes.
+to ``pyproject.toml``, so it can be installed (``pip install -e <copy>``, or without ``-e``), and by
+default put first on ``PYTHONPATH`` for Snakemake and every job it starts (the installed package
+is an editable install through a ``.pth`` path entry, which ``PYTHONPATH`` precedes). The rules
+track the package's code by content (a digest of the modules each script imports is one of its
+params, ``uavmaneuver.sources``), so in a copy they track the copy's modules, and a test can edit
+a module (:func:`edited_module`) without touching the repository's ``src/``: nothing outside the
+scratch folder changes, a crash cannot leave the repository edited, and other processes using the
+installed package are not disturbed. Only bumping a module's mtime would change nothing: the edit
+must change the bytes.
 """
 
 from __future__ import annotations
@@ -90,10 +89,11 @@ def package_dir(workdir: Path) -> Path:
 
 
 @contextmanager
-def edited_module(workdir: Path, module: str):
+def edited_module(workdir: Path, module: str, package: Path | None = None):
     """Edit the copy's ``<module>.py`` (a trailing comment, newer mtime) for the duration of the
-    block; restore its bytes and times afterwards, whatever happens."""
-    path = package_dir(workdir) / f"{module}.py"
+    block; restore its bytes and times afterwards, whatever happens. `package`: the package folder
+    the copy's jobs import, if not the copy's own ``src/uavmaneuver`` (an installed copy)."""
+    path = Path(package or package_dir(workdir)) / f"{module}.py"
     with exclusive(workdir):  # no copy of the folder is made meanwhile (copy_finished_run)
         yield from _edited(path, workdir)
 
@@ -185,6 +185,18 @@ def install_checkout(workdir: Path) -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
     env["PATH"] = os.pathsep.join([str(venv / "bin"), env.get("PATH", "")])
     env.setdefault("MPLBACKEND", "Agg")
+    return env
+
+
+def install_package(workdir: Path, target: Path) -> dict[str, str]:
+    """Install the package of the copy ``workdir`` into the folder ``target`` without ``-e``, as
+    ``pip install .`` does for a venv (a wheel's files, no link to the checkout), and return the
+    environment whose jobs import it from there (``target`` alone on PYTHONPATH, the running venv's
+    dependencies)."""
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--no-build-isolation",
+                    "--target", str(target), str(workdir)], check=True, capture_output=True, text=True)
+    env = env_for(workdir)
+    env["PYTHONPATH"] = str(target)
     return env
 
 

@@ -4,7 +4,6 @@
 bytes; :func:`save_npz` writes the same zip layout with a fixed timestamp instead.
 """
 
-import hashlib
 import io
 import json
 import os
@@ -16,17 +15,15 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .sources import tree_digest
 
 _EPOCH = (1980, 1, 1, 0, 0, 0)
 
 
 def source_hash():
-    """SHA-256 over the package's own source files: changes whenever the simulation code does."""
-    digest = hashlib.sha256()
-    for path in sorted(Path(__file__).parent.glob("*.py")):
-        digest.update(path.name.encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()
+    """SHA-256 over every module of the package tree, subpackages included
+    (:func:`uavmaneuver.sources.tree_digest`): changes whenever the code does."""
+    return tree_digest()
 
 
 def provenance(config_subset, **job):

@@ -1,8 +1,8 @@
 """numba, configured once: modules with compiled loops take ``njit`` from here.
 
-Compiled code is cached under a hash of this package's sources. numba revalidates a cached
-function against its own file only, while our loops inline compiled helpers from other modules
-(streams, environment): after editing a helper, a stale cache would run the old code. A directory
+Compiled code is cached under a hash of this package's sources (every module of the tree,
+:func:`uavmaneuver.sources.tree_digest`). numba revalidates a cached function against its own
+file only, while our loops inline compiled helpers from other modules (streams, environment): after editing a helper, a stale cache would run the old code. A directory
 per source hash makes every edit recompile. Since that hash says which code a directory holds,
 the folder the sources sit in is left out of the cache path (:class:`SourceKeyedLocator`): a
 moved or copied checkout finds the code compiled for it. Importing this module sets both, before
@@ -10,7 +10,6 @@ any function is decorated, and loads numba's numpy support without a probe our l
 (:func:`_skip_blas_probe`); modules that compile nothing never import numba.
 """
 
-import hashlib
 import os
 from pathlib import Path
 
@@ -18,18 +17,18 @@ import numba
 from numba import njit
 from numba.core.caching import UserProvidedCacheLocator
 
+from .sources import tree_digest
+
 __all__ = ["njit"]
 
 
 def _source_keyed_cache_dir():
     package = Path(__file__).parent
-    digest = hashlib.sha256()
-    for path in sorted(package.glob("*.py")):
-        digest.update(path.name.encode() + b"\0" + path.read_bytes())
+    digest = tree_digest(package)  # every module of the tree, as the artifacts' provenance has it
     base = os.environ.get("NUMBA_CACHE_DIR")
     if not base:
         base = package / "__pycache__" if os.access(package, os.W_OK) else Path.home() / ".cache" / "numba"
-    return str(Path(base) / f"uavmaneuver-{digest.hexdigest()[:16]}")
+    return str(Path(base) / f"uavmaneuver-{digest[:16]}")
 
 
 class SourceKeyedLocator(UserProvidedCacheLocator):

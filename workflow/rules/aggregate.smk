@@ -4,13 +4,13 @@
 rule aggregate_convergence:
     input:
         **main_runs(CONVERGENCE_POLICIES),
-        code=code("tables/convergence.py"),
     output:
         results("aggregates/convergence.csv"),
     log:
         logs("aggregate/convergence.log"),
     localrule: True
     params:
+        code=code("tables/convergence.py"),
         policies=CONVERGENCE_POLICIES,
         window=FIG["moving_average_slots"],
         stride=FIG["convergence_stride_slots"],
@@ -21,13 +21,13 @@ rule aggregate_convergence:
 rule aggregate_duration:
     input:
         **main_runs(DURATION_POLICIES),
-        code=code("tables/duration.py"),
     output:
         results("aggregates/duration.csv"),
     log:
         logs("aggregate/duration.log"),
     localrule: True
     params:
+        code=code("tables/duration.py"),
         policies=DURATION_POLICIES,
         durations=FIG["durations"],
     script:
@@ -37,13 +37,13 @@ rule aggregate_duration:
 rule aggregate_regret:
     input:
         **main_runs(conf.policy_names(config)),
-        code=code("tables/regret.py"),
     output:
         results("aggregates/regret.csv"),
     log:
         logs("aggregate/regret.log"),
     localrule: True
     params:
+        code=code("tables/regret.py"),
         policies=conf.policy_names(config),
     script:
         "../scripts/tables/regret.py"
@@ -52,13 +52,13 @@ rule aggregate_regret:
 rule aggregate_learning:
     input:
         **{s: run_files(MAIN, names.SHOWCASE_LEARNER, s) for s in LEARNING_SETS},
-        code=code("tables/learning.py"),
     output:
         results("aggregates/learning.csv"),
     log:
         logs("aggregate/learning.log"),
     localrule: True
     params:
+        code=code("tables/learning.py"),
         learning={s: conf.learning_section(config, s) for s in LEARNING_SETS},
     script:
         "../scripts/tables/learning.py"
@@ -68,13 +68,13 @@ rule aggregate_locations:
     input:
         **main_runs(names.LEARNERS),
         scenario=MAIN_SCENARIO_FILE,
-        code=code("tables/locations.py"),
     output:
         results("aggregates/locations.csv"),
     log:
         logs("aggregate/locations.log"),
     localrule: True
     params:
+        code=code("tables/locations.py"),
         policies=names.LEARNERS,
         slots=FIG["location_slots"],
         seed=FIG["representative_seed"],
@@ -86,13 +86,13 @@ rule aggregate_occupancy:
     input:
         runs=run_files(MAIN, names.SHOWCASE_LEARNER),
         scenario=MAIN_SCENARIO_FILE,
-        code=code("tables/occupancy.py"),
     output:
         results("aggregates/occupancy.csv"),
     log:
         logs("aggregate/occupancy.log"),
     localrule: True
     params:
+        code=code("tables/occupancy.py"),
         from_slot=FIG["occupancy_from_slot"],
     script:
         "../scripts/tables/occupancy.py"
@@ -101,13 +101,13 @@ rule aggregate_occupancy:
 rule aggregate_study_mismatch:
     input:
         runs=study_files("mismatch"),
-        code=code("tables/study.py"),
     output:
         results("aggregates/study_mismatch.csv"),
     log:
         logs("aggregate/study_mismatch.log"),
     localrule: True
     params:
+        code=code("tables/study.py"),
         study="mismatch",
         groups=study_groups("mismatch"),
         parameter=names.STUDIES["mismatch"],
@@ -119,13 +119,13 @@ rule aggregate_study_mismatch:
 rule aggregate_study_speed:
     input:
         runs=study_files("speed"),
-        code=code("tables/study.py"),
     output:
         results("aggregates/study_speed.csv"),
     log:
         logs("aggregate/study_speed.log"),
     localrule: True
     params:
+        code=code("tables/study.py"),
         study="speed",
         groups=study_groups("speed"),
         parameter=names.STUDIES["speed"],
@@ -137,13 +137,13 @@ rule aggregate_study_speed:
 rule aggregate_study_users:
     input:
         runs=study_files("users"),
-        code=code("tables/study.py"),
     output:
         results("aggregates/study_users.csv"),
     log:
         logs("aggregate/study_users.log"),
     localrule: True
     params:
+        code=code("tables/study.py"),
         study="users",
         groups=study_groups("users"),
         parameter=names.STUDIES["users"],
@@ -155,13 +155,13 @@ rule aggregate_study_users:
 rule aggregate_study_density:
     input:
         runs=study_files("density"),
-        code=code("tables/study.py"),
     output:
         results("aggregates/study_density.csv"),
     log:
         logs("aggregate/study_density.log"),
     localrule: True
     params:
+        code=code("tables/study.py"),
         study="density",
         groups=study_groups("density"),
         parameter=names.STUDIES["density"],
@@ -176,7 +176,6 @@ rule aggregate_regime_map:
             f"level{i}": city_batches(conf.map_family(config, share))
             for i, share in enumerate(CITIES["map"]["built_share"])
         },
-        code=code("tables/regime_map.py"),
     output:
         map=results("aggregates/regime_map.csv"),
         cities=results("aggregates/city_effects.csv"),
@@ -184,6 +183,7 @@ rule aggregate_regime_map:
         logs("aggregate/regime_map.log"),
     localrule: True
     params:
+        code=code("tables/regime_map.py"),
         built_share=CITIES["map"]["built_share"],
         families=[conf.map_family(config, s) for s in CITIES["map"]["built_share"]],
         durations=FIG["durations"],
@@ -197,13 +197,13 @@ rule aggregate_regime_map:
 rule aggregate_ensemble_convergence:
     input:
         batches=city_batches(CITIES["headline"]),
-        code=code("tables/ensemble_convergence.py"),
     output:
         results("aggregates/ensemble_convergence.csv"),
     log:
         logs("aggregate/ensemble_convergence.log"),
     localrule: True
     params:
+        code=code("tables/ensemble_convergence.py"),
         policies=CONVERGENCE_POLICIES,
         window=FIG["moving_average_slots"],
         stride=FIG["convergence_stride_slots"],
@@ -217,13 +217,13 @@ rule aggregate_ensemble_convergence:
 rule aggregate_ensemble_duration:
     input:
         batches=city_batches(CITIES["headline"]),
-        code=code("tables/ensemble_duration.py"),
     output:
         results("aggregates/ensemble_duration.csv"),
     log:
         logs("aggregate/ensemble_duration.log"),
     localrule: True
     params:
+        code=code("tables/ensemble_duration.py"),
         policies=DURATION_POLICIES,
         resamples=config["claims"]["bootstrap_resamples"],
         root_seed=config["root_seed"],
@@ -234,13 +234,13 @@ rule aggregate_ensemble_duration:
 rule aggregate_fairness:
     input:
         batches=city_batches(CITIES["headline"]),
-        code=code("tables/fairness.py"),
     output:
         results("aggregates/fairness.csv"),
     log:
         logs("aggregate/fairness.log"),
     localrule: True
     params:
+        code=code("tables/fairness.py"),
         policies=FAIR_TABLE_POLICIES,
         resamples=config["claims"]["bootstrap_resamples"],
         root_seed=config["root_seed"],
@@ -251,13 +251,13 @@ rule aggregate_fairness:
 rule aggregate_fairness_illustrative:
     input:
         **main_runs(MAIN_FAIR_POLICIES),
-        code=code("tables/fairness_illustrative.py"),
     output:
         results("aggregates/fairness_illustrative.csv"),
     log:
         logs("aggregate/fairness_illustrative.log"),
     localrule: True
     params:
+        code=code("tables/fairness_illustrative.py"),
         policies=MAIN_FAIR_POLICIES,
     script:
         "../scripts/tables/fairness_illustrative.py"

@@ -2,9 +2,6 @@
 
 
 rule city_batch:
-    input:
-        code=code("city_batch.py", "online"),
-        agents=[conf.plugin_source(p["entry"]) for p in PLUGINS.values()],
     output:
         results("cities/{family}/cities{first}-{last}.npz"),
     log:
@@ -12,8 +9,9 @@ rule city_batch:
     benchmark:
         benchmarks("cities/{family}/cities{first}-{last}.tsv")
     wildcard_constraints:
-        family="|".join(FAMILIES),
+        family="|".join(map(re.escape, FAMILIES)),
     params:
+        code=code("city_batch.py", "online", plugins=PLUGINS),
         config=lambda w: conf.city_config(config, w.family),
         seeds=lambda w: FAMILIES[w.family][2],
     script:

@@ -11,7 +11,6 @@ CLAIMS_OUTPUTS = [
 rule claims:
     input:
         batches=city_batches(CITIES["headline"]),
-        code=code("claims.py"),
     output:
         csv=report(
             results("claims/claims.csv"),
@@ -24,6 +23,7 @@ rule claims:
         logs("claims/claims.log"),
     localrule: True
     params:
+        code=code("claims.py"),
         durations=FIG["durations"],
         block_slots=CITIES["block_slots"],
         claims={**config["claims"], "moving_average_slots": FIG["moving_average_slots"]},
@@ -39,7 +39,6 @@ rule claims_illustrative:
             f"sweep_{s}": run_files(MAIN, names.SHOWCASE_LEARNER, s)
             for s in LEARNING_SETS
         },
-        code=code("claims_illustrative.py"),
     output:
         csv=results("claims/illustrative.csv"),
         md=results("claims/illustrative.md"),
@@ -48,6 +47,7 @@ rule claims_illustrative:
         logs("claims/illustrative.log"),
     localrule: True
     params:
+        code=code("claims_illustrative.py"),
         policies=ALL_POLICIES,
         learning_sets=LEARNING_SETS,
         durations=FIG["durations"],
@@ -61,12 +61,13 @@ rule claims_illustrative:
 rule glance:
     input:
         claims=results("claims/claims.csv"),
-        code=code("glance.py"),
     output:
         results("claims/glance.md"),
     log:
         logs("claims/glance.log"),
     localrule: True
+    params:
+        code=code("glance.py"),
     script:
         "../scripts/glance.py"
 
@@ -74,13 +75,13 @@ rule glance:
 rule check_numbers:
     input:
         claims=results("claims/claims.csv"),
-        code=code("check.py"),
     output:
         results("check.txt"),
     log:
         logs("check.log"),
     localrule: True
     params:
+        code=code("check.py"),
         expected=f"expected/{RUN}.csv",
         tolerance=0.5,
     script:

@@ -2,6 +2,7 @@
 
 import copy
 import os
+import re
 import sys
 
 from snakemake.utils import validate
@@ -10,7 +11,7 @@ from uavmaneuver import configuration as conf
 from uavmaneuver import names
 from uavmaneuver import validation
 from uavmaneuver.learning import FAIR_SUFFIX, fair_expert_key
-from uavmaneuver.sources import script_sources
+from uavmaneuver.sources import code_digest, script_imports
 
 # config/config.yaml is the base (Snakefile); --configfile files and --config values layer over it.
 BASE_CONFIG = validation.read_yaml(f"{workflow.basedir}/config/config.yaml")
@@ -120,13 +121,14 @@ EXPERTS = conf.expert_sections(config)
 LEARNING_SETS = list(config["learning_sweep"])
 
 
-def code(script, *modules):
-    """The package source a workflow script runs, as tracked inputs: the modules its imports
-    reach (uavmaneuver.sources) and `modules` it loads at run time. Editing a module then reruns
-    exactly the jobs that run it."""
-    return list(
-        script_sources(f"{workflow.basedir}/workflow/scripts/{script}", *modules)
-    )
+def code(script, *modules, plugins=()):
+    """A digest of the code a workflow script runs, as a rule's `code` param: the package modules
+    its imports reach (uavmaneuver.sources), `modules` it loads at run time and the modules of the
+    plug-in agents `plugins` (names) it runs, by content. Editing one of them reruns exactly the
+    jobs that run it; the same code installed anywhere keeps the cache."""
+    files = tuple(conf.plugin_source(PLUGINS[name]["entry"]) for name in plugins)
+    script = f"{workflow.basedir}/workflow/scripts/{script}"
+    return f"code sha256:{code_digest(script, *modules, files=files)}"
 
 
 def run_files(
@@ -173,21 +175,9 @@ def figure_files(targets):
 
 
 def simulate_inputs(w):
-    """The scenario, what the policy starts from, and the code it runs: the online learner is
-    loaded only for learners, a plug-in's module only for that plug-in, so editing either reruns
-    only their jobs."""
+    """The scenario, and what the policy starts from."""
     learner = w.policy in names.LEARNERS + names.FAIR_LEARNERS
-    run_time = (
-        ["online", "learning"]
-        if learner
-        else ["plugins"] if w.policy in PLUGINS else []
-    )
-    inputs = {
-        "scenario": results(f"scenarios/{w.scenario}.npz"),
-        "code": code("simulate.py", *run_time),
-    }
-    if w.policy in PLUGINS:
-        inputs["agent"] = conf.plugin_source(PLUGINS[w.policy]["entry"])
+    inputs = {"scenario": results(f"scenarios/{w.scenario}.npz")}
     if learner and w.policy not in ("rl", "rl_fair"):
         reward = "symmetric_rate" if w.policy in names.FAIR_LEARNERS else "sum_rate"
         expert = fair_expert_key(w.expert, reward)
@@ -195,6 +185,16 @@ def simulate_inputs(w):
     if w.policy in names.CLAIRVOYANT + (names.FAIR_ORACLE,):
         inputs["expected"] = results(f"expected/{w.scenario}.npz")
     return inputs
+
+
+def simulate_code(w):
+    """The code a simulation runs: the online learner is loaded only for learners, a plug-in's
+    module only for that plug-in, so editing either reruns only their jobs."""
+    if w.policy in names.LEARNERS + names.FAIR_LEARNERS:
+        return code("simulate.py", "online", "learning")
+    if w.policy in PLUGINS:
+        return code("simulate.py", "plugins", plugins=[w.policy])
+    return code("simulate.py")
 
 
 # --- sensitivity studies: (value, policy, run files) per point ---------------------------------
@@ -254,8 +254,9 @@ def study_files(study):
 
 def notebook_code(w):
     """What a notebook runs: the package modules it imports, and the renderer's."""
-    notebook = script_sources(f"{workflow.basedir}/notebooks/{w.notebook}.py")
-    return sorted({*notebook, *code("render_notebook.py")})
+    renderer = script_imports(f"{workflow.basedir}/workflow/scripts/render_notebook.py")
+    notebook = f"{workflow.basedir}/notebooks/{w.notebook}.py"
+    return f"code sha256:{code_digest(notebook, *renderer)}"
 
 
 # --- cities ---------------------------------------------------------------------------------------

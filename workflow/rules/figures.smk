@@ -12,13 +12,13 @@ ALL_FIGURES = figure_files(
 rule fig1:
     input:
         scenario=MAIN_SCENARIO_FILE,
-        code=code("figures/fig1_setup.py"),
     output:
         **figure_outputs("fig1"),
     log:
         logs("figures/fig1_setup.log"),
     localrule: True
     params:
+        code=code("figures/fig1_setup.py"),
         los_slot=FIG["los_region_slot"],
         horizon_slots=config["horizon_slots"],
         n_seeds=config["seeds"],
@@ -29,13 +29,13 @@ rule fig1:
 rule fig2:
     input:
         table=results("aggregates/convergence.csv"),
-        code=code("figures/fig2_convergence.py"),
     output:
         **figure_outputs("fig2"),
     log:
         logs("figures/fig2_convergence.log"),
     localrule: True
     params:
+        code=code("figures/fig2_convergence.py"),
         policies=CONVERGENCE_POLICIES,
         horizon_slots=config["horizon_slots"],
     script:
@@ -46,13 +46,13 @@ rule fig2:
 rule fig2_ensemble:
     input:
         table=results("aggregates/ensemble_convergence.csv"),
-        code=code("figures/fig2_ensemble.py"),
     output:
         **figure_outputs("fig2_ensemble"),
     log:
         logs("figures/fig2_ensemble.log"),
     localrule: True
     params:
+        code=code("figures/fig2_ensemble.py"),
         policies=CONVERGENCE_POLICIES,
         horizon_slots=config["horizon_slots"],
     script:
@@ -64,13 +64,13 @@ rule fig3:
         table=results("aggregates/locations.csv"),
         occupancy=results("aggregates/occupancy.csv"),
         scenario=MAIN_SCENARIO_FILE,
-        code=code("figures/fig3_locations.py"),
     output:
         **figure_outputs("fig3"),
     log:
         logs("figures/fig3_locations.log"),
     localrule: True
     params:
+        code=code("figures/fig3_locations.py"),
         occupancy_policy=names.SHOWCASE_LEARNER,
         horizon_slots=config["horizon_slots"],
         n_seeds=config["seeds"],
@@ -83,13 +83,13 @@ rule fig3:
 rule fig4:
     input:
         table=results("aggregates/duration.csv"),
-        code=code("figures/fig4_duration.py"),
     output:
         **figure_outputs("fig4"),
     log:
         logs("figures/fig4_duration.log"),
     localrule: True
     params:
+        code=code("figures/fig4_duration.py"),
         policies=DURATION_POLICIES,
         horizon_slots=config["horizon_slots"],
     script:
@@ -100,13 +100,13 @@ rule fig4:
 rule fig4_ensemble:
     input:
         table=results("aggregates/ensemble_duration.csv"),
-        code=code("figures/fig4_ensemble.py"),
     output:
         **figure_outputs("fig4_ensemble"),
     log:
         logs("figures/fig4_ensemble.log"),
     localrule: True
     params:
+        code=code("figures/fig4_ensemble.py"),
         policies=DURATION_POLICIES,
         horizon_slots=config["horizon_slots"],
     script:
@@ -116,13 +116,13 @@ rule fig4_ensemble:
 rule fig5:
     input:
         table=results("aggregates/learning.csv"),
-        code=code("figures/fig5_learning.py"),
     output:
         **figure_outputs("fig5"),
     log:
         logs("figures/fig5_learning.log"),
     localrule: True
     params:
+        code=code("figures/fig5_learning.py"),
         horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/fig5_learning.py"
@@ -131,13 +131,13 @@ rule fig5:
 rule fig6:
     input:
         table=results("aggregates/regret.csv"),
-        code=code("figures/fig6_regret.py"),
     output:
         **figure_outputs("fig6"),
     log:
         logs("figures/fig6_regret.log"),
     localrule: True
     params:
+        code=code("figures/fig6_regret.py"),
         horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/fig6_regret.py"
@@ -146,13 +146,13 @@ rule fig6:
 rule study_mismatch:
     input:
         table=results("aggregates/study_mismatch.csv"),
-        code=code("figures/study_mismatch.py"),
     output:
         **figure_outputs("study_mismatch"),
     log:
         logs("figures/study_mismatch.log"),
     localrule: True
     params:
+        code=code("figures/study_mismatch.py"),
         # on the main scenario: its flights last the main horizon, not studies.horizon_slots
         horizon_slots=config["horizon_slots"],
         paper_C=config["experts"]["plos"].get("C"),
@@ -164,13 +164,13 @@ rule study_mismatch:
 rule study_speed:
     input:
         table=results("aggregates/study_speed.csv"),
-        code=code("figures/study_speed.py"),
     output:
         **figure_outputs("study_speed"),
     log:
         logs("figures/study_speed.log"),
     localrule: True
     params:
+        code=code("figures/study_speed.py"),
         horizon_slots=STUDIES["horizon_slots"],
     script:
         "../scripts/figures/study_speed.py"
@@ -179,13 +179,13 @@ rule study_speed:
 rule study_users:
     input:
         table=results("aggregates/study_users.csv"),
-        code=code("figures/study_users.py"),
     output:
         **figure_outputs("study_users"),
     log:
         logs("figures/study_users.log"),
     localrule: True
     params:
+        code=code("figures/study_users.py"),
         horizon_slots=STUDIES["horizon_slots"],
     script:
         "../scripts/figures/study_users.py"
@@ -194,13 +194,13 @@ rule study_users:
 rule study_density:
     input:
         table=results("aggregates/study_density.csv"),
-        code=code("figures/study_density.py"),
     output:
         **figure_outputs("study_density"),
     log:
         logs("figures/study_density.log"),
     localrule: True
     params:
+        code=code("figures/study_density.py"),
         horizon_slots=STUDIES["horizon_slots"],
         layouts=STUDIES["density"]["layouts"],
     script:
@@ -210,13 +210,13 @@ rule study_density:
 rule regime_map:
     input:
         table=results("aggregates/regime_map.csv"),
-        code=code("figures/regime_map.py"),
     output:
         **figure_outputs("regime_map"),
     log:
         logs("figures/regime_map.log"),
     localrule: True
     params:
+        code=code("figures/regime_map.py"),
         horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/regime_map.py"
@@ -230,13 +230,13 @@ rule studies:
 rule fig7:
     input:
         table=results("aggregates/fairness.csv"),
-        code=code("figures/fig7_fairness.py"),
     output:
         **figure_outputs("fig7"),
     log:
         logs("figures/fig7_fairness.log"),
     localrule: True
     params:
+        code=code("figures/fig7_fairness.py"),
         policies=FAIR_TABLE_POLICIES,
         horizon_slots=config["horizon_slots"],
     script:

@@ -12,8 +12,6 @@ rule multiverse:
 rule multiverse_batch:
     input:
         headline=mv_headline_batch,
-        code=code("multiverse_batch.py", "online"),
-        agents=[conf.plugin_source(p["entry"]) for p in PLUGINS.values()],
     output:
         results("multiverse/batches/{design}/{group}/cities{first}-{last}.npz"),
     log:
@@ -23,6 +21,7 @@ rule multiverse_batch:
     wildcard_constraints:
         design="one_at_a_time|joint",
     params:
+        code=code("multiverse_batch.py", "online", plugins=PLUGINS),
         config=conf.city_config(config, MV_HEADLINE, fairness=False),
         family=MV_HEADLINE,
         specs=lambda w: mv_readings(MV_GROUPS[w.design][w.group]),
@@ -34,12 +33,11 @@ rule multiverse_batch:
 use rule multiverse_batch as multiverse_favourable_batch with:
     input:
         joint=mv_joint_tables(),
-        code=code("multiverse_batch.py", "online"),
-        agents=[conf.plugin_source(p["entry"]) for p in PLUGINS.values()],
     wildcard_constraints:
         design="favourable_fresh",
         group=MV_FRESH,
     params:
+        code=code("multiverse_batch.py", "online", plugins=PLUGINS),
         config=conf.city_config(config, MV_HEADLINE, fairness=False),
         family=MV_HEADLINE,
         specs=mv_readings(MV_SIMULATED["joint"]),
@@ -50,7 +48,6 @@ rule multiverse_part:
     input:
         batches=mv_part_batches,
         joint=lambda w: mv_joint_tables() if w.design == "favourable_fresh" else [],
-        code=code("multiverse_part.py", "ensemble_claims"),
     output:
         results("multiverse/parts/{design}/{group}.csv"),
     log:
@@ -58,6 +55,7 @@ rule multiverse_part:
     benchmark:
         benchmarks("multiverse/parts/{design}/{group}.tsv")
     params:
+        code=code("multiverse_part.py", "ensemble_claims"),
         multiverse=config["multiverse"],
         config={
             "claims": config["claims"],
@@ -78,7 +76,6 @@ rule multiverse_part:
 rule multiverse_tables:
     input:
         parts=[results(f"multiverse/parts/{d}/{g}.csv") for d, g in mv_parts()],
-        code=code("multiverse_tables.py"),
     output:
         specifications=results("multiverse/specifications.csv"),
         csv=results("multiverse/robustness.csv"),
@@ -88,6 +85,7 @@ rule multiverse_tables:
         logs("multiverse/tables.log"),
     localrule: True
     params:
+        code=code("multiverse_tables.py"),
         multiverse=config["multiverse"],
         block_slots=CITIES["block_slots"],
     script:
@@ -97,13 +95,13 @@ rule multiverse_tables:
 rule multiverse_figure:
     input:
         specifications=results("multiverse/specifications.csv"),
-        code=code("figures/multiverse.py"),
     output:
         **figure_outputs("multiverse"),
     log:
         logs("figures/multiverse.log"),
     localrule: True
     params:
+        code=code("figures/multiverse.py"),
         multiverse=config["multiverse"],
         horizon_slots=config["horizon_slots"],
     script:
@@ -114,11 +112,12 @@ rule multiverse_check:
     input:
         robustness=results("multiverse/robustness.csv"),
         expected=MV_EXPECTED,
-        code=code("multiverse_check.py"),
     output:
         results("multiverse/check.txt"),
     log:
         logs("multiverse/check.log"),
     localrule: True
+    params:
+        code=code("multiverse_check.py"),
     script:
         "../scripts/multiverse_check.py"

@@ -18,7 +18,6 @@ rule notebook:
     input:
         notebook="notebooks/{notebook}.py",
         data=lambda w: NOTEBOOK_DATA[w.notebook],
-        code=notebook_code,
     output:
         html=results("notebooks/{notebook}.html"),
     log:
@@ -27,6 +26,7 @@ rule notebook:
         notebook="|".join(names.NOTEBOOKS),
     localrule: True
     params:
+        code=notebook_code,
         timeout_s=600,
     script:
         "../scripts/render_notebook.py"

@@ -32,13 +32,13 @@ rule paper_inputs:
         specifications=(
             results("multiverse/specifications.csv") if PAPER_MULTIVERSE else []
         ),
-        code=code("paper_inputs.py"),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},
     log:
         logs("report/paper_inputs.log"),
     localrule: True
     params:
+        code=code("paper_inputs.py"),
         config=config,
         durations=FIG["durations"],
         studies=list(names.STUDIES),

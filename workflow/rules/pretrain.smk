@@ -4,7 +4,6 @@
 rule pretrain:
     input:
         scenario=results("scenarios/{scenario}.npz"),
-        code=code("pretrain.py"),
     output:
         results("pretrain/{scenario}/{expert}/{lset}.npz"),
     log:
@@ -12,6 +11,7 @@ rule pretrain:
     benchmark:
         benchmarks("pretrain/{scenario}/{expert}/{lset}.tsv")
     params:
+        code=code("pretrain.py"),
         channel=config["channel"],
         expert=lambda w: EXPERTS[w.expert.removesuffix(FAIR_SUFFIX)],
         reward=lambda w: (

@@ -2,8 +2,6 @@
 
 
 rule scenario:
-    input:
-        code=code("scenario.py", "sightlines"),
     output:
         results("scenarios/{scenario}.npz"),
     log:
@@ -11,6 +9,7 @@ rule scenario:
     benchmark:
         benchmarks("scenario/{scenario}.tsv")
     params:
+        code=code("scenario.py", "sightlines"),
         section=lambda w: conf.scenario_section(config, w.scenario)[0],
         horizon=lambda w: conf.scenario_section(config, w.scenario)[1],
         root_seed=config["root_seed"],
@@ -21,7 +20,6 @@ rule scenario:
 rule expected_rate:
     input:
         scenario=results("scenarios/{scenario}.npz"),
-        code=code("expected_rate.py", "symmetric"),
     output:
         results("expected/{scenario}.npz"),
     log:
@@ -29,6 +27,7 @@ rule expected_rate:
     benchmark:
         benchmarks("expected_rate/{scenario}.tsv")
     params:
+        code=code("expected_rate.py", "symmetric"),
         channel=config["channel"],
         mc_samples=config["oracle"]["mc_samples"],
         root_seed=config["root_seed"],

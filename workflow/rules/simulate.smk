@@ -13,6 +13,7 @@ rule simulate:
             "simulate/{scenario}/{lset}/{policy}/{expert}/seeds{first}-{last}.tsv"
         )
     params:
+        code=simulate_code,
         seeds=lambda w: list(range(int(w.first), int(w.last) + 1)),
         channel=config["channel"],
         learning=lambda w: conf.learning_section(config, w.lset),
