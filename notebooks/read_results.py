@@ -25,12 +25,11 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
-import pandas as pd
 from matplotlib.collections import LineCollection
 from matplotlib.colors import ListedColormap
 
 from uavmaneuver import plotting
-from uavmaneuver.artifacts import load_npz, load_runs
+from uavmaneuver.artifacts import load_npz, load_runs, read_table
 from uavmaneuver.geometry import ACTION_STEPS, ACTIONS
 from uavmaneuver.names import MAIN_SCENARIO
 from uavmaneuver.scenario import Scenario
@@ -40,8 +39,8 @@ from uavmaneuver.stats import moving_average
 plt.rcParams.update(plotting.STYLE)
 # The run's results folder: set by the pipeline; by hand, the paper's run next to this notebook.
 RESULTS = Path(os.environ.get("UAVMANEUVER_RESULTS", "../results/paper")).resolve()
-convergence = pd.read_csv(RESULTS / "aggregates" / "convergence.csv")
-duration = pd.read_csv(RESULTS / "aggregates" / "duration.csv")
+convergence = read_table(RESULTS / "aggregates" / "convergence.csv")
+duration = read_table(RESULTS / "aggregates" / "duration.csv")
 
 # %% [markdown]
 # ## Convergence

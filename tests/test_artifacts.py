@@ -11,7 +11,8 @@ import pytest
 
 import uavmaneuver
 from uavmaneuver import artifacts
-from uavmaneuver.artifacts import atomic_path, load_npz, provenance, save_npz, write_text
+from uavmaneuver.artifacts import (DamagedArtifactError, atomic_path, load_npz, provenance, read_table, save_npz,
+                                   write_table, write_text)
 from uavmaneuver.scenario import Scenario
 from uavmaneuver.sources import tree_digest, tree_files
 
@@ -160,3 +161,63 @@ def test_atomic_writes_get_the_permissions_of_a_plain_write(tmp_path):
     write_text(tmp_path / "b.txt", "x")
     assert os.stat(tmp_path / "a.npz").st_mode & 0o777 == expected
     assert os.stat(tmp_path / "b.txt").st_mode & 0o777 == expected
+
+
+# -- damaged artifacts --------------------------------------------------------------------------
+
+
+def damages(data):
+    """Ways a file gets damaged: emptied, cut short (a full disk, an interrupted copy), overwritten
+    with other bytes, a run of bytes flipped inside."""
+    flipped = bytearray(data)
+    for i in range(len(data) // 3, len(data) // 3 + 40):
+        flipped[i] ^= 0xFF
+    return {"empty": b"", "cut_in_half": data[: len(data) // 2], "cut_at_the_end": data[:-7],
+            "garbage": np.random.default_rng(3).bytes(len(data)), "flipped": bytes(flipped)}
+
+
+@pytest.mark.parametrize("damage", damages(b"0" * 100))
+def test_a_damaged_npz_names_the_file_and_how_to_rebuild_it(tmp_path, damage):
+    save_npz(tmp_path / "good.npz", ARRAYS, META)
+    path = tmp_path / "results" / "run.npz"
+    path.parent.mkdir()
+    path.write_bytes(damages((tmp_path / "good.npz").read_bytes())[damage])
+    with pytest.raises(DamagedArtifactError) as err:
+        Scenario.load(path) if damage == "garbage" else load_npz(path)
+    message = str(err.value)
+    assert message.startswith(f"{path} is damaged (") and "delete it and rerun snakemake" in message, message
+    assert "\n" not in message and isinstance(err.value, ValueError) and err.value.path == str(path)
+
+
+def test_a_missing_npz_is_not_called_damaged(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        load_npz(tmp_path / "none.npz")
+
+
+TABLE = "policy,duration_slots,value\nrl,100,1.5\n\"a, b\",200,\n"
+
+
+def test_read_table_reads_what_write_table_writes(tmp_path):
+    import pandas as pd
+
+    df = pd.DataFrame({"policy": ["rl", "a, b"], "n": [1, 2], "value": [0.25, float("nan")]})
+    write_table(df, tmp_path / "t.csv")
+    pd.testing.assert_frame_equal(read_table(tmp_path / "t.csv"), pd.read_csv(tmp_path / "t.csv"))
+    (tmp_path / "u.csv").write_text(TABLE)
+    assert read_table(tmp_path / "u.csv", dtype={"policy": str}).shape == (2, 3)
+
+
+@pytest.mark.parametrize("content, reason", [
+    (b"", "the file is empty"),
+    (TABLE.encode()[:-9], "cut short"),
+    (b"\xff\xfe\x00garbage", "not UTF-8 text"),
+    (TABLE.replace("rl,100,1.5", "rl,100,1.5,7").encode(), "row 2 has 4 fields, its header 3"),
+    (TABLE.replace("rl,100,1.5", "rl,100").encode(), "row 2 has 2 fields, its header 3"),
+])
+def test_a_damaged_table_names_the_file_and_how_to_rebuild_it(tmp_path, content, reason):
+    path = tmp_path / "aggregates" / "duration.csv"
+    path.parent.mkdir()
+    path.write_bytes(content)
+    with pytest.raises(DamagedArtifactError, match=reason) as err:
+        read_table(path)
+    assert str(err.value).startswith(f"{path} is damaged (") and "delete it and rerun snakemake" in str(err.value)

@@ -1,14 +1,19 @@
 """Atomic, pickle-free, byte-reproducible artifact files with provenance.
 
 `numpy.savez` stamps every member with the current time, so two identical runs would differ in
-bytes; :func:`save_npz` writes the same zip layout with a fixed timestamp instead.
+bytes; :func:`save_npz` writes the same zip layout with a fixed timestamp instead. The readers
+(:func:`load_npz`, :func:`read_table`) raise one error, :class:`DamagedArtifactError`, for a file
+that is not what the writers write (cut short by a full disk or an interrupted copy, overwritten,
+empty), naming the file and how to rebuild it.
 """
 
+import csv
 import io
 import json
 import os
 import tempfile
 import zipfile
+import zlib
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -18,6 +23,18 @@ from . import __version__
 from .sources import tree_digest
 
 _EPOCH = (1980, 1, 1, 0, 0, 0)
+#: What numpy and zipfile raise for a file that is not a whole archive of arrays.
+_NPZ_ERRORS = (zipfile.BadZipFile, zlib.error, EOFError, ValueError, KeyError, AttributeError, TypeError)
+
+
+class DamagedArtifactError(ValueError):
+    """An artifact that cannot be read as its writer wrote it; the message names the file, says
+    it is damaged and how to rebuild it."""
+
+    def __init__(self, path, reason):
+        super().__init__(f"{path} is damaged ({reason}): delete it and rerun snakemake (the same command), "
+                         "which runs the job that writes it again")
+        self.path, self.reason = str(path), reason
 
 
 def source_hash():
@@ -65,10 +82,17 @@ def save_npz(path, arrays, meta):
 
 
 def load_npz(path):
-    """Read an artifact written by :func:`save_npz`: (arrays dict, meta dict)."""
-    with np.load(path, allow_pickle=False) as data:
-        arrays = {k: data[k] for k in data.files if k != "meta_json"}
-        meta = json.loads(str(data["meta_json"])) if "meta_json" in data.files else {}
+    """Read an artifact written by :func:`save_npz`: (arrays dict, meta dict).
+
+    Raises :class:`DamagedArtifactError` for a file that is not a whole archive of arrays (and
+    FileNotFoundError, as ``open`` does, for a missing one).
+    """
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {k: data[k] for k in data.files if k != "meta_json"}
+            meta = json.loads(str(data["meta_json"])) if "meta_json" in data.files else {}
+    except _NPZ_ERRORS as err:
+        raise DamagedArtifactError(path, f"not a whole archive of arrays: {type(err).__name__}: {err}") from None
     return arrays, meta
 
 
@@ -89,6 +113,43 @@ def _jsonable(value):
 def write_table(df, path):
     """Write a tidy table as CSV atomically, numbers to 6 significant digits."""
     write_text(path, df.to_csv(index=False, float_format="%.6g"))
+
+
+def read_table(path, **kwargs):
+    """Read a table written by :func:`write_table` as a DataFrame (`kwargs`: ``pandas.read_csv``'s).
+
+    Raises :class:`DamagedArtifactError` for a file that is not one: not UTF-8 text, empty, cut
+    short (its last line unfinished), or with a row whose number of fields is not its header's.
+    """
+    import pandas as pd
+
+    raw = Path(path).read_bytes()
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise DamagedArtifactError(path, f"not UTF-8 text: {err}") from None
+    reason = _table_problem(text, csv.reader(io.StringIO(text)))
+    if reason is None:
+        try:
+            return pd.read_csv(io.StringIO(text), **kwargs)
+        except (pd.errors.ParserError, pd.errors.EmptyDataError, csv.Error) as err:
+            reason = f"{type(err).__name__}: {err}"
+    raise DamagedArtifactError(path, reason)
+
+
+def _table_problem(text, rows):
+    """Why `text` (a CSV file's, parsed into `rows`) is not a whole table, or None."""
+    if not text.strip():
+        return "the file is empty"
+    if not text.endswith("\n"):
+        return "cut short: its last line is unfinished"
+    try:
+        widths = [(number, len(row)) for number, row in enumerate(rows, start=1) if row]  # blank lines: skipped
+    except csv.Error as err:
+        return f"not a CSV table: {err}"
+    header = widths[0][1]
+    bad = next(((n, w) for n, w in widths if w != header), None)
+    return None if bad is None else f"row {bad[0]} has {bad[1]} fields, its header {header}"
 
 
 def load_runs(paths):

@@ -3,7 +3,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from uavmaneuver.artifacts import write_text
+from uavmaneuver.artifacts import read_table, write_text
 from uavmaneuver.digest import compare
 from uavmaneuver.progress import log, log_to
 
@@ -11,7 +11,7 @@ log_to(snakemake.log[0])
 p = snakemake.params
 if not Path(p.expected).is_file():
     raise SystemExit(f"{p.expected} does not exist: only runs whose numbers are committed can be checked")
-status, differences = compare(pd.read_csv(snakemake.input.claims), pd.read_csv(p.expected), p.tolerance)
+status, differences = compare(read_table(snakemake.input.claims), pd.read_csv(p.expected), p.tolerance)
 report = "\n".join([f"{status}: this run against {p.expected} (tolerance {p.tolerance} CI half-widths)",
                     *differences]) + "\n"
 log.info(report)

@@ -1,9 +1,7 @@
 """The README's "Results at a glance": the paper's claims, verdict and effect, one line each."""
-import pandas as pd
-
-from uavmaneuver.artifacts import write_text
+from uavmaneuver.artifacts import read_table, write_text
 from uavmaneuver.digest import glance_markdown
 from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
-write_text(snakemake.output[0], glance_markdown(pd.read_csv(snakemake.input.claims)))
+write_text(snakemake.output[0], glance_markdown(read_table(snakemake.input.claims)))

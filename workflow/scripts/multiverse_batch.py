@@ -3,7 +3,7 @@ the runs of the headline's batch of these cities, where their inputs agree); the
 reading's fresh run picks its specification from the joint tables first."""
 import pandas as pd
 
-from uavmaneuver.artifacts import load_npz, provenance, save_npz
+from uavmaneuver.artifacts import load_npz, provenance, read_table, save_npz
 from uavmaneuver.ensemble import run_specs
 from uavmaneuver.multiverse import pack, pick_favourable
 from uavmaneuver.progress import log, log_to
@@ -13,7 +13,7 @@ log_to(snakemake.log[0])
 p, w = snakemake.params, snakemake.wildcards
 readings = dict(p.specs)
 if "joint" in snakemake.input.keys():
-    favourable = pick_favourable(pd.concat([pd.read_csv(path) for path in snakemake.input.joint]))
+    favourable = pick_favourable(pd.concat([read_table(path) for path in snakemake.input.joint]))
     log.info("favourable joint specification: %s", favourable)
     readings = {favourable: readings[favourable]}
 specs = {sid: CitySpec.from_config(p.config, p.family, r) for sid, r in readings.items()}

@@ -2,13 +2,13 @@
 (expected/<run>-multiverse.csv, written by `python -m uavmaneuver.digest update`)."""
 import pandas as pd
 
-from uavmaneuver.artifacts import write_text
+from uavmaneuver.artifacts import read_table, write_text
 from uavmaneuver.multiverse import compare_robustness
 from uavmaneuver.progress import log, log_to
 
 log_to(snakemake.log[0])
 expected = snakemake.input.expected
-status, differences = compare_robustness(pd.read_csv(snakemake.input.robustness, dtype={"claim_id": str}),
+status, differences = compare_robustness(read_table(snakemake.input.robustness, dtype={"claim_id": str}),
                                          pd.read_csv(expected, dtype={"claim_id": str}))
 report = "\n".join([f"{status}: this run's multiverse against {expected}", *differences]) + "\n"
 log.info(report)

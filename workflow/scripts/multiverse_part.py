@@ -2,7 +2,7 @@
 specifications.csv (the favourable reading's fresh run is named by the joint tables)."""
 import pandas as pd
 
-from uavmaneuver.artifacts import load_npz, write_table
+from uavmaneuver.artifacts import load_npz, read_table, write_table
 from uavmaneuver.ensemble import merge_batches
 from uavmaneuver.multiverse import Choices, pick_favourable, specification, specification_table, unpack
 from uavmaneuver.progress import log, log_to
@@ -13,7 +13,7 @@ p, w = snakemake.params, snakemake.wildcards
 choices = Choices.parse(p.multiverse)
 specs = [specification(design, readings) for design, readings in p.specs]
 if w.design == "favourable_fresh":
-    favourable = pick_favourable(pd.concat([pd.read_csv(path) for path in snakemake.input.joint]))
+    favourable = pick_favourable(pd.concat([read_table(path) for path in snakemake.input.joint]))
     specs = [specification("favourable_fresh", r) for _, r in p.joint if specification("joint", r).spec_id == favourable]
 loaded = [load_npz(path)[0] for path in snakemake.input.batches]
 if w.group in ("headline", "analysis"):  # the headline's own batches: one specification's runs

@@ -2,13 +2,13 @@
 robust its verdict is to the readings (robustness.csv, .md, .tex)."""
 import pandas as pd
 
-from uavmaneuver.artifacts import write_table, write_text
+from uavmaneuver.artifacts import read_table, write_table, write_text
 from uavmaneuver.multiverse import (Choices, robustness_latex, robustness_markdown, robustness_table)
 from uavmaneuver.progress import log, log_to
 
 log_to(snakemake.log[0])
 choices = Choices.parse(snakemake.params.multiverse)
-table = pd.concat([pd.read_csv(path, dtype={"claim_id": str}) for path in snakemake.input.parts], ignore_index=True)
+table = pd.concat([read_table(path, dtype={"claim_id": str}) for path in snakemake.input.parts], ignore_index=True)
 robustness = robustness_table(table, choices)
 out = snakemake.output
 write_table(table, out.specifications)

@@ -6,10 +6,8 @@ and the outputs, with its wording chosen by the data (uavmaneuver.report_text).
 import os
 
 import numpy as np
-import pandas as pd
-
 from uavmaneuver import names, report_text as rt, tables
-from uavmaneuver.artifacts import write_text
+from uavmaneuver.artifacts import read_table, write_text
 from uavmaneuver.channel import elevation_deg, los_probability
 from uavmaneuver.configuration import n_users
 from uavmaneuver.progress import log, log_to
@@ -18,11 +16,11 @@ from uavmaneuver.scenario import Scenario
 log_to(snakemake.log[0])
 i, p, out = snakemake.input, snakemake.params, snakemake.output
 config, durations = p.config, [int(n) for n in p.durations]
-claims, illustrative = pd.read_csv(i.claims), pd.read_csv(i.illustrative)
+claims, illustrative = read_table(i.claims), read_table(i.illustrative)
 sc = Scenario.load(i.scenario)
-duration = pd.read_csv(i.duration)
+duration = read_table(i.duration)
 full = duration[duration.duration_slots == duration.duration_slots.max()].set_index("policy")
-regret = pd.read_csv(i.regret)
+regret = read_table(i.regret)
 vs_oracle = regret[regret.reference == "oracle"].set_index("policy")
 scenario, learning, channel = config["scenario"], config["learning"], config["channel"]
 numbers = {
@@ -34,7 +32,7 @@ numbers = {
     "LoSSharePct": 100 * sc.los_fraction(),
     "StudySeeds": config["studies"]["seeds"], "StudyHorizonSlots": config["studies"]["horizon_slots"],
 }
-cities, regime, effects = config["cities"], pd.read_csv(i.regime_map), pd.read_csv(i.cities)
+cities, regime, effects = config["cities"], read_table(i.regime_map), read_table(i.cities)
 regime["claim_id"] = regime.claim_id.astype(str)
 head = cities["families"][cities["headline"]]
 headline = effects[effects.family == cities["headline"]].drop_duplicates("city")
@@ -58,7 +56,7 @@ for policy, row in full.iterrows():
 for policy, row in vs_oracle.iterrows():
     numbers[tables.macro_name("regret", "pct", policy)] = row.regret_pct_mean
 labels = {"rl": "zero-Q", "enhanced_plos": "probabilistic-LoS enhanced", "enhanced_los": "pure-LoS enhanced"}
-numbers["LocationsPhrase"] = rt.locations_phrase(pd.read_csv(i.locations), labels)
+numbers["LocationsPhrase"] = rt.locations_phrase(read_table(i.locations), labels)
 numbers["EnsembleRegretPhrase"] = rt.regret_phrase(claims, "oracle", {})
 numbers["IllusAgreePhrase"] = rt.agreement_phrase(claims, illustrative)
 numbers["NLearningSets"] = len(config["learning_sweep"])
@@ -67,9 +65,9 @@ numbers["EpsilonOnePctSlot"] = int(np.ceil(np.log(learning["epsilon"] / 0.01) / 
 causal = [q for q in (*names.POLICIES, *names.CITY_LEARNERS) if q not in names.CLAIRVOYANT]
 for study, path in zip(p.studies, i.studies):
     numbers[tables.macro_name("study", "finding", study)] = tables.latex_escape(
-        rt.study_finding(pd.read_csv(path), causal, names.STUDIES[study]))
+        rt.study_finding(read_table(path), causal, names.STUDIES[study]))
 # Every user's rate (ours): the fairness table of the headline ensemble.
-fair = pd.read_csv(i.fairness)
+fair = read_table(i.fairness)
 numbers["FairSharePhrase"] = rt.fairness_phrase(fair, "equal_share_ratio", [*names.SUM_RATE_DESIGNS, "oracle"])
 numbers["FairSharePhraseFair"] = rt.fairness_phrase(fair, "equal_share_ratio", names.FAIR_POLICIES)
 numbers["FairJainPhrase"] = rt.fairness_phrase(fair, "jain_index", ["rl", *names.FAIR_LEARNERS])
@@ -79,7 +77,7 @@ mv = config["multiverse"]
 if p.multiverse_absent is None:
     from uavmaneuver.multiverse import Choices
 
-    robustness, specs, choices = pd.read_csv(i.robustness), pd.read_csv(i.specifications), Choices.parse(mv)
+    robustness, specs, choices = read_table(i.robustness), read_table(i.specifications), Choices.parse(mv)
     numbers.update({
         "MvNChoices": len(choices.simulation), "MvNAnalysis": len(choices.analysis),
         "MvChoicesPhrase": rt.choices_phrase(choices.simulation), "MvAnalysisPhrase": rt.choices_phrase(choices.analysis),

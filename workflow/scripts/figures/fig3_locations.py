@@ -1,14 +1,12 @@
 """Fig. 3: the learners' UAV positions at chosen slots (one seed), and one learner's cell occupancy."""
-import pandas as pd
-
 from uavmaneuver import plotting
-from uavmaneuver.artifacts import write_table
+from uavmaneuver.artifacts import read_table, write_table
 from uavmaneuver.progress import log_to
 from uavmaneuver.scenario import Scenario
 
 log_to(snakemake.log[0])
 i, out, p = snakemake.input, snakemake.output, snakemake.params
-table, occupancy = pd.read_csv(i.table), pd.read_csv(i.occupancy)
+table, occupancy = read_table(i.table), read_table(i.occupancy)
 write_table(plotting.locations_drawn(table, occupancy, p.occupancy_policy, p.representative_seed), out.csv)
 fig = plotting.fig3_locations(Scenario.load(i.scenario), table, occupancy, p.occupancy_policy,
                               representative_seed=p.representative_seed, n_seeds=p.n_seeds,

@@ -1,11 +1,9 @@
 """Regret of every policy against the oracle and the best static cell (ours)."""
-import pandas as pd
-
 from uavmaneuver import plotting
-from uavmaneuver.artifacts import write_table
+from uavmaneuver.artifacts import read_table, write_table
 from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
-table, out, p = pd.read_csv(snakemake.input.table), snakemake.output, snakemake.params
+table, out, p = read_table(snakemake.input.table), snakemake.output, snakemake.params
 write_table(table, out.csv)
 plotting.save_figure(plotting.fig6_regret(table, horizon_slots=p.horizon_slots), out.pdf, out.png)

@@ -1,11 +1,9 @@
 """The regime map: where the paper's claims hold, claim by claim, at each built-up share."""
-import pandas as pd
-
 from uavmaneuver import plotting
-from uavmaneuver.artifacts import write_table
+from uavmaneuver.artifacts import read_table, write_table
 from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
-table, out = pd.read_csv(snakemake.input.table, dtype={"claim_id": str}), snakemake.output
+table, out = read_table(snakemake.input.table, dtype={"claim_id": str}), snakemake.output
 write_table(table, out.csv)
 plotting.save_figure(plotting.regime_map(table, horizon_slots=snakemake.params.horizon_slots), out.pdf, out.png)

@@ -1,12 +1,10 @@
 """Study: the enhanced learner's throughput over a grid of expert parameters (C, D)."""
-import pandas as pd
-
 from uavmaneuver import plotting
-from uavmaneuver.artifacts import write_table
+from uavmaneuver.artifacts import read_table, write_table
 from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
-table, out, p = pd.read_csv(snakemake.input.table), snakemake.output, snakemake.params
+table, out, p = read_table(snakemake.input.table), snakemake.output, snakemake.params
 write_table(plotting.mismatch_cells(table, p.paper_C, p.paper_D), out.csv)
 fig = plotting.study_mismatch(table, horizon_slots=p.horizon_slots, paper_C=p.paper_C, paper_D=p.paper_D)
 plotting.save_figure(fig, out.pdf, out.png)
