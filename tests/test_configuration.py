@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from uavmaneuver.validation import layered_config
+from uavmaneuver.validation import RUN_NAME, differences, layered_config, run_name
 from uavmaneuver.channel import ExpertModel, SegmentedChannel
 from uavmaneuver.configuration import (
     channel_model,
@@ -233,3 +233,60 @@ def test_shipped_configs_pass_the_checks_and_every_scenario_resolves(name):
         assert sc.users_xy.shape[0] == 5
     for set_name in config.get("learning_sweep", {}):
         learning_params(config, set_name)
+
+
+# -- the run's name -------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def paper_config():
+    return yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+@pytest.mark.parametrize("name", ["mine", "test", "run-2.b_c", "7", "custom-1234abcd"])
+def test_a_plain_folder_name_is_a_run_name(paper_config, name):
+    assert run_name({**paper_config, "seeds": 8, "run": name}, paper_config) == name
+
+
+@pytest.mark.parametrize("name", ["..", ".", "a/b", "../x", ".hidden", "-x", "a b", "/abs", "x\\y"])
+def test_a_run_name_that_is_not_one_plain_folder_name_is_refused(paper_config, name):
+    with pytest.raises(ValueError, match=r"config key 'run': .* is not a plain folder name") as err:
+        run_name({**paper_config, "run": name}, paper_config)
+    assert repr(name) in str(err.value) and "\n" not in str(err.value)
+
+
+def test_the_schema_allows_the_run_names_the_check_allows():
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    assert schema["properties"]["run"]["pattern"] == f"^{RUN_NAME}$"
+
+
+def test_the_paper_run_name_is_the_paper_configs_alone(paper_config):
+    """No other config may write into results/paper/: naming it is refused, with what differs."""
+    assert run_name(dict(paper_config), paper_config) == "paper"
+    assert run_name({**paper_config, "run": "paper"}, paper_config) == "paper"
+    other = {**paper_config, "seeds": 8, "learning": {**paper_config["learning"], "alpha": 0.5}}
+    assert run_name(other, paper_config).startswith("custom-")
+    with pytest.raises(ValueError, match=r"'paper' is reserved .* changes learning\.alpha, seeds;"):
+        run_name({**other, "run": "paper"}, paper_config)
+
+
+def test_differences_names_every_changed_key_path():
+    old = {"a": 1, "b": {"c": [1, 2], "d": 2}, "e": 3}
+    assert differences(old, {"a": 1.0, "b": {"c": [1, 2, 3], "f": 0}, "g": None}) == ["b.c", "b.d", "b.f", "e", "g"]
+    assert differences(old, old) == []
+
+
+def test_two_plugins_with_one_name_are_told_so(tiny_config):
+    """Neither is a built-in: the error says the name is given twice, with both entries."""
+    sarsa = {"name": "mine", "entry": "examples.sarsa:Sarsa"}
+    tiny_config["policies"] += [sarsa, {**sarsa, "entry": "examples.q_learning:QLearning"}]
+    with pytest.raises(ValueError) as err:
+        check_config(tiny_config)
+    assert str(err.value) == ("policies (with plugins): 2 plug-ins are named 'mine' (entries 'examples.sarsa:Sarsa', "
+                              "'examples.q_learning:QLearning'); give each a name of its own")
+
+
+def test_a_plugin_named_like_a_builtin_is_told_so(tiny_config):
+    tiny_config["policies"].append({"name": "oracle", "entry": "examples.sarsa:Sarsa"})
+    with pytest.raises(ValueError, match=r"plug-in name 'oracle' is a built-in policy's; give the plug-in a name"):
+        check_config(tiny_config)

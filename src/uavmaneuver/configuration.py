@@ -251,10 +251,16 @@ def check_plugins(config):
     from .names import CITY_POLICIES, FAIR_POLICIES
     from .plugins import check_entry
 
-    names, built_in = policy_names(config), CITY_POLICIES + FAIR_POLICIES
+    built_in = CITY_POLICIES + FAIR_POLICIES
+    for name in dict.fromkeys(p["name"] for p in config["policies"] if isinstance(p, dict)):
+        entries = [p["entry"] for p in config["policies"] if isinstance(p, dict) and p["name"] == name]
+        if name in built_in:
+            raise ValueError(f"policies: plug-in name {name!r} is a built-in policy's; give the plug-in a name "
+                             f"of its own (built-in: {', '.join(built_in)})")
+        if len(entries) > 1:
+            raise ValueError(f"policies (with plugins): {len(entries)} plug-ins are named {name!r} (entries "
+                             f"{', '.join(map(repr, entries))}); give each a name of its own")
     for name, spec in plugin_policies(config).items():
-        if name in built_in or names.count(name) > 1:
-            raise ValueError(f"policies: plug-in name {name!r} is taken (built-in: {', '.join(built_in)})")
         try:
             check_entry(spec["entry"], spec["params"])
         except ValueError as err:

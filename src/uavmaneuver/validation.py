@@ -12,6 +12,7 @@ import copy
 import difflib
 import hashlib
 import json
+import re
 from pathlib import Path
 
 #: The paper's configuration, the base every other config layers over (in a clone of the repository).
@@ -26,6 +27,10 @@ LAYOUT_KEYS = {
 MOBILITY_KEYS = {"waypoints": ("waypoints", "at_end"), "random_waypoint": ("n_users", "users_seed")}
 #: Name-keyed mappings whose entries a layered config may remove with null.
 NAMED_ENTRIES = ("learning_sweep", "experts")
+#: A run's name: one plain folder name (no separator; not ``.`` or ``..``, nor hidden).
+RUN_NAME = r"[A-Za-z0-9][A-Za-z0-9._-]*"
+#: The run name of the paper's config, reserved for it.
+PAPER_RUN = "paper"
 
 
 def merge(base, overlay):
@@ -127,9 +132,41 @@ def schema_error(config, schema):
             close = difflib.get_close_matches(key, allowed, n=3)
             hints.append(f"'{_join(path, key)}' is not a known key" + (f" (did you mean {_names(path, close)}?)" if close else ""))
         return f"{'; '.join(hints)}; allowed under {path or 'the top level'}: {', '.join(allowed)}"
+    if error.validator == "pattern":
+        kind = "the name" if "propertyNames" in error.relative_schema_path else "the value"
+        return f"{where}: {kind} {error.instance!r} is not allowed: it must match the pattern {error.validator_value}"
     if error.validator == "enum":
         return f"{where}: {error.instance!r} is not one of {', '.join(map(repr, error.validator_value))}"
     return f"{where}: {error.message}"
+
+
+def key_path_problem(schema, path):
+    """Why the dotted key `path` names no key the config `schema` has (an unknown key, with the
+    closest ones the schema allows there), or None if it names one. Keys under a mapping of named
+    entries (experts, families) are any name."""
+    node, done = schema, []
+    for key in path.split("."):
+        choices = _alternatives(schema, node)
+        known = [c["properties"][key] for c in choices if key in c.get("properties", {})]
+        known += [c["additionalProperties"] for c in choices if isinstance(c.get("additionalProperties"), dict)]
+        if not known:
+            allowed = sorted({k for c in choices for k in c.get("properties", {})})
+            close = difflib.get_close_matches(key, allowed, n=3)
+            where = ".".join(done) or "the top level"
+            return (f"'{_join('.'.join(done), key)}' is not a known key" + (f" (did you mean {_names('.'.join(done), close)}?)"
+                    if close else "") + (f"; allowed under {where}: {', '.join(allowed)}" if allowed else f"; {where} has no keys"))
+        node, done = known[0], [*done, key]
+    return None
+
+
+def _alternatives(schema, node):
+    """`node` and the alternatives of its ``anyOf``/``oneOf``, each with its ``$ref`` resolved."""
+    while "$ref" in node:
+        node = schema["$defs"][node["$ref"].split("/")[-1]]
+    found = [node]
+    for sub in node.get("anyOf", []) + node.get("oneOf", []):
+        found += _alternatives(schema, sub)
+    return found
 
 
 def _join(path, key):
@@ -204,10 +241,46 @@ def fit_to_horizon(config):
 def run_name(config, base):
     """The results folder's name: ``run`` if the config sets it, the paper's run for the base
     config itself, else a name derived from the config's content, so that no other config can
-    overwrite the paper's results."""
-    if config.get("run"):
-        return str(config["run"])
-    if config == base:
-        return "paper"
-    digest = hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode()).hexdigest()
-    return f"custom-{digest[:8]}"
+    overwrite the paper's results.
+
+    A set ``run`` must be one plain folder name (:data:`RUN_NAME`), since it names
+    ``results/<run>/``, ``logs/<run>/`` and ``benchmarks/<run>/``; and ``paper`` is reserved for
+    the paper's config. A ValueError naming the key ``run`` otherwise.
+    """
+    name = config.get("run")
+    if name is None or name == "":
+        if config == base:
+            return PAPER_RUN
+        digest = hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode()).hexdigest()
+        return f"custom-{digest[:8]}"
+    name = str(name)
+    if not re.fullmatch(RUN_NAME, name):
+        raise ValueError(f"config key 'run': {name!r} is not a plain folder name (it names results/<run>/, "
+                         "logs/<run>/ and benchmarks/<run>/); allowed: letters, digits, '.', '_' and '-', "
+                         "starting with a letter or a digit")
+    if name == PAPER_RUN:
+        changed = differences(base, {k: v for k, v in config.items() if k != "run"})
+        if changed:
+            raise ValueError(f"config key 'run': {PAPER_RUN!r} is reserved for the paper's config "
+                             f"(config/config.yaml alone), and this config changes {', '.join(changed[:3])}"
+                             f"{' and more' if len(changed) > 3 else ''}; give the run another name, or none "
+                             "(then it gets its own results/custom-<hash>/)")
+    return name
+
+
+def differences(old, new, prefix=""):
+    """Dotted key paths at which the mappings `old` and `new` differ (keys present in one only
+    included), in sorted order; a list is compared whole, values with ``==`` (as ``config ==
+    base`` does)."""
+    found = []
+    for key in sorted(set(old) | set(new), key=str):
+        path = f"{prefix}{key}"
+        a, b = old.get(key, _ABSENT), new.get(key, _ABSENT)
+        if isinstance(a, dict) and isinstance(b, dict):
+            found += differences(a, b, f"{path}.")
+        elif a != b:
+            found.append(path)
+    return found
+
+
+_ABSENT = object()

@@ -52,7 +52,7 @@ $defs:
       params: {type: object, description: "keyword arguments of the agent's constructor"}
 required: [horizon_slots, seeds, scenario, channel, experts, learning, policies]
 properties:
-  run: {type: string, pattern: "^[A-Za-z0-9._-]+$", description: "name of this run's results folder, results/<run>/ (default: paper for config/config.yaml itself, else derived from the config)"}
+  run: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$", description: "name of this run's folders, results/<run>/, logs/<run>/, benchmarks/<run>/: one folder name (default: paper for config/config.yaml itself, which alone may use it, else derived from the config)"}
   root_seed: {type: integer, minimum: 0, default: 20210, description: "root entropy of every random stream"}
   horizon_slots: {type: integer, minimum: 10, description: "number of time slots N of the main scenario"}
   seeds: {type: integer, minimum: 2, description: "independent seeds per curve (channel draws and exploration)"}
@@ -127,7 +127,7 @@ properties:
     type: object
     default: {paper: {}}
     description: "named learning-parameter sets for Fig. 5; 'paper' is `learning` itself"
-    propertyNames: {pattern: "^[A-Za-z0-9.]+$"}
+    propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9.]*$"}
     additionalProperties: {anyOf: [{$ref: "#/$defs/learning_override"}, {type: "null"}]}
   pretrain:
     type: object
@@ -190,7 +190,8 @@ properties:
     properties:
       families:
         type: object
-        description: "named ITU-R P.1410 families: alpha, beta_per_km2 and height_m (fixed) or gamma_m (Rayleigh)"
+        description: "named ITU-R P.1410 families (each name a folder name of results/<run>/cities/): alpha, beta_per_km2 and height_m (fixed) or gamma_m (Rayleigh)"
+        propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"}
         additionalProperties:
           anyOf:
             - type: "null"
