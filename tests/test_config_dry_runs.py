@@ -204,6 +204,27 @@ def _plugins_only(config):
     config["policies"] = [p for p in config["policies"] if isinstance(p, dict)]
 
 
+def _plugin_twice(config):
+    config["policies"].append({"name": "sarsa", "entry": "examples.q_learning:QLearning"})
+
+
+def _plugin_named_like_a_builtin(config):
+    config["policies"].append({"name": "heuristic", "entry": "examples.sarsa:Sarsa"})
+
+
+def _choice(group, path, readings):
+    def edit(config):
+        config["multiverse"][group][path] = readings
+    return edit
+
+
+def _family(name):
+    def edit(config):
+        config["cities"]["families"] = {name: config["cities"]["families"][config["cities"]["headline"]]}
+        config["cities"]["headline"] = name
+    return edit
+
+
 BAD_CONFIGS = {
     "wrong_type": (_set(["horizon_slots"], "abc"), ["horizon_slots"]),
     "out_of_range": (_set(["learning", "alpha"], 1.5), ["learning", "alpha"]),
@@ -216,6 +237,24 @@ BAD_CONFIGS = {
                                ["path", "does/not/exist.csv"]),
     "uav_start_off_centre": (_set(["scenario", "uav_start_m"], [-93, -95]), ["uav_start_m"]),
     "no_users": (_set(["scenario", "users", "waypoints"], []), ["waypoints"]),
+    # a run name is one plain folder name, and the paper's name is the paper config's alone
+    "run_parent_folder": (_set(["run"], ".."), ["config key 'run'", "'..'", "plain folder name"]),
+    "run_this_folder": (_set(["run"], "."), ["config key 'run'", "'.'", "plain folder name"]),
+    "run_path": (_set(["run"], "a/b"), ["config key 'run'", "'a/b'", "plain folder name"]),
+    "run_paper": (_set(["run"], "paper"), ["config key 'run'", "'paper' is reserved", "chunk_slots"]),
+    # names that become folders
+    "family_path": (_family("../../x"), ["cities.families", "'../../x'"]),
+    "learning_set_parent": (_set(["learning_sweep", ".."], {"alpha": 0.5}), ["learning_sweep", "'..'"]),
+    # the multiverse section is checked on every run, not only the multiverse's
+    "multiverse_typo": (_choice("choices", "learning.alphaa", [0.3, 0.5]),
+                        ["multiverse.choices.learning.alphaa", "did you mean 'learning.alpha'"]),
+    "multiverse_reading_twice": (_choice("choices", "experts.plos.C", [10, 10.0]),
+                                 ["multiverse.choices.experts.plos.C", "distinct readings",
+                                  "10 and 10.0 are one reading"]),
+    "multiverse_analysis_key": (_choice("analysis", "learning.alpha", [0.3, 0.5]),
+                                ["multiverse.analysis.learning.alpha", "these 3 keys only"]),
+    "plugin_named_twice": (_plugin_twice, ["2 plug-ins are named 'sarsa'", "examples.q_learning:QLearning"]),
+    "plugin_named_like_a_builtin": (_plugin_named_like_a_builtin, ["'heuristic' is a built-in policy's"]),
 }
 
 
@@ -255,3 +294,16 @@ def test_a_rejected_config_writes_nothing(fresh_copy):
     assert not (fresh_copy / "results").exists(), sorted(wh.result_files(fresh_copy))
 
 
+
+
+@pytest.mark.parametrize("name", ["..", "."])
+def test_a_run_named_outside_its_folder_writes_nothing_anywhere(fresh_copy, name):
+    """The issue's command, a real run: ``snakemake -j2 fig1 --config run=..`` would have written
+    ``results/../figures/`` into the repository root. It stops while the DAG is built, naming the
+    key, and no folder appears anywhere in the copy."""
+    before = sorted(p.name for p in fresh_copy.iterdir())
+    proc = wh.run_snakemake(fresh_copy, "fig1", "--config", f"run={name}")
+    assert proc.returncode != 0 and "config key 'run'" in proc.stdout, wh.tail(proc.stdout)
+    assert "Job stats:" not in proc.stdout, wh.tail(proc.stdout)
+    created = sorted(set(p.name for p in fresh_copy.iterdir()) - set(before) - {".snakemake"})
+    assert not created and not (fresh_copy / "results").exists(), created

@@ -10,11 +10,13 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from hypothesis import given
+from hypothesis import strategies as st
 
 from uavmaneuver.ensemble import run_cities, run_specs
 from uavmaneuver.ensemble_claims import evaluate_ensemble_claims
-from uavmaneuver.multiverse import (Choices, Specification, claims_settings, pick_favourable, robustness_table,
-                                    same_reading, specification_table, wording)
+from uavmaneuver.multiverse import (ANALYSIS_KEYS, Choices, MultiverseUnavailable, Specification, claims_settings,
+                                    pick_favourable, robustness_table, same_reading, specification_table, wording)
 from uavmaneuver.keypaths import set_key_path, spec_id
 from uavmaneuver.specification import CitySpec
 from uavmaneuver.streams import stream
@@ -98,6 +100,58 @@ def test_choices_are_checked_against_the_config(config):
     bad["multiverse"]["joint"]["samples"] = 10_000
     with pytest.raises(ValueError, match=r"multiverse\.joint\.samples"):
         Choices.from_config(bad)
+
+
+@pytest.fixture(scope="module")
+def schema():
+    from uavmaneuver.validation import read_yaml
+
+    return read_yaml(ROOT / "workflow" / "schemas" / "config.schema.yaml")
+
+
+def with_choice(config, group, path, readings):
+    bad = copy.deepcopy(config)
+    bad["multiverse"][group][path] = readings
+    return bad
+
+
+@pytest.mark.parametrize("readings, twice", [([10, 10.0, 1], "10 and 10.0"), ([10, 1, "1"], "1 and '1'"),
+                                             ([10, 30, 30.0], "30 and 30.0")])
+def test_one_reading_written_twice_is_refused(config, schema, readings, twice):
+    """Readings that are one value for the tables (same_reading) cannot be two specifications: an
+    error of the section itself, whatever config it stands in."""
+    with pytest.raises(ValueError, match="need at least two distinct readings") as err:
+        Choices.from_config(with_choice(config, "choices", "learning.offgrid_penalty", readings), schema)
+    assert not isinstance(err.value, MultiverseUnavailable) and f"({twice} are one reading)" in str(err.value)
+
+
+def test_a_typo_in_a_key_path_is_an_error_of_the_section(config, schema):
+    bad = with_choice(config, "choices", "learning.alphaa", [0.3, 0.5])
+    with pytest.raises(ValueError, match=r"multiverse\.choices\.learning\.alphaa: .*did you mean 'learning\.alpha'") \
+            as err:
+        Choices.from_config(bad, schema)
+    assert not isinstance(err.value, MultiverseUnavailable)
+
+
+def test_only_three_keys_are_analysis_only(config):
+    with pytest.raises(ValueError, match="under these 3 keys only: claims.convergence_tolerance, "
+                                         "figures.moving_average_slots, claims.final_window_slots") as err:
+        Choices.from_config(with_choice(config, "analysis", "learning.alpha", [0.3, 0.5]))
+    assert "multiverse.choices" in str(err.value) and len(ANALYSIS_KEYS) == 3
+
+
+def test_a_sound_section_that_does_not_fit_the_config_is_unavailable_not_wrong(config, schema):
+    """A layered config that changes a pre-registered value, or the curves' resolution, leaves the
+    multiverse undefined for it (the rest of the workflow runs); the section is not at fault."""
+    changed = copy.deepcopy(config)
+    changed["learning"]["offgrid_penalty"] = 20
+    with pytest.raises(MultiverseUnavailable, match="offgrid_penalty: the first"):
+        Choices.from_config(changed, schema)
+    coarse = copy.deepcopy(config)
+    coarse["cities"]["block_slots"] = 300
+    with pytest.raises(MultiverseUnavailable, match="multiples of cities.block_slots"):
+        Choices.from_config(coarse, schema)
+    assert Choices.from_config(config, schema) == Choices.from_config(config)
 
 
 def test_the_designs_have_their_pre_registered_sizes(config):
@@ -339,3 +393,25 @@ def test_robustness_table_finds_the_flipping_choice():
 def test_set_key_path_leaves_the_config_alone(config):
     out = set_key_path(config, "learning.offgrid_penalty", 1)
     assert out["learning"]["offgrid_penalty"] == 1 and config["learning"]["offgrid_penalty"] == 10
+
+
+READINGS = st.recursive(st.none() | st.booleans() | st.integers(-5, 5) | st.floats(-5, 5, allow_nan=False)
+                        | st.sampled_from(["std_db", "1", "2.0", "x"]),
+                        lambda inner: st.lists(inner, max_size=3), max_leaves=6)
+
+
+@given(READINGS, READINGS)
+def test_same_reading_is_symmetric_and_never_stricter_than_equality(a, b):
+    """What ``==`` finds equal, same_reading does: readings distinct for it (as a checked choice's
+    are) are distinct for ``==``, so the grouping by ``==`` and the tables agree."""
+    assert same_reading(a, b) == same_reading(b, a)
+    if a == b:
+        assert same_reading(a, b)
+
+
+@pytest.mark.parametrize("a, b, same", [(10, 10.0, True), (10, "10", True), (0.5, "0.5", True), (None, np.nan, True),
+                                        (np.int64(3), 3.0, True), ([1, 2], [1.0, 2], True), (True, 1, True),
+                                        ("std_db", "variance_db2", False), (None, 0, False), (1, 2, False),
+                                        ("x", 5, False), (5, [5], False)])
+def test_same_reading_known_answers(a, b, same):
+    assert same_reading(a, b) is same

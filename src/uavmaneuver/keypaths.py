@@ -5,6 +5,8 @@ only, so that tables and figures can name specifications without loading simulat
 import copy
 import hashlib
 import json
+import math
+import numbers
 
 #: Keys a reading may set although the config may lack them (their absence means the default).
 OPTIONAL_KEYS = {"pretrain.budget_episodes": None, "channel.shadowing_spread": "variance_db2"}
@@ -13,6 +15,39 @@ OPTIONAL_KEYS = {"pretrain.budget_episodes": None, "channel.shadowing_spread": "
 def canonical(value):
     """A stable text form of a JSON-like value (sorted keys, no spaces): equal values, equal text."""
     return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
+
+
+def same_reading(a, b):
+    """Whether two readings of a choice are one value: the one equality of readings, used to
+    refuse a choice listing a reading twice, to match the first reading with the config's value
+    and to find a specification's readings in a table.
+
+    Written two ways or read back from a CSV, a reading is still itself: a missing value (NaN) is
+    the null reading, numbers compare as numbers (10 and 10.0, a number and its text: "10"), lists
+    and mappings item by item. Python's ``==`` never finds two values equal that this does not, so
+    a choice's readings, distinct here, are distinct for ``==`` as well.
+    """
+    a, b = (None if isinstance(v, float) and math.isnan(v) else v for v in (a, b))
+    if a is None or b is None:
+        return a is None and b is None
+    if isinstance(a, numbers.Real) or isinstance(b, numbers.Real):
+        x = _as_number(a)
+        return (x is not None and x == _as_number(b)) or str(a) == str(b)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(map(same_reading, a, b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same_reading(a[k], b[k]) for k in a)
+    return str(a) == str(b)
+
+
+def _as_number(value):
+    """`value` as a float if it is a number (numpy's scalars included) or a number's text, else None."""
+    if isinstance(value, (list, tuple, dict)):
+        return None
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return None
 
 
 def set_key_path(config, path, value):

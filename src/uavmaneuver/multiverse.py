@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .keypaths import canonical, get_key_path, set_key_path, spec_id
+from .keypaths import get_key_path, same_reading, set_key_path, spec_id
 from .stats import share_ci
 from .streams import stream
 
@@ -43,6 +43,16 @@ ANALYSIS_KEYS = {"claims.convergence_tolerance": "convergence_tolerance",
                  "claims.final_window_slots": "final_window_slots"}
 #: Windows the claims engine measures in whole blocks of the stored curves.
 WINDOWS = ("figures.moving_average_slots", "claims.final_window_slots")
+
+
+class MultiverseUnavailable(ValueError):
+    """A multiverse section sound in itself that does not fit the config it stands in (a layered
+    config changed a value its first readings are): the rest of the workflow runs, and the
+    ``multiverse`` target says why it cannot."""
+
+
+def _whole_slots(value):
+    return isinstance(value, int | float) and not isinstance(value, bool) and value > 0 and int(value) == value
 
 
 @dataclass(frozen=True)
@@ -86,43 +96,70 @@ class Choices:
         return cls(simulation, analysis, dict(section["joint"]), dict(section["favourable"]))
 
     @classmethod
-    def from_config(cls, config):
-        """The pipeline config's choices, checked: every key path exists, the first reading of
-        each is the config's own value, windows are whole blocks; one-line errors naming the key."""
+    def from_config(cls, config, schema=None):
+        """The pipeline config's choices, checked: the section in itself (:meth:`check`, with the
+        config `schema` if given), then against the config (:meth:`check_fit`). One-line errors
+        naming the key; :class:`MultiverseUnavailable` if only the second check fails."""
         parsed = cls.parse(config.get("multiverse"))
-        simulation, analysis = parsed.simulation, parsed.analysis
-        block = int(config["cities"].get("block_slots", 10))
-        for group, readings in (("choices", simulation), ("analysis", analysis)):
+        parsed.check(schema)
+        parsed.check_fit(config)
+        return parsed
+
+    def check(self, schema=None):
+        """Raise a ValueError naming the key for a section wrong whatever config it stands in: a
+        choice with fewer than two readings or one reading twice (:func:`same_reading`: 10 and 10.0
+        are one), an analysis-only key other than :data:`ANALYSIS_KEYS`, an analysis key among the
+        simulation choices, a key listed in both, a window that is not a positive whole number of
+        slots, more joint samples than combinations; with `schema`, a key path the config schema
+        does not know (a typo, with the closest keys)."""
+        from .validation import key_path_problem
+
+        for group, readings in (("choices", self.simulation), ("analysis", self.analysis)):
             for path, values in readings.items():
                 where = f"multiverse.{group}.{path}"
-                if len(values) < 2 or len({canonical(v) for v in values}) != len(values):
-                    raise ValueError(f"{where}: need at least two distinct readings, got {list(values)}")
+                twice = [(a, b) for i, a in enumerate(values) for b in values[i + 1:] if same_reading(a, b)]
+                if len(values) < 2 or twice:
+                    also = f" ({twice[0][0]!r} and {twice[0][1]!r} are one reading)" if twice else ""
+                    raise ValueError(f"{where}: need at least two distinct readings, got {list(values)}{also}")
                 if group == "analysis" and path not in ANALYSIS_KEYS:
-                    raise ValueError(f"{where}: not an analysis-only key; allowed: {', '.join(ANALYSIS_KEYS)}")
+                    raise ValueError(f"{where}: not an analysis-only key; the claims are recomputed from the "
+                                     f"stored curves under these {len(ANALYSIS_KEYS)} keys only: "
+                                     f"{', '.join(ANALYSIS_KEYS)} (any other key changes what is simulated: "
+                                     "list it under multiverse.choices)")
                 if group == "choices" and path.split(".")[0] in ("claims", "figures", "multiverse"):
                     raise ValueError(f"{where}: an analysis key belongs under multiverse.analysis")
+                if schema is not None and (problem := key_path_problem(schema, path)) is not None:
+                    raise ValueError(f"{where}: {problem}")
+                if path in WINDOWS and not all(_whole_slots(v) for v in values):
+                    raise ValueError(f"{where}: readings {list(values)} must be positive whole numbers of slots")
+        overlap = set(self.simulation) & set(self.analysis)
+        if overlap:
+            raise ValueError(f"multiverse: {sorted(overlap)} listed both as choices and as analysis")
+        combinations = int(np.prod([len(v) for v in self.simulation.values()]))
+        if self.joint["samples"] > combinations:
+            raise ValueError(f"multiverse.joint.samples ({self.joint['samples']}) exceeds the {combinations} "
+                             "combinations of the simulation choices")
+
+    def check_fit(self, config):
+        """Raise :class:`MultiverseUnavailable` naming the key where a sound section does not fit
+        `config`: a key path this config lacks, a first (pre-registered) reading that is not the
+        config's value, a window that is not a multiple of ``cities.block_slots``."""
+        block = int(config["cities"].get("block_slots", 10))
+        for group, readings in (("choices", self.simulation), ("analysis", self.analysis)):
+            for path, values in readings.items():
+                where = f"multiverse.{group}.{path}"
                 try:
                     set_key_path(config, path, values[0])
                 except ValueError as err:
-                    raise ValueError(f"{where}: {err}") from None
+                    raise MultiverseUnavailable(f"{where}: {err}") from None
                 current = get_key_path(config, path)
                 if not same_reading(values[0], current):
-                    raise ValueError(f"{where}: the first (pre-registered) reading {values[0]!r} differs from "
-                                     f"the config's {path} = {current!r}")
-                if path in WINDOWS:
-                    bad = [v for v in values if int(v) != v or v <= 0 or v % block]
-                    if bad:
-                        raise ValueError(f"{where}: readings {bad} must be positive multiples of cities.block_slots "
-                                         f"({block}), the resolution of the stored curves")
-        overlap = set(simulation) & set(analysis)
-        if overlap:
-            raise ValueError(f"multiverse: {sorted(overlap)} listed both as choices and as analysis")
-        joint, favourable = parsed.joint, parsed.favourable
-        combinations = int(np.prod([len(v) for v in simulation.values()]))
-        if joint["samples"] > combinations:
-            raise ValueError(f"multiverse.joint.samples ({joint['samples']}) exceeds the {combinations} "
-                             "combinations of the simulation choices")
-        return parsed
+                    raise MultiverseUnavailable(f"{where}: the first (pre-registered) reading {values[0]!r} "
+                                                f"differs from the config's {path} = {current!r}")
+                bad = [v for v in values if path in WINDOWS and v % block]
+                if bad:
+                    raise MultiverseUnavailable(f"{where}: readings {bad} must be positive multiples of "
+                                                f"cities.block_slots ({block}), the resolution of the stored curves")
 
     @property
     def keys(self):
@@ -237,17 +274,6 @@ def robustness_table(specifications, choices):
                      "holds_favourable_fresh": bool(f["holds"].iloc[0]) if len(f) else np.nan,
                      "wording": wording(verdicts, flipped)})
     return pd.DataFrame(rows, columns=[*ROBUSTNESS_COLUMNS, "wording"])
-
-
-def same_reading(a, b):
-    """Whether two readings are equal, also as read back from a CSV (a missing value is the null
-    reading, an integer may come back as a float)."""
-    a, b = (None if isinstance(v, float) and np.isnan(v) else v for v in (a, b))
-    if a is None or b is None:
-        return a is None and b is None
-    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
-        return float(a) == float(b)
-    return str(a) == str(b)
 
 
 def specification_table(specs, summaries, choices, config, rng_of):

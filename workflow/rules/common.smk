@@ -67,12 +67,14 @@ def check_targets():
 
 def multiverse_unavailable():
     """Why this config has no multiverse (None if it has one): its readings are checked against
-    the config's own values, which a layered config or --config may have changed."""
-    from uavmaneuver.multiverse import Choices
+    the config's own values, which a layered config or --config may have changed. A multiverse
+    section wrong in itself (a typo in a key path, one reading written twice) is an error of
+    every run: every build of the DAG asks this (the Snakefile, paper.smk)."""
+    from uavmaneuver.multiverse import Choices, MultiverseUnavailable
 
     try:
-        Choices.from_config(config)
-    except ValueError as err:
+        Choices.from_config(config, SCHEMA)
+    except MultiverseUnavailable as err:
         return str(err)
     return None
 
