@@ -255,6 +255,7 @@ BAD_CONFIGS = {
                                 ["multiverse.analysis.learning.alpha", "these 3 keys only"]),
     "plugin_named_twice": (_plugin_twice, ["2 plug-ins are named 'sarsa'", "examples.q_learning:QLearning"]),
     "plugin_named_like_a_builtin": (_plugin_named_like_a_builtin, ["'heuristic' is a built-in policy's"]),
+    "unknown_headline": (_set(["cities", "headline"], "nope"), ["cities.headline", "'nope'", "dense_urban_40m"]),
 }
 
 

@@ -290,3 +290,17 @@ def test_a_plugin_named_like_a_builtin_is_told_so(tiny_config):
     tiny_config["policies"].append({"name": "oracle", "entry": "examples.sarsa:Sarsa"})
     with pytest.raises(ValueError, match=r"plug-in name 'oracle' is a built-in policy's; give the plug-in a name"):
         check_config(tiny_config)
+
+
+@pytest.mark.parametrize("families", [{"dense": {"alpha": 0.5, "beta_per_km2": 300}}, {"urban": None}])
+def test_a_headline_that_is_no_family_names_the_key(tiny_config, families):
+    """Was a bare KeyError while the DAG was built."""
+    tiny_config["cities"] = {"families": families, "headline": "urban"}
+    with pytest.raises(ValueError, match=r"cities\.headline: 'urban' is not a family of cities\.families; families: "):
+        check_config(tiny_config)
+
+
+def test_a_config_file_that_is_no_mapping_names_the_file(tmp_path):
+    (tmp_path / "list.yaml").write_text("- seeds\n- 8\n")
+    with pytest.raises(ValueError, match=r"config file '.*list\.yaml': not a mapping of config keys \(a list\)"):
+        layered_config(tmp_path / "list.yaml")

@@ -138,6 +138,12 @@ def check_config(config):
         if required not in builtin:
             raise ValueError(f"policies: {required!r} is required by the figures and claims; got {builtin}")
     check_plugins(config)
+    cities = config.get("cities")
+    if cities:
+        families = [name for name, family in cities["families"].items() if family is not None]
+        if cities["headline"] not in families:
+            raise ValueError(f"cities.headline: {cities['headline']!r} is not a family of cities.families; "
+                             f"families: {', '.join(families) or 'none'}")
     channel_model(config)
     for name in expert_sections(config):
         expert_model(config, name)

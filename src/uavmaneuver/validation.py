@@ -63,7 +63,10 @@ def layered_config(*overlays, base=None):
             return source
         if not Path(source).is_file():
             raise FileNotFoundError(f"config file {str(source)!r} does not exist")
-        return read_yaml(source) or {}
+        content = read_yaml(source) or {}
+        if not isinstance(content, dict):
+            raise ValueError(f"config file {str(source)!r}: not a mapping of config keys (a {type(content).__name__})")
+        return content
 
     base = PAPER_CONFIG if base is None else base
     if not Path(base).is_file():
