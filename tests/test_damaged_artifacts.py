@@ -64,7 +64,7 @@ def damaged_run(multiverse_run, tmp_path_factory):
     (its time kept: nothing but its bytes tells), then the jobs that read them run (forced, going
     on past failures); then the damaged files deleted and those jobs asked for again.
     Returns (the copy, the original bytes by path, the first run, the second)."""
-    copy = wh.copy_finished_run(multiverse_run.workdir, tmp_path_factory.mktemp("damaged") / "wf")
+    copy = wh.copy_finished_run(multiverse_run.workdir, tmp_path_factory.mktemp("harmed") / "wf")
     readers = [results(reader) for _, _, reader in CASES.values()]
     original = {}
     for path, damage, _ in CASES.values():
@@ -93,8 +93,8 @@ def test_the_job_reading_a_damaged_artifact_names_it_and_how_to_rebuild_it(damag
 def test_deleting_the_damaged_artifacts_and_rerunning_gives_the_same_bytes(damaged_run):
     copy, original, _, rebuilt = damaged_run
     wh.assert_ok(rebuilt, "the run after deleting the damaged artifacts")
-    assert "BadZipFile" not in rebuilt.stdout and "damaged" not in rebuilt.stdout
-    rerun = {job["output"].split(",")[0] for job in rebuilt.jobs}
-    assert {results(path) for path, _, _ in CASES.values()} <= {o.strip() for o in rerun}, sorted(rerun)
+    assert " is damaged (" not in rebuilt.stdout, wh.tail(rebuilt.stdout)
+    rerun = {o.strip() for job in wh.planned_jobs(rebuilt.stdout) for o in job.get("output", "").split(",")}
+    assert {results(path) for path, _, _ in CASES.values()} <= rerun, sorted(rerun)
     different = [path for path, data in original.items() if (copy / path).read_bytes() != data]
     assert not different, different

@@ -352,6 +352,18 @@ def test_editing_pretraining_reruns_pretrain_and_learners_not_references(full_ru
     assert planned == set(full_run.simulate_outputs(names.LEARNERS + names.FAIR_LEARNERS)), planned
 
 
+def test_editing_a_plugins_module_reruns_its_runs_and_the_city_batches(full_run):
+    """What the README says: the plug-in's own runs on the illustrative city (no other policy's),
+    and every city batch (each runs every policy, the plug-in included), with what reads them."""
+    with wh.edited_file(full_run.workdir, full_run.workdir / "examples" / "sarsa.py"):
+        run = run_in(full_run.workdir, "-n")
+    wh.assert_ok(run.proc, "the dry run after editing examples/sarsa.py")
+    planned = wh.outputs_of(run.jobs, "simulate")
+    assert planned and planned == full_run.simulate_outputs(["sarsa"]), planned
+    assert wh.outputs_of(run.jobs, "city_batch") == wh.outputs_of(full_run.jobs, "city_batch")
+    assert not {"scenario", "expected_rate", "pretrain"} & set(run.counts), run.counts
+
+
 # ----------------------------------------------------------------------------------------------
 # 9. The HTML report, and claims code
 # ----------------------------------------------------------------------------------------------

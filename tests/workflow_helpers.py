@@ -93,9 +93,16 @@ def edited_module(workdir: Path, module: str, package: Path | None = None):
     """Edit the copy's ``<module>.py`` (a trailing comment, newer mtime) for the duration of the
     block; restore its bytes and times afterwards, whatever happens. `package`: the package folder
     the copy's jobs import, if not the copy's own ``src/uavmaneuver`` (an installed copy)."""
-    path = Path(package or package_dir(workdir)) / f"{module}.py"
+    with edited_file(workdir, Path(package or package_dir(workdir)) / f"{module}.py") as path:
+        yield path
+
+
+@contextmanager
+def edited_file(workdir: Path, path: Path):
+    """Edit the file `path` of the copy ``workdir`` (a module: a plug-in agent's) as
+    :func:`edited_module` does."""
     with exclusive(workdir):  # no copy of the folder is made meanwhile (copy_finished_run)
-        yield from _edited(path, workdir)
+        yield from _edited(Path(path), workdir)
 
 
 @contextmanager

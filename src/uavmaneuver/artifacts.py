@@ -87,6 +87,10 @@ def load_npz(path):
     Raises :class:`DamagedArtifactError` for a file that is not a whole archive of arrays (and
     FileNotFoundError, as ``open`` does, for a missing one).
     """
+    with open(path, "rb") as f:
+        head = f.read(4)
+    if head != b"PK\x03\x04":  # not a zip file from its first byte: numpy would guess a pickle
+        raise DamagedArtifactError(path, "the file is empty" if not head else "not a zip archive of arrays")
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {k: data[k] for k in data.files if k != "meta_json"}
