@@ -17,7 +17,7 @@ from uavmaneuver.ensemble import run_cities, run_specs
 from uavmaneuver.ensemble_claims import evaluate_ensemble_claims
 from uavmaneuver.multiverse import (ANALYSIS_KEYS, Choices, MultiverseUnavailable, Specification, claims_settings,
                                     pick_favourable, robustness_table, same_reading, specification_table, wording)
-from uavmaneuver.keypaths import set_key_path, spec_id
+from uavmaneuver.keypaths import key_path_problem, set_key_path, spec_id
 from uavmaneuver.specification import CitySpec
 from uavmaneuver.streams import stream
 
@@ -131,6 +131,18 @@ def test_a_typo_in_a_key_path_is_an_error_of_the_section(config, schema):
             as err:
         Choices.from_config(bad, schema)
     assert not isinstance(err.value, MultiverseUnavailable)
+
+
+@pytest.mark.parametrize("path, problem", [
+    ("channel.los.rician_k_db", None), ("experts.plos.C", None), ("pretrain.budget_episodes", None),
+    ("cities.families.any_name.alpha", None),
+    ("channel.los.ricianx", "'channel.los.ricianx' is not a known key (did you mean 'channel.los.rician_k_db'?)"),
+    ("experts.plos.Cc", "(did you mean 'experts.plos.C'?); allowed under experts.plos: C, D, alpha, beta_db, eta, kind"),
+    ("horizon_slots.x", "'horizon_slots.x' is not a known key; horizon_slots has no keys"),
+])
+def test_key_paths_are_checked_against_the_schema(schema, path, problem):
+    found = key_path_problem(schema, path)
+    assert found is None if problem is None else problem in found, found
 
 
 def test_only_three_keys_are_analysis_only(config):

@@ -1,8 +1,10 @@
 """Config values named by dotted key paths (``learning.offgrid_penalty``), and stable names for
-sets of them: what a multiverse reading sets, and how a specification is named. Standard library
+sets of them: what a multiverse reading sets, whether the config schema has the key, and how a
+specification is named. Standard library
 only, so that tables and figures can name specifications without loading simulation code."""
 
 import copy
+import difflib
 import hashlib
 import json
 import math
@@ -87,6 +89,36 @@ def with_readings(config, readings):
     for path, value in dict(readings).items():
         config = set_key_path(config, path, value)
     return config
+
+
+def key_path_problem(schema, path):
+    """Why the dotted key `path` names no key the config `schema` (a JSON Schema) has: an unknown
+    key, with the closest ones the schema allows there; None if it names one. Keys under a
+    mapping of named entries (experts, families) are any name."""
+    node, done = schema, []
+    for key in path.split("."):
+        choices = _alternatives(schema, node)
+        known = [c["properties"][key] for c in choices if key in c.get("properties", {})]
+        known += [c["additionalProperties"] for c in choices if isinstance(c.get("additionalProperties"), dict)]
+        if not known:
+            allowed = sorted({k for c in choices for k in c.get("properties", {})})
+            close = " or ".join(repr(".".join([*done, c])) for c in difflib.get_close_matches(key, allowed, n=3))
+            where = ".".join(done) or "the top level"
+            hint = f" (did you mean {close}?)" if close else ""
+            keys = f"allowed under {where}: {', '.join(allowed)}" if allowed else f"{where} has no keys"
+            return f"{'.'.join([*done, key])!r} is not a known key{hint}; {keys}"
+        node, done = known[0], [*done, key]
+    return None
+
+
+def _alternatives(schema, node):
+    """`node` and the alternatives of its ``anyOf``/``oneOf``, each with its ``$ref`` resolved."""
+    while "$ref" in node:
+        node = schema["$defs"][node["$ref"].split("/")[-1]]
+    found = [node]
+    for sub in node.get("anyOf", []) + node.get("oneOf", []):
+        found += _alternatives(schema, sub)
+    return found
 
 
 def spec_id(readings):

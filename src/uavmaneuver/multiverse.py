@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .keypaths import get_key_path, same_reading, set_key_path, spec_id
+from .keypaths import get_key_path, key_path_problem, same_reading, set_key_path, spec_id
 from .stats import share_ci
 from .streams import stream
 
@@ -112,8 +112,6 @@ class Choices:
         simulation choices, a key listed in both, a window that is not a positive whole number of
         slots, more joint samples than combinations; with `schema`, a key path the config schema
         does not know (a typo, with the closest keys)."""
-        from .validation import key_path_problem
-
         for group, readings in (("choices", self.simulation), ("analysis", self.analysis)):
             for path, values in readings.items():
                 where = f"multiverse.{group}.{path}"

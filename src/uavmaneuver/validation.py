@@ -143,35 +143,6 @@ def schema_error(config, schema):
     return f"{where}: {error.message}"
 
 
-def key_path_problem(schema, path):
-    """Why the dotted key `path` names no key the config `schema` has (an unknown key, with the
-    closest ones the schema allows there), or None if it names one. Keys under a mapping of named
-    entries (experts, families) are any name."""
-    node, done = schema, []
-    for key in path.split("."):
-        choices = _alternatives(schema, node)
-        known = [c["properties"][key] for c in choices if key in c.get("properties", {})]
-        known += [c["additionalProperties"] for c in choices if isinstance(c.get("additionalProperties"), dict)]
-        if not known:
-            allowed = sorted({k for c in choices for k in c.get("properties", {})})
-            close = difflib.get_close_matches(key, allowed, n=3)
-            where = ".".join(done) or "the top level"
-            return (f"'{_join('.'.join(done), key)}' is not a known key" + (f" (did you mean {_names('.'.join(done), close)}?)"
-                    if close else "") + (f"; allowed under {where}: {', '.join(allowed)}" if allowed else f"; {where} has no keys"))
-        node, done = known[0], [*done, key]
-    return None
-
-
-def _alternatives(schema, node):
-    """`node` and the alternatives of its ``anyOf``/``oneOf``, each with its ``$ref`` resolved."""
-    while "$ref" in node:
-        node = schema["$defs"][node["$ref"].split("/")[-1]]
-    found = [node]
-    for sub in node.get("anyOf", []) + node.get("oneOf", []):
-        found += _alternatives(schema, sub)
-    return found
-
-
 def _join(path, key):
     return f"{path}.{key}" if path else key
 
