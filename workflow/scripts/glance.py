@@ -1,11 +1,9 @@
 """The README's "Results at a glance": the paper's claims, verdict and effect, one line each."""
-import pandas as pd
-
-from uavmaneuver.artifacts import write_text
+from uavmaneuver.artifacts import read_table, write_text
 from uavmaneuver.glance import glance_markdown
 from uavmaneuver.progress import log_to
 
 log_to(snakemake.log[0])
 i = snakemake.input
-claims, censoring = (pd.read_csv(path, dtype={"claim_id": str}) for path in (i.claims, i.censoring))
+claims, censoring = (read_table(path, dtype={"claim_id": str}) for path in (i.claims, i.censoring))
 write_text(snakemake.output[0], glance_markdown(claims, censoring=censoring))
