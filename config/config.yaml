@@ -74,6 +74,7 @@ learning:                   # paper Section IV
   epsilon: 0.9
   epsilon_decay_per_slot: 0.001   # ours: epsilon < 0.01 after ~4,500 slots
   offgrid_penalty: 10             # ours: bps/Hz subtracted when a move would leave the grid
+  epsilon_min: 0                  # ours: exploration floor, epsilon_n = max(decayed, floor); 0: none
 
 learning_sweep:             # Fig. 5: named overrides of `learning` ("paper" is `learning` itself)
   paper: {}

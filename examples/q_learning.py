@@ -9,13 +9,15 @@ import numpy as np
 
 
 class QLearning:
-    """Epsilon-greedy Q-learning from a zero Q-table, one table per seed (paper eq. 6)."""
+    """Epsilon-greedy Q-learning from a zero Q-table, one table per seed (paper eq. 6); epsilon
+    decays as ``max(epsilon exp(-epsilon_decay_per_slot n), epsilon_min)``."""
 
     def __init__(self, n_cells, n_actions, rngs, alpha=0.3, gamma=0.9, epsilon=0.9,
-                 epsilon_decay_per_slot=1e-3, block_slots=256):
+                 epsilon_decay_per_slot=1e-3, epsilon_min=0.0, block_slots=256):
         self.q = np.zeros((len(rngs), n_cells, n_actions))  # (S, C, A)
         self.rngs, self.n_actions, self.block_slots = rngs, n_actions, block_slots
         self.alpha, self.gamma, self.epsilon, self.decay = alpha, gamma, epsilon, epsilon_decay_per_slot
+        self.epsilon_min = epsilon_min  # exploration never falls below it (0: the paper's schedule)
         self.seeds = np.arange(len(rngs))
         self.slot, self.prev = 0, None
 
@@ -24,7 +26,8 @@ class QLearning:
         i = self.slot % self.block_slots
         if i == 0:
             self.block = np.stack([g.random((self.block_slots, 2)) for g in self.rngs], axis=1)  # (B, S, 2)
-            self.eps = self.epsilon * np.exp(-self.decay * np.arange(self.slot, self.slot + self.block_slots, dtype=float))
+            slots = np.arange(self.slot, self.slot + self.block_slots, dtype=float)
+            self.eps = np.maximum(self.epsilon * np.exp(-self.decay * slots), self.epsilon_min)
         return self.block[i, :, 0], self.block[i, :, 1], self.eps[i]
 
     def act(self, cells, rewards):

@@ -2,6 +2,7 @@
 and the expert pre-training (value iteration against Q-learning episodes)."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -51,6 +52,33 @@ def test_negative_decay_or_penalty_raise():
 def test_epsilon_decays_exponentially():
     p = QLearningParams(epsilon=0.8, epsilon_decay_per_slot=0.01)
     np.testing.assert_allclose(p.epsilon_at([0, 100, 250]), [0.8, 0.8 * math.exp(-1), 0.8 * math.exp(-2.5)])
+
+
+def test_epsilon_stops_at_its_floor():
+    """max(0.8 e^(-0.01 n), 0.2): the decay until 0.8 e^(-0.01 n) = 0.2 at n = 100 ln 4 = 138.6, then flat."""
+    p = QLearningParams(epsilon=0.8, epsilon_decay_per_slot=0.01, epsilon_min=0.2)
+    np.testing.assert_allclose(p.epsilon_at([0, 100, 138, 139, 250, 10_000]),
+                               [0.8, 0.8 * math.exp(-1), 0.8 * math.exp(-1.38), 0.2, 0.2, 0.2])
+    above = QLearningParams(epsilon=0.1, epsilon_min=0.3)  # a floor above the start: constant exploration
+    np.testing.assert_array_equal(above.epsilon_at([0, 5000]), [0.3, 0.3])
+
+
+def test_no_floor_is_the_decay_bit_for_bit():
+    """epsilon_min = 0 (the default) changes no bit of the schedule, so no run moves."""
+    slots = np.arange(20_000)
+    p = QLearningParams(epsilon=0.9, epsilon_decay_per_slot=1e-3)
+    assert p.epsilon_min == 0.0
+    assert np.array_equal(p.epsilon_at(slots), 0.9 * np.exp(-1e-3 * slots.astype(float)))
+
+
+def test_the_floor_is_in_the_section_only_when_set():
+    """Runs without a floor keep the parameters their jobs and artifacts recorded before it existed."""
+    keys = ["alpha", "gamma", "epsilon", "epsilon_decay_per_slot", "offgrid_penalty"]
+    assert list(QLearningParams().section()) == keys
+    assert QLearningParams(epsilon_min=0.05).section() == {**QLearningParams().section(), "epsilon_min": 0.05}
+    assert QLearningParams(**QLearningParams(epsilon_min=0.05).section()) == QLearningParams(epsilon_min=0.05)
+    with pytest.raises(ValueError, match=r"learning\.epsilon_min must be in \[0, 1\], got -0.1"):
+        QLearningParams(epsilon_min=-0.1)
 
 
 # -- the Bellman update by hand ------------------------------------------------------
@@ -172,6 +200,10 @@ def test_exploration_follows_epsilon():
     decaying = hand_learner(q0, QLearningParams(epsilon=0.9, epsilon_decay_per_slot=0.01), n_seeds=5000)
     nxt = act(decaying, 1000, np.full(5000, 4), np.zeros(5000))  # epsilon = 0.9 e^-10 = 4e-5
     assert np.sum(nxt != 4) <= 3
+    floored = hand_learner(q0, QLearningParams(epsilon=0.9, epsilon_decay_per_slot=0.01, epsilon_min=0.25), n_seeds=n)
+    nxt = act(floored, 1000, np.full(n, 4), np.zeros(n))  # the decayed 4e-5 is below the floor: 0.25
+    share = np.array([np.mean(nxt == c) for c in (4, 3, 5, 7, 1)])
+    np.testing.assert_allclose(share, [0.75 + 0.05, 0.05, 0.05, 0.05, 0.05], atol=0.012)
 
 
 # -- vectorised learner against the plain loop ------------------------------------------
@@ -189,10 +221,13 @@ def enhanced_q0(scenario, channel, expert, params):
     return q0
 
 
-@pytest.mark.parametrize("init", ["zero", "pretrained"])
+@pytest.mark.parametrize("init, epsilon_min", [("zero", 0.0), ("pretrained", 0.0), ("zero", 0.2), ("pretrained", 0.2)])
 def test_vectorised_learner_equals_the_plain_loop(env, scenario, channel, plos_expert, params, root_seed,
-                                                  scenario_name, init):
+                                                  scenario_name, init, epsilon_min):
     q0 = np.zeros((scenario.grid.n_cells, N_ACTIONS)) if init == "zero" else enhanced_q0(scenario, channel, plos_expert, params)
+    if epsilon_min:  # the same flights with an exploration floor, which must change them
+        unfloored = simulate(OnlineQLearner(q0, params, scenario.grid.transitions()), env, "rl")["cell"]
+        params = replace(params, epsilon_min=epsilon_min)
     learner = OnlineQLearner(q0, params, scenario.grid.transitions())
     out = simulate(learner, env, "rl")
     rate, cell = plain_online_q_learning(scenario, channel, SEEDS, root_seed, scenario_name, q0, params, "rl")
@@ -203,6 +238,8 @@ def test_vectorised_learner_equals_the_plain_loop(env, scenario, channel, plos_e
     # a different policy key is a different exploration stream: the loop is not trivially equal
     _, other = plain_online_q_learning(scenario, channel, SEEDS, root_seed, scenario_name, q0, params, "other")
     assert not np.array_equal(other, cell)
+    if epsilon_min:
+        assert not np.array_equal(unfloored, cell)
 
 
 def test_plain_loop_horizon_argument_gives_a_prefix(scenario, channel, params, root_seed, scenario_name):

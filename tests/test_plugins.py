@@ -107,13 +107,20 @@ def test_a_deterministic_plugin_flies_the_builtin_heuristic_bit_for_bit(config, 
     assert policy.final_tables() is None
 
 
-def test_the_numpy_q_learning_plugin_is_the_builtin_learner(config, scenario, channel):
-    params = {k: config["learning"][k] for k in ("alpha", "gamma", "epsilon", "epsilon_decay_per_slot")}
+@pytest.mark.parametrize("epsilon_min", [0.0, 0.3])
+def test_the_numpy_q_learning_plugin_is_the_builtin_learner(config, scenario, channel, epsilon_min):
+    """Also with an exploration floor (``learning.epsilon_min``), which changes the flight."""
+    config = {**config, "learning": {**config["learning"], "epsilon_min": epsilon_min}}
+    params = {k: config["learning"][k] for k in ("alpha", "gamma", "epsilon", "epsilon_decay_per_slot", "epsilon_min")}
     out, policy = run_plugin(load_agent("examples.q_learning:QLearning"), params, config, scenario, channel, "rl")
     expected = builtin_run("rl", config, scenario, channel)
     for key in ("rate", "cell", "los_users"):
         assert np.array_equal(out[key], expected[key]), key
     assert np.array_equal(policy.final_tables().astype(np.float32), expected["q_final"])
+    if epsilon_min:
+        unfloored = run_plugin(load_agent("examples.q_learning:QLearning"), {**params, "epsilon_min": 0.0}, config,
+                               scenario, channel, "rl")[0]
+        assert not np.array_equal(unfloored["cell"], out["cell"])
 
 
 def test_the_vector_env_and_the_adapter_fly_a_plugin_alike(config, scenario, channel):

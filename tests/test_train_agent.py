@@ -2,6 +2,7 @@
 default its numbers are the pipeline's run of the same agent, and it says which it used."""
 
 import re
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -51,7 +52,23 @@ def test_an_unlisted_agent_takes_the_configs_learning_parameters(capsys, test_ya
     throughput, used = printed(capsys, "--agent", "examples.q_learning:QLearning", "--name", "rl")
     assert throughput == f"{run['rate'].astype(float).mean(axis=1).mean():.4f}"  # the built-in rl, bit for bit
     assert used[1] == ("parameters from the config's learning section: alpha=0.3, gamma=0.9, epsilon=0.9, "
-                       "epsilon_decay_per_slot=0.01")
+                       "epsilon_decay_per_slot=0.01, epsilon_min=0")
+
+
+def test_the_gym_path_keeps_the_exploration_floor(capsys, test_yaml_config, test_yaml_scenario):
+    """The Q-learning example flown on the vector env with ``--param epsilon_min=0.3`` is the
+    built-in rl with that floor, bit for bit (and not the rl without it)."""
+    config = test_yaml_config
+    throughput = {}
+    for floor in (0.0, 0.3):
+        run = run_policy("rl", test_yaml_scenario, SegmentedChannel.from_config(config["channel"]), SEEDS,
+                         root_seed=config["root_seed"], scenario_name="paper", chunk_slots=config["chunk_slots"],
+                         params=replace(learning_params(config), epsilon_min=floor))
+        throughput[floor] = f"{run['rate'].astype(float).mean(axis=1).mean():.4f}"
+    flown, used = printed(capsys, "--agent", "examples.q_learning:QLearning", "--name", "rl", "--param",
+                          "epsilon_min=0.3")
+    assert flown == throughput[0.3] != throughput[0.0]
+    assert "epsilon_min=0.3" in used[2], used
 
 
 def test_names_and_overrides_say_where_they_come_from(test_yaml_config):

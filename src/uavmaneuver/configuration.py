@@ -119,8 +119,7 @@ def seed_batches(n_seeds, per_job):
 
 def learning_section(config, set_name=PAPER_LEARNING_SET):
     """The resolved learning parameters of a named set, as a plain dict (for Snakemake params)."""
-    p = learning_params(config, set_name)
-    return {k: getattr(p, k) for k in ("alpha", "gamma", "epsilon", "epsilon_decay_per_slot", "offgrid_penalty")}
+    return learning_params(config, set_name).section()
 
 
 def check_config(config):

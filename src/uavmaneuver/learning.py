@@ -23,8 +23,10 @@ FAIR_SUFFIX = ".fair"
 class QLearningParams:
     """Hyperparameters, named as in the paper; defaults are the paper's values (Section IV).
 
-    epsilon decays as ``epsilon * exp(-epsilon_decay_per_slot * n)``: the paper says only that it
-    decreases from 0.9, the rate is our choice (config/README.md).
+    epsilon decays as ``max(epsilon * exp(-epsilon_decay_per_slot * n), epsilon_min)``: the paper
+    says only that it decreases from 0.9, the rate is our choice (config/README.md). The floor
+    ``epsilon_min`` (ours, default 0: no floor, the paper's schedule) keeps the learner exploring;
+    the decline experiment sets it (config/README.md, "The late decline").
     """
 
     alpha: float = 0.3
@@ -32,9 +34,10 @@ class QLearningParams:
     epsilon: float = 0.9
     epsilon_decay_per_slot: float = 1e-3
     offgrid_penalty: float = 10.0
+    epsilon_min: float = 0.0
 
     def __post_init__(self):
-        for name in ("alpha", "epsilon"):
+        for name in ("alpha", "epsilon", "epsilon_min"):
             if not 0 <= getattr(self, name) <= 1:
                 raise ValueError(f"learning.{name} must be in [0, 1], got {getattr(self, name)}")
         if not 0 <= self.gamma < 1:  # gamma = 1 has no fixed point for the pre-training to reach
@@ -43,7 +46,20 @@ class QLearningParams:
             raise ValueError("learning.epsilon_decay_per_slot and learning.offgrid_penalty must be >= 0")
 
     def epsilon_at(self, slots):
-        return self.epsilon * np.exp(-self.epsilon_decay_per_slot * np.asarray(slots, float))
+        """The exploration probability at slot(s) `slots` (array_like of int), same shape.
+
+        With ``epsilon_min = 0`` the maximum returns the decayed value bit for bit (it is >= 0).
+        """
+        decayed = self.epsilon * np.exp(-self.epsilon_decay_per_slot * np.asarray(slots, float))
+        return np.maximum(decayed, self.epsilon_min)
+
+    def section(self):
+        """The parameters as the plain dict the config's ``learning`` section holds (what the
+        policies take and a job's params and provenance record). ``epsilon_min`` appears only
+        when it is set: a floor of 0 is no floor, so every run without one keeps its parameters
+        and its provenance as they were before the floor existed."""
+        keys = ("alpha", "gamma", "epsilon", "epsilon_decay_per_slot", "offgrid_penalty")
+        return {k: getattr(self, k) for k in keys} | ({"epsilon_min": self.epsilon_min} if self.epsilon_min else {})
 
 
 def action_rewards(cell_rates, transitions, offgrid_penalty):

@@ -62,7 +62,8 @@ def plain_online_q_learning(scenario, channel, seeds, root_seed, scenario_name, 
                 q[ps][pa] += params.alpha * (r + penalty + params.gamma * max(q[s]) - q[ps][pa])
             best = max(q[s])
             ties = [a for a in range(N_ACTIONS) if q[s][a] == best]
-            epsilon = float(params.epsilon_at(n))
+            # decayed exploration, never below its floor (eq. of QLearningParams, in scalars)
+            epsilon = max(params.epsilon * math.exp(-params.epsilon_decay_per_slot * n), params.epsilon_min)
             if u[0] < epsilon:
                 a = min(int(u[0] / epsilon * N_ACTIONS), N_ACTIONS - 1)
             else:

@@ -115,7 +115,7 @@ class CitySpec:
     def learning_section(self, set_name):
         """The learning parameters of `set_name` as the plain dict the policies take."""
         p: QLearningParams = self.learning[set_name]
-        return {k: getattr(p, k) for k in ("alpha", "gamma", "epsilon", "epsilon_decay_per_slot", "offgrid_penalty")}
+        return p.section()
 
     def city_key(self, index):
         """What city `index` (buildings, walks, LoS flags) depends on, as text: equal keys, equal cities."""

@@ -38,6 +38,7 @@ $defs:
       epsilon: {type: number, minimum: 0, maximum: 1}
       epsilon_decay_per_slot: {type: number, minimum: 0}
       offgrid_penalty: {type: number, minimum: 0}
+      epsilon_min: {type: number, minimum: 0, maximum: 1}
   policy:
     type: string
     description: "a policy name; the names are checked against uavmaneuver.names.POLICIES"
@@ -121,8 +122,9 @@ properties:
       alpha: {type: number, minimum: 0, maximum: 1, description: "learning rate"}
       gamma: {type: number, minimum: 0, exclusiveMaximum: 1, description: "discount factor, < 1"}
       epsilon: {type: number, minimum: 0, maximum: 1, description: "initial exploration probability"}
-      epsilon_decay_per_slot: {type: number, minimum: 0, default: 0.001, description: "epsilon_n = epsilon exp(-decay n)"}
+      epsilon_decay_per_slot: {type: number, minimum: 0, default: 0.001, description: "epsilon_n = epsilon exp(-decay n) (above epsilon_min)"}
       offgrid_penalty: {type: number, minimum: 0, default: 10, description: "reward subtracted for a move off the grid, bps/Hz"}
+      epsilon_min: {type: number, minimum: 0, maximum: 1, default: 0, description: "exploration floor: epsilon_n = max(epsilon exp(-decay n), epsilon_min); 0 is no floor"}
   learning_sweep:
     type: object
     default: {paper: {}}
