@@ -16,6 +16,8 @@ include: "workflow/rules/pretrain.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/cities.smk"
 include: "workflow/rules/aggregate.smk"
+include: "workflow/rules/decline_common.smk"
+include: "workflow/rules/decline.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/claims.smk"
 include: "workflow/rules/notebooks.smk"
@@ -36,6 +38,7 @@ rule all:
         ALL_FIGURES,
         CLAIMS_OUTPUTS,
         results("aggregates/fairness_illustrative.csv"),
+        DECLINE_OUTPUTS,
         NOTEBOOK_OUTPUTS,
 
 

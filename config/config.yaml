@@ -147,6 +147,14 @@ studies:
     height_m: 40
     height_std_m: 0
 
+decline:                    # ours: the late decline's test, registered before its first run (config/README.md, "The late decline")
+  cities: 16                # the headline's cities 0..15 with its seeds; its other cities pick each design's slot
+  policies: [rl, enhanced_plos, heuristic, oracle]
+  variants:                 # name -> readings of the headline's config keys by key path (besides the preregistered)
+    users_still: {scenario.users.speed_m_per_slot: 0}
+    exploration_floor: {learning.epsilon_min: 0.05}
+  vanishes_below_bps_hz: 0.1  # prediction W1's bound B
+
 multiverse:                 # ours, pre-registered before any multiverse run (config/README.md, "The multiverse")
   choices:                  # simulation choices: key path -> readings, the pre-registered one first
     learning.epsilon_decay_per_slot: [0.001, 0.0005, 0.002, 0.005]

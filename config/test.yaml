@@ -68,6 +68,8 @@ studies:
   n_users: [1, 2]
   density: {fill_probability: [0.5, 1.0], layouts: 1}
 
+decline: {cities: 2}        # the late decline's test on cities 0..1; city 2 picks the slots
+
 multiverse:                 # a tiny multiverse: two readings of a few choices, 2 cities x 2 seeds
   choices:
     learning.epsilon_decay_per_slot: [0.01, 0.02]

@@ -87,6 +87,29 @@ def test_figure_csv_is_a_tidy_table(full_run, fig):
     assert not df.duplicated().any(), f"{path}: repeated rows (not one row per observation)"
 
 
+def test_decline_tables(full_run):
+    """The late decline over the headline cities, every design the batches store, and the
+    registered test of its explanation: 3 variants x its designs, 3 predictions x 2 learners."""
+    from uavmaneuver.decline import COLUMNS, MECHANISM_COLUMNS, PREDICTION_COLUMNS
+
+    config = wh.load_test_config(full_run.workdir)
+    folder = full_run.workdir / wh.RESULTS / "aggregates"
+    decline = pd.read_csv(folder / "decline.csv")
+    assert list(decline.columns) == list(COLUMNS)
+    assert set(names.CITY_POLICIES + names.FAIR_POLICIES) <= set(decline["policy"]), decline["policy"].tolist()
+    assert (decline["n_cities"] == config["cities"]["count"]).all() and (decline["n_seeds"] == config["cities"]["seeds"]).all()
+    oracle = decline.set_index("policy").loc["oracle"]
+    assert oracle[["beyond_oracle_bps_hz", "beyond_ci_low", "beyond_ci_high"]].tolist() == [0, 0, 0]
+    mechanism = pd.read_csv(folder / "decline_mechanism.csv")
+    assert list(mechanism.columns) == list(MECHANISM_COLUMNS)
+    assert mechanism[["variant", "policy"]].drop_duplicates().shape[0] == len(mechanism) == 3 * 4
+    assert set(mechanism["variant"]) == {"preregistered", "users_still", "exploration_floor"}
+    assert (mechanism["n_cities"] == 2).all() and (mechanism["n_seeds"] == config["cities"]["seeds"]).all()
+    predictions = pd.read_csv(folder / "decline_predictions.csv")
+    assert list(predictions.columns) == list(PREDICTION_COLUMNS) and len(predictions) == 6
+    assert set(predictions["verdict"]) <= {"holds", "refuted", "not shown"}, predictions["verdict"].tolist()
+
+
 @pytest.mark.parametrize("table", ["claims", "illustrative"])
 def test_claims_tables(full_run, table):
     """claims: decided over the headline family of cities; illustrative: the hand-drawn city."""
@@ -271,8 +294,9 @@ def test_moving_average_reruns_convergence_figure_claims_and_notebook(full_run):
     run = dry_run_with(full_run, "moving_average", edit)
     claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1}
     ensemble = {"aggregate_ensemble_convergence": 1, "fig2_ensemble": 1}  # the ensemble Fig. 2 smooths too
-    assert run.counts == {"aggregate_convergence": 1, "fig2": 1, "notebook": 1, "all": 1, **claims, **ensemble}, \
-        run.counts
+    decline = {"aggregate_decline": 1, "aggregate_decline_mechanism": 1}  # the decline's curves too, no simulation
+    assert run.counts == {"aggregate_convergence": 1, "fig2": 1, "notebook": 1, "all": 1, **claims, **ensemble,
+                          **decline}, run.counts
     assert wh.outputs_of(run.jobs, "aggregate_convergence") == [f"{wh.RESULTS}/aggregates/convergence.csv"]
     assert wh.outputs_of(run.jobs, "fig2") == [f"{wh.RESULTS}/figures/fig2_convergence.{e}" for e in ("csv", "pdf", "png")]
     assert wh.outputs_of(run.jobs, "notebook") == [f"{wh.RESULTS}/notebooks/read_results.html"]
@@ -292,6 +316,22 @@ def test_mc_samples_reruns_expected_rates_and_references_only(full_run):
     assert {"aggregate_duration", "aggregate_regret", "fig4", "fig6", "claims_illustrative", "all"} <= set(run.counts), \
         run.counts
     assert "claims" not in run.counts and "city_batch" not in run.counts, run.counts  # cities: cities.mc_samples
+
+
+def test_no_exploration_floor_changes_no_job_and_a_floor_reruns_only_the_learners(full_run):
+    """``learning.epsilon_min: 0`` is the run as it was (every job's params and inputs unchanged);
+    a floor reruns the learners' runs, not the references'."""
+    def none(config):
+        config["learning"]["epsilon_min"] = 0
+
+    def floor(config):
+        config["learning"]["epsilon_min"] = 0.05
+
+    assert dry_run_with(full_run, "no_floor", none).counts == {}
+    run = dry_run_with(full_run, "floor", floor)
+    planned = set(wh.outputs_of(run.jobs, "simulate"))
+    assert planned == set(full_run.simulate_outputs(names.LEARNERS + names.FAIR_LEARNERS)), sorted(planned)
+    assert {"scenario", "expected_rate"}.isdisjoint(run.counts) and run.counts["city_batch"] > 0, run.counts
 
 
 # ----------------------------------------------------------------------------------------------
@@ -362,7 +402,7 @@ def test_target_costs_sum_the_benchmark_records_of_the_jobs_a_target_needs(full_
                           capture_output=True, text=True, timeout=wh.RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     rows = pd.read_csv(io.StringIO(proc.stdout), sep="\t", index_col="target")
-    records = [path for rule in ("scenario", "expected_rate", "pretrain", "simulate", "cities")
+    records = [path for rule in ("scenario", "expected_rate", "pretrain", "simulate", "cities", "decline")
                for path in (full_run.workdir / "benchmarks" / "test" / rule).rglob("*.tsv")]
     assert rows.loc["all", "simulation_jobs"] == len(records) > 0
     total = sum(pd.read_csv(path, sep="\t")["s"].iloc[0] for path in records)

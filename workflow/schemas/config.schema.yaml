@@ -252,6 +252,21 @@ properties:
           street_m: {type: number, minimum: 0}
           height_m: {type: number, minimum: 0}
           height_std_m: {type: number, minimum: 0, default: 0}
+  decline:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "the late decline's registered test (config/README.md, 'The late decline')"
+    properties:
+      cities: {type: integer, minimum: 1, default: 16, description: "test cities 0..cities-1 of the headline family, with its seeds; its other cities pick each design's slot"}
+      policies: {type: array, items: {$ref: "#/$defs/policy"}, minItems: 1, uniqueItems: true, default: [rl, enhanced_plos, heuristic, oracle], description: "designs measured (with the oracle and rl, enhanced_plos)"}
+      variants:
+        type: object
+        default: {users_still: {scenario.users.speed_m_per_slot: 0}, exploration_floor: {learning.epsilon_min: 0.05}}
+        description: "variant name -> {config key path: reading} applied to the headline's settings"
+        propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+        additionalProperties: {type: object, minProperties: 1}
+      vanishes_below_bps_hz: {type: number, exclusiveMinimum: 0, default: 0.1, description: "bound B of prediction W1, bps/Hz"}
   multiverse:
     type: object
     additionalProperties: false
