@@ -260,8 +260,15 @@ def test_the_mechanism_sentence_reads_the_tables(registered):
     second = text.split(". ", 1)[1]
     assert second.startswith("In the registered test of the walk-and-exploration explanation, on 4 of these cities "
                              "with 3 seeds each, measured from the slot where the other 28 cities peak, the decline "
-                             "beyond the oracle's is for zero-Q learning, 2 [2, 2] bps/Hz as registered, 0 [0, 0] with "
+                             "beyond the oracle's is 2 [2, 2] bps/Hz for zero-Q learning as registered, 0 [0, 0] with "
                              "users standing still (W1 holds, W2 holds) and 1 [1, 1] with an exploration floor of "
-                             "0.05 (E1 refuted)")
-    assert "the probabilistic-LoS enhanced learner, 2 [2, 2] bps/Hz as registered" in second
+                             "0.05 (E1 refuted); 2 [2, 2] bps/Hz for the probabilistic-LoS enhanced learner")
     assert second.count("E1 holds") == 1  # enhanced_plos's, as its table row says
+    assert second.endswith("so the explanation (all three predictions holding) is supported for the probabilistic-LoS "
+                           "enhanced learner, and the walk's part alone (W1 and W2) for zero-Q learning.")
+    predictions.loc[predictions.prediction == "E1", "verdict"] = "not shown"
+    assert decline_sentences(decline_rows(), mechanism, predictions).endswith(
+        "is supported for neither learner, and the walk's part alone (W1 and W2) for zero-Q learning and the "
+        "probabilistic-LoS enhanced learner.")
+    predictions["verdict"] = "not shown"
+    assert decline_sentences(decline_rows(), mechanism, predictions).endswith("is supported for neither learner.")

@@ -304,9 +304,17 @@ def _mechanism_sentence(mechanism, predictions, learners, floor, n_headline):
         r = drop.loc[(name, learner)]
         return f"{_num(r.drop_beyond_bps_hz)} {_interval(r, 'drop_ci_low', 'drop_ci_high')}"
 
-    parts = [f"for {DESIGN_WORDS.get(learner, learner)}, {value(PREREGISTERED, learner)} bps/Hz as registered, "
+    parts = [f"{value(PREREGISTERED, learner)} bps/Hz for {DESIGN_WORDS.get(learner, learner)} as registered, "
              f"{value(STILL, learner)} with users standing still (W1 {said['W1', learner]}, W2 {said['W2', learner]}) "
              f"and {value(FLOOR, learner)} with {floor_words} (E1 {said['E1', learner]})" for learner in learners]
+    def holding(predictions_):
+        return [DESIGN_WORDS.get(learner, learner) for learner in learners
+                if all(said[p, learner] == "holds" for p in predictions_)]
+
+    supported, walk = holding(PREDICTIONS), holding(("W1", "W2"))
+    walk_only = [w for w in walk if w not in supported]
     return (f"In the registered test of the walk-and-exploration explanation, on {n_cities} of these cities with "
             f"{n_seeds} seeds each, measured from the slot where the other {n_headline - n_cities} cities peak, the "
-            "decline beyond the oracle's is " + "; ".join(parts) + ".")
+            "decline beyond the oracle's is " + "; ".join(parts) + ", so the explanation (all three predictions "
+            f"holding) is supported for {' and '.join(supported) if supported else 'neither learner'}"
+            + (f", and the walk's part alone (W1 and W2) for {' and '.join(walk_only)}" if walk_only else "") + ".")
