@@ -5,7 +5,8 @@
 For each target (default: the ones of the README's "Reproducing each figure and claim" table; a
 quoted "fig6 regime_map" is one row for two targets), a forced dry run lists every job it needs
 from an empty ``results/``; the script sums the recorded run time (``s``, seconds on one core) of
-its simulation jobs (scenarios, expected rates, pre-trainings, simulations, city batches) and,
+its simulation jobs (scenarios, expected rates, pre-trainings, simulations, city batches, the
+decline test's batches) and,
 for comparison, Snakemake's own ``cpu_time``, which samples a job's processes every half second
 for 15 s and then every 30 s, so a job that runs 15 to 45 s is counted as its first 15 s. Run it
 in the checkout of the run.
@@ -20,9 +21,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import workflow_helpers as wh  # noqa: E402
 
-SIMULATION_RULES = ("scenario", "expected_rate", "pretrain", "simulate", "city_batch")
+SIMULATION_RULES = ("scenario", "expected_rate", "pretrain", "simulate", "city_batch", "decline_batch")
 README_TARGETS = ("fig1", "fig2", "fig2_ensemble", "fig3", "fig4", "fig4_ensemble", "fig5", "claims",
-                  "fig6 regime_map", "fig7", "all")
+                  "fig6 regime_map", "fig7", "decline", "all")
 
 
 def planned_jobs(targets, configfiles=()):

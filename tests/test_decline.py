@@ -250,7 +250,10 @@ def test_the_decline_sentence_names_each_learners_numbers_and_the_scope():
                            "at slot 3,179 and ends at 8.41 (its final window), a decline beyond the oracle's of 1.05 "
                            "[0.41, 1.68] bps/Hz, or 0.834 [0.265, 1.45] measured at the peak slot of the other half "
                            "of the cities; the probabilistic-LoS enhanced learner peaks at 11.4 bps/Hz at slot 2,079")
-    assert "0.672 [0.419, 0.946]" in text and text.endswith(".") and "oracle peaks" not in text
+    assert "0.672 [0.419, 0.946]" in text and "oracle peaks" not in text
+    assert text.endswith("(the peak picked on the same cities biases the first decline upward and its interval, "
+                         "over cities then seeds at that slot, leaves the pick out; the second is measured where no "
+                         "city's own data picked the slot).")
 
 
 def test_the_mechanism_sentence_reads_the_tables(registered):

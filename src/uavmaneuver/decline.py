@@ -14,8 +14,8 @@ of many noisy points biases the peak, hence the decline, upward, most where citi
 when they peak. The ``heldout`` columns remove that bias: each half of the cities (the first and
 the second half in city order) is measured at the peak slot of the other half's pooled curve, so
 no value is measured at a slot its own city picked. That slot is not the ensemble's true peak
-either, so the held-out decline errs low where the fixed-slot one errs high; the truth lies
-between them. The mechanism test measures its test cities at slots picked on the headline's
+either, so the held-out decline errs low where the fixed-slot one errs high: in expectation the
+two bracket the decline from the ensemble's own peak. The mechanism test measures its test cities at slots picked on the headline's
 other cities in the same way.
 
 **Beyond the oracle.** The users' walk changes what any design can reach, the oracle's included:
@@ -285,7 +285,9 @@ def decline_sentences(decline, mechanism=None, predictions=None, learners=TESTED
                      f" bps/Hz, or {_num(r.heldout_beyond_bps_hz)} {_interval(r, 'heldout_ci_low', 'heldout_ci_high')}"
                      " measured at the peak slot of the other half of the cities")
     text = (f"Over the headline ensemble ({int(first.n_cities)} cities x {int(first.n_seeds)} seeds), "
-            + "; ".join(parts) + ".")
+            + "; ".join(parts) + " (the peak picked on the same cities biases the first decline upward and its "
+            "interval, over cities then seeds at that slot, leaves the pick out; the second is measured where no "
+            "city's own data picked the slot).")
     if mechanism is None or predictions is None:
         return text
     return text + " " + _mechanism_sentence(mechanism, predictions, learners, floor, int(first.n_cities))
