@@ -74,6 +74,7 @@ learning:                   # paper Section IV
   epsilon: 0.9
   epsilon_decay_per_slot: 0.001   # ours: epsilon < 0.01 after ~4,500 slots
   offgrid_penalty: 10             # ours: bps/Hz subtracted when a move would leave the grid
+  epsilon_min: 0                  # ours: exploration floor, epsilon_n = max(decayed, floor); 0: none
 
 learning_sweep:             # Fig. 5: named overrides of `learning` ("paper" is `learning` itself)
   paper: {}
@@ -145,6 +146,14 @@ studies:
     street_m: 10
     height_m: 40
     height_std_m: 0
+
+decline:                    # ours: the late decline's test, registered before its first run (config/README.md, "The late decline")
+  cities: 16                # the headline's cities 0..15 with its seeds; its other cities pick each design's slot
+  policies: [rl, enhanced_plos, heuristic, oracle]
+  variants:                 # name -> readings of the headline's config keys by key path (besides the preregistered)
+    users_still: {scenario.users.speed_m_per_slot: 0}
+    exploration_floor: {learning.epsilon_min: 0.05}
+  vanishes_below_bps_hz: 0.1  # prediction W1's bound B
 
 multiverse:                 # ours, pre-registered before any multiverse run (config/README.md, "The multiverse")
   choices:                  # simulation choices: key path -> readings, the pre-registered one first
