@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from uavmaneuver.decline import (COLUMNS, MECHANISM_COLUMNS, PREDICTION_COLUMNS, city_subset, decline_sentences,
-                                 decline_table, drops, heldout_points, mechanism_tables, peak_point, verdict)
+                                 decline_table, drops, heldout_points, mechanism_tables, peak_point)
 from uavmaneuver.stats import moving_average
 
 BLOCK = 10  # slots per block
@@ -108,22 +108,6 @@ def test_one_city_has_no_heldout_columns():
 def test_windows_must_be_whole_blocks():
     with pytest.raises(ValueError, match=r"claims\.final_window_slots \(25 slots\) must be a positive multiple"):
         decline_table(batch({"oracle": np.ones(11)}), ["oracle"], WINDOW, 25, BLOCK, 10, np.random.default_rng(0))
-
-
-@pytest.mark.parametrize("low, high, below, above, word", [
-    (0.0, 0.09, 0.1, None, "holds"), (0.05, 0.1, 0.1, None, "not shown"), (0.1, 0.3, 0.1, None, "refuted"),
-    (-0.5, 0.5, 0.1, None, "not shown"), (0.01, 0.5, None, 0.0, "holds"), (0.0, 0.5, None, 0.0, "not shown"),
-    (-0.5, 0.0, None, 0.0, "refuted"), (-0.5, -0.1, None, 0.0, "refuted"), (-0.1, 0.1, None, 0.0, "not shown"),
-])
-def test_the_three_verdicts(low, high, below, above, word):
-    assert verdict(low, high, below=below, above=above) == word
-
-
-def test_a_verdict_needs_one_bound():
-    with pytest.raises(ValueError, match="exactly one"):
-        verdict(0, 1)
-    with pytest.raises(ValueError, match="exactly one"):
-        verdict(0, 1, below=1, above=0)
 
 
 def shifted(curve, after, by):
@@ -246,7 +230,7 @@ def decline_rows():
 
 def test_the_decline_sentence_names_each_learners_numbers_and_the_scope():
     text = decline_sentences(decline_rows())
-    assert text.startswith("Over the headline ensemble (32 cities x 16 seeds), zero-Q learning peaks at 9.37 bps/Hz "
+    assert text.startswith("Over the headline ensemble (32 cities x 16 seeds), zero-initialised Q-learning peaks at 9.37 bps/Hz "
                            "at slot 3,179 and ends at 8.41 (its final window), a decline beyond the oracle's of 1.05 "
                            "[0.41, 1.68] bps/Hz, or 0.834 [0.265, 1.45] measured at the peak slot of the other half "
                            "of the cities; the probabilistic-LoS enhanced learner peaks at 11.4 bps/Hz at slot 2,079")
@@ -263,15 +247,15 @@ def test_the_mechanism_sentence_reads_the_tables(registered):
     second = text.split(". ", 1)[1]
     assert second.startswith("In the registered test of the walk-and-exploration explanation, on 4 of these cities "
                              "with 3 seeds each, measured from the slot where the other 28 cities peak, the decline "
-                             "beyond the oracle's is 2 [2, 2] bps/Hz for zero-Q learning as registered, 0 [0, 0] with "
+                             "beyond the oracle's is 2 [2, 2] bps/Hz for zero-initialised Q-learning as registered, 0 [0, 0] with "
                              "users standing still (W1 holds, W2 holds) and 1 [1, 1] with an exploration floor of "
                              "0.05 (E1 refuted); 2 [2, 2] bps/Hz for the probabilistic-LoS enhanced learner")
     assert second.count("E1 holds") == 1  # enhanced_plos's, as its table row says
     assert second.endswith("so the explanation (all three predictions holding) is supported for the probabilistic-LoS "
-                           "enhanced learner, and the walk's part alone (W1 and W2) for zero-Q learning.")
+                           "enhanced learner, and the walk's part alone (W1 and W2) for zero-initialised Q-learning.")
     predictions.loc[predictions.prediction == "E1", "verdict"] = "not shown"
     assert decline_sentences(decline_rows(), mechanism, predictions).endswith(
-        "is supported for neither learner, and the walk's part alone (W1 and W2) for zero-Q learning and the "
+        "is supported for neither learner, and the walk's part alone (W1 and W2) for zero-initialised Q-learning and the "
         "probabilistic-LoS enhanced learner.")
     predictions["verdict"] = "not shown"
     assert decline_sentences(decline_rows(), mechanism, predictions).endswith("is supported for neither learner.")

@@ -137,7 +137,7 @@ def test_fairness_phrase_quotes_the_design_totals_in_the_order_asked_and_skips_m
     table = fairness_rows([("rl", "jain_index", -1, 0.5), ("rl", "jain_index", 0, 9.0),  # a per-user row: not quoted
                            ("rl_fair", "jain_index", -1, 0.75), ("rl", "sum_rate", -1, 8.0)])
     text = rt.fairness_phrase(table, "jain_index", ["rl_fair", "oracle", "rl"])
-    assert text == "0.75 [0.65, 0.85] for fair zero-Q learning and 0.5 [0.4, 0.6] for zero-Q learning"
+    assert text == "0.75 [0.65, 0.85] for fair zero-initialised Q-learning and 0.5 [0.4, 0.6] for zero-initialised Q-learning"
 
 
 def robustness_rows(rows):

@@ -27,10 +27,12 @@ for the oracle itself.
 import numpy as np
 import pandas as pd
 
+from .names import DESIGN_WORDS
 from .stats import moving_average, nested_mean_ci
+from .verdicts import holds_beyond, refuted_beyond, verdict
 
 __all__ = ["COLUMNS", "MECHANISM_COLUMNS", "PREDICTION_COLUMNS", "city_subset", "decline_sentences", "decline_table",
-           "drops", "heldout_points", "mechanism_tables", "peak_point", "verdict"]
+           "drops", "heldout_points", "mechanism_tables", "peak_point"]
 
 LEVEL = 0.95
 REFERENCE = "oracle"
@@ -173,17 +175,6 @@ def city_subset(summaries, indices):
     return {k: v if k in SHARED_KEYS else v[keep] for k, v in summaries.items()}
 
 
-def verdict(low, high, below=None, above=None):
-    """A prediction's verdict from its interval: "holds" when the interval lies wholly where the
-    prediction puts the value (under `below`, or over `above`), "refuted" when wholly where it
-    does not (at or over `below`, at or under `above`), else "not shown". Give one bound."""
-    if (below is None) == (above is None):
-        raise ValueError("verdict: give exactly one of below and above")
-    if below is not None:
-        return "holds" if high < below else "refuted" if low >= below else "not shown"
-    return "holds" if low > above else "refuted" if high <= above else "not shown"
-
-
 def mechanism_tables(variants, selection, policies, window_slots, final_window_slots, block_slots, bound,
                      resamples, rng):
     """The registered test of the decline's explanation: every variant's decline on the test
@@ -235,7 +226,8 @@ def mechanism_tables(variants, selection, policies, window_slots, final_window_s
             values = beyond[name, learner] if kind == "below" else beyond[PREREGISTERED, learner] - beyond[name, learner]
             mean, low, high = _ci(values, resamples, rng)
             threshold = float(bound) if kind == "below" else 0.0
-            word = verdict(low, high, below=threshold) if kind == "below" else verdict(low, high, above=0.0)
+            side, bound_ = ("below", threshold) if kind == "below" else ("above", 0.0)
+            word = verdict(holds_beyond(low, high, bound_, side), refuted_beyond(low, high, bound_, side))
             verdicts.append({"prediction": prediction, "policy": learner, "statement": statement.format(bound=bound),
                              "value_bps_hz": mean, "ci_low": low, "ci_high": high, "threshold_bps_hz": threshold,
                              "verdict": word, "n_cities": values.shape[0], "n_seeds": values.shape[1]})
@@ -272,7 +264,6 @@ def decline_sentences(decline, mechanism=None, predictions=None, learners=TESTED
     floor : float, optional
         The exploration floor of the ``exploration_floor`` variant, to name it.
     """
-    from .report_text import DESIGN_WORDS
 
     rows = decline.set_index("policy")
     first = rows.loc[learners[0]]
@@ -295,7 +286,6 @@ def decline_sentences(decline, mechanism=None, predictions=None, learners=TESTED
 
 def _mechanism_sentence(mechanism, predictions, learners, floor, n_headline):
     """The second sentence: the drop beyond the oracle's under each variant and the verdicts."""
-    from .report_text import DESIGN_WORDS
 
     drop = mechanism.set_index(["variant", "policy"])
     said = predictions.set_index(["prediction", "policy"])["verdict"]

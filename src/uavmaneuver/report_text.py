@@ -518,7 +518,7 @@ def agreement_phrase(ensemble: pd.DataFrame, illustrative: pd.DataFrame) -> str:
 
 def fairness_phrase(table: pd.DataFrame, metric: str, designs: Sequence[str]) -> str:
     """One metric of the fairness table for `designs` (in this order, those it has), e.g.
-    "0.3 [0.27, 0.33] for zero-Q learning and 0.86 [0.83, 0.89] for the fair enhanced learner"."""
+    "0.3 [0.27, 0.33] for zero-initialised Q-learning and 0.86 [0.83, 0.89] for the fair enhanced learner"."""
     rows = table[(table.metric == metric) & (table.user == -1)].set_index("policy")
     return join_words([f"{latex_escape(format_number(rows.loc[p, 'value']))} {_ci(rows.loc[p])} for "
                        f"{DESIGN_WORDS.get(p, latex_escape(p))}" for p in designs if p in rows.index])

@@ -12,13 +12,13 @@ rule decline:
 rule aggregate_decline:
     input:
         batches=city_batches(DECLINE_HEADLINE),
-        code=code("tables/decline.py"),
     output:
         results("aggregates/decline.csv"),
     log:
         logs("aggregate/decline.log"),
     localrule: True
     params:
+        code=code("tables/decline.py"),
         window=FIG["moving_average_slots"],
         final_window=config["claims"]["final_window_slots"],
         block_slots=CITIES["block_slots"],
@@ -31,8 +31,6 @@ rule aggregate_decline:
 rule decline_batch:
     input:
         headline=decline_headline_batch,
-        code=code("multiverse_batch.py", "online"),
-        agents=[conf.plugin_source(p["entry"]) for p in PLUGINS.values()],
     output:
         results("decline/batches/cities{first}-{last}.npz"),
     log:
@@ -40,6 +38,7 @@ rule decline_batch:
     benchmark:
         benchmarks("decline/batches/cities{first}-{last}.tsv")
     params:
+        code=code("multiverse_batch.py", "online", plugins=PLUGINS),
         config=DECLINE_CONFIG,
         family=DECLINE_HEADLINE,
         specs=DECLINE_VARIANTS,
@@ -55,7 +54,6 @@ rule aggregate_decline_mechanism:
             results(f"decline/batches/cities{lo}-{hi}.npz")
             for lo, hi in DECLINE_CHUNKS
         ],
-        code=code("tables/decline_mechanism.py"),
     output:
         mechanism=results("aggregates/decline_mechanism.csv"),
         predictions=results("aggregates/decline_predictions.csv"),
@@ -63,6 +61,7 @@ rule aggregate_decline_mechanism:
         logs("aggregate/decline_mechanism.log"),
     localrule: True
     params:
+        code=code("tables/decline_mechanism.py"),
         cities=DECLINE["cities"],
         policies=DECLINE["policies"],
         variants=list(DECLINE_VARIANTS),
