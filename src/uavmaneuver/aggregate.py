@@ -106,14 +106,78 @@ def occupancy_table(scenario, run, first_slot):
                          "share": counts / max(cells.size, 1)})
 
 
-def study_table(study, parameter, values_runs):
-    """Average throughput per (parameter value, policy) for a sensitivity study.
+#: Columns of a study table's paired comparison (:func:`study_table`).
+PAIRED_COLUMNS = ("paired_against", "paired_gain_bps_hz_mean", "paired_gain_bps_hz_ci_low",
+                  "paired_gain_bps_hz_ci_high")
 
-    values_runs : list of (value, policy, run dict); a run may pool several layouts (runs.load_runs)
+
+def study_table(study, parameter, values_runs, versus_policy=None, versus_value=None, causal=None):
+    """Average throughput per (parameter value, policy) of a sensitivity study, with paired
+    comparisons and the runs that are bit-identical.
+
+    Every policy of a study runs on the same seeds and channel draws (common random numbers), so a
+    comparison is the paired difference: per seed, this row's average throughput minus that of
+    the row it is compared with, mean and t-based 95% CI over seeds (as the means). Against
+    ``versus_policy``, each of the `causal` policies is compared with that policy at the same
+    value (the heuristic, in the policy studies); against ``versus_value``, every row with the
+    same policy's row at that value (the paper's expert, in the mismatch study). Rows without a
+    comparison (the reference itself, clairvoyant policies) leave those columns empty.
+
+    Parameters
+    ----------
+    values_runs : list of (value, policy, run dict); ``run["rate"]`` (S, N) bps/Hz per seed and
+        slot, ``run["seeds"]`` (S,); a run may pool several layouts (artifacts.load_runs)
+    versus_policy, versus_value : the comparison, at most one of them
+    causal : policies compared against ``versus_policy`` (default: every other one)
+
+    Returns
+    -------
+    DataFrame with ``study, parameter, value, policy``, ``throughput_bps_hz_{mean,ci_low,ci_high}``,
+    ``n_seeds``, ``horizon_slots`` (the runs' slots), :data:`PAIRED_COLUMNS` and ``identical_to``:
+    the first value (in table order) of the same policy whose runs are bit-identical to this row's,
+    every slot of every seed (its own value if it is that first one), empty where none is.
     """
-    rows = [{"study": study, "parameter": parameter, "value": value, "policy": policy,
-             **_scalar_ci(run["rate"].mean(axis=1))} for value, policy, run in values_runs]
-    return pd.DataFrame(rows)
+    if versus_policy is not None and versus_value is not None:
+        raise ValueError("study_table: compare against a policy or a value, not both")
+    runs = {(str(value), policy): run for value, policy, run in values_runs}
+    rows = []
+    for value, policy, run in values_runs:
+        row = {"study": study, "parameter": parameter, "value": value, "policy": policy,
+               **_scalar_ci(run["rate"].mean(axis=1)), "horizon_slots": int(run["rate"].shape[1])}
+        ref = None
+        if versus_policy is not None and policy != versus_policy and (causal is None or policy in causal):
+            ref = (str(value), versus_policy)
+        elif versus_value is not None and str(value) != str(versus_value):
+            ref = (str(versus_value), policy)
+        row.update(dict.fromkeys(PAIRED_COLUMNS, np.nan))
+        if ref is not None and ref in runs:
+            row.update(_paired_gain(run, runs[ref], f"{study} at {value}, {policy} against {ref[1]} at {ref[0]}"),
+                       paired_against=ref[1] if versus_policy is not None else ref[0])
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    return table.assign(identical_to=_identical_runs([(str(v), p, r["rate"]) for v, p, r in values_runs]))
+
+
+def _paired_gain(run, reference, what):
+    """Mean and t-based 95% CI over seeds of the per-seed difference of average throughputs."""
+    if not np.array_equal(run["seeds"], reference["seeds"]):
+        raise ValueError(f"study table: {what}: the runs' seeds differ, so they cannot be paired")
+    mean, low, high, _ = mean_ci(run["rate"].mean(axis=1) - reference["rate"].mean(axis=1))
+    return {"paired_gain_bps_hz_mean": float(mean), "paired_gain_bps_hz_ci_low": float(low),
+            "paired_gain_bps_hz_ci_high": float(high)}
+
+
+def _identical_runs(rates):
+    """For each (value, policy, rate (S, N)): the first value of the same policy whose rate array
+    is bit-identical to this one (its own value if it is that first one), or "" where none is."""
+    classes = {}
+    for value, policy, rate in rates:
+        classes.setdefault((policy, rate.shape, rate.tobytes()), []).append(value)
+    out = []
+    for _, policy, rate in rates:
+        members = classes[(policy, rate.shape, rate.tobytes())]
+        out.append(members[0] if len(members) > 1 else "")
+    return out
 
 
 def setup_table(scenario, los_slot):

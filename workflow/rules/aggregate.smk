@@ -112,6 +112,8 @@ rule aggregate_study_mismatch:
         groups=study_groups("mismatch"),
         parameter=names.STUDIES["mismatch"],
         expert_cd=mismatch_grid(),
+        versus_policy=None,
+        versus_value=mismatch_reference(),
     script:
         "../scripts/tables/study.py"
 
@@ -130,6 +132,8 @@ rule aggregate_study_speed:
         groups=study_groups("speed"),
         parameter=names.STUDIES["speed"],
         expert_cd=[],
+        versus_policy="heuristic",
+        versus_value=None,
     script:
         "../scripts/tables/study.py"
 
@@ -148,6 +152,8 @@ rule aggregate_study_users:
         groups=study_groups("users"),
         parameter=names.STUDIES["users"],
         expert_cd=[],
+        versus_policy="heuristic",
+        versus_value=None,
     script:
         "../scripts/tables/study.py"
 
@@ -166,6 +172,8 @@ rule aggregate_study_density:
         groups=study_groups("density"),
         parameter=names.STUDIES["density"],
         expert_cd=[],
+        versus_policy="heuristic",
+        versus_value=None,
     script:
         "../scripts/tables/study.py"
 

@@ -245,6 +245,14 @@ def mismatch_grid():
     return [(C, D) for C in grid["C"] for D in grid["D"]]
 
 
+def mismatch_reference():
+    """The mismatch study's cell of the paper's expert (experts.plos), which every other cell is
+    paired with; None when the grid does not hold it."""
+    plos = config["experts"]["plos"]
+    on_grid = (plos.get("C"), plos.get("D")) in mismatch_grid()
+    return conf.mismatch_expert_name(plos["C"], plos["D"]) if on_grid else None
+
+
 def study_files(study):
     return [f for _, _, files in study_groups(study) for f in files]
 
