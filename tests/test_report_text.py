@@ -74,24 +74,6 @@ def test_each_definition_and_ci_method_is_written_once():
     assert latex.count("oracle minus rl") == 1 and latex.count("95\\% CI (a; b)") == 1
 
 
-def test_study_finding_says_whether_cells_overlap():
-    def study(lows, highs):
-        return pd.DataFrame({"value": ["a", "b"], "policy": ["enhanced_plos"] * 2, "n_seeds": [4, 4],
-                             "throughput_bps_hz_mean": [(lo + hi) / 2 for lo, hi in zip(lows, highs)],
-                             "throughput_bps_hz_ci_low": lows, "throughput_bps_hz_ci_high": highs})
-    assert "no setting is distinguishable" in rt.study_finding(study([1, 2], [3, 4]), ["enhanced_plos"], "C")
-    assert "beyond their intervals" in rt.study_finding(study([1, 5], [2, 6]), ["enhanced_plos"], "C")
-
-
-def test_study_finding_names_the_leader_at_each_value():
-    table = pd.DataFrame({"value": [0, 0, 1, 1, 1], "policy": ["rl", "heuristic", "rl", "heuristic", "oracle"],
-                          "n_seeds": 2, "throughput_bps_hz_mean": [1, 2, 3, 2, 9],
-                          "throughput_bps_hz_ci_low": 0, "throughput_bps_hz_ci_high": 4})
-    text = rt.study_finding(table, ["rl", "heuristic"], "speed")
-    assert "heuristic at 0; rl at 1" in text  # the oracle is not causal and never leads
-    assert "clears all the others' at 0 of the 2 values" in text
-
-
 def test_definition_keys_list_non_adjacent_rows_one_by_one():
     table = claims_table([(c, True, 1.0, "") for c in (7, 8, 9, 10, 11, 26)])
     table["definition"] = ["gain of a over b", "other", "gain of a over c", "gain of a over rl",

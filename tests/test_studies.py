@@ -1,14 +1,22 @@
-"""The sensitivity studies' tables: paired comparisons and bit-identical runs (known answers)."""
+"""The sensitivity studies as they are: their tables' paired comparisons and bit-identical runs
+(known answers), their findings drawn from the paired intervals, and what each study changes beside
+its own parameter, read from its scenarios and said the same way by the README and config/README.md.
+"""
 
 import copy
+from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy import stats
 
-from uavmaneuver import names
+from uavmaneuver import names, studies
 from uavmaneuver.aggregate import study_table
+from uavmaneuver.study_findings import studies_scope_phrase, study_finding
+from uavmaneuver.validation import layered_config
 
+REPO = Path(__file__).resolve().parents[1]
 SEEDS, SLOTS = 6, 5
 CAUSAL = ["rl", "enhanced_plos", "heuristic"]
 
@@ -82,3 +90,119 @@ def test_study_table_refuses_to_pair_runs_of_other_seeds():
     parts = [(0, "heuristic", run(BASE)), (0, "rl", run(BASE, seeds=np.arange(1, SEEDS + 1)))]
     with pytest.raises(ValueError, match="seeds differ"):
         study_table("speed", "speed", parts, versus_policy="heuristic")
+
+
+# --- the findings ---------------------------------------------------------------------------------
+
+
+def finding_table(gains):
+    """A policy study whose best learner's paired gain over the heuristic is (mean, low, high) at
+    each value, and whose oracle (not causal) has the highest mean everywhere."""
+    rows = []
+    for value, (mean, low, high) in gains.items():
+        rows += [{"value": value, "policy": "heuristic", "throughput_bps_hz_mean": 10.0},
+                 {"value": value, "policy": "enhanced_plos", "throughput_bps_hz_mean": 10.0 + mean,
+                  "paired_against": "heuristic", "paired_gain_bps_hz_mean": mean, "paired_gain_bps_hz_ci_low": low,
+                  "paired_gain_bps_hz_ci_high": high},
+                 {"value": value, "policy": "rl", "throughput_bps_hz_mean": 5.0, "paired_against": "heuristic",
+                  "paired_gain_bps_hz_mean": -5.0, "paired_gain_bps_hz_ci_low": -6.0, "paired_gain_bps_hz_ci_high": -4.0},
+                 {"value": value, "policy": "oracle", "throughput_bps_hz_mean": 20.0}]
+    return pd.DataFrame(rows).assign(n_seeds=16, horizon_slots=4000, throughput_bps_hz_ci_low=0.0,
+                                     throughput_bps_hz_ci_high=30.0)  # unpaired CIs: all overlap
+
+
+def test_study_finding_names_the_leader_at_each_setting_from_the_paired_interval():
+    text = study_finding(finding_table({0: (-1.0, -1.5, -0.5), 1: (0.5, 0.2, 0.8), 2: (0.1, -0.2, 0.4)}), CAUSAL,
+                         "user speed")
+    assert text.startswith("With 16 seeds over 4,000 slots at each setting of the user speed")
+    assert "enhanced_plos at every setting" in text  # the best learner; never the oracle
+    assert "-1 [-1.5, -0.5] at 0, 0.5 [0.2, 0.8] at 1, 0.1 [-0.2, 0.4] at 2" in text
+    assert "so the heuristic is ahead at 0 and enhanced_plos at 1 and 2" in text
+    assert "excludes 0 at 2 of the 3 settings (not at 2)." in text  # though every unpaired interval overlaps
+
+
+def test_study_finding_names_each_settings_best_learner_when_it_changes():
+    table = finding_table({0: (0.5, 0.2, 0.8), 1: (0.5, 0.2, 0.8)})
+    table.loc[(table.value == 1) & (table.policy == "rl"), ["throughput_bps_hz_mean", "paired_gain_bps_hz_mean",
+                                                            "paired_gain_bps_hz_ci_low", "paired_gain_bps_hz_ci_high"]] = [11, 1, 0.5, 1.5]
+    text = study_finding(table, CAUSAL, "K")
+    assert "enhanced_plos 0.5 [0.2, 0.8] at 0, rl 1 [0.5, 1.5] at 1" in text
+    assert "so enhanced_plos is ahead at 0 and rl at 1" in text
+
+
+def test_mismatch_finding_states_the_paired_differences_and_the_identical_cells():
+    parts = [(f"C{c}", "enhanced_plos", run(BASE + d)) for c, d in ((5, 0.0), (10, 0.0), (15, 0.4), (20, 0.0))]
+    parts[3] = ("C20", "enhanced_plos", run(BASE + np.array([0.2, -0.2, 0.1, -0.1, 0.0, 0.0])))
+    table = study_table("mismatch", "expert (C, D)", parts, versus_value="C10").assign(C=[5, 10, 15, 20], D=0.6)
+    text = study_finding(table, CAUSAL, "expert (C, D)")
+    assert "With 6 seeds over 5 slots at each of its 4 settings" in text
+    assert "reference cell (C, D) = (10, 0.6)" in text
+    assert "at 1 of them the paired interval excludes 0 ((15, 0.6): 0.4 [0.4, 0.4])" in text
+    assert "2 of its 4 settings give bit-identical runs" in text and "(C, D) = (5, 0.6) and (10, 0.6)" in text
+
+
+def test_studies_scope_phrase_groups_the_studies_by_seeds_and_horizon():
+    one = pd.DataFrame({"n_seeds": [16, 16], "horizon_slots": [10000, 10000]})
+    other = pd.DataFrame({"n_seeds": [16], "horizon_slots": [4000]})
+    phrase = studies_scope_phrase({"mismatch": one, "speed": other, "users": other, "density": other})
+    assert phrase == ("the mismatch study runs 16 seeds over 10,000 slots and the speed, users and density studies "
+                      "run 16 seeds over 4,000 slots")
+
+
+# --- what each study changes ------------------------------------------------------------------------
+
+
+def test_study_changes_of_the_default_config():
+    config = layered_config()
+    assert studies.study_changes(config, "mismatch") == []
+    assert studies.study_changes(config, "speed") == ["its own channel draws"]
+    assert studies.study_changes(config, "users") == [
+        "the users on seeded random-waypoint walks, not the city's paths", "its own channel draws"]
+    assert studies.study_changes(config, "density") == [
+        "the buildings: a seeded Manhattan grid (40 m blocks, 10 m streets, 40 m tall), 1 layout per setting",
+        "3 users on seeded random-waypoint walks, not the city's paths", "its own channel draws"]
+
+
+def test_study_changes_follow_the_scenarios_they_are_read_from(tiny_config, monkeypatch):
+    assert studies.study_changes(tiny_config, "density")[0] == (
+        "the buildings: a seeded Manhattan grid (10 m blocks, 10 m streets, 20 m tall (spread 5 m)), 2 layouts per "
+        "setting")
+    real = studies.scenario_section
+
+    def users_keep_their_paths(config, name):  # a users study that changed only K
+        section, horizon = real(config, name)
+        if name.startswith("users"):
+            section["users"] = copy.deepcopy(config["scenario"]["users"])
+        return section, horizon
+
+    monkeypatch.setattr(studies, "scenario_section", users_keep_their_paths)
+    assert studies.study_changes(tiny_config, "users") == ["its own channel draws"]
+
+
+def test_changes_phrase_is_one_sentence_per_study():
+    config = layered_config()
+    assert studies.changes_phrase(config, "mismatch") == "It runs on the illustrative city itself, as its main runs fly it."
+    assert studies.changes_phrase(config, "speed") == (
+        f"Beside the {names.STUDIES['speed']}, it changes: its own channel draws.")
+
+
+@pytest.mark.parametrize("study", [s for s in names.STUDIES if s != "mismatch"])
+def test_readmes_say_what_each_study_changes_as_its_figure_does(study):
+    """The README's row of the study's figure and config/README.md's studies section name every
+    change the default config's study makes, in the words its figure and the report use."""
+    config = layered_config()
+    row = next(line for line in (REPO / "README.md").read_text().splitlines()
+               if line.startswith(f"| `figures/study_{study}.*`"))
+    section = (REPO / "config" / "README.md").read_text().split("## `studies`")[1].split("\n## ")[0]
+    section = " ".join(section.split())  # the section's lines are wrapped
+    for change in studies.study_changes(config, study):
+        assert change in row, f"README's study_{study} row does not say {change!r}"
+        assert change in section, f"config/README.md does not say {change!r} for {study}"
+
+
+def test_readmes_say_the_mismatch_study_runs_the_illustrative_city_itself():
+    row = next(line for line in (REPO / "README.md").read_text().splitlines()
+               if line.startswith("| `figures/study_mismatch.*`"))
+    assert "illustrative city itself" in row and "paired" in row and "bit-identical" in row
+    assert "on the illustrative city itself, as its main runs fly it" in " ".join(
+        (REPO / "config" / "README.md").read_text().split())

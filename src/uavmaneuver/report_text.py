@@ -18,6 +18,7 @@ import pandas as pd
 
 from uavmaneuver import tables
 from uavmaneuver.claims import is_part, series, sort_key, split_id
+from uavmaneuver.study_findings import study_finding  # noqa: F401  (re-exported: the report's studies)
 from uavmaneuver.tables import format_number, latex_escape, parse_bool
 
 __all__ = [
@@ -414,54 +415,6 @@ def params_table_latex(config: Mapping[str, Any], caption: str, label: str, skip
 
 
 # ----------------------------------------------------------------------------- findings
-
-def _overlap(rows: pd.DataFrame, low: str, high: str) -> bool:
-    return bool(rows[low].max() <= rows[high].min())
-
-
-def study_finding(study: pd.DataFrame, causal: Sequence[str], parameter: str) -> str:
-    """What a sensitivity study found, in one or two sentences from its table.
-
-    With one policy: the range of its means and whether every cell's CI overlaps every other's
-    (then no cell is distinguishable from another). With several: the causal policy with the
-    highest mean at each value, and whether it is the same at every value.
-    """
-    mean, low, high = "throughput_bps_hz_mean", "throughput_bps_hz_ci_low", "throughput_bps_hz_ci_high"
-    value_text = study.value.astype(str)
-    policies = list(dict.fromkeys(study.policy))
-    seeds = int(study.n_seeds.min())
-    if len(policies) == 1:
-        best, worst = study.loc[study[mean].idxmax()], study.loc[study[mean].idxmin()]
-        text = (f"Over its {len(study)} settings of {parameter}, the {policies[0]} learner's mean "
-                f"throughput ranges from {format_number(worst[mean])} to {format_number(best[mean])} bps/Hz "
-                f"({seeds} seeds each)")
-        if _overlap(study, low, high):
-            return text + "; every setting's confidence interval overlaps every other's, so no setting is distinguishable."
-        return text + f"; the best setting ({best.value}) is above the worst ({worst.value}) beyond their intervals."
-    leaders = []
-    for value, group in study[study.policy.isin(causal)].groupby(value_text, sort=False):
-        top = group.loc[group[mean].idxmax()]
-        rest = group.drop(index=top.name)
-        clear = rest.empty or bool(top[low] > rest[high].max())
-        leaders.append((value, top.policy, clear))
-    names_at = {p for _, p, _ in leaders}
-    if len(names_at) == 1:
-        clear = sum(c for _, _, c in leaders)
-        return (f"Among the causal policies, {leaders[0][1]} has the highest mean throughput at each of the "
-                f"{len(leaders)} values of the {parameter} ({seeds} seeds each), and its interval clears all "
-                f"the others' at {clear} of them.")
-    runs: list[tuple[str, list[str]]] = []  # consecutive values with the same leader
-    for value, policy, _ in leaders:
-        if runs and runs[-1][0] == policy:
-            runs[-1][1].append(str(value))
-        else:
-            runs.append((policy, [str(value)]))
-    said = "; ".join(f"{policy} at {join_words(values)}" for policy, values in runs)
-    clear = sum(c for _, _, c in leaders)
-    return (f"Which causal policy has the highest mean throughput changes with the {parameter}: {said} "
-            f"({seeds} seeds each); the leader's interval clears all the others' at {clear} of the "
-            f"{len(leaders)} values.")
-
 
 def locations_phrase(locations: pd.DataFrame, labels: Mapping[str, str]) -> str:
     """Where each learner's UAV is at the last slot Fig. 3 shows: its distance to the nearest

@@ -8,12 +8,13 @@ import os
 import numpy as np
 import pandas as pd
 
-from uavmaneuver import names, report_text as rt, tables
+from uavmaneuver import names, report_text as rt, study_findings, tables
 from uavmaneuver.artifacts import write_text
 from uavmaneuver.channel import elevation_deg, los_probability
 from uavmaneuver.configuration import n_users
 from uavmaneuver.progress import log, log_to
 from uavmaneuver.scenario import Scenario
+from uavmaneuver.studies import changes_phrase
 
 log_to(snakemake.log[0])
 i, p, out = snakemake.input, snakemake.params, snakemake.output
@@ -32,7 +33,6 @@ numbers = {
     "BuildingHeightM": float(sc.buildings[:, 4].max()) if len(sc.buildings) else 0,
     "EpsilonInit": learning["epsilon"],
     "LoSSharePct": 100 * sc.los_fraction(),
-    "StudySeeds": config["studies"]["seeds"], "StudyHorizonSlots": config["studies"]["horizon_slots"],
 }
 cities, regime, effects = config["cities"], pd.read_csv(i.regime_map), pd.read_csv(i.cities)
 regime["claim_id"] = regime.claim_id.astype(str)
@@ -65,9 +65,13 @@ numbers["NLearningSets"] = len(config["learning_sweep"])
 # The slot at which the exploration probability epsilon exp(-decay n) falls to 1 %.
 numbers["EpsilonOnePctSlot"] = int(np.ceil(np.log(learning["epsilon"] / 0.01) / learning["epsilon_decay_per_slot"]))
 causal = [q for q in (*names.POLICIES, *names.CITY_LEARNERS) if q not in names.CLAIRVOYANT]
-for study, path in zip(p.studies, i.studies):
+# The studies: what each changes beside its own parameter (config), what it found (its table, paired).
+study_tables = {study: pd.read_csv(path) for study, path in zip(p.studies, i.studies)}
+numbers["StudiesScopePhrase"] = study_findings.studies_scope_phrase(study_tables)
+for study, table in study_tables.items():
     numbers[tables.macro_name("study", "finding", study)] = tables.latex_escape(
-        rt.study_finding(pd.read_csv(path), causal, names.STUDIES[study]))
+        rt.study_finding(table, causal, names.STUDIES[study]))
+    numbers[tables.macro_name("study", "changes", study)] = tables.latex_escape(changes_phrase(config, study))
 # Every user's rate (ours): the fairness table of the headline ensemble.
 fair = pd.read_csv(i.fairness)
 numbers["FairSharePhrase"] = rt.fairness_phrase(fair, "equal_share_ratio", [*names.SUM_RATE_DESIGNS, "oracle"])
