@@ -1,5 +1,7 @@
-"""Figures from small synthetic tables (no pipeline): legible at the report's print size, state
-n and the horizon, no bars on truncated axes, and the figure-specific fixes (legends, CIs, marks).
+"""Figures from small synthetic tables (no pipeline): legible at the report's print size (no text
+below 7 pt, no two texts overlapping, tick labels included), titles that say what is drawn, its
+scope, n and the horizon, no bars on truncated axes, one marker per design, verdict colours, and the
+figure-specific fixes (legends, CIs, marks).
 
 Print size: report.tex scales each figure into the box of the macro it is included with
 (width and height, aspect ratio kept). plotting_style.PRINT_BOXES and FIGURE_BOX mirror report.tex;
@@ -19,8 +21,9 @@ import pytest
 from matplotlib.container import BarContainer
 from matplotlib.patches import Rectangle
 
-from uavmaneuver import names, plotting, plotting_style
-from uavmaneuver.aggregate import locations_table, occupancy_table
+from uavmaneuver import claims as claim_text
+from uavmaneuver import names, plotting, plotting_cities, plotting_studies, plotting_style, plotting_text
+from uavmaneuver.aggregate import locations_table, occupancy_table, study_table
 from uavmaneuver.geometry import Grid
 from uavmaneuver.scenario import Scenario
 
@@ -28,6 +31,8 @@ REPORT_TEX = Path(__file__).parents[1] / "paper" / "report.tex"
 #: The figures of the default run and the report (the multiverse's come with its own target).
 PLOTTED = list(names.FIGURES.values())
 N_SEEDS, HORIZON = 5, 60  # main scenario
+#: Fig. 4's durations as the default config flies them: on a log axis the last three crowd.
+DURATIONS = (100, 250, 500, 1000, 2000, 4000, 7000, 10000)
 N_CITIES, CITY_SEEDS = 6, 4  # the headline city ensemble
 STUDY_SEEDS, STUDY_HORIZON = 3, 40
 SEED_SHOWN = 2
@@ -57,9 +62,26 @@ def policy_curves(policies, x_name, xs, n):
     return pd.concat(rows, ignore_index=True)
 
 
+STUDY_POLICIES = ("rl", "enhanced_plos", "heuristic", "oracle")
+
+
+def study_runs(values, policies, n, n_slots, same=()):
+    """(value, policy, run) of synthetic runs: per-seed rates that differ by policy and value; the
+    values in `same` share one run (bit-identical), as the mismatch study's cells may."""
+    parts, shared = [], None
+    for i, v in enumerate(values):
+        for j, p in enumerate(policies):
+            rate = 5 + j + 0.3 * i + np.random.default_rng(100 * i + j).normal(0, 0.5, (n, n_slots))
+            if v in same:
+                shared = rate if shared is None else shared
+                rate = shared
+            parts.append((v, p, {"rate": rate, "seeds": np.arange(n)}))
+    return parts
+
+
 def study(name, values, n=STUDY_SEEDS):
-    t = policy_curves(["rl", "enhanced_plos", "heuristic", "oracle"], "value", np.asarray(values, float), n)
-    return t.assign(study=name, parameter=names.STUDIES[name])
+    parts = study_runs(list(values), STUDY_POLICIES, n, STUDY_HORIZON)
+    return study_table(name, names.STUDIES[name], parts, versus_policy="heuristic", causal=STUDY_POLICIES[:3])
 
 
 def learning():
@@ -79,12 +101,17 @@ def regret():
     return pd.DataFrame(rows)
 
 
+MISMATCH_C, MISMATCH_D = (5.0, 10.0, 15.0, 20.0), (0.2, 0.6, 1.0)
+#: Cells whose synthetic runs are one and the same (bit-identical), as in the default run.
+IDENTICAL = ("plosC5D0.6", "plosC10D0.6", "plosC10D1")
+
+
 def mismatch():
-    C, D = np.meshgrid([5.0, 10.0, 15.0, 20.0], [0.2, 0.6, 1.0])
-    t = pd.DataFrame({"C": C.ravel(), "D": D.ravel()})
-    return t.assign(study="mismatch", parameter=names.STUDIES["mismatch"], policy="enhanced_plos",
-                    value=[f"plosC{c:g}D{d:g}" for c, d in zip(t.C, t.D)],
-                    **ci(10.7 + 0.05 * rng.standard_normal(len(t)), 0.28), n_seeds=STUDY_SEEDS)
+    grid = [(c, d) for c in MISMATCH_C for d in MISMATCH_D]
+    experts = [f"plosC{c:g}D{d:g}" for c, d in grid]
+    parts = study_runs(experts, ["enhanced_plos"], STUDY_SEEDS, HORIZON, same=IDENTICAL)
+    table = study_table("mismatch", names.STUDIES["mismatch"], parts, versus_value=f"plosC{PAPER_C:g}D{PAPER_D:g}")
+    return table.assign(C=[c for c, _ in grid], D=[d for _, d in grid])
 
 
 #: The regime map's levels: (built-up share, cities, seeds per city); the headline level has its own n.
@@ -93,15 +120,20 @@ LEVELS = ((0.1, 3, 2), (0.3, 3, 2), (0.5, N_CITIES, CITY_SEEDS))
 CLAIM_IDS = ("1", "2", "3", "4", "5", "5a", "5b", "6", "6a", "6b", "7", "8")
 
 
-def regime_table():
+def regime_table(verdict=True):
+    """Regime-map rows, with a ``verdict`` column (three words) or, as tables written before it had
+    one, ``holds`` only."""
     rows = []
     for a, n_cities, n_seeds in LEVELS:
         for i, c in enumerate(CLAIM_IDS):
             k = (i + int(10 * a)) % (n_cities + 1)
+            share = k / n_cities
+            word = "holds" if k == n_cities else "refuted" if k == 0 else "not shown"
             rows.append({"built_share": a, "claim_id": c, "claim": f"Claim {c}, whose text is long enough to wrap "
-                         "onto a second line of the label.", "share_of_cities_holding": k / n_cities,
-                         "share_ci_low": 0.0, "share_ci_high": 1.0, "holds": k == n_cities, "n_cities": n_cities,
-                         "n_seeds": n_seeds})
+                         "onto a second line of the label.", "share_of_cities_holding": share,
+                         "share_ci_low": max(0.0, share - 0.3), "share_ci_high": min(1.0, share + 0.2),
+                         "holds": k == n_cities, "n_cities": n_cities, "n_seeds": n_seeds,
+                         **({"verdict": word} if verdict else {})})
     return pd.DataFrame(rows)
 
 
@@ -130,30 +162,85 @@ def fairness_table():
 
 
 MV_SPECS, MV_CITIES, MV_SEEDS = 64, 8, 8  # the multiverse's joint design
+#: Band of claim 1 in the synthetic claims table.
+BAND = (2000.0, 6000.0)
 
 
-def specification_curve_inputs():
-    """A curve table (:func:`~uavmaneuver.multiverse.curve_table`) of the default config's choices:
-    every paper claim under 64 joint specifications with random readings and effects."""
-    from uavmaneuver.multiverse import PAPER_CLAIMS, Choices
+def claim_definitions():
+    """A headline claims table's ``claim_id, definition`` for the paper's claims and their parts,
+    each definition ending in its rule as the claims engine words it (claims.TEXT)."""
+    ids = [c for c in claim_text.TEXT if c[0].isdigit() and claim_text.source(c) == "paper"]
+    rules = [claim_text.TEXT[c][3].format(lo=int(BAND[0]), hi=int(BAND[1]), short=100, long=10000) for c in ids]
+    return pd.DataFrame({"claim_id": ids, "definition": [f"a measure; pooled: 95% CI; {r}" for r in rules]})
+
+
+def specifications_table():
+    """A ``specifications.csv`` of the default config's choices: the pre-registered reading and 64
+    joint specifications with random readings, every paper claim and part; a conjunctive claim
+    carries one part's interval (claim 6 that of 6a, claim 5 that of 5a) and its own verdict, which
+    is the conjunction's (6 never holds, since 6b never does)."""
+    from uavmaneuver.multiverse import Choices
     from uavmaneuver.validation import layered_config
 
+    rng = np.random.default_rng(11)  # the same table at every call
     choices = Choices.from_config(layered_config())
     every = {**choices.simulation, **choices.analysis}
     picks = {path: [values[i] for i in rng.integers(0, len(values), MV_SPECS)] for path, values in every.items()}
     rows = []
-    for claim in PAPER_CLAIMS:
-        value = np.sort(rng.normal(0, 1, MV_SPECS))
-        rows.append(pd.DataFrame({"claim_id": claim, "rank": np.arange(MV_SPECS), "spec_id": [f"s{i}" for i in range(MV_SPECS)],
-                                  "value": value, "ci_low": value - 0.5, "ci_high": value + 0.5, "holds": value > 0.5,
-                                  **picks}))
+    for design, n in (("joint", MV_SPECS), ("preregistered", 1)):
+        readings = picks if design == "joint" else {path: [values[0]] for path, values in every.items()}
+        ids = [f"s{i}" for i in range(n)] if design == "joint" else ["pre"]
+        parts = {}
+        for claim in ("1", "2", "3", "4", "5a", "5b", "6a", "6b", "7", "8"):
+            centre = {"1": 4000.0, "4": 0.5}.get(claim, 0.0)
+            value = centre + rng.normal(0, 1, n) * (2000 if claim == "1" else 0.3 if claim == "4" else 1)
+            half = np.abs(rng.normal(0, 0.5, n)) * (1000 if claim == "1" else 0.2 if claim == "4" else 1)
+            parts[claim] = (value, value - half, value + half)
+        parts["6b"] = (parts["6b"][0] - 10, parts["6b"][1] - 10, parts["6b"][2] - 10)  # 6b never holds
+        parts["5"], parts["6"] = parts["5a"], parts["6a"]
+        words = {}
+        for claim, (value, low, high) in parts.items():  # the parts first, then the claims they decide
+            rule = claim_threshold_of(claim)
+            holds, refuted = (low > rule[0]) & (high < rule[1]), (high < rule[0]) | (low > rule[1])
+            words[claim] = np.where(holds, "holds", np.where(refuted, "refuted", "not shown"))
+            if claim in ("5", "6"):  # a conjunction: holds if both parts do, refuted if one is
+                both = [words[claim + "a"], words[claim + "b"]]
+                words[claim] = np.where((both[0] == "holds") & (both[1] == "holds"), "holds",
+                                        np.where((both[0] == "refuted") | (both[1] == "refuted"), "refuted", "not shown"))
+            rows.append(pd.DataFrame({"spec_id": ids, "design": design, **readings, "claim_id": claim, "source": "paper",
+                                      "value": value, "ci_low": low, "ci_high": high, "holds": words[claim] == "holds",
+                                      "verdict": words[claim], "n_cities": MV_CITIES, "n_seeds": MV_SEEDS,
+                                      "share_of_cities_holding": 0.5}))
     return pd.concat(rows, ignore_index=True), choices
+
+
+def claim_threshold_of(claim):
+    return {"1": BAND, "4": (0.5, np.inf)}.get(claim.rstrip("ab"), (0.0, np.inf))
+
+
+def specification_curve_inputs():
+    """The specification curve's rows (plotting.specification_rows of curve_table) and choices."""
+    from uavmaneuver.multiverse import curve_table
+
+    specs, choices = specifications_table()
+    return plotting.specification_rows(curve_table(specs, choices), specs, claim_definitions()), choices
+
+
+def _changes():
+    from uavmaneuver.studies import changes_phrase
+    from uavmaneuver.validation import layered_config
+
+    config = layered_config()
+    return {s: changes_phrase(config, s) for s in names.STUDIES}
+
+
+#: What each study changes beside its parameter, as the default config's figures say it.
+CHANGES = _changes()
 
 
 def build(name):
     sc = scenario()
     main = {"horizon_slots": HORIZON}
-    studies = {"horizon_slots": STUDY_HORIZON}
     if name == "fig1_setup":
         return plotting.fig1_setup(sc, 0, n_seeds=N_SEEDS, **main)
     if name == "fig2_convergence":
@@ -167,23 +254,24 @@ def build(name):
         return plotting.fig3_locations(sc, loc, occ, names.SHOWCASE_LEARNER, representative_seed=SEED_SHOWN,
                                        n_seeds=N_SEEDS, occupancy_from_slot=30, **main)
     if name == "fig4_duration":
-        t = policy_curves(names.DURATION_POLICIES, "duration_slots", np.array([10, 20, 40, 60]), N_SEEDS)
+        t = policy_curves(names.DURATION_POLICIES, "duration_slots", np.array(DURATIONS), N_SEEDS)
         return plotting.fig4_duration(t, names.DURATION_POLICIES, **main)
     if name == "fig4_ensemble":
-        t = ensemble_curves("duration_slots", np.array([10, 20, 40, 60]), names.DURATION_POLICIES)
+        t = ensemble_curves("duration_slots", np.array(DURATIONS), names.DURATION_POLICIES)
         return plotting.fig4_ensemble(t, names.DURATION_POLICIES, **main)
     if name == "fig5_learning":
         return plotting.fig5_learning(learning(), **main)
     if name == "fig6_regret":
         return plotting.fig6_regret(regret(), **main)
     if name == "study_mismatch":
-        return plotting.study_mismatch(mismatch(), paper_C=PAPER_C, paper_D=PAPER_D, **main)
+        return plotting.study_mismatch(mismatch(), paper_C=PAPER_C, paper_D=PAPER_D, changes=CHANGES["mismatch"])
     if name == "study_speed":
-        return plotting.study_speed(study("speed", [0, 0.02, 0.05, 0.1]), **studies)
+        return plotting.study_speed(study("speed", [0, 0.02, 0.05, 0.1]), changes=CHANGES["speed"])
     if name == "study_users":
-        return plotting.study_users(study("users", [1, 2, 3, 4, 5, 6]), **studies)
+        return plotting.study_users(study("users", [1, 2, 3, 4, 5, 6]), changes=CHANGES["users"])
     if name == "study_density":
-        return plotting.study_density(study("density", [0.25, 0.5, 1.0], n=2 * STUDY_SEEDS), layouts=2, **studies)
+        return plotting.study_density(study("density", [0.25, 0.5, 0.75, 1.0], n=2 * STUDY_SEEDS), layouts=2,
+                                      changes=CHANGES["density"])
     if name == "regime_map":
         return plotting.regime_map(regime_table(), **main)
     if name == "fig7_fairness":
@@ -257,6 +345,8 @@ def test_text_at_least_7pt_at_print_size(figures, name):
 
 @pytest.mark.parametrize("name", PLOTTED)
 def test_states_n_and_horizon(figures, name):
+    """n and the horizon as the tables hold them: a study's horizon is the slots of its runs (the
+    mismatch study's are the main scenario's), the regime map gives each level's own n."""
     _, drawn, _ = figures[name]
     text = " ".join(t for _, t, _ in drawn)
     n, horizon = (N_SEEDS, HORIZON) if name.startswith("fig") else (STUDY_SEEDS, STUDY_HORIZON)
@@ -269,11 +359,35 @@ def test_states_n_and_horizon(figures, name):
     if name == "multiverse":
         n, horizon = rf"{MV_CITIES} cities \u00d7 {MV_SEEDS} seeds", HORIZON
     if name == "regime_map":  # each level's own n, under its share
-        n = "|".join(rf"{a:g}\n{c} \u00d7 {s}\b" for a, c, s in LEVELS)
+        n = "|".join(rf"{a:g}\nn = {c}\n{s} seeds\b" for a, c, s in LEVELS)
         assert len(re.findall(n, "\n".join(t for _, t, _ in drawn))) == len(LEVELS), text[:300]
     else:
         assert re.search(rf"\bn = {n}\b", text), f"{name} does not state n = {n}: {text[:300]}"
     assert re.search(rf"\bhorizon {horizon} slots\b", text), f"{name} does not state the horizon {horizon}"
+
+
+def _title(fig):
+    return " ".join(t.get_text() for t in [fig._suptitle, *(ax.title for ax in fig.axes)] if t is not None)
+
+
+@pytest.mark.parametrize("name", PLOTTED)
+def test_title_says_what_is_drawn_and_on_what(figures, name):
+    """Every title names its scope: the illustrative city, the number of headline cities (from the
+    table), a study by name (its note says what else it changes) or the level's cities."""
+    fig, drawn, _ = figures[name]
+    title = _title(fig).replace("\n", " ")
+    scope = {"fig2_ensemble": f"{N_CITIES} headline cities", "fig4_ensemble": f"{N_CITIES} headline cities",
+             "fig7_fairness": f"{N_CITIES} headline cities", "regime_map": "level's n cities",
+             "multiverse": f"{MV_SPECS} joint specifications"}
+    if name.startswith("study"):
+        expected = plotting_studies.STUDY_TITLES[name.removeprefix("study_")]
+        note = " ".join(t for _, t, _ in drawn).replace("\n", " ")
+        assert CHANGES[name.removeprefix("study_")] in note, f"{name} does not say what it changes"
+    else:
+        expected = scope.get(name, "illustrative city")
+    legend_titles = " ".join(leg.get_title().get_text() for leg in fig.legends)
+    assert expected.lower() in (title + " " + legend_titles).lower(), f"{name}: {title!r}"
+    assert "of every run" not in title
 
 
 @pytest.mark.parametrize("name", PLOTTED)
@@ -335,19 +449,29 @@ def test_fig3_csv_holds_what_is_drawn():
     assert drawn[drawn.who == "occupancy"].share.sum() == pytest.approx(1.0)
 
 
-def test_mismatch_shows_ci_and_marks_the_paper(figures):
+def test_mismatch_shows_ci_marks_the_paper_and_the_identical_and_paired_cells(figures):
     fig, drawn, _ = figures["study_mismatch"]
     ax = fig.axes[0]
+    table = plotting.mismatch_cells(mismatch(), PAPER_C, PAPER_D)
     cells = [t for a, t, _ in drawn if a.axes is ax and "\u00b1" in t]
-    assert len(cells) == 12 and all("\u00b10.28" in t for t in cells)
+    assert sorted(cells) == sorted(f"{r.throughput_bps_hz_mean:.2f}{'*' if r.paired_apart else ''}\n"
+                                   f"\u00b1{r.throughput_bps_hz_ci_half:.2f}{chr(10) + '= A' if r.identical_tag else ''}"
+                                   for r in table.itertuples())
     outlined = [p for p in ax.patches if isinstance(p, Rectangle) and not p.get_fill()]
     centres = [(p.get_x() + p.get_width() / 2, p.get_y() + p.get_height() / 2) for p in outlined]
     assert centres == [pytest.approx((1.0, 1.0))]  # column C = 10, row D = 0.6
     low, high = ax.images[0].norm.vmin, ax.images[0].norm.vmax
-    assert high - low >= 2 * 0.28  # the colour range spans at least one whole CI
-    table = plotting.mismatch_cells(mismatch(), PAPER_C, PAPER_D)
-    assert table.throughput_bps_hz_ci_half.to_numpy() == pytest.approx(0.28)
+    assert low == table.throughput_bps_hz_ci_low.min() and high == table.throughput_bps_hz_ci_high.max()
     assert table.paper.sum() == 1 and table[table.paper].C.item() == PAPER_C
+    # the bit-identical cells, found from the runs, share one letter and no other cell has one
+    tags = [t.rsplit("= ", 1)[-1] for t in cells if "= " in t]
+    assert tags == ["A"] * len(IDENTICAL)
+    assert set(table.value[table.identical_tag == "A"]) == set(IDENTICAL)
+    # stars: exactly the cells whose paired interval against the paper's cell excludes 0
+    paired = table.dropna(subset=["paired_gain_bps_hz_mean"])
+    apart = (paired.paired_gain_bps_hz_ci_low > 0) | (paired.paired_gain_bps_hz_ci_high < 0)
+    assert set(table.value[table.paired_apart]) == set(paired.value[apart]) and apart.any() and not apart.all()
+    assert not table.paired_apart[table.value.isin(IDENTICAL)].any()  # identical runs: a difference of 0
 
 
 def test_save_figure_is_byte_reproducible(tmp_path):
@@ -405,7 +529,56 @@ def _overlaps(fig, artists):
     return [(t, u) for i, (t, b) in enumerate(boxes) for u, c in boxes[i + 1:] if b.overlaps(c)]
 
 
-def test_regime_map_reads_k_of_n_per_cell_with_each_levels_n(figures):
+def _tick_labels(fig, drawn):
+    """Every tick label the figure shows: drawn when it was saved (a tick outside the view limits
+    or a blanked label is not), of any axis, secondary axes included."""
+    shown = {id(a) for a, _, _ in drawn}
+    axes = [*fig.axes, *(child for ax in fig.axes for child in ax.child_axes)]
+    return [t for ax in axes for axis in (ax.xaxis, ax.yaxis) for t in axis.get_ticklabels() if id(t) in shown]
+
+
+@pytest.mark.parametrize("name", PLOTTED)
+def test_no_tick_label_overlaps_another_text(figures, name):
+    """No two tick labels overlap (in the same axis or across panels), nor a tick label any other
+    text drawn: Fig. 4's durations as the default config flies them included."""
+    fig, drawn, _ = figures[name]
+    ticks = _tick_labels(fig, drawn)
+    assert ticks, name
+    assert not _overlaps(fig, ticks), name
+    renderer = fig.canvas.get_renderer()
+    others = [a for a, _, _ in drawn if a not in set(ticks)]
+    clashes = [(t.get_text(), o.get_text()) for t in ticks for o in others
+               if t.get_window_extent(renderer).overlaps(o.get_window_extent(renderer))]
+    assert not clashes, f"{name}: {clashes[:5]}"
+
+
+@pytest.mark.parametrize("name", PLOTTED)
+def test_no_two_texts_overlap(figures, name):
+    fig, drawn, _ = figures[name]
+    clashes = _overlaps(fig, [a for a, _, _ in drawn])
+    assert not clashes, f"{name}: {clashes[:5]}"
+
+
+def test_fig4_durations_are_compact_and_the_longest_is_always_labelled(figures):
+    ax = figures["fig4_ensemble"][0].axes[0]
+    shown = [t.get_text() for t in ax.get_xticklabels() if t.get_visible()]
+    assert shown[0] == "100" and shown[-1] == "10k" and "1k" in shown
+    assert list(ax.get_xticks()) == list(DURATIONS)  # a tick at every duration flown, labelled or not
+
+
+def test_thin_tick_labels_blanks_colliding_labels_but_keeps_the_last():
+    with plotting_style.plt.rc_context(plotting.STYLE):
+        fig, ax = plotting_style.plt.subplots(figsize=(1.2, 1.0))
+        ax.set_xscale("log")
+        plotting_text.ticks_at(ax, [100, 4000, 7000, 10000], lambda v: f"{v:,.0f} slots")
+        plotting_text.thin_tick_labels(fig, ax)
+    visible = [t.get_text() for t in ax.get_xticklabels() if t.get_visible()]
+    assert visible[-1] == "10,000 slots" and len(visible) < 4
+    assert not _overlaps(fig, [t for t in ax.get_xticklabels() if t.get_visible()])
+    plotting_style.plt.close(fig)
+
+
+def test_regime_map_shows_each_cells_share_with_its_interval_and_the_verdict(figures):
     fig, drawn, _ = figures["regime_map"]
     ax = fig.axes[0]
     table = regime_table()
@@ -414,16 +587,26 @@ def test_regime_map_reads_k_of_n_per_cell_with_each_levels_n(figures):
     assert cells == sorted(f"{i}/{n}" for i, n in zip(k, table.n_cities))
     rows = [t.get_text().split(":")[0] for t in ax.get_yticklabels()]
     assert rows == list(CLAIM_IDS)  # string labels in the table's order ("5a" after "5", "10" would follow "8")
-    outlined = [p for p in ax.patches if isinstance(p, Rectangle) and not p.get_fill()]
-    assert len(outlined) == table.holds.sum() > 0
-    image = ax.images[0]
-    assert (image.norm.vmin, image.norm.vmax) == (0, 1)  # colour is the share itself
+    shares = sorted(table.built_share.unique())
+    scale = plotting_cities._share_x
+    bars = {(round(line.get_ydata()[0] - 0.17), round(float(np.mean(line.get_xdata())))): line.get_xdata()
+            for line in ax.lines if len(line.get_xdata()) == 2 and line.get_linewidth() == 2}
+    dots = {(round(line.get_ydata()[0] - 0.17), round(line.get_xdata()[0])): line.get_xdata()[0]
+            for line in ax.lines if line.get_marker() == "o"}
+    for r in table.itertuples():
+        cell = (CLAIM_IDS.index(r.claim_id), shares.index(r.built_share))
+        np.testing.assert_allclose(bars[cell], scale(cell[1], [r.share_ci_low, r.share_ci_high]))
+        assert dots[cell] == pytest.approx(scale(cell[1], r.share_of_cities_holding))
+    tints = [p for p in ax.patches if isinstance(p, Rectangle) and p.get_fill()]
+    assert len(tints) == len(table)
+    colours = sorted(matplotlib.colors.to_hex(p.get_facecolor()[:3]) for p in tints)
+    assert colours == sorted(plotting.VERDICT_COLOURS[v].lower() for v in table.verdict)
 
 
-def test_regime_map_has_no_suptitle_and_no_overlapping_texts(figures):
-    fig, drawn, _ = figures["regime_map"]
-    assert fig._suptitle is None
-    assert not _overlaps(fig, [a for a, _, _ in drawn])
+def test_regime_map_reads_verdicts_from_holds_without_a_verdict_column():
+    cells = plotting.regime_map_cells(regime_table(verdict=False))
+    assert set(cells.verdict) == {"holds", "not shown"}  # holds alone cannot say "refuted"
+    assert (cells.verdict == "holds").sum() == regime_table().holds.sum()
 
 
 def test_regime_map_cells_accept_numeric_and_string_claim_ids():
@@ -431,6 +614,18 @@ def test_regime_map_cells_accept_numeric_and_string_claim_ids():
     cells = plotting.regime_map_cells(numeric)
     assert cells.claim_id.tolist()[:8] == ["1", "2", "3", "4", "5", "6", "7", "8"]
     assert (cells.k_cities == np.rint(numeric.share_of_cities_holding * numeric.n_cities)).all()
+
+
+def test_verdicts_use_the_verdict_column_or_fall_back_to_holds():
+    three = pd.DataFrame({"holds": [True, False, False], "verdict": ["holds", "refuted", "not shown"]})
+    assert plotting.verdicts(three).tolist() == ["holds", "refuted", "not shown"]
+    assert plotting.verdicts(three.drop(columns="verdict")).tolist() == ["holds", "not shown", "not shown"]
+    read_back = pd.DataFrame({"holds": ["True", "False", ""]})  # a CSV round trip with a gap
+    assert plotting.verdicts(read_back).tolist() == ["holds", "not shown", "not shown"]
+    with pytest.raises(ValueError, match="unknown verdicts.*does not hold"):
+        plotting.verdicts(pd.DataFrame({"verdict": ["does not hold"]}))
+    assert set(plotting.VERDICT_COLOURS) == {"holds", "refuted", "not shown"}
+    assert len(set(plotting.VERDICT_COLOURS.values())) == 3
 
 
 def _lab(colour):
@@ -471,9 +666,93 @@ def test_fig4_gives_every_policy_its_own_colour_and_ticks_at_the_durations():
     plotting_style.plt.close(fig)
 
 
-def test_specification_curve_names_every_reading_and_the_budget_run_to_tolerance(figures):
-    """The indicator panel's labels (first column) give every reading of every choice, a null
-    pre-training budget as run to its tolerance rather than as "None"."""
+def test_one_marker_per_design_from_one_registry():
+    designs = names.CITY_POLICIES + names.FAIR_POLICIES
+    assert set(designs) <= set(plotting.MARKERS)
+    assert len({plotting.MARKERS[p] for p in designs}) == len(designs)
+    assert plotting_style.marker("my_agent") == plotting_style.PLUGIN_MARKER not in plotting.MARKERS.values()
+    assert plotting.UAV_MARKERS == {p: plotting.MARKERS[p] for p in names.LEARNERS}
+
+
+def _line_markers(ax):
+    """policy label -> marker of each errorbar line of `ax`."""
+    return {c.get_label(): c.lines[0].get_marker() for c in ax.containers if c.lines[0] is not None}
+
+
+def test_figures_of_designs_as_points_draw_each_design_with_its_marker(figures):
+    """fig7 (eleven designs, each in its colour and marker, the pairs all different), fig4 and the
+    studies' lines, fig3's UAVs: the registry's marker of each design."""
+    left, right = figures["fig7_fairness"][0].axes
+    by_label = {plotting.SHORT_LABELS[p]: p for p in FAIR_DESIGNS}
+    markers = _line_markers(left)
+    assert markers == {label: plotting.MARKERS[p] for label, p in by_label.items()}
+    styles = {(plotting.MARKERS[p], plotting_style.colour(p)) for p in FAIR_DESIGNS}
+    assert len(styles) == len(FAIR_DESIGNS)
+    points = [line.get_marker() for line in right.lines if line.get_marker() not in ("|", "_", "None", None)]
+    assert points == [plotting.MARKERS[p] for p in FAIR_DESIGNS]
+    for name, policies in (("fig4_duration", names.DURATION_POLICIES), ("study_users", STUDY_POLICIES)):
+        ax = figures[name][0].axes[0]
+        assert _line_markers(ax) == {plotting.label(p, short=True): plotting.MARKERS[p] for p in policies}, name
+    fig3 = figures["fig3_locations"][0]
+    uav = [line for ax in fig3.axes for line in ax.lines if line.get_markerfacecolor() != "white"]
+    assert {line.get_marker() for line in uav} == {plotting.MARKERS[p] for p in names.LEARNERS}
+
+
+def test_study_figures_pair_each_learner_with_the_heuristic(figures):
+    """The lower panel draws the table's paired gains (the finding's intervals), over a zero line."""
+    fig = figures["study_users"][0]
+    top, bottom = fig.axes[:2]
+    table = study("users", [1, 2, 3, 4, 5, 6])
+    paired = table.dropna(subset=["paired_gain_bps_hz_mean"])
+    assert set(paired.policy) == {"rl", "enhanced_plos"} and set(paired.paired_against) == {"heuristic"}
+    drawn = sorted(y for c in bottom.containers for y in c.lines[0].get_ydata())
+    assert drawn == pytest.approx(sorted(paired.paired_gain_bps_hz_mean))
+    assert any(line.get_ydata()[0] == 0 for line in bottom.lines)
+
+
+def test_claim_threshold_reads_every_rule_of_the_claims_engine():
+    """Known answers: claim 1's band, claim 4's 0.5, 0 for the others; a conjunction's own rule
+    ("also requires ...") names none, so its panel is judged by the part it draws."""
+    definitions = claim_definitions().set_index("claim_id").definition
+    for claim, definition in definitions.items():
+        if claim == "6":
+            with pytest.raises(ValueError, match="names no threshold"):
+                plotting.claim_threshold(definition)
+            continue
+        assert plotting.claim_threshold(definition) == claim_threshold_of(claim), claim
+    assert plotting.claim_threshold("x; holds if the CI's upper bound is below 0.5; y") == (-np.inf, 0.5)
+    assert plotting.claim_threshold("holds if the CI lies in [2,000, 6,000] slots") == (2000.0, 6000.0)
+
+
+def test_specification_curve_colours_each_mark_by_the_interval_it_draws(figures):
+    """Claim 6's panel draws 6a's intervals: each mark is coloured by 6a's verdict (6 itself never
+    holds, since 6b never does), against 6a's threshold; claim 1's band is shaded; the
+    pre-registered specification's effect is a dashed line."""
+    table, _ = specification_curve_inputs()
+    six = table[table.claim_id == "6"]
+    assert set(six.drawn_claim) == {"6a"} and {"holds", "refuted", "not shown"} <= set(six.verdict)
+    specs, _ = specifications_table()
+    joint6 = specs[(specs.design == "joint") & (specs.claim_id == "6")]
+    assert not joint6.holds.any()
+    fig = figures["multiverse"][0]
+    panels = {ax.get_title(): ax for ax in fig.axes if ax.get_title()}
+    ax6 = panels["claim 6 (its part 6a)"]
+    colours = [matplotlib.colors.to_hex(c) for c in ax6.collections[-1].get_facecolors()]
+    assert colours == [plotting.VERDICT_COLOURS[v].lower() for v in six.sort_values("rank").verdict]
+    assert colours.count(plotting.VERDICT_COLOURS["holds"].lower()) == (six.verdict == "holds").sum() > 0
+    lines = [(line.get_linestyle(), line.get_ydata()[0]) for line in ax6.lines]
+    assert ("-", 0.0) in lines  # 6a's threshold
+    pre = specs[(specs.design == "preregistered") & (specs.claim_id == "6")].value.item()
+    assert [y for style, y in lines if style == "--"] == [pytest.approx(pre)]
+    band = [p for p in panels["claim 1"].patches if isinstance(p, plotting_style.plt.Polygon) or
+            type(p).__name__ == "Rectangle"]
+    assert any(np.allclose(sorted({y for _, y in p.get_path().transformed(p.get_patch_transform()).vertices}), BAND)
+               for p in band)
+
+
+def test_specification_curve_indicator_lists_the_alternative_readings(figures):
+    """The indicator panel's labels (first column) give every reading but the pre-registered one of
+    each choice (no mark: that one); a null pre-training budget reads as run to its tolerance."""
     from uavmaneuver.multiverse import Choices
     from uavmaneuver.validation import layered_config
 
@@ -481,5 +760,6 @@ def test_specification_curve_names_every_reading_and_the_budget_run_to_tolerance
     every = {**choices.simulation, **choices.analysis}
     first_indicator = figures["multiverse"][0].axes[1]  # after the first claim's curve
     labels = [t.get_text() for t in first_indicator.get_yticklabels()]
-    assert len(labels) == sum(len(values) for values in every.values())
-    assert "pretrain ep. to tol." in labels and not any("None" in label for label in labels), labels
+    assert labels == [plotting_cities._reading_label(p, v) for p, values in every.items() for v in values[1:]]
+    assert plotting_cities._reading_label("pretrain.budget_episodes", None) == "pretrain ep. to tol."
+    assert not any("None" in label for label in labels)

@@ -1,4 +1,5 @@
-"""The figures' shared style: palette, labels, print sizes, the run note, the city map, saving.
+"""The figures' shared style: palette, markers, verdict colours, labels, print sizes, the city
+map, saving (their texts, titles and tick labels: :mod:`.plotting_text`).
 
 Print sizes: ``paper/report.tex`` scales each figure into a box (its ``\\figfull``, ``\\figwide``
 and ``\\fighalf`` macros: a width and a height, aspect ratio kept). :data:`PRINT_BOXES` mirrors
@@ -28,6 +29,7 @@ COLOURS = {
     "rl_fair": "#56B4E9",
     "enhanced_fair": "#44AA99",
     "oracle_fair": "#666666",
+    "enhanced_fitted": "#332288",  # indigo, from Paul Tol's colour-blind-safe palette
 }
 PLUGIN_COLOUR = "#882255"  # wine, from Paul Tol's colour-blind-safe palette
 LABELS = {
@@ -61,8 +63,30 @@ SHORT_LABELS = {
 #: users as numbered open circles instead, so that they cannot be mistaken for the learners' UAVs.
 USER_COLOURS = ["#D55E00", "#009E73", "#CC79A7", "#E69F00", "#000000"]
 LINESTYLES = {"oracle": "--", "static_best": ":", "heuristic": "-.", "random": ":"}
-#: UAV markers of the learners in fig3 (users: open circles).
-UAV_MARKERS = {"rl": "^", "enhanced_plos": "D", "enhanced_los": "v"}
+#: One marker per design, used by every figure that draws designs as points (fig3's UAVs, the
+#: points of figs. 4 and 7 and of the studies), so that designs of close colours (a learner and
+#: its fair twin) are told apart by shape too. fig3 draws its users as open circles; the only
+#: circle here is the random walk's (filled), which fig3 does not draw.
+MARKERS = {
+    "rl": "^",
+    "enhanced_plos": "D",
+    "enhanced_los": "v",
+    "enhanced_fitted": "P",
+    "heuristic": "s",
+    "oracle": "*",
+    "static_best": "X",
+    "random": "o",
+    "rl_fair": "<",
+    "enhanced_fair": ">",
+    "oracle_fair": "p",
+}
+PLUGIN_MARKER = "d"
+#: fig3's UAV markers: the learners' entries of MARKERS.
+UAV_MARKERS = {p: MARKERS[p] for p in ("rl", "enhanced_plos", "enhanced_los")}
+#: The three verdicts a claims table gives (its ``verdict`` column) and their colours: the claim
+#: holds (its interval lies where the claim says), is refuted (its interval lies wholly where the
+#: claim says it should not) or is not shown (neither).
+VERDICT_COLOURS = {"holds": "#009E73", "refuted": "#D55E00", "not shown": "#8C8C8C"}
 
 #: Smallest text size at print size, points.
 MIN_PRINT_PT = 7.0
@@ -118,10 +142,16 @@ def print_box_in(name):
     return w * TEXT_WIDTH_IN, h * TEXT_HEIGHT_IN
 
 
+#: The margin :func:`save_figure` leaves around a figure's drawing, inches.
+PAD_IN = 0.02
+
+
 def figsize(name, height_share=1.0):
-    """A figure size that fills the print box's width and `height_share` of its height, inches."""
+    """A figure size that fills the print box's width and `height_share` of its height, inches,
+    less the margin :func:`save_figure` adds on each side (so that the saved figure is never wider
+    than its box, which would shrink its text below its nominal size)."""
     w, h = print_box_in(name)
-    return w, h * height_share
+    return w - 2 * PAD_IN, h * height_share - 2 * PAD_IN
 
 
 def save_figure(fig, pdf_path, png_path):
@@ -131,10 +161,10 @@ def save_figure(fig, pdf_path, png_path):
     apply STYLE only while drawing, and savefig outside that context would use the default."""
     with atomic_path(pdf_path) as tmp:
         fig.savefig(tmp, format="pdf", metadata={"CreationDate": None, "ModDate": None}, bbox_inches="tight",
-                    pad_inches=0.02)
+                    pad_inches=PAD_IN)
     with atomic_path(png_path) as tmp:
         fig.savefig(tmp, format="png", dpi=STYLE["savefig.dpi"], metadata={"Software": None}, bbox_inches="tight",
-                    pad_inches=0.02)
+                    pad_inches=PAD_IN)
     plt.close(fig)
 
 
@@ -143,59 +173,40 @@ def colour(policy):
     return COLOURS.get(policy, PLUGIN_COLOUR)
 
 
-def label(policy, n=None, short=False):
-    text = (SHORT_LABELS if short else LABELS).get(policy, policy)
-    return f"{text} (n={n})" if n is not None else text
+def marker(policy):
+    """A policy's marker (:data:`MARKERS`); plug-in agents share one of their own."""
+    return MARKERS.get(policy, PLUGIN_MARKER)
 
 
-def seeds_per_curve(table, policies):
-    """n of each curve when they differ (then the legend says it), else None."""
-    n = {p: int(table[table.policy == p].n_seeds.iloc[0]) for p in policies if (table.policy == p).any()}
-    return n if len(set(n.values())) > 1 else None
+def verdicts(table):
+    """The verdict word of every row of a claims table (:data:`VERDICT_COLOURS`' keys).
+
+    From its ``verdict`` column where it has one; a table without one (written before verdicts
+    had three values) is read from ``holds``: True is "holds", anything else "not shown", since
+    ``holds`` alone cannot tell a refuted claim from an undecided one.
+
+    Parameters
+    ----------
+    table : DataFrame with ``verdict`` or ``holds`` (bools, or "True"/"False" read back from CSV)
+
+    Returns
+    -------
+    Series of str, index of `table`
+    """
+    from .tables import parse_bool
+
+    if "verdict" in table:
+        words = table["verdict"].astype(str)
+        unknown = sorted(set(words) - set(VERDICT_COLOURS))
+        if unknown:
+            raise ValueError(f"verdict column: unknown verdicts {unknown}; allowed: {', '.join(VERDICT_COLOURS)}")
+        return words
+    return table["holds"].map(lambda h: "holds" if parse_bool(h) is True else "not shown")
 
 
-def learning_labels(t, paper):
-    """'paper: α=0.3, γ=0.9, ε=0.9' for the paper's set; the others name what they change."""
-    symbols = {"alpha": "\u03b1", "gamma": "\u03b3", "epsilon": "\u03b5"}
-    ref = t[paper].iloc[0] if paper.any() else None
-    out = []
-    for i, row in t.iterrows():
-        keys = [k for k in symbols if ref is None or paper[i] or row[k] != ref[k]]
-        text = ", ".join(f"{symbols[k]}={row[k]:g}" for k in keys)
-        out.append(f"paper: {text}" if paper[i] else text)
-    return out
-
-
-def count_text(counts):
-    """'32', or '8\u201316' when the points rest on different counts."""
-    values = sorted({int(v) for v in np.atleast_1d(counts)})
-    return f"{values[0]}" if len(values) == 1 else f"{values[0]}\u2013{values[-1]}"
-
-
-def n_text(n_seeds, unit="seeds"):
-    """'n = 32 seeds', or 'n = 8-16 seeds' when the points rest on different numbers."""
-    return f"n = {count_text(n_seeds)} {unit}"
-
-
-def run_note(n_seeds, horizon_slots, unit="seeds"):
-    """The line every figure carries: how many seeds and how long a flight."""
-    parts = [n_text(n_seeds, unit)] if n_seeds is not None else []
-    if horizon_slots is not None:
-        parts.append(f"horizon {int(horizon_slots)} slots")
-    return ", ".join(parts)
-
-
-def seeds_title(table, horizon_slots):
-    """The title of a figure of one scenario: the CI is over seeds, how many and the horizon."""
-    return f"Mean and 95% CI over seeds\n({run_note(table.n_seeds, horizon_slots)})"
-
-
-def ensemble_title(table, horizon_slots):
-    """The title of a figure over a city ensemble: what the CI is over, how many cities and
-    seeds per city (from the table's ``n_cities`` and ``n_seeds``), and the horizon."""
-    n = f"n = {count_text(table.n_cities)} cities \u00d7 {count_text(table.n_seeds)} seeds each"
-    horizon = f",\nhorizon {int(horizon_slots)} slots" if horizon_slots is not None else ""
-    return f"Mean and 95% CI over cities, then seeds\n({n}{horizon})"
+def verdict_colours(table):
+    """The colour of every row's verdict (:func:`verdicts`), a list."""
+    return [VERDICT_COLOURS[v] for v in verdicts(table)]
 
 
 def draw_city(ax, scenario, grid_lines=True, axis_labels=True):

@@ -1,6 +1,8 @@
 # Figures, one rule each (`snakemake -j2 fig2`): plots only, from the aggregate tables. Each writes
 # its PDF, its PNG (in `snakemake --report`) and the CSV of exactly what it draws.
 
+from uavmaneuver.studies import changes_phrase
+
 ALL_FIGURES = figure_files(
     t
     for t in names.FIGURES
@@ -153,10 +155,9 @@ rule study_mismatch:
         logs("figures/study_mismatch.log"),
     localrule: True
     params:
-        # on the main scenario: its flights last the main horizon, not studies.horizon_slots
-        horizon_slots=config["horizon_slots"],
         paper_C=config["experts"]["plos"].get("C"),
         paper_D=config["experts"]["plos"].get("D"),
+        changes=changes_phrase(config, "mismatch"),
     script:
         "../scripts/figures/study_mismatch.py"
 
@@ -171,7 +172,7 @@ rule study_speed:
         logs("figures/study_speed.log"),
     localrule: True
     params:
-        horizon_slots=STUDIES["horizon_slots"],
+        changes=changes_phrase(config, "speed"),
     script:
         "../scripts/figures/study_speed.py"
 
@@ -186,7 +187,7 @@ rule study_users:
         logs("figures/study_users.log"),
     localrule: True
     params:
-        horizon_slots=STUDIES["horizon_slots"],
+        changes=changes_phrase(config, "users"),
     script:
         "../scripts/figures/study_users.py"
 
@@ -201,7 +202,7 @@ rule study_density:
         logs("figures/study_density.log"),
     localrule: True
     params:
-        horizon_slots=STUDIES["horizon_slots"],
+        changes=changes_phrase(config, "density"),
         layouts=STUDIES["density"]["layouts"],
     script:
         "../scripts/figures/study_density.py"

@@ -97,6 +97,8 @@ rule multiverse_tables:
 rule multiverse_figure:
     input:
         specifications=results("multiverse/specifications.csv"),
+        # the claims' definitions: the threshold each rule judges an interval against
+        claims=results("claims/claims.csv"),
         code=code("figures/multiverse.py"),
     output:
         **figure_outputs("multiverse"),

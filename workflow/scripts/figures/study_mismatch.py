@@ -1,4 +1,6 @@
-"""Study: the enhanced learner's throughput over a grid of expert parameters (C, D)."""
+"""Study: the enhanced learner's throughput over a grid of expert parameters (C, D), each cell paired
+with the paper's expert's and the cells of bit-identical runs marked; the horizon and seeds from the
+table."""
 import pandas as pd
 
 from uavmaneuver import plotting
@@ -8,5 +10,5 @@ from uavmaneuver.progress import log_to
 log_to(snakemake.log[0])
 table, out, p = pd.read_csv(snakemake.input.table), snakemake.output, snakemake.params
 write_table(plotting.mismatch_cells(table, p.paper_C, p.paper_D), out.csv)
-fig = plotting.study_mismatch(table, horizon_slots=p.horizon_slots, paper_C=p.paper_C, paper_D=p.paper_D)
+fig = plotting.study_mismatch(table, paper_C=p.paper_C, paper_D=p.paper_D, changes=p.changes)
 plotting.save_figure(fig, out.pdf, out.png)

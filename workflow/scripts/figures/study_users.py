@@ -1,4 +1,5 @@
-"""Study: throughput per policy against the number of users K."""
+"""Study: throughput per policy against the number of users K, over each learner's paired gain on the
+heuristic; the horizon and seeds from the table, what else the study changes from the config."""
 import pandas as pd
 
 from uavmaneuver import plotting
@@ -8,4 +9,4 @@ from uavmaneuver.progress import log_to
 log_to(snakemake.log[0])
 table, out, p = pd.read_csv(snakemake.input.table), snakemake.output, snakemake.params
 write_table(table, out.csv)
-plotting.save_figure(plotting.study_users(table, horizon_slots=p.horizon_slots), out.pdf, out.png)
+plotting.save_figure(plotting.study_users(table, changes=p.changes), out.pdf, out.png)
