@@ -206,3 +206,10 @@ def test_readmes_say_the_mismatch_study_runs_the_illustrative_city_itself():
     assert "illustrative city itself" in row and "paired" in row and "bit-identical" in row
     assert "on the illustrative city itself, as its main runs fly it" in " ".join(
         (REPO / "config" / "README.md").read_text().split())
+
+
+def test_mixed_phrase_names_the_studies_that_change_more_than_their_quantity():
+    config = layered_config()
+    assert studies.mixed_phrase(config, list(names.STUDIES)) == (
+        "The users and density studies thus change more than the quantity they vary, so their results mix the two.")
+    assert studies.mixed_phrase(config, ["mismatch", "speed"]) == ""

@@ -19,6 +19,8 @@ from .names import MAIN_SCENARIO, STUDIES
 #: The scenario keys each study varies (its own parameter), which are not "changes".
 OWN_KEYS = {"speed": ("users.speed_m_per_slot",), "users": ("users.n_users",),
             "density": ("buildings.fill_probability", "buildings.layout_seed")}
+#: What every study scenario changes: the channel draws, whose streams are named by the scenario.
+OWN_DRAWS = "its own channel draws"
 #: Keys that belong to a mobility model: they change with it and are not listed on their own.
 _MOBILITY_KEYS = ("users.mobility", "users.waypoints", "users.at_end", "users.n_users", "users.users_seed")
 
@@ -76,7 +78,7 @@ def study_changes(config, study):
         phrases.append(f"{after['users.n_users']} users")
     rest = sorted(k for k in changed if not k.startswith("buildings.") and k not in _MOBILITY_KEYS)
     phrases += [f"scenario.{k} = {after.get(k)}" for k in rest]
-    phrases.append("its own channel draws")  # streams are named by the scenario, never the main one's
+    phrases.append(OWN_DRAWS)  # streams are named by the scenario, never the main one's
     return phrases
 
 
@@ -87,3 +89,16 @@ def changes_phrase(config, study):
     if not changes:
         return "It runs on the illustrative city itself, as its main runs fly it."
     return f"Beside the {STUDIES[study]}, it changes: " + "; ".join(changes) + "."
+
+
+def mixed_phrase(config, studies):
+    """Which of `studies` change more than their own parameter and their channel draws (so their
+    results mix the two), as a sentence; empty when none does."""
+    mixed = [s for s in studies if set(study_changes(config, s)) - {OWN_DRAWS}]
+    if not mixed:
+        return ""
+    names = mixed[0] if len(mixed) == 1 else ", ".join(mixed[:-1]) + f" and {mixed[-1]}"
+    verb = "changes" if len(mixed) == 1 else "change"
+    return (f"The {names} {'study' if len(mixed) == 1 else 'studies'} thus {verb} more than the quantity "
+            f"{'it varies' if len(mixed) == 1 else 'they vary'}, so {'its' if len(mixed) == 1 else 'their'} results "
+            "mix the two.")

@@ -14,7 +14,7 @@ from uavmaneuver.channel import elevation_deg, los_probability
 from uavmaneuver.configuration import n_users
 from uavmaneuver.progress import log, log_to
 from uavmaneuver.scenario import Scenario
-from uavmaneuver.studies import changes_phrase
+from uavmaneuver.studies import changes_phrase, mixed_phrase
 
 log_to(snakemake.log[0])
 i, p, out = snakemake.input, snakemake.params, snakemake.output
@@ -68,6 +68,7 @@ causal = [q for q in (*names.POLICIES, *names.CITY_LEARNERS) if q not in names.C
 # The studies: what each changes beside its own parameter (config), what it found (its table, paired).
 study_tables = {study: pd.read_csv(path) for study, path in zip(p.studies, i.studies)}
 numbers["StudiesScopePhrase"] = study_findings.studies_scope_phrase(study_tables)
+numbers["StudiesMixedPhrase"] = tables.latex_escape(mixed_phrase(config, list(study_tables)))
 for study, table in study_tables.items():
     numbers[tables.macro_name("study", "finding", study)] = tables.latex_escape(
         rt.study_finding(table, causal, names.STUDIES[study]))
