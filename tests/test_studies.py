@@ -13,7 +13,7 @@ from scipy import stats
 
 from uavmaneuver import names, studies
 from uavmaneuver.aggregate import study_table
-from uavmaneuver.study_findings import studies_scope_phrase, study_finding
+from uavmaneuver.study_findings import identical_groups, studies_scope_phrase, study_finding
 from uavmaneuver.validation import layered_config
 
 REPO = Path(__file__).resolve().parents[1]
@@ -83,7 +83,8 @@ def test_study_table_finds_the_bit_identical_runs():
     parts = [("a", "enhanced_plos", run(BASE + 1)), ("b", "enhanced_plos", same),
              ("c", "enhanced_plos", copy.deepcopy(same)), ("d", "enhanced_plos", almost), ("e", "rl", same)]
     table = study_table("mismatch", "expert", parts)
-    assert table.identical_to.tolist() == ["", "b", "b", "", ""]  # another policy's equal run is no match
+    assert table.identical_to.tolist() == ["a", "b", "b", "d", "e"]  # another policy's equal run is no match
+    assert [g.value.tolist() for g in identical_groups(table)] == [["b", "c"]]
 
 
 def test_study_table_refuses_to_pair_runs_of_other_seeds():
@@ -114,11 +115,11 @@ def finding_table(gains):
 def test_study_finding_names_the_leader_at_each_setting_from_the_paired_interval():
     text = study_finding(finding_table({0: (-1.0, -1.5, -0.5), 1: (0.5, 0.2, 0.8), 2: (0.1, -0.2, 0.4)}), CAUSAL,
                          "user speed")
-    assert text.startswith("With 16 seeds over 4,000 slots at each setting of the user speed")
-    assert "enhanced_plos at every setting" in text  # the best learner; never the oracle
-    assert "-1 [-1.5, -0.5] at 0, 0.5 [0.2, 0.8] at 1, 0.1 [-0.2, 0.4] at 2" in text
-    assert "so the heuristic is ahead at 0 and enhanced_plos at 1 and 2" in text
-    assert "excludes 0 at 2 of the 3 settings (not at 2)." in text  # though every unpaired interval overlaps
+    assert text.startswith("With 16 seeds over 4,000 slots at each setting of the user speed, the best learner, "
+                           "enhanced_plos, compared with the heuristic seed by seed:")  # never the oracle
+    assert "the heuristic is ahead at 0 and enhanced_plos at 1 and 2;" in text
+    assert "gain runs from -1 [-1.5, -0.5] to 0.5 [0.2, 0.8] bps/Hz" in text
+    assert "excluding 0 at 2 of the 3 settings (not at 2)." in text  # though every unpaired interval overlaps
 
 
 def test_study_finding_names_each_settings_best_learner_when_it_changes():
@@ -126,8 +127,8 @@ def test_study_finding_names_each_settings_best_learner_when_it_changes():
     table.loc[(table.value == 1) & (table.policy == "rl"), ["throughput_bps_hz_mean", "paired_gain_bps_hz_mean",
                                                             "paired_gain_bps_hz_ci_low", "paired_gain_bps_hz_ci_high"]] = [11, 1, 0.5, 1.5]
     text = study_finding(table, CAUSAL, "K")
-    assert "enhanced_plos 0.5 [0.2, 0.8] at 0, rl 1 [0.5, 1.5] at 1" in text
-    assert "so enhanced_plos is ahead at 0 and rl at 1" in text
+    assert "the best learner (enhanced_plos or rl) compared with the heuristic" in text
+    assert "enhanced_plos is ahead at 0 and rl at 1;" in text and "excluding 0 at all 2 settings." in text
 
 
 def test_mismatch_finding_states_the_paired_differences_and_the_identical_cells():
@@ -136,9 +137,9 @@ def test_mismatch_finding_states_the_paired_differences_and_the_identical_cells(
     table = study_table("mismatch", "expert (C, D)", parts, versus_value="C10").assign(C=[5, 10, 15, 20], D=0.6)
     text = study_finding(table, CAUSAL, "expert (C, D)")
     assert "With 6 seeds over 5 slots at each of its 4 settings" in text
-    assert "reference cell (C, D) = (10, 0.6)" in text
-    assert "at 1 of them the paired interval excludes 0 ((15, 0.6): 0.4 [0.4, 0.4])" in text
-    assert "2 of its 4 settings give bit-identical runs" in text and "(C, D) = (5, 0.6) and (10, 0.6)" in text
+    assert "paired with the cell (C, D) = (10, 0.6) seed by seed" in text
+    assert "excludes 0 at 1 of the 3 ((15, 0.6): 0.4 [0.4, 0.4])" in text
+    assert "2 settings fly bit-identical runs, seed by seed ((C, D) = (5, 0.6) and (10, 0.6))" in text
 
 
 def test_studies_scope_phrase_groups_the_studies_by_seeds_and_horizon():

@@ -135,7 +135,8 @@ def study_table(study, parameter, values_runs, versus_policy=None, versus_value=
     DataFrame with ``study, parameter, value, policy``, ``throughput_bps_hz_{mean,ci_low,ci_high}``,
     ``n_seeds``, ``horizon_slots`` (the runs' slots), :data:`PAIRED_COLUMNS` and ``identical_to``:
     the first value (in table order) of the same policy whose runs are bit-identical to this row's,
-    every slot of every seed (its own value if it is that first one), empty where none is.
+    every slot of every seed; its own value where it is that first one, or where no other value's
+    runs are (rows of one policy with the same ``identical_to`` flew the same flights).
     """
     if versus_policy is not None and versus_value is not None:
         raise ValueError("study_table: compare against a policy or a value, not both")
@@ -169,15 +170,11 @@ def _paired_gain(run, reference, what):
 
 def _identical_runs(rates):
     """For each (value, policy, rate (S, N)): the first value of the same policy whose rate array
-    is bit-identical to this one (its own value if it is that first one), or "" where none is."""
-    classes = {}
+    is bit-identical to this one (its own value where it is that first one)."""
+    first = {}
     for value, policy, rate in rates:
-        classes.setdefault((policy, rate.shape, rate.tobytes()), []).append(value)
-    out = []
-    for _, policy, rate in rates:
-        members = classes[(policy, rate.shape, rate.tobytes())]
-        out.append(members[0] if len(members) > 1 else "")
-    return out
+        first.setdefault((policy, rate.shape, rate.tobytes()), value)
+    return [first[(policy, rate.shape, rate.tobytes())] for _, policy, rate in rates]
 
 
 def setup_table(scenario, los_slot):

@@ -96,8 +96,9 @@ def mismatch_cells(table, paper_C=None, paper_D=None):
         table.D, np.nan if paper_D is None else paper_D)
     low = table.get("paired_gain_bps_hz_ci_low", np.nan * half)
     high = table.get("paired_gain_bps_hz_ci_high", np.nan * half)
-    classes = table.get("identical_to", "").fillna("").astype(str) if "identical_to" in table else [""] * len(table)
-    letters = {c: string.ascii_uppercase[i % 26] for i, c in enumerate(dict.fromkeys(c for c in classes if c))}
+    classes = (table.identical_to.astype(str) if "identical_to" in table else table.value.astype(str)).tolist()
+    shared = [c for c in dict.fromkeys(classes) if classes.count(c) > 1]  # a class of one is no group
+    letters = {c: string.ascii_uppercase[i % 26] for i, c in enumerate(shared)}
     return table.assign(throughput_bps_hz_ci_half=half, paper=paper, paired_apart=(low > 0) | (high < 0),
                         identical_tag=[letters.get(c, "") for c in classes])
 

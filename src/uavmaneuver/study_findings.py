@@ -31,39 +31,41 @@ def _cell_name(row):
     return f"({row.C:g}, {row.D:g})" if {"C", "D"} <= set(row.index) else format_number(row.value)
 
 
-def _identical_phrase(study):
-    """Which cells' runs are bit-identical, from the table's ``identical_to``."""
-    marked = study[study.identical_to.fillna("").astype(str) != ""]
-    if marked.empty:
-        return "no two settings give bit-identical runs"
-    from .report_text import join_words
-
-    groups = [join_words([_cell_name(r) for _, r in g.iterrows()])
-              for _, g in marked.groupby(marked.identical_to.astype(str), sort=False)]
-    return (f"{len(marked)} of its {len(study)} settings give bit-identical runs, slot by slot and seed by seed: "
-            f"{'(C, D) = ' if 'C' in study else ''}{'; '.join(groups)}, so at these settings the expert does not change the learner's flights")
+def identical_groups(study):
+    """The settings whose runs are bit-identical, as lists of rows (a class of one is no group):
+    rows of the same policy with the same ``identical_to`` (:func:`uavmaneuver.aggregate.study_table`)."""
+    classes = study.groupby([study.policy, study.identical_to.astype(str)], sort=False)
+    return [rows for _, rows in classes if len(rows) > 1]
 
 
-def _single_policy_finding(study, parameter):
+def _identical_phrase(study, join_words):
+    """Which settings' runs are bit-identical, in words."""
+    groups = identical_groups(study)
+    if not groups:
+        return "no two settings fly bit-identical runs"
+    cells = "; ".join(join_words([_cell_name(r) for _, r in g.iterrows()]) for g in groups)
+    n = sum(len(g) for g in groups)
+    return (f"{n} settings fly bit-identical runs, seed by seed ({'(C, D) = ' if 'C' in study else ''}{cells}): "
+            "there the setting does not change the flights")
+
+
+def _single_policy_finding(study, parameter, join_words):
     """The mismatch study: each cell paired with the reference cell (the paper's expert)."""
     mean = "throughput_bps_hz_mean"
-    best, worst = study.loc[study[mean].idxmax()], study.loc[study[mean].idxmin()]
     text = (f"With {horizon_seeds_phrase(study)} at each of its {len(study)} settings of the {parameter}, the "
-            f"{study.policy.iloc[0]} learner's mean throughput ranges from {format_number(worst[mean])} to "
-            f"{format_number(best[mean])} bps/Hz")
+            f"{study.policy.iloc[0]} learner's mean ranges from {format_number(study[mean].min())} to "
+            f"{format_number(study[mean].max())} bps/Hz")
     paired = study.dropna(subset=["paired_gain_bps_hz_mean"])
     if paired.empty:
-        return text + f"; no setting is paired with a reference, so none is compared; {_identical_phrase(study)}."
+        return f"{text}; no setting is paired with a reference; {_identical_phrase(study, join_words)}."
     ref = study[study.value.astype(str) == str(paired.paired_against.iloc[0])].iloc[0]
-    apart = paired[[_excludes_zero(r) for _, r in paired.iterrows()]]
-    said = "; ".join(f"{_cell_name(r)}: {_interval(r)}" for _, r in apart.iterrows())
-    verdict = (f"at {len(apart)} of them the paired interval excludes 0 ({said})" if len(apart)
-               else "at none of them does the paired interval exclude 0")
-    others = f"the other {len(paired)} settings differ" if len(paired) > 1 else "the other setting differs"
-    return (f"{text}. Compared with the reference cell {'(C, D) = ' if 'C' in study else ''}{_cell_name(ref)} by the "
-            f"paired difference over seeds, {others} from it by {format_number(paired.paired_gain_bps_hz_mean.min())} "
-            f"to {format_number(paired.paired_gain_bps_hz_mean.max())} bps/Hz, and {verdict}; "
-            f"{_identical_phrase(study)}.")
+    apart = [f"{_cell_name(r)}: {_interval(r)}" for _, r in paired.iterrows() if _excludes_zero(r)]
+    gains = paired.paired_gain_bps_hz_mean
+    return (f"{text}; paired with the cell {'(C, D) = ' if 'C' in study else ''}{_cell_name(ref)} seed by seed, the "
+            f"others differ by {format_number(gains.min())} to {format_number(gains.max())} bps/Hz, with a paired "
+            f"interval that excludes 0 at {len(apart) or 'none'} of the {len(paired)}"
+            f"{' (' + '; '.join(apart) + ')' if apart else ''}; "
+            f"{_identical_phrase(study, join_words)}.")
 
 
 def _leaders(study, causal):
@@ -85,33 +87,35 @@ def study_finding(study: pd.DataFrame, causal: Sequence[str], parameter: str) ->
 
     With one policy (the mismatch study): the range of its means, the paired difference of each
     setting with the reference cell and where its interval excludes 0, and the settings whose
-    runs are bit-identical. With several: at each setting, the paired gain of the best causal
-    learner (highest mean) over the reference (the heuristic), hence which of the two leads, and
-    where that paired interval includes 0 (neither leads beyond it); horizon and seeds from the
-    table.
+    runs are bit-identical. With several: at each setting, whether the reference (the heuristic)
+    or the best causal learner (highest mean) is ahead by their paired difference, where that
+    paired interval excludes 0, and the largest gains either way; horizon and seeds from the table.
     """
     from .report_text import join_words
 
     if study.policy.nunique() == 1:
-        return _single_policy_finding(study, parameter)
+        return _single_policy_finding(study, parameter, join_words)
     scope = f"With {horizon_seeds_phrase(study)} at each setting of the {parameter}"
     if study.paired_gain_bps_hz_mean.isna().all():
         return f"{scope}, the study's table pairs no policy with a reference, so it draws no comparison."
     leaders = _leaders(study, causal)
     reference = f"the {leaders[0][2].paired_against}"
-    same = len({b.policy for _, _, b in leaders}) == 1
-    best = f"the best learner, {leaders[0][2].policy} at every setting," if same else "the best learner at each setting"
-    gains = ", ".join(f"{'' if same else b.policy + ' '}{_interval(b)} at {v}" for v, _, b in leaders)
     by_leader: dict[str, list[str]] = {}
     for value, leader, _ in leaders:
         by_leader.setdefault(reference if leader == str(leaders[0][2].paired_against) else leader, []).append(value)
-    ahead = [f"{who} {'is ahead ' if i == 0 else ''}at {join_words(values)}" for i, (who, values) in
-             enumerate(by_leader.items())]
+    ahead = join_words([f"{who} {'is ahead ' if i == 0 else ''}at {join_words(values)}"
+                        for i, (who, values) in enumerate(by_leader.items())])
+    learners = {b.policy for _, _, b in leaders}
+    best = (f"the best learner, {next(iter(learners))}," if len(learners) == 1
+            else f"the best learner ({join_words(sorted(learners), 'or')})")
+    rows = sorted((b for _, _, b in leaders), key=lambda b: b.paired_gain_bps_hz_mean)
+    span = (f"{_interval(rows[0])} to {_interval(rows[-1])} bps/Hz" if len(rows) > 1
+            else f"{_interval(rows[0])} bps/Hz")
     open_at = [v for v, _, b in leaders if not _excludes_zero(b)]
-    return (f"{scope}, each learner compared with {reference} by the paired difference over seeds: {best} gains "
-            f"{gains} bps/Hz (mean [95% CI]) over {reference}, so {join_words(ahead)}; the paired interval "
-            f"excludes 0 at {len(leaders) - len(open_at)} of the {len(leaders)} settings"
-            + (f" (not at {join_words(open_at)})." if open_at else "."))
+    decided = (f"at all {len(leaders)} settings" if not open_at
+               else f"at {len(leaders) - len(open_at)} of the {len(leaders)} settings (not at {join_words(open_at)})")
+    return (f"{scope}, {best} compared with {reference} seed by seed: {ahead}; the learner's paired gain runs from "
+            f"{span} (mean [95% CI]), its interval excluding 0 {decided}.")
 
 
 def studies_scope_phrase(tables: Mapping[str, pd.DataFrame]) -> str:
