@@ -94,13 +94,11 @@ def test_locations_phrase_measures_the_nearest_user():
         "at slot 9, the zero-Q UAV is 50~m from the nearest user and sees 1 of 2 users in LoS")
 
 
-def test_illustrative_rows_are_matched_by_claim_text_not_by_number():
+def test_illustrative_rows_join_the_ensembles_by_their_fixed_ids():
     ensemble = claims_table([(13, True, 1.0, ""), (14, False, 0.0, ""), (15, True, 1.0, "")])
     ensemble["claim"] = ["oracle beats a.", "oracle beats fitted.", "oracle beats b."]
-    local = claims_table([(13, False, 0.0, ""), (14, True, 1.0, "")])  # no fitted learner: b is 14 here
+    local = claims_table([(13, False, 0.0, ""), (15, True, 1.0, "")])  # no fitted learner: no 14 here
     local["claim"] = ["oracle beats a.", "oracle beats b."]
-    aligned = rt.align_ids(local, ensemble)
-    assert dict(zip(aligned.claim_id, aligned.claim)) == {"13": "oracle beats a.", "15": "oracle beats b."}
     latex = rt.claims_table_latex(ensemble, [], "c", "tab:c", "tab:d", illustrative=local)
     row = next(line for line in latex.splitlines() if line.startswith("XV &"))
     assert row.endswith("holds \\\\") and "refuted" not in row.split("& D")[0]

@@ -96,3 +96,16 @@ def test_a_collapse_is_the_longest_run_below_half_the_median():
     assert collapse_sentence(table) == ("The heuristic's smoothed throughput falls to 0.05 bps/Hz between slots 800 "
                                         "and 940 (its median over the flight is 10 bps/Hz).")
     assert collapse(table.assign(throughput_bps_hz_mean=10.0)) is None and collapse_sentence(table, "rl") == ""
+
+
+def test_the_decline_joins_claim_1s_why_only_where_its_interval_is_above_0():
+    claims = pd.DataFrame([claim("1", "refuted", 9400, 9000, 9700)])
+    survival = pd.DataFrame({"policy": ["rl"], "censoring_slot": [9000], "censored_share": [0.75],
+                             "km_median_slot": [np.inf]})
+    decline = pd.DataFrame({"policy": ["rl"], "peak_slot": [3179], "beyond_oracle_bps_hz": [1.05],
+                            "beyond_ci_low": [0.41], "beyond_ci_high": [1.68]})
+    text = mechanisms(claims, pd.DataFrame(columns=["claim_id"]), survival, None, decline=decline)["1"]
+    assert text.endswith(" Its curve does not settle: after its peak at slot 3,179 its throughput falls by 1.05 "
+                         "[0.41, 1.68] bps/Hz beyond the oracle's by the end of the flight.")
+    flat = decline.assign(beyond_ci_low=-0.1)
+    assert "settle" not in mechanisms(claims, pd.DataFrame(columns=["claim_id"]), survival, None, decline=flat)["1"]

@@ -40,7 +40,6 @@ __all__ = [
     "study_finding",
     "verdict_word",
     "agreement_phrase",
-    "align_ids",
     "regret_phrase",
 ]
 
@@ -62,17 +61,6 @@ def _rows(claims: pd.DataFrame) -> pd.DataFrame:
     if out["claim_id"].duplicated().any():
         raise ValueError("claim_id values must be unique")
     return out.iloc[sorted(range(len(out)), key=lambda i: claim_order(out.claim_id.iloc[i]))].reset_index(drop=True)
-
-
-def align_ids(other: pd.DataFrame, claims: pd.DataFrame) -> pd.DataFrame:
-    """The rows of ``other`` (the illustrative city's table) that state a claim of ``claims``,
-    relabelled with that claim's id: the two tables number their own checks differently (the
-    ensemble has a city-fitted learner the illustrative city does not), so a claim is matched by
-    its text, never by its number."""
-    id_of = dict(zip(claims.claim.astype(str), claims.claim_id.astype(str)))
-    out = other[other.claim.astype(str).isin(id_of)].copy()
-    out["claim_id"] = out.claim.astype(str).map(id_of)
-    return out.reset_index(drop=True)
 
 
 def verdict_word(verdict: Any) -> str:
@@ -371,7 +359,7 @@ def claims_table_latex(claims: pd.DataFrame, names: Iterable[str], caption: str,
     rows = _rows(claims)
     groups, methods, key_of = definition_groups(rows, names)
     local = {} if illustrative is None else {
-        r.claim_id: r for r in _rows(align_ids(illustrative, rows)).itertuples(index=False)}
+        r.claim_id: r for r in _rows(illustrative).itertuples(index=False)}  # claim ids name one claim everywhere
     claim_w, metric_w = ("0.22", "0.20") if local else ("0.28", "0.25")
     spec = (f"@{{}}l{_WRAP}p{{{claim_w}\\linewidth}}{_WRAP}p{{{metric_w}\\linewidth}}{_WRAP}p{{0.13\\linewidth}}"
             f"r{_WRAP}p{{0.075\\linewidth}}l" + (f"{_WRAP}p{{0.13\\linewidth}}" if local else "") + "@{}")
@@ -459,7 +447,7 @@ def agreement_phrase(ensemble: pd.DataFrame, illustrative: pd.DataFrame) -> str:
     """On how many of the paper's claims the illustrative city's verdict equals the ensemble's,
     e.g. "6 of the original's 8 claims (all but II and III)"."""
     a = _rows(ensemble)
-    b = _rows(align_ids(illustrative, a))
+    b = _rows(illustrative)
     paper = a[(a.source == "paper") & ~a.claim_id.map(is_part)]
     illus = dict(zip(b.claim_id, b.verdict.map(word)))
     differ = [claim_label(c) for c, v in zip(paper.claim_id, paper.verdict) if c in illus and word(v) != illus[c]]

@@ -121,3 +121,30 @@ def as_frame(claims, why):
     rows = claims.assign(claim_id=claims.claim_id.astype(str))
     return pd.DataFrame({"claim_id": rows.claim_id, "verdict": rows.verdict.map(word),
                          "why": [why.get(c, "") for c in rows.claim_id]})
+
+
+def limits_sentence(robustness):
+    """Every choice whose single change flips a claim's registered verdict, in words: "how slow
+    the users walk flips claims II, III, VI(a) and VII; the LoS Rician factor flips claim VII"."""
+    from .report_text import choices_phrase
+    from .why import limits
+
+    flips = limits(robustness)
+    if not flips:
+        return "no single change of reading flips any claim's verdict"
+    return "; ".join(f"{choices_phrase([key])} flips {'claim' if len(ids) == 1 else 'claims'} "
+                     f"{join_words([claim_label(c) for c in ids])}" for key, ids in flips.items())
+
+
+def verdict_inputs(claims, pairs, survival, censoring, illustrative, regime, robustness, durations, exploration,
+                   decline=None):
+    """(paper's verdict list, our findings' list, macros): the report's verdicts, each stated once,
+    with why each refuted or not-shown claim comes out so, from the tables."""
+    from .why import mechanisms
+
+    because = mechanisms(claims, pairs, survival, censoring, durations, exploration, decline)
+    context = dict(illustrative=illustrative, regime=regime, robustness=robustness, why=because, durations=durations)
+    macros = {"SanityPhrase": latex_escape(sanity_sentence(claims))}
+    if robustness is not None:
+        macros["LimitsPhrase"] = limits_sentence(robustness)
+    return (verdict_list(claims, "paper", **context), verdict_list(claims, "ours", ["finding"], **context), macros)

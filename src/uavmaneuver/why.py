@@ -55,7 +55,7 @@ def convergence(r, survival, censoring, design="rl"):
     text = (f"{_capital(_name(design))}'s convergence slot is censored in {num(100 * s.censored_share)}% of "
             f"the cities (its curve has not stayed within the tolerance for a whole final window by slot {tau:,}); "
             f"its Kaplan-Meier median {median}")
-    reading = censoring[censoring.claim_id.astype(str) == str(r.claim_id)]
+    reading = [] if censoring is None else censoring[censoring.claim_id.astype(str) == str(r.claim_id)]
     if len(reading):
         text += f", and the censoring-aware reading of this claim is {word(reading.verdict.iloc[0])}"
     return text + "."
@@ -162,10 +162,22 @@ def fairness_f1(r, pairs):
     return text + "."
 
 
-def mechanisms(claims, pairs, survival=None, censoring=None, durations=(), exploration=None):
+def decline_clause(decline, design):
+    """ "after its peak at slot 3,179 its throughput falls by 1.05 [0.41, 1.68] bps/Hz beyond the
+    oracle's", where the decline table's interval of `design` lies above 0 (else "")."""
+    rows = decline.set_index("policy")
+    if design not in rows.index or not rows.loc[design, "beyond_ci_low"] > 0:
+        return ""
+    r = rows.loc[design]
+    return (f"after its peak at slot {int(r.peak_slot):,} its throughput falls by {num(r.beyond_oracle_bps_hz)} "
+            f"[{num(r.beyond_ci_low)}, {num(r.beyond_ci_high)}] bps/Hz beyond the oracle's by the end of the flight")
+
+
+def mechanisms(claims, pairs, survival=None, censoring=None, durations=(), exploration=None, decline=None):
     """{claim id: sentence} for every whole claim (and part) that is refuted or not shown, from the
     claims table, its pairs table and the convergence claims' censoring tables; `exploration` is
-    the learners' exploration probability at the end of the shortest duration (claim 6b)."""
+    the learners' exploration probability at the end of the shortest duration (claim 6b);
+    `decline` (the late decline's table) adds zero-initialised learning's decline to claims 1 and 5a."""
     claims = claims.assign(claim_id=claims.claim_id.astype(str))
     out = {}
     for r in claims.itertuples(index=False):
@@ -191,6 +203,8 @@ def mechanisms(claims, pairs, survival=None, censoring=None, durations=(), explo
             out[cid] = refuting_pairs(r, pairs)
         elif one_quantity(r) is not None:
             out[cid] = one_quantity(r)
+        if cid in ("1", "5a") and cid in out and decline is not None and decline_clause(decline, "rl"):
+            out[cid] += f" Its curve does not settle: {decline_clause(decline, 'rl')}."
     return out
 
 

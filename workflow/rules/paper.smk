@@ -11,15 +11,20 @@ PAPER_FIGURES = [
     for t, f in names.FIGURES.items()
     if PAPER_MULTIVERSE or t not in names.MULTIVERSE_FIGURES
 ]
-PAPER_GENERATED = ["params", "claims", "numbers", "paths", "robustness"]
+PAPER_GENERATED = ["params", "claims", "numbers", "paths", "robustness", "verdicts", "findings"]
 PAPER_GENERATED_DIR = results("report/generated")
 
 
 rule paper_inputs:
     input:
         claims=results("claims/claims.csv"),
+        pairs=results("claims/pairs.csv"),
+        censoring=results("claims/censoring.csv"),
+        survival=results("claims/convergence_survival.csv"),
         figures=expand(results("figures/{name}.pdf"), name=PAPER_FIGURES),
         scenario=MAIN_SCENARIO_FILE,
+        convergence=results("aggregates/convergence.csv"),
+        decline=DECLINE_OUTPUTS,
         duration=results("aggregates/duration.csv"),
         regret=results("aggregates/regret.csv"),
         illustrative=results("claims/illustrative.csv"),
@@ -43,6 +48,7 @@ rule paper_inputs:
         durations=FIG["durations"],
         studies=list(names.STUDIES),
         plugins=list(PLUGINS),
+        floor=DECLINE["variants"].get(decline.FLOOR, {}).get("learning.epsilon_min"),
         multiverse_absent=multiverse_unavailable(),
     script:
         "../scripts/paper_inputs.py"

@@ -6,7 +6,7 @@ and the outputs, with its wording chosen by the data (uavmaneuver.report_text).
 import os
 
 import numpy as np
-from uavmaneuver import names, report_text as rt, study_findings, tables
+from uavmaneuver import decline, names, report_text as rt, report_verdicts, study_findings, tables, why
 from uavmaneuver.artifacts import read_table, write_text
 from uavmaneuver.channel import elevation_deg, los_probability
 from uavmaneuver.configuration import n_users
@@ -17,7 +17,7 @@ from uavmaneuver.studies import changes_phrase, mixed_phrase
 log_to(snakemake.log[0])
 i, p, out = snakemake.input, snakemake.params, snakemake.output
 config, durations = p.config, [int(n) for n in p.durations]
-claims, illustrative = read_table(i.claims), read_table(i.illustrative)
+claims, illustrative = read_table(i.claims, dtype={"claim_id": str}), read_table(i.illustrative, dtype={"claim_id": str})
 sc = Scenario.load(i.scenario)
 duration = read_table(i.duration)
 full = duration[duration.duration_slots == duration.duration_slots.max()].set_index("policy")
@@ -100,10 +100,25 @@ if p.multiverse_absent is None:
                 r"(each on its own cities and seeds), which single choice changed one at a time on the headline "
                 r"ensemble flips the verdict, and the favourable reading's verdict on fresh cities."))
 else:
+    robustness = None
     numbers["MvAbsent"] = tables.latex_escape(p.multiverse_absent)
     write_text(out.robustness, "% Generated: this configuration has no multiverse.\n")
+# The verdicts, each stated once, with why; the late decline and the illustrative heuristic's collapse.
+shortest = min(durations)
+exploration = max(learning["epsilon"] * np.exp(-learning["epsilon_decay_per_slot"] * shortest),
+                  learning.get("epsilon_min", 0.0))
+trend, mechanism, predictions = (read_table(path) for path in i.decline)
+verdict_list, findings_list, verdict_macros = report_verdicts.verdict_inputs(
+    claims, *(read_table(path, dtype={"claim_id": str}) for path in (i.pairs, i.survival, i.censoring)),
+    illustrative, regime, robustness, durations, exploration, trend)
+write_text(out.verdicts, verdict_list)
+write_text(out.findings, findings_list)
+numbers.update(verdict_macros)
+numbers["DeclinePhrase"] = tables.latex_escape(decline.decline_sentences(trend, mechanism, predictions, floor=p.floor))
+numbers["HeuristicCollapsePhrase"] = tables.latex_escape(why.collapse_sentence(read_table(i.convergence)))
+numbers["CensoringSlot"] = int(read_table(i.survival).censoring_slot.iloc[0])
 macros = {**rt.claim_macros(claims, durations=durations),
-          **rt.claim_macros(rt.align_ids(illustrative, claims), prefix="Illus", durations=durations), **numbers}
+          **rt.claim_macros(illustrative, prefix="Illus", durations=durations), **numbers}
 
 policy_names = [*names.CITY_POLICIES, *p.plugins]
 write_text(out.params, rt.params_table_latex(
