@@ -98,3 +98,11 @@ def test_compare_reads_claim_ids_as_labels_in_table_order(tmp_path):
     flipped.loc[1, "verdict"] = "not shown"
     status, notes = compare(flipped, table)
     assert status == "different" and notes[0].startswith("claim 5a:")
+
+
+def test_a_claim_that_holds_at_other_durations_is_different():
+    table = claims().assign(holds_at=["N >= 100", "none", float("nan")])
+    moved = table.assign(holds_at=["N >= 2,000", "none", float("nan")])
+    status, notes = compare(moved, table)
+    assert status == "different" and notes == ["claim 1: holds_at N >= 100 expected, N >= 2,000 now"]
+    assert compare(table.copy(), table) == ("identical", [])  # an empty cell equals an empty cell

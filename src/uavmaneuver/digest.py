@@ -20,7 +20,14 @@ OPTIONAL = ("kind", "n_cities", "n_seeds", "share_of_cities_holding", "share_ci_
 #: The numbers a check compares (the verdicts are compared as words).
 NUMBERS = ("value", "ci_low", "ci_high", "share_of_cities_holding", "share_of_cities_in_direction",
            "share_of_cities_refuted", "censored_share")
+#: The columns a check compares as words: a verdict, and where in flight duration a claim holds.
+WORDS = ("holds", "verdict", "holds_at")
 MARKERS = ("<!-- results-at-a-glance:start -->", "<!-- results-at-a-glance:end -->")
+
+
+def _word(value):
+    """A word cell as text, an empty cell (NaN after a CSV round trip) as ""."""
+    return "" if value is None or (isinstance(value, float) and np.isnan(value)) else str(value)
 
 
 def _by_claim(column):
@@ -44,9 +51,12 @@ def compare(fresh, expected, tolerance=0.5):
     if missing:
         return "different", [f"the fresh table lacks the columns {missing}"]
     same = all(np.array_equal(fresh[c].to_numpy(float), expected[c].to_numpy(float), equal_nan=True) for c in numbers)
-    flips = [f"claim {i}: {c} {expected[c][i]} expected, {fresh[c][i]} now"
-             for c in ("holds", "verdict") if c in expected.columns
-             for i in expected.index if str(fresh[c][i]) != str(expected[c][i])]
+    words = [c for c in WORDS if c in expected.columns]
+    missing = [c for c in words if c not in fresh.columns]
+    if missing:
+        return "different", [f"the fresh table lacks the columns {missing}"]
+    flips = [f"claim {i}: {c} {expected[c][i]} expected, {fresh[c][i]} now" for c in words
+             for i in expected.index if _word(fresh[c][i]) != _word(expected[c][i])]
     if same and not flips:
         return "identical", []
     half = (expected.ci_high - expected.ci_low) / 2
