@@ -71,7 +71,7 @@ def test_each_definition_and_ci_method_is_written_once():
     assert groups == [(["11", "12", "13"], "per seed, oracle minus rl; holds if above 0")]
     assert methods == ["pooled: 95% CI (a; b)"]  # the ";" inside parentheses does not split
     assert set(key_of.values()) == {"D1"}
-    latex = rt.claims_table_latex(table, ["rl", "heuristic", "random", "oracle"], "c", "tab:c", "tab:d", illustrative=table)
+    latex = rt.definitions_table_latex(table, ["rl", "heuristic", "random", "oracle"], "c", "tab:d")
     assert latex.count("oracle minus rl") == 1 and latex.count("95\\% CI (a; b)") == 1
 
 
@@ -79,7 +79,7 @@ def test_definition_keys_list_non_adjacent_rows_one_by_one():
     table = claims_table([(c, True, 1.0, "") for c in (7, 8, 9, 10, 11, 26)])
     table["definition"] = ["gain of a over b", "other", "gain of a over c", "gain of a over rl",
                            "gain of a over heuristic", "gain of a over random"]
-    latex = rt.claims_table_latex(table, ["rl", "heuristic", "random", "b", "c"], "c", "tab:c", "tab:d")
+    latex = rt.definitions_table_latex(table, ["rl", "heuristic", "random", "b", "c"], "c", "tab:d")
     assert "D1 & VII, IX--XI, XXVI & gain of a over b" in latex  # not "VII--XXVI": VIII is not D1
 
 
@@ -92,18 +92,6 @@ def test_locations_phrase_measures_the_nearest_user():
     ])
     assert rt.locations_phrase(locations, {"rl": "zero-Q"}) == (
         "at slot 9, the zero-Q UAV is 50~m from the nearest user and sees 1 of 2 users in LoS")
-
-
-def test_illustrative_rows_join_the_ensembles_by_their_fixed_ids():
-    ensemble = claims_table([(13, True, 1.0, ""), (14, False, 0.0, ""), (15, True, 1.0, "")])
-    ensemble["claim"] = ["oracle beats a.", "oracle beats fitted.", "oracle beats b."]
-    local = claims_table([(13, False, 0.0, ""), (15, True, 1.0, "")])  # no fitted learner: no 14 here
-    local["claim"] = ["oracle beats a.", "oracle beats b."]
-    latex = rt.claims_table_latex(ensemble, [], "c", "tab:c", "tab:d", illustrative=local)
-    row = next(line for line in latex.splitlines() if line.startswith("XV &"))
-    assert row.endswith("holds \\\\") and "refuted" not in row.split("& D")[0]
-    assert row.rstrip(" \\").endswith("1.5 [0.5, 2.5], holds")
-    assert next(line for line in latex.splitlines() if line.startswith("XIV &")).endswith("&  \\\\")
 
 
 # -- every user's rate and the multiverse ---------------------------------------------------------

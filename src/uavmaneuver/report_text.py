@@ -27,7 +27,7 @@ __all__ = [
     "claim_macros",
     "claim_order",
     "claim_suffix",
-    "claims_table_latex",
+    "definitions_table_latex",
     "count_phrase",
     "definition_groups",
     "durations_phrase",
@@ -347,38 +347,14 @@ def _ci(r: Any) -> str:
     return latex_escape(f"[{format_number(r.ci_low)}, {format_number(r.ci_high)}]")
 
 
-def claims_table_latex(claims: pd.DataFrame, names: Iterable[str], caption: str, label: str,
-                       definitions_label: str, illustrative: pd.DataFrame | None = None) -> str:
-    """The ensemble's claims table with a definition key per row, then the definitions table.
-
-    Each row: id, claim, metric, value [CI], the share of cities holding as "k of n", verdict,
-    the key of its definition and, with ``illustrative``, the same claim's value, CI and verdict
-    on the illustrative city; each measure and each CI method is written once, in the table that
-    follows (``definitions_label``).
-    """
+def definitions_table_latex(claims: pd.DataFrame, names: Iterable[str], caption: str, label: str) -> str:
+    """Each measure of the claims table and each CI method once: a key per group of rows whose
+    measures differ only by the policies they name (:func:`definition_groups`), with the claims
+    it defines, then the CI methods. The verdicts themselves are the report's verdict list's."""
     rows = _rows(claims)
-    groups, methods, key_of = definition_groups(rows, names)
-    local = {} if illustrative is None else {
-        r.claim_id: r for r in _rows(illustrative).itertuples(index=False)}  # claim ids name one claim everywhere
-    claim_w, metric_w = ("0.22", "0.20") if local else ("0.28", "0.25")
-    spec = (f"@{{}}l{_WRAP}p{{{claim_w}\\linewidth}}{_WRAP}p{{{metric_w}\\linewidth}}{_WRAP}p{{0.13\\linewidth}}"
-            f"r{_WRAP}p{{0.075\\linewidth}}l" + (f"{_WRAP}p{{0.13\\linewidth}}" if local else "") + "@{}")
-    header = (r"\# & Claim & Metric & Value [95\,\% CI] & Cities & Verdict & Def."
-              + (r" & Illustrative city" if local else "") + r" \\")
-    out = _longtable(spec, header, caption, label)
-    for r in rows.itertuples(index=False):
-        cities = count_phrase(r.share_of_cities_holding, r.n_cities) if "n_cities" in rows.columns else ""
-        there = local.get(r.claim_id)
-        extra = ("" if not local else " & " + ("" if there is None else
-                 f"{latex_escape(format_number(there.value))} {_ci(there)}, {word(there.verdict)}"))
-        out.append(f"{claim_label(r.claim_id)} & {latex_escape(r.claim)} & {latex_escape(r.metric, breakable=True)} & "
-                   f"{latex_escape(format_number(r.value))} {_ci(r)} & {cities} & {word(r.verdict)} & "
-                   f"{key_of[r.claim_id]}{extra} \\\\")
-    out += [r"\end{longtable}", r"\endgroup"]
+    groups, methods, _ = definition_groups(rows, names)
     spec = f"@{{}}l{_WRAP}p{{0.14\\linewidth}}{_WRAP}p{{0.76\\linewidth}}@{{}}"
-    out += _longtable(spec, r"Key & Rows & Definition \\",
-                      r"Definitions of the measures of Table~\ref{" + label + r"}, each once; rows that "
-                      r"share a key differ only by the policies their metric names.", definitions_label)
+    out = _longtable(spec, r"Key & Claims & Definition \\", caption, label)
     for i, (ids, measure) in enumerate(groups):
         out.append(f"D{i + 1} & {_id_span(ids, list(rows.claim_id))} & {latex_escape(measure, breakable=True)} \\\\")
     out.append(r"\midrule")

@@ -69,7 +69,8 @@ def claim_item(r, parts=(), illustrative=None, regime=None, robustness=None, why
             f"is {_ci(r)}.", cities_sentence(r)]
     censored = getattr(r, "censored_share", float("nan"))
     if censored == censored and censored is not None:
-        text.append(f"Its convergence slot is censored in {_num(100 * censored)}\\,\\% of the cities.")
+        text.append(f"Its convergence slot is censored in {latex_escape(format_number(100 * censored, 2))}\\,\\% "
+                    "of the cities.")
     for p in parts:
         at = p.holds_at if isinstance(p.holds_at, str) and p.holds_at else ""
         said = f"Part~{claim_label(p.claim_id)}, {latex_escape(p.claim[:1].lower() + p.claim[1:]).rstrip('.')}, "

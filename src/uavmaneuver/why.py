@@ -52,7 +52,7 @@ def convergence(r, survival, censoring, design="rl"):
     tau = int(s.censoring_slot)
     median = ("is not reached by slot " + f"{tau:,}" if not np.isfinite(s.km_median_slot)
               else f"is slot {int(s.km_median_slot):,}")
-    text = (f"{_capital(_name(design))}'s convergence slot is censored in {num(100 * s.censored_share)}% of "
+    text = (f"{_capital(_name(design))}'s convergence slot is censored in {num(100 * s.censored_share, 2)}% of "
             f"the cities (its curve has not stayed within the tolerance for a whole final window by slot {tau:,}); "
             f"its Kaplan-Meier median {median}")
     reading = [] if censoring is None else censoring[censoring.claim_id.astype(str) == str(r.claim_id)]

@@ -125,12 +125,11 @@ write_text(out.params, rt.params_table_latex(
     config, caption=r"Setup of the run behind this report, generated from its configuration, one row per "
                     r"section; units are part of the key names. (The multiverse's readings of the open choices "
                     r"are listed in config/README.md.)", label="tab:params", skip=("multiverse",)))
-write_text(out.claims, rt.claims_table_latex(
-    claims, policy_names, label="tab:claims", definitions_label="tab:definitions", illustrative=illustrative,
-    caption=rf"Claims decided over the {cities['count']} cities of the headline ensemble ({cities['seeds']} "
-            r"seeds each): pooled value with its 95\,\% CI, the cities on which the claim holds by itself, "
-            r"the verdict and the key of its definition in Table~\ref{tab:definitions}; last column: the same "
-            rf"claim on the illustrative city alone, with its 95\,\% CI over its {config['seeds']} seeds."))
+write_text(out.claims, rt.definitions_table_latex(
+    claims, policy_names, label="tab:definitions",
+    caption=r"Each claim's measure and each interval method, once; claims that share a key differ only by the "
+            r"policies their measures name. Every value, interval and verdict is in Section~\ref{sec:verdicts} "
+            r"(and, as one table, in results/<run>/claims/claims.md)."))
 write_text(out.numbers, rt.macros_to_latex(macros))
 relative = os.path.relpath(os.path.dirname(i.figures[0])).replace(os.sep, "/").rstrip("/") + "/"
 write_text(out.paths, f"% Generated: where the report finds the figures.\n\\graphicspath{{{{{relative}}}}}\n")
