@@ -17,9 +17,9 @@ from uavmaneuver import names, report_text as rt
 
 #: Every figure of the pipeline is in the report (the test config has a multiverse).
 N_FIGURES = len(names.FIGURES)
-#: The report stays short (the claims table once ran over 9 pages on its own, and it had 14 pages
-#: before each number was given once): about 12 pages, 13 with the multiverse's section.
-MAX_PAGES = 13
+#: The report stays short (the claims table once ran over 9 pages on its own): each verdict is stated
+#: once, in its verdict list, with why, and the figures take about half of its 14 pages.
+MAX_PAGES = 14
 
 pytestmark = pytest.mark.paper
 
@@ -56,11 +56,15 @@ def built_report(multiverse_run, tmp_path_factory):
 
 
 def test_report_contains_every_claim(built_report):
+    """Every claim, part and finding in its own words; every sanity check by its label."""
     text, claims, _ = built_report
-    flat = normalise(text)
+    flat = normalise(text).lower()
     assert len(claims) > 0
-    missing = [r.claim_id for r in claims.itertuples() if normalise(str(r.claim)) not in flat]
+    stated = claims[claims.kind != "sanity"]
+    missing = [r.claim_id for r in stated.itertuples() if normalise(str(r.claim)).lower().rstrip(".") not in flat]
     assert not missing, f"claims missing from the PDF text: {missing}"
+    sanity = normalise(text[text.index("sanity checks (claims"):].split(")")[0])
+    assert all(normalise(rt.claim_label(c)) in sanity for c in claims[claims.kind == "sanity"].claim_id)
 
 
 def test_report_has_every_figure_caption(built_report):
@@ -71,51 +75,51 @@ def test_report_has_every_figure_caption(built_report):
 
 def test_report_has_claims_and_setup_tables(built_report):
     text, _, _ = built_report
-    assert re.search(r"Table \d+: Claims", text)
+    assert re.search(r"Table \d+: Each claim's measure", text)
     assert re.search(r"Table \d+: Setup", text)
     assert "??" not in text, "unresolved reference in the report"
 
 
+PREDICATES = {normalise(rt.verdict_word(w)): rt.verdict_word(w) for w in ("holds", "refuted", "not shown")}
+
+
 def verdict_after(flat: str, anchor: str) -> str:
-    """The first verdict word ("holds" or "does not hold") after `anchor` in normalised text."""
+    """The predicate ("holds", "is refuted", "is not shown") right after `anchor` in normalised text."""
     at = flat.index(anchor) + len(anchor)
-    match = re.search(r"(doesnothold|holds)", flat[at:at + 2000])
-    assert match, f"no verdict after {anchor[:60]!r}"
-    return "does not hold" if match.group(1) == "doesnothold" else "holds"
+    match = re.match("|".join(sorted(PREDICATES, key=len, reverse=True)), flat[at:])
+    assert match, f"no verdict right after {anchor[:60]!r}: {flat[at:at + 40]!r}"
+    return PREDICATES[match.group(0)]
 
 
-def test_every_verdict_sentence_agrees_with_the_claims_table(built_report):
-    """Each claim's item of the discussion names its verdict over the ensemble and on the
-    illustrative city; both must be the claims tables' (the part rows 5a, ... too)."""
+def test_every_verdict_item_agrees_with_the_claims_tables(built_report):
+    """Each claim's item in the verdict list says its verdict over the ensemble and on the
+    illustrative city, each the claims tables' (the paper's claims and our findings)."""
     text, claims, pdf = built_report
     illustrative = pd.read_csv(pdf.parents[1] / "claims" / "illustrative.csv", dtype={"claim_id": str})
-    illus = dict(zip(illustrative.claim, illustrative.holds))  # the tables number their own checks apart
+    illus = dict(zip(illustrative.claim_id, illustrative.verdict))  # one id names one claim in every table
     flat = normalise(text)
     wrong = []
-    for r in claims[claims.source == "paper"].itertuples():
-        item = normalise(f"Claim {rt.claim_label(r.claim_id)}. {r.claim}")
+    whole = claims[~claims.claim_id.str.fullmatch(r"\d+[a-z]") & (claims.kind != "sanity")]
+    for r in whole.itertuples():
+        item = normalise(f"Claim {rt.claim_label(r.claim_id)}. {r.claim} It")
         assert item in flat, f"no verdict item for claim {r.claim_id}"
-        ensemble = verdict_after(flat, item + normalise(f"Over the {r.n_cities} cities of the headline ensemble the claim"))
-        if ensemble != rt.verdict_word(r.holds):
-            wrong.append((r.claim_id, "ensemble", ensemble))
-        if r.claim in illus:
+        if verdict_after(flat, item) != rt.verdict_word(r.verdict):
+            wrong.append((r.claim_id, "ensemble", verdict_after(flat, item)))
+        if r.claim_id in illus:
             at = flat.index(item)
-            local = verdict_after(flat[at:], normalise("On the illustrative city it"))
-            if local != rt.verdict_word(illus[r.claim]):
+            local = verdict_after(flat[at:], normalise("On the illustrative city alone it"))
+            if local != rt.verdict_word(illus[r.claim_id]):
                 wrong.append((r.claim_id, "illustrative", local))
     assert not wrong, f"verdict words that disagree with the claims tables: {wrong}"
 
 
-def test_every_fairness_verdict_sentence_agrees_with_the_claims_table(built_report):
-    """Our fairness claims (the F series) are quoted with their verdicts: "Claim FI: <text> It holds"."""
+def test_every_part_is_stated_with_its_own_verdict(built_report):
     text, claims, _ = built_report
-    flat = normalise(text)
-    fair = claims[claims.claim_id.str.startswith("F")]
-    assert len(fair) == 3
-    for r in fair.itertuples():
-        item = normalise(f"Claim {rt.claim_label(r.claim_id)}: {r.claim} It")
-        assert item in flat, f"no verdict sentence for claim {r.claim_id}"
-        assert verdict_after(flat, item) == rt.verdict_word(r.holds), r.claim_id
+    flat = normalise(text).lower()
+    for r in claims[claims.claim_id.str.fullmatch(r"\d+[a-z]")].itertuples():
+        part = normalise(f"Part {rt.claim_label(r.claim_id)}, {r.claim[:1].lower()}{r.claim[1:]}").lower().rstrip(".")
+        assert part in flat, f"no sentence for part {r.claim_id}"
+        assert verdict_after(flat, part + ",") == rt.verdict_word(r.verdict), r.claim_id
 
 
 def test_the_multiverse_section_quotes_each_claims_robustness(built_report):
@@ -127,21 +131,24 @@ def test_the_multiverse_section_quotes_each_claims_robustness(built_report):
     flat = normalise(text[text.index("Would the verdicts survive"):])
     paper = claims[claims.source == "paper"].claim_id
     for r in robustness[robustness.claim_id.isin(paper)].itertuples():
-        row = normalise(f"{rt.claim_label(r.claim_id)} {rt.verdict_word(r.holds_preregistered)} "
+        row = normalise(f"{rt.claim_label(r.claim_id)} {r.verdict_preregistered} "
                         f"{int(r.joint_holding)} of {int(r.joint_total)}")
         assert row in flat, f"claim {r.claim_id}: no robustness row {row!r}"
         assert normalise(str(r.wording).replace("`", "")) in flat, r.claim_id
 
 
 def test_every_verdict_macro_agrees_with_the_claims_table(built_report):
-    """The generated macros the prose quotes: \\ClaimHolds<id> is "holds" iff `holds` is True."""
+    """The generated macros the prose may quote: \\ClaimVerdict<id> is the row's verdict, and
+    \\ClaimIfHolds<id> takes its first branch exactly where the registered rule holds."""
     _, claims, pdf = built_report
     numbers = (pdf.parent / "generated" / "numbers.tex").read_text()
     for r in claims.itertuples():
         suffix = rt.claim_suffix(r.claim_id)
-        defined = re.search(r"\\newcommand\{\\ClaimHolds" + suffix + r"\}\{([^}]*)\}", numbers)
-        assert defined, f"no \\ClaimHolds{suffix} for claim {r.claim_id}"
-        assert defined.group(1) == ("holds" if str(r.holds) == "True" else "does not hold"), r.claim_id
+        defined = re.search(r"\\newcommand\{\\ClaimVerdict" + suffix + r"\}\{([^}]*)\}", numbers)
+        assert defined, f"no \\ClaimVerdict{suffix} for claim {r.claim_id}"
+        assert defined.group(1) == r.verdict, r.claim_id
+        branch = re.search(r"\\newcommand\{\\ClaimIfHolds" + suffix + r"\}\[2\]\{([^}]*)\}", numbers).group(1)
+        assert branch == ("#1" if str(r.holds) == "True" else "#2"), r.claim_id
 
 
 def test_report_fits_in_about_twelve_pages(built_report):

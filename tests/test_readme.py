@@ -150,15 +150,17 @@ def glance_rows():
 
 
 def test_glance_verdict_words_agree_with_the_committed_claims_table():
-    """Each glance row's verdict starts with "holds" exactly when the claims table says it holds."""
+    """Each glance row's verdict starts with the claims table's verdict word, and says "holds"
+    exactly where the registered rule does."""
     import pandas as pd
 
     expected = pd.read_csv(ROOT / "expected" / "paper.csv", dtype={"claim_id": str})
+    verdict = dict(zip(expected.claim_id, expected.verdict))
     holds = dict(zip(expected.claim_id, expected.holds.astype(str) == "True"))
     rows = glance_rows()
     assert rows, "no glance rows found between the README's markers"
-    wrong = {cid: verdict for cid, verdict in rows.items()
-             if re.split("[:;]", verdict)[0].strip() != ("holds" if holds[cid] else "does not hold")}
+    wrong = {cid: text for cid, text in rows.items()
+             if re.split("[:;(]", text)[0].strip() != verdict[cid] or (verdict[cid] == "holds") != holds[cid]}
     assert not wrong, f"glance verdicts that disagree with expected/paper.csv: {wrong}"
 
 

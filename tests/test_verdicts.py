@@ -99,11 +99,9 @@ def test_an_unknown_side_is_an_error():
 # -- the registered verdicts are kept ----------------------------------------------------------------
 
 REPO = __import__("pathlib").Path(__file__).resolve().parents[1]
-#: The one flag that the redrawn bootstrap (one interval per quantity, config/README.md) moved in
-#: the committed tables: on the test config's 3 cities x 3 seeds with 50 resamples, the fitted
-#: expert's gain over the paper's, 0.27 with interval [0.015, 0.58] before, [-0.059, 0.65] after.
-REDRAWN = {("test", "Beyond the paper: the expert fitted to each city beats the paper's probabilistic-LoS expert in "
-                    "average throughput.")}
+#: Flags of the committed tables that the redrawn bootstrap (one interval per quantity, config/README.md)
+#: moved: none (the multiverse's joint specifications, of 8 cities, are another matter: the note says).
+REDRAWN = set()
 
 
 @__import__("pytest").mark.parametrize("run", ["paper", "test"])

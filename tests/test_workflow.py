@@ -34,8 +34,10 @@ FIGURE_RULES = set(names.FIGURES) - set(names.MULTIVERSE_FIGURES)
 TABLE_RULES = {f"aggregate_{t}" for t in names.TABLES} | {f"aggregate_study_{s}" for s in names.STUDIES}
 NOTEBOOKS = list(names.NOTEBOOKS)
 CLAIMS_COLUMNS = ["claim_id", "claim", "metric", "definition", "value", "ci_low", "ci_high", "n_seeds", "holds",
-                  "source"]
-ENSEMBLE_COLUMNS = ["n_cities", "share_of_cities_holding", "share_ci_low", "share_ci_high", "holds_at"]
+                  "verdict", "source", "kind"]
+ENSEMBLE_COLUMNS = ["n_cities", "share_of_cities_holding", "share_ci_low", "share_ci_high",
+                    "share_of_cities_in_direction", "direction_ci_low", "direction_ci_high", "share_of_cities_refuted",
+                    "refuted_ci_low", "refuted_ci_high"]
 PIPELINE_RULES = {"scenario", "expected_rate", "pretrain", "simulate", "claims", "notebook", "all"} | FIGURE_RULES | TABLE_RULES
 
 
@@ -117,7 +119,7 @@ def test_claims_tables(full_run, table):
     df = pd.read_csv(results / f"{table}.csv")
     config = wh.load_test_config(full_run.workdir)
     if table == "claims":
-        assert list(df.columns) == CLAIMS_COLUMNS + ENSEMBLE_COLUMNS
+        assert list(df.columns) == CLAIMS_COLUMNS + ENSEMBLE_COLUMNS + ["holds_at", "censored_share"]
         assert (df["n_cities"] == config["cities"]["count"]).all(), df["n_cities"].tolist()
         assert (df["n_seeds"] == config["cities"]["seeds"]).all(), df["n_seeds"].tolist()
         shares = df[["share_ci_low", "share_of_cities_holding", "share_ci_high"]].to_numpy()
@@ -125,13 +127,15 @@ def test_claims_tables(full_run, table):
         # the fitted expert against the paper's two experts: our test of the paper's thesis
         assert df["claim"].str.contains("fitted", case=False).sum() >= 2, df["claim"].tolist()
     else:
-        assert list(df.columns) == CLAIMS_COLUMNS + ["holds_at"]
+        assert list(df.columns) == CLAIMS_COLUMNS + ["holds_at", "censored_share"]
         # 8 claims of the paper and the parts of 5 and 6, 2 summaries against our references, then
-        # one regret row per (reference, other policy): oracle vs 6 policies, static_best vs 5, and
-        # each plug-in vs both
+        # the regret rows at their fixed ids: the oracle's against every design but the fitted learner,
+        # which one city does not run (11-17 without 14), static_best's against the heuristic and the
+        # random walk (18, 19), no thesis rows (20, 21: no fitted learner), each plug-in against both (22...)
         n_plugins = sum(isinstance(p, dict) for p in config["policies"])
         assert df["claim_id"].astype(str).tolist() == ["1", "2", "3", "4", "5", "5a", "5b", "6", "6a", "6b",
-                                                       *map(str, range(7, 22 + 2 * n_plugins))]
+                                                       *map(str, [7, 8, 9, 10, 11, 12, 13, 15, 16, 17, 18, 19]),
+                                                       *map(str, range(22, 22 + 2 * n_plugins))]
         assert (df["n_seeds"] == config["seeds"]).all(), df["n_seeds"].tolist()
     assert df["claim_id"].is_unique
     n_paper = 12  # claims 1-8 and the parts 5a, 5b, 6a, 6b
@@ -174,10 +178,11 @@ def test_check_finds_the_committed_numbers_identical(full_run, tmp_path):
 
 
 def test_the_glance_is_the_claims_tables_paper_rows(full_run):
-    from uavmaneuver.digest import glance_markdown
+    from uavmaneuver.glance import glance_markdown
 
     results = full_run.workdir / wh.RESULTS / "claims"
-    assert (results / "glance.md").read_text() == glance_markdown(pd.read_csv(results / "claims.csv"))
+    claims, censoring = (pd.read_csv(results / f"{t}.csv", dtype={"claim_id": str}) for t in ("claims", "censoring"))
+    assert (results / "glance.md").read_text() == glance_markdown(claims, censoring=censoring)
 
 
 def test_artifacts_load_without_pickle_and_carry_provenance(full_run):

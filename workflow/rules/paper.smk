@@ -11,7 +11,15 @@ PAPER_FIGURES = [
     for t, f in names.FIGURES.items()
     if PAPER_MULTIVERSE or t not in names.MULTIVERSE_FIGURES
 ]
-PAPER_GENERATED = ["params", "claims", "numbers", "paths", "robustness", "verdicts", "findings"]
+PAPER_GENERATED = [
+    "params",
+    "claims",
+    "numbers",
+    "paths",
+    "robustness",
+    "verdicts",
+    "findings",
+]
 PAPER_GENERATED_DIR = results("report/generated")
 
 

@@ -3,7 +3,8 @@ robust its verdict is to the readings (robustness.csv, .md, .tex)."""
 import pandas as pd
 
 from uavmaneuver.artifacts import read_table, write_table, write_text
-from uavmaneuver.multiverse import (Choices, robustness_latex, robustness_markdown, robustness_table)
+from uavmaneuver.multiverse import Choices, robustness_table
+from uavmaneuver.multiverse_render import robustness_latex, robustness_markdown
 from uavmaneuver.progress import log, log_to
 
 log_to(snakemake.log[0])
