@@ -75,7 +75,7 @@ def test_report_has_every_figure_caption(built_report):
 
 def test_report_has_claims_and_setup_tables(built_report):
     text, _, _ = built_report
-    assert re.search(r"Table \d+: Each claim's measure", text)
+    assert re.search(r"Table \d+: Each claim.s measure", text)
     assert re.search(r"Table \d+: Setup", text)
     assert "??" not in text, "unresolved reference in the report"
 
