@@ -81,10 +81,13 @@ def test_a_flipped_verdict_is_different_even_within_tolerance():
     assert status == "different" and lines == ["claim 1: holds True expected, False now"]
 
 
-@pytest.mark.xfail(strict=True, reason="compare() ignores holds_at: a part's durations can change (a verdict per "
-                                       "duration) while every compared number stays the same")
-def test_a_changed_holds_at_is_not_identical():
-    assert compare(fresh(holds_at={"5b": "N >= 200"}), COMMITTED)[0] != "identical"
+@pytest.mark.xfail(strict=True, reason="compare() ignores holds_at, the verdict at each duration: a run where a part "
+                                       "holds from another duration is 'identical' (or 'consistent' within tolerance)")
+@pytest.mark.parametrize("value", [0.25, 0.3])
+def test_a_changed_holds_at_is_a_changed_verdict(value):
+    # 5b's deciding pair unchanged (or moved within tolerance), another duration's CI now above 0
+    status, lines = compare(fresh(holds_at={"5b": "N >= 200"}, value={"5b": value}), COMMITTED)
+    assert status == "different" and any(line.startswith("claim 5b:") for line in lines)
 
 
 def test_other_claim_ids_are_different_and_said_so():

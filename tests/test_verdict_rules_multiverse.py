@@ -69,8 +69,9 @@ def test_flipped_by_is_read_alike_from_the_csv(robustness):
 
 
 def wilson(k, n, z=1.959963984540054):
-    p = k / n
-    centre, half = (p + z * z / (2 * n)) / (1 + z * z / n), z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    """The Wilson score interval of k successes in n at 95%, from its textbook formula."""
+    p, shrink = k / n, 1 + z * z / n
+    centre, half = (p + z * z / (2 * n)) / shrink, z / shrink * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
     return (0.0 if k == 0 else centre - half), (1.0 if k == n else centre + half)
 
 
