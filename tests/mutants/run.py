@@ -76,8 +76,8 @@ def environment(root):
 
 def cache_dir(root):
     """The compiled-code cache folder the package in `root` would use, or None if it cannot say."""
-    proc = subprocess.run([sys.executable, "-c", "from uavmaneuver.jit import _source_keyed_cache_dir as d; print(d())"],
-                          cwd=root, env=environment(root), capture_output=True, text=True)
+    code = "from uavmaneuver.jit import _source_keyed_cache_dir as d; print(d())"
+    proc = subprocess.run([sys.executable, "-c", code], cwd=root, env=environment(root), capture_output=True, text=True)
     return Path(proc.stdout.strip()) if proc.returncode == 0 and proc.stdout.strip() else None
 
 
@@ -185,14 +185,14 @@ def run_mutant(root, mutant, baseline_cache, timeout, tests=(), impact=None):
             if cache is not None and cache != baseline_cache:
                 shutil.copytree(baseline_cache, cache, dirs_exist_ok=True)
         total, failed = 0.0, []
-        first = naming_modules(root, mutant.path)
         if tests:
             stages = [["-n", "0", *tests]]
         elif reach is not None:
             stages = [[*(["-n", "0"] if len(reach) == 1 else []), *reach]] if reach else []
         else:
+            first = naming_modules(root, mutant.path)
             stages = ([["-n", "0", *first]] if first else []) + [[]]
-        for stage in stages:  # the modules naming it, then the whole suite
+        for stage in stages:  # e.g. the modules naming it, then the whole suite
             code, seconds, failed = pytest(root, stage, timeout)
             total += seconds
             if code in (1, 2) and any("::" in f for f in failed):  # 2: -x under xdist stops the session
@@ -204,6 +204,22 @@ def run_mutant(root, mutant, baseline_cache, timeout, tests=(), impact=None):
         target.write_text(original)
         if cache is not None and cache != baseline_cache:
             shutil.rmtree(cache, ignore_errors=True)
+
+
+def impact_map(root, saved, timeout):
+    """:func:`record_impact` of every mutated file, or its result saved in the file `saved` (then
+    reused: it holds for one set of tests and sources)."""
+    if saved and saved.is_file():
+        data = json.loads(saved.read_text())
+        return {m: {tuple(s) for s in spans} for m, spans in data["called"].items()}, set(data["unfollowed"])
+    start = time.monotonic()
+    called, unfollowed = record_impact(root, sorted({m.path for m in MUTANTS}), timeout)
+    if saved:
+        saved.write_text(json.dumps({"called": {m: sorted(s) for m, s in called.items()},
+                                     "unfollowed": sorted(unfollowed)}))
+    print(f"traced the unmutated fast suite in {time.monotonic() - start:.0f} s; modules whose subprocesses "
+          f"escaped the probe (always run): {' '.join(sorted(unfollowed)) or 'none'}", flush=True)
+    return called, unfollowed
 
 
 def main(argv=None):
@@ -227,22 +243,12 @@ def main(argv=None):
         copy_repository(root, args.tests_from)
         if not args.skip_clean:
             code, seconds, failed = pytest(root, ["-n", "0", *args.tests] if args.tests else [], args.timeout)
-            print(f"unmutated {'tests' if args.tests else 'fast suite'}: return code {code} in {seconds:.0f} s {' '.join(failed)}", flush=True)
+            print(f"unmutated {'tests' if args.tests else 'fast suite'}: return code {code} in {seconds:.0f} s",
+                  *failed, flush=True)
             if code != 0:
                 raise SystemExit("the unmutated copy does not pass the fast suite: fix that first")
         baseline_cache = cache_dir(root)
-        impact = None
-        if args.impact and not args.tests and args.impact_map and args.impact_map.is_file():
-            saved = json.loads(args.impact_map.read_text())
-            impact = ({m: {tuple(s) for s in spans} for m, spans in saved["called"].items()}, set(saved["unfollowed"]))
-        elif args.impact and not args.tests:
-            start = time.monotonic()
-            impact = record_impact(root, sorted({m.path for m in MUTANTS}), args.timeout)
-            if args.impact_map:
-                args.impact_map.write_text(json.dumps({"called": {m: sorted(s) for m, s in impact[0].items()},
-                                                       "unfollowed": sorted(impact[1])}))
-            print(f"traced the unmutated fast suite in {time.monotonic() - start:.0f} s; modules whose subprocesses "
-                  f"escaped the probe (always run): {' '.join(sorted(impact[1])) or 'none'}", flush=True)
+        impact = impact_map(root, args.impact_map, args.timeout) if args.impact and not args.tests else None
         for mutant in chosen:
             status, seconds, failed = run_mutant(root, mutant, baseline_cache, args.timeout, args.tests, impact)
             rows.append((mutant, status, seconds, failed))
