@@ -81,8 +81,6 @@ def test_a_flipped_verdict_is_different_even_within_tolerance():
     assert status == "different" and lines == ["claim 1: holds True expected, False now"]
 
 
-@pytest.mark.xfail(strict=True, reason="compare() ignores holds_at, the verdict at each duration: a run where a part "
-                                       "holds from another duration is 'identical' (or 'consistent' within tolerance)")
 @pytest.mark.parametrize("value", [0.25, 0.3])
 def test_a_changed_holds_at_is_a_changed_verdict(value):
     # 5b's deciding pair unchanged (or moved within tolerance), another duration's CI now above 0

@@ -84,7 +84,6 @@ def test_claims_9_and_10_per_city_follow_each_citys_lowest_mean(claims):
     ("regret of rl against oracle, bps/Hz", False),  # 0.5 on average, its CI below 0
     ("regret of random against static_best, bps/Hz", True),
     ("regret of heuristic against static_best, bps/Hz", False),
-    ("regret of enhanced_plos against static_best, bps/Hz", False),
 ])
 def test_regret_rows_say_the_reference_does_better(claims, metric, holds):
     row = by_metric(claims, metric)

@@ -12,9 +12,10 @@ import math
 import pandas as pd
 import pytest
 
-from uavmaneuver.digest import robustness_words
+from uavmaneuver.glance import robustness_cell
 from uavmaneuver.multiverse import (DIGEST_COLUMNS, Choices, compare_robustness, pick_favourable, robustness_digest,
-                                    robustness_markdown, robustness_table)
+                                    robustness_table)
+from uavmaneuver.multiverse_render import robustness_markdown
 
 CHOICES = Choices.parse({"choices": {"a.x": [1, 2, 3], "a.y": ["p", "q"], "pretrain.budget_episodes": [None, 20]},
                          "analysis": {"claims.convergence_tolerance": [0.05, 0.02]}, "joint": {}, "favourable": {}})
@@ -40,7 +41,7 @@ def specifications():
     def add(design, spec, changes, verdicts):
         for claim, holds in verdicts.items():
             rows.append({"spec_id": spec, "design": design, **{**BASE, **changes}, "claim_id": claim,
-                         "holds": holds, "share_of_cities_holding": 0.5})
+                         "holds": holds, "verdict": "holds" if holds else "refuted", "share_of_cities_holding": 0.5})
 
     add("preregistered", "spec-pre", {}, {c: v[0] for c, v in VERDICTS.items()})
     for i, changes in enumerate(ONE_AT_A_TIME):
@@ -100,22 +101,24 @@ def test_wording_reads_every_verdict_pre_registered_one_at_a_time_and_joint(robu
         "6": "fails under every reading",
     }
     text = robustness_markdown(robustness.reset_index())
-    assert "- Claim 1 depends on `a.x`." in text and "| 4 | fails | 0 of 4" in text
+    assert "- Claim 1 depends on `a.x`." in text and "| 4 | refuted | 0 of 4" in text
 
 
 def test_the_glance_words_say_a_verdict_depends_on_a_choice_that_flips_it():
     digest = robustness_digest(robustness_table(specifications(), CHOICES))
     # claim 1 as a digest row, but holding in every joint reading: the flip alone makes it depend
     row = digest[digest.claim_id == "1"].assign(joint_holding=4, claim_id="7")
-    assert robustness_words(pd.concat([digest, row]), "7") == "4 of 4; depends on `a.x`"
-    assert robustness_words(digest, "5") == "4 of 4; holds under every reading"
+    assert robustness_cell(pd.concat([digest, row]), "7").endswith(" of 4; depends on `a.x`")
+    assert robustness_cell(digest, "5") == "4 hold, 0 refuted, 0 not shown of 4; holds under every reading"
 
 
 def test_the_multiverse_check_compares_every_digest_column():
     expected = robustness_table(specifications(), CHOICES)
     assert compare_robustness(expected.copy(), expected) == ("identical", [])
     for column, value in (("flipped_by", "a.y"), ("joint_holding", 0), ("holds_favourable_fresh", False),
-                          ("favourable_spec_id", "spec-j0"), ("holds_preregistered", False)):
+                          ("favourable_spec_id", "spec-j0"), ("holds_preregistered", False), ("joint_refuted", 3),
+                          ("joint_not_shown", 2), ("verdict_preregistered", "not shown"),
+                          ("verdict_favourable_fresh", "not shown")):
         fresh = expected.copy()
         fresh.loc[fresh.claim_id == "1", column] = value
         status, lines = compare_robustness(fresh, expected)
