@@ -17,10 +17,10 @@ ratio, which bounds how much faster the city can get without changing a result. 
 import time
 
 import numpy as np
-
 from headline_city import headline_city
-from uavmaneuver.cities import build_city
-from uavmaneuver.ensemble import run_city
+
+from uavmaneuver.ensembles.ensemble import run_city
+from uavmaneuver.physics.cities import build_city
 
 CHUNK_SLOTS = 64  # as the heuristic's map and the expected-rate table work through the horizon
 

@@ -3,10 +3,10 @@
     python benchmarks/bench_compiled_starts.py [--repeats 5] [--slots 10000]
 
 1. **numba's BLAS probe.** A process that runs one compiled loop, as every simulate, scenario and
-   city job does, with the probe skipped (``uavmaneuver.jit``) and with it run first (importing
+   city job does, with the probe skipped (``uavmaneuver.core.jit``) and with it run first (importing
    numba's numpy support before the package, as numba does by itself without ours). CPU time of
    the whole process, fastest of the repeats, in turns.
-2. **The oracle's DP.** :func:`~uavmaneuver.oracle.plan_oracle` (compiled) against the numpy
+2. **The oracle's DP.** :func:`~uavmaneuver.agents.oracle.plan_oracle` (compiled) against the numpy
    recursion it replaced (kept here), on a headline-sized table (10,000 slots x 400 cells,
    random), checked equal bit for bit.
 """
@@ -17,13 +17,13 @@ import sys
 import time
 
 import numpy as np
-
 from cpu_time import children_cpu_s
-from uavmaneuver.geometry import Grid
-from uavmaneuver.oracle import plan_oracle
+
+from uavmaneuver.agents.oracle import plan_oracle
+from uavmaneuver.physics.geometry import Grid
 
 LOOP = ("import numpy as np\n"
-        "from uavmaneuver.online import _row_max\n"
+        "from uavmaneuver.agents.online import _row_max\n"
         "_row_max(np.zeros((1, 2, 5)), 0, 1)\n")
 PROBE_FIRST = "import numba.np.arraymath\n" + LOOP
 

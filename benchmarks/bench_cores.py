@@ -15,10 +15,10 @@ import argparse
 import multiprocessing
 import time
 
-from uavmaneuver.configuration import city_config
-from uavmaneuver.ensemble import run_city
-from uavmaneuver.specification import CitySpec
-from uavmaneuver.validation import layered_config
+from uavmaneuver.ensembles.ensemble import run_city
+from uavmaneuver.ensembles.specification import CitySpec
+from uavmaneuver.pipeline.configuration import city_config
+from uavmaneuver.pipeline.validation import layered_config
 
 
 def _work(args):

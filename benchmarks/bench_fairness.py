@@ -13,7 +13,8 @@ import time
 from dataclasses import replace
 
 from headline_city import headline_city
-from uavmaneuver.ensemble import run_city
+
+from uavmaneuver.ensembles.ensemble import run_city
 
 
 def main():

@@ -19,24 +19,25 @@ import tempfile
 from pathlib import Path
 
 from cpu_time import children_cpu_s
-from uavmaneuver import configuration as conf
+
 from uavmaneuver import names
-from uavmaneuver.artifacts import save_npz
-from uavmaneuver.channel import ExpertModel, SegmentedChannel
-from uavmaneuver.learning import QLearningParams, pretrain, pretrain_rng
-from uavmaneuver.oracle import expected_rates
-from uavmaneuver.scenario import build_scenario
-from uavmaneuver.streams import stream
-from uavmaneuver.validation import layered_config
+from uavmaneuver.agents.learning import QLearningParams, pretrain, pretrain_rng
+from uavmaneuver.agents.oracle import expected_rates
+from uavmaneuver.core.artifacts import save_npz
+from uavmaneuver.core.streams import stream
+from uavmaneuver.physics.channel import ExpertModel, SegmentedChannel
+from uavmaneuver.physics.scenario import build_scenario
+from uavmaneuver.pipeline import configuration as conf
+from uavmaneuver.pipeline.validation import layered_config
 
 #: The imports of workflow/scripts/simulate.py: what every simulate job loads before it works.
 WORKER = """
 import sys
 import numpy as np
-from uavmaneuver.artifacts import load_npz, save_npz
-from uavmaneuver.channel import ExpertModel, SegmentedChannel
-from uavmaneuver.runs import run_policy
-from uavmaneuver.scenario import Scenario
+from uavmaneuver.core.artifacts import load_npz, save_npz
+from uavmaneuver.physics.channel import ExpertModel, SegmentedChannel
+from uavmaneuver.agents.runs import run_policy
+from uavmaneuver.physics.scenario import Scenario
 import json
 folder, policies = sys.argv[1], sys.argv[2:]
 spec = json.loads(open(f"{folder}/spec.json").read())

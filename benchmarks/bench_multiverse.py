@@ -14,10 +14,10 @@ may be shared.
 import argparse
 import time
 
-from uavmaneuver.ensemble import run_cities, run_specs
-from uavmaneuver.multiverse import Choices, city_groups
-from uavmaneuver.specification import CitySpec
-from uavmaneuver.validation import layered_config
+from uavmaneuver.analysis.multiverse import Choices, city_groups
+from uavmaneuver.ensembles.ensemble import run_cities, run_specs
+from uavmaneuver.ensembles.specification import CitySpec
+from uavmaneuver.pipeline.validation import layered_config
 
 
 def cpu(call):

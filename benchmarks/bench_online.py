@@ -2,7 +2,7 @@
 the Gymnasium vector environment.
 
 Runs the learner for 100 seeds x 10,000 slots on the default scenario (config/config.yaml) and,
-in the same process, the plain reference loop (uavmaneuver.reference) on a slice of that work,
+in the same process, the plain reference loop (uavmaneuver.agents.reference) on a slice of that work,
 and one episode of the vector environment (uavmaneuver.gym) for 1024 seeds driven by uniformly
 random actions drawn in numpy, then prints one line:
 
@@ -28,12 +28,12 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from uavmaneuver.configuration import channel_model, learning_params, scenario_section
-from uavmaneuver.environment import Environment
-from uavmaneuver.online import OnlineQLearner
-from uavmaneuver.policies import simulate
-from uavmaneuver.reference import plain_online_q_learning
-from uavmaneuver.scenario import build_scenario
+from uavmaneuver.agents.online import OnlineQLearner
+from uavmaneuver.agents.policies import simulate
+from uavmaneuver.agents.reference import plain_online_q_learning
+from uavmaneuver.physics.environment import Environment
+from uavmaneuver.physics.scenario import build_scenario
+from uavmaneuver.pipeline.configuration import channel_model, learning_params, scenario_section
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -2,14 +2,14 @@
 
 import argparse
 
-from uavmaneuver.configuration import city_config
-from uavmaneuver.specification import CitySpec
-from uavmaneuver.validation import layered_config
+from uavmaneuver.ensembles.specification import CitySpec
+from uavmaneuver.pipeline.configuration import city_config
+from uavmaneuver.pipeline.validation import layered_config
 
 
 def headline_city(description):
     """Parse ``--config``, ``--city``, ``--seeds`` and ``--repeats``; return the arguments, the
-    headline family's name, the seeds and its :class:`~uavmaneuver.specification.CitySpec`."""
+    headline family's name, the seeds and its :class:`~uavmaneuver.ensembles.specification.CitySpec`."""
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--config", action="append", default=[], help="config files layered over config/config.yaml")
     parser.add_argument("--city", type=int, default=0)

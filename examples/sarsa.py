@@ -1,4 +1,4 @@
-"""Tabular SARSA through the plug-in interface (:class:`uavmaneuver.plugins.Agent`).
+"""Tabular SARSA through the plug-in interface (:class:`uavmaneuver.agents.plugins.Agent`).
 
 On-policy twin of the paper's Q-learner: the update bootstraps on the action actually chosen next,
 ``Q(s, a) += alpha (r + gamma Q(s', a') - Q(s, a))``, with epsilon-greedy exploration decaying as

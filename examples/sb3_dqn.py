@@ -22,15 +22,15 @@ import torch
 from stable_baselines3 import DQN, PPO
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-from uavmaneuver.channel import ExpertModel
-from uavmaneuver.configuration import learning_params
+from uavmaneuver.agents.oracle import expected_rates
+from uavmaneuver.agents.runs import run_policy
+from uavmaneuver.analysis.stats import mean_ci
+from uavmaneuver.core.streams import stream
 from uavmaneuver.gym import UavNomaVectorEnv
 from uavmaneuver.gym.flight import load_config
 from uavmaneuver.gym.sb3 import Sb3VecEnv
-from uavmaneuver.oracle import expected_rates
-from uavmaneuver.runs import run_policy
-from uavmaneuver.stats import mean_ci
-from uavmaneuver.streams import stream
+from uavmaneuver.physics.channel import ExpertModel
+from uavmaneuver.pipeline.configuration import learning_params
 
 
 def train(algorithm, config, args):

@@ -27,13 +27,13 @@ import numpy as np
 import yaml
 
 import uavmaneuver.gym  # noqa: F401  (registers uavmaneuver/UavNoma-v0)
-from uavmaneuver.configuration import plugin_policies
+from uavmaneuver.agents.oracle import expected_rates
+from uavmaneuver.agents.plugins import agent_streams, check_entry, load_agent
+from uavmaneuver.agents.runs import run_policy
+from uavmaneuver.analysis.stats import mean_ci
+from uavmaneuver.core.streams import stream
 from uavmaneuver.gym.flight import load_config
-from uavmaneuver.oracle import expected_rates
-from uavmaneuver.plugins import agent_streams, check_entry, load_agent
-from uavmaneuver.runs import run_policy
-from uavmaneuver.stats import mean_ci
-from uavmaneuver.streams import stream
+from uavmaneuver.pipeline.configuration import plugin_policies
 
 
 def fly(envs, agent, seed):

@@ -30,11 +30,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from uavmaneuver import plotting
-from uavmaneuver.artifacts import load_npz
-from uavmaneuver.channel import ExpertModel, SegmentedChannel, expert_rates
+from uavmaneuver.core.artifacts import load_npz
 from uavmaneuver.names import MAIN_SCENARIO
-from uavmaneuver.scenario import Scenario
+from uavmaneuver.physics.channel import ExpertModel, SegmentedChannel, expert_rates
+from uavmaneuver.physics.scenario import Scenario
+from uavmaneuver.report import plotting
 
 # %matplotlib inline
 plt.rcParams.update(plotting.STYLE)

@@ -28,12 +28,12 @@ import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.colors import ListedColormap
 
-from uavmaneuver import plotting
-from uavmaneuver.artifacts import load_npz, load_runs, read_table
-from uavmaneuver.geometry import ACTION_STEPS, ACTIONS
+from uavmaneuver.analysis.stats import moving_average
+from uavmaneuver.core.artifacts import load_npz, load_runs, read_table
 from uavmaneuver.names import MAIN_SCENARIO
-from uavmaneuver.scenario import Scenario
-from uavmaneuver.stats import moving_average
+from uavmaneuver.physics.geometry import ACTION_STEPS, ACTIONS
+from uavmaneuver.physics.scenario import Scenario
+from uavmaneuver.report import plotting
 
 # %matplotlib inline
 plt.rcParams.update(plotting.STYLE)

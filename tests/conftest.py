@@ -14,10 +14,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uavmaneuver.channel import ExpertModel, SegmentedChannel
-from uavmaneuver.learning import QLearningParams
-from uavmaneuver.scenario import build_scenario
-from uavmaneuver.validation import layered_config
+from uavmaneuver.agents.learning import QLearningParams
+from uavmaneuver.physics.channel import ExpertModel, SegmentedChannel
+from uavmaneuver.physics.scenario import build_scenario
+from uavmaneuver.pipeline.validation import layered_config
 
 ROOT_SEED = 20240607
 SCENARIO_NAME = "tiny"

@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavmaneuver import aggregate
-from uavmaneuver.stats import moving_average, nested_mean_ci
+from uavmaneuver.analysis import aggregate
+from uavmaneuver.analysis.stats import moving_average, nested_mean_ci
 
 T975_2 = 4.302653  # t(0.975, 2 degrees of freedom), from tables
 HALF_SD1_N3 = T975_2 / np.sqrt(3)  # 95% half-width for three seeds whose values have sd 1

@@ -10,11 +10,19 @@ import numpy as np
 import pytest
 
 import uavmaneuver
-from uavmaneuver import artifacts
-from uavmaneuver.artifacts import (DamagedArtifactError, atomic_path, load_npz, provenance, read_table, save_npz,
-                                   write_table, write_text)
-from uavmaneuver.scenario import Scenario
-from uavmaneuver.sources import tree_digest, tree_files
+from uavmaneuver.core import artifacts
+from uavmaneuver.core.artifacts import (
+    DamagedArtifactError,
+    atomic_path,
+    load_npz,
+    provenance,
+    read_table,
+    save_npz,
+    write_table,
+    write_text,
+)
+from uavmaneuver.core.sources import tree_digest, tree_files
+from uavmaneuver.physics.scenario import Scenario
 
 ARRAYS = {
     "rate": np.linspace(0.0, 1.0, 12, dtype=np.float32).reshape(3, 4),
@@ -120,13 +128,13 @@ def test_atomic_path_success_replaces_the_file(tmp_path):
 
 def test_provenance_records_config_version_and_source_hash():
     """The source hash is of every module of the package tree, the gym subpackage's included
-    (uavmaneuver.sources.tree_digest, checked against a known answer in test_sources.py)."""
+    (uavmaneuver.core.sources.tree_digest, checked against a known answer in test_sources.py)."""
     prov = provenance({"scenario": {"area_m": 60}})
     assert prov["config"] == {"scenario": {"area_m": 60}}
     assert prov["package_version"] == uavmaneuver.__version__
-    assert prov["source_sha256"] == tree_digest(Path(artifacts.__file__).parent)
+    assert prov["source_sha256"] == tree_digest(Path(uavmaneuver.__file__).parent)
     assert provenance({})["source_sha256"] == prov["source_sha256"]
-    assert "gym/flight.py" in tree_files(Path(artifacts.__file__).parent)
+    assert "gym/flight.py" in tree_files(Path(uavmaneuver.__file__).parent)
 
 
 def test_provenance_keeps_the_job_apart_from_the_config():

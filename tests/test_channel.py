@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from uavmaneuver.channel import (
+from uavmaneuver.core.streams import stream
+from uavmaneuver.physics.channel import (
     ExpertModel,
     LinkState,
     SegmentedChannel,
@@ -15,8 +16,7 @@ from uavmaneuver.channel import (
     los_probability,
     rician_power,
 )
-from uavmaneuver.environment import Environment
-from uavmaneuver.streams import stream
+from uavmaneuver.physics.environment import Environment
 from uavmaneuver.units import db_to_linear, dbm_to_watt
 
 K_VALUES = [0.0, 1.0, 10.0, 31.6]

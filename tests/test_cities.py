@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from uavmaneuver import channel
-from uavmaneuver.channel import elevation_deg, fit_los_probability, los_probability, sample_los
-from uavmaneuver.geometry import SLIVER_M, inside_footprints, itu_city, manhattan_layout, segment_blocked
-from uavmaneuver.mobility import street_centre_lines, street_walk, street_waypoints
+from uavmaneuver.physics import channel
+from uavmaneuver.physics.channel import elevation_deg, fit_los_probability, los_probability, sample_los
+from uavmaneuver.physics.geometry import SLIVER_M, inside_footprints, itu_city, manhattan_layout, segment_blocked
+from uavmaneuver.physics.mobility import street_centre_lines, street_walk, street_waypoints
 
 #: ITU-R P.1410 environments: (alpha, beta per km^2, gamma m)
 ENVIRONMENTS = {

@@ -11,8 +11,8 @@ random numbers), so paired differences keep only the noise we put in on purpose.
 import numpy as np
 import pytest
 
-from uavmaneuver import claims as ids
-from uavmaneuver.ensemble_claims import ONE_CITY_COLUMNS, evaluate_city_claims
+from uavmaneuver.analysis import claims as ids
+from uavmaneuver.analysis.ensemble_claims import ONE_CITY_COLUMNS, evaluate_city_claims
 
 POLICIES = ("rl", "enhanced_plos", "enhanced_los", "heuristic", "oracle", "static_best", "random")
 N_USERS = 3
@@ -313,7 +313,7 @@ def test_claim1_point_value_and_band(t_rl, holds):
 
 def test_claim1_without_normalisation_the_level_change_would_count():
     # sanity check of the construction: the raw curve leaves the band at the oracle's jump
-    from uavmaneuver.stats import convergence_slot, moving_average
+    from uavmaneuver.analysis.stats import convergence_slot, moving_average
 
     runs = stepping_runs({"rl": 400, "enhanced_plos": 100, "enhanced_los": 150}, level_change_slot=800)
     raw = moving_average(runs["rl"]["rate"].mean(axis=0), W)
@@ -352,8 +352,8 @@ def test_claims2_3_are_paired_across_designs():
 
 
 def test_a_lettered_series_sorts_after_the_numbered_claims_and_is_ours():
-    from uavmaneuver.claims import parent, series, sort_key, source
-    from uavmaneuver.tables import claim_suffix
+    from uavmaneuver.analysis.claims import parent, series, sort_key, source
+    from uavmaneuver.report.tables import claim_suffix
 
     ids = ["F2", "10", "5a", "F1", "1", "5"]
     assert sorted(ids, key=sort_key) == ["1", "5", "5a", "10", "F1", "F2"]

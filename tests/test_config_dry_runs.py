@@ -13,10 +13,9 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
+import workflow_helpers as wh
 
 from uavmaneuver import names
-
-import workflow_helpers as wh
 
 pytestmark = pytest.mark.workflow
 

@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 import yaml
 
-from uavmaneuver.validation import RUN_NAME, differences, layered_config, run_name
-from uavmaneuver.channel import ExpertModel, SegmentedChannel
-from uavmaneuver.configuration import (
+from uavmaneuver.agents.learning import QLearningParams
+from uavmaneuver.physics.channel import ExpertModel, SegmentedChannel
+from uavmaneuver.physics.scenario import build_scenario
+from uavmaneuver.pipeline.configuration import (
     channel_model,
     check_config,
     expert_model,
@@ -19,8 +20,7 @@ from uavmaneuver.configuration import (
     seed_batches,
     study_scenarios,
 )
-from uavmaneuver.learning import QLearningParams
-from uavmaneuver.scenario import build_scenario
+from uavmaneuver.pipeline.validation import RUN_NAME, differences, layered_config, run_name
 
 
 def test_learning_params_paper_set_and_overrides(tiny_config):

@@ -4,7 +4,7 @@ mean on known answers, and the censoring-aware readings of claims 1-3."""
 import numpy as np
 import pytest
 
-from uavmaneuver.convergence_claims import Convergence, censoring_readings, km_median, survival_table
+from uavmaneuver.analysis.convergence_claims import Convergence, censoring_readings, km_median, survival_table
 
 
 def conv(points, censoring=9000, band=(2000, 6000), draws=None):

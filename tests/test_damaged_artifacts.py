@@ -11,7 +11,6 @@ import os
 
 import numpy as np
 import pytest
-
 import workflow_helpers as wh
 
 pytestmark = pytest.mark.workflow

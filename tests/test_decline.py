@@ -5,9 +5,19 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavmaneuver.decline import (COLUMNS, MECHANISM_COLUMNS, PREDICTION_COLUMNS, city_subset, decline_sentences,
-                                 decline_table, drops, heldout_points, mechanism_tables, peak_point)
-from uavmaneuver.stats import moving_average
+from uavmaneuver.analysis.decline import (
+    COLUMNS,
+    MECHANISM_COLUMNS,
+    PREDICTION_COLUMNS,
+    city_subset,
+    decline_table,
+    drops,
+    heldout_points,
+    mechanism_tables,
+    peak_point,
+)
+from uavmaneuver.analysis.stats import moving_average
+from uavmaneuver.report.decline_text import decline_sentences
 
 BLOCK = 10  # slots per block
 WINDOW, FINAL = 2 * BLOCK, 3 * BLOCK  # moving average over 2 blocks, final window 3 blocks

@@ -5,9 +5,17 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from uavmaneuver.digest import (censoring_path, compare, digest, glance_of, main, map_path, multiverse_path,
-                                with_glance)
-from uavmaneuver.glance import glance_markdown
+from uavmaneuver.report.digest import (
+    censoring_path,
+    compare,
+    digest,
+    glance_of,
+    main,
+    map_path,
+    multiverse_path,
+    with_glance,
+)
+from uavmaneuver.report.glance import glance_markdown
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -77,7 +85,7 @@ def test_the_readme_glance_matches_the_committed_numbers():
     expected = REPO / "expected" / "paper.csv"
     if not expected.is_file():
         pytest.fail("expected/paper.csv is missing: run the default pipeline, then "
-                    "python -m uavmaneuver.digest update results/paper")
+                    "python -m uavmaneuver.report.digest update results/paper")
     readme = (REPO / "README.md").read_text()
     regime = pd.read_csv(map_path(expected))
     multiverse = multiverse_path(expected)

@@ -10,20 +10,20 @@ import numpy as np
 import pytest
 import yaml
 
-from uavmaneuver.aggregate import duration_table
-from uavmaneuver.artifacts import load_npz, save_npz
-from uavmaneuver.channel import fit_los_probability
-from uavmaneuver.cities import build_city, built_share, city_name, city_properties
-from uavmaneuver.configuration import channel_model, expert_model, learning_params, learning_section
-from uavmaneuver.ensemble import SHARED_KEYS, merge_batches, run_cities, run_keys, summarise
-from uavmaneuver.environment import Environment
-from uavmaneuver.geometry import Grid, inside_footprints, line_of_sight
-from uavmaneuver.learning import pretrain, pretrain_rng
+from uavmaneuver.agents.learning import pretrain, pretrain_rng
+from uavmaneuver.agents.policies import make_policy, simulate
+from uavmaneuver.agents.runs import run_policy
+from uavmaneuver.analysis.aggregate import duration_table
+from uavmaneuver.core.artifacts import load_npz, save_npz
+from uavmaneuver.core.streams import stream
+from uavmaneuver.ensembles.ensemble import SHARED_KEYS, merge_batches, run_cities, run_keys, summarise
 from uavmaneuver.names import CITY_LEARNERS, DEFAULT_EXPERT, LEARNERS, POLICIES, REFERENCES
-from uavmaneuver.policies import make_policy, simulate
-from uavmaneuver.runs import run_policy
-from uavmaneuver.scenario import Scenario, compute_los
-from uavmaneuver.streams import stream
+from uavmaneuver.physics.channel import fit_los_probability
+from uavmaneuver.physics.cities import build_city, built_share, city_name, city_properties
+from uavmaneuver.physics.environment import Environment
+from uavmaneuver.physics.geometry import Grid, inside_footprints, line_of_sight
+from uavmaneuver.physics.scenario import Scenario, compute_los
+from uavmaneuver.pipeline.configuration import channel_model, expert_model, learning_params, learning_section
 
 ROOT = Path(__file__).resolve().parents[1]
 FAMILY = "dense_urban_40m"

@@ -12,12 +12,18 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavmaneuver import convergence_claims, paper_claims, pooling, verdicts
-from uavmaneuver.ensemble_claims import (CITY_COLUMNS, COLUMNS, city_effects_table, evaluate_city_claims,
-                                         evaluate_ensemble_claims, regime_map_table)
-from uavmaneuver.paper_claims import holds_at as _holds_at
+from uavmaneuver.analysis import convergence_claims, paper_claims, pooling, verdicts
+from uavmaneuver.analysis.ensemble_claims import (
+    CITY_COLUMNS,
+    COLUMNS,
+    city_effects_table,
+    evaluate_city_claims,
+    evaluate_ensemble_claims,
+    regime_map_table,
+)
+from uavmaneuver.analysis.paper_claims import holds_at as _holds_at
+from uavmaneuver.analysis.stats import mean_ci
 from uavmaneuver.names import LEARNERS
-from uavmaneuver.stats import mean_ci
 
 B, S, BLOCKS, BLOCK = 8, 8, 100, 10  # cities, seeds, blocks per run, slots per block (N = 1000 slots)
 DURATIONS = [100, 200, 500, 1000]
@@ -257,7 +263,7 @@ def test_regime_map_table_has_the_papers_claims_per_level():
 
 
 def test_tables_render_the_share_of_cities_holding():
-    from uavmaneuver.tables import claims_to_latex, claims_to_markdown
+    from uavmaneuver.report.tables import claims_to_latex, claims_to_markdown
 
     df = table(ensemble(enhanced_plos=blocks(0.25, wobble=1)))
     markdown = claims_to_markdown(df).splitlines()

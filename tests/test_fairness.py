@@ -5,17 +5,17 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavmaneuver.ensemble_claims import COLUMNS
-from uavmaneuver.environment import Environment
-from uavmaneuver.fairness import design_metrics, fairness_claims, fairness_table
-from uavmaneuver.per_user import fair_summaries, user_rates
-from uavmaneuver.geometry import N_ACTIONS
+from uavmaneuver.agents.oracle import expected_rates, plan_oracle
+from uavmaneuver.agents.per_user import fair_summaries, user_rates
+from uavmaneuver.agents.policies import make_policy, simulate
+from uavmaneuver.agents.runs import run_policy
+from uavmaneuver.analysis.ensemble_claims import COLUMNS
+from uavmaneuver.analysis.fairness import design_metrics, fairness_claims, fairness_table
 from uavmaneuver.names import FAIR_COUNTERPART, SUM_RATE_DESIGNS
-from uavmaneuver.noma import max_min_rates, sic_rates, symmetric_rate
-from uavmaneuver.oracle import expected_rates, plan_oracle
-from uavmaneuver.policies import make_policy, simulate
-from uavmaneuver.runs import run_policy
-from uavmaneuver.scenario import Scenario
+from uavmaneuver.physics.environment import Environment
+from uavmaneuver.physics.geometry import N_ACTIONS
+from uavmaneuver.physics.noma import max_min_rates, sic_rates, symmetric_rate
+from uavmaneuver.physics.scenario import Scenario
 
 CFG = {"fair_equal_share_below": 0.5, "fair_sum_rate_loss_below": 0.1, "bootstrap_resamples": 200}
 
@@ -212,7 +212,7 @@ class _Recorder:
 
 
 def test_plugins_asking_for_it_see_the_symmetric_rate(short_scenario, channel, root_seed, scenario_name):
-    from uavmaneuver.plugins import PluginPolicy
+    from uavmaneuver.agents.plugins import PluginPolicy
 
     _Recorder.seen.clear()
     agent = PluginPolicy(_Recorder, short_scenario.grid.transitions(), 10.0)
@@ -223,7 +223,7 @@ def test_plugins_asking_for_it_see_the_symmetric_rate(short_scenario, channel, r
 
 @pytest.mark.parametrize("k", [1, 2, 3, 6])
 def test_compiled_user_rates_equal_the_numpy_definitions(k):
-    from uavmaneuver.symmetric import accumulate_user_rates, mean_symmetric
+    from uavmaneuver.physics.symmetric import accumulate_user_rates, mean_symmetric
 
     rng = np.random.default_rng(k)
     snr = rng.lognormal(0.0, 3.0, (40, 5, k))
@@ -246,7 +246,7 @@ def test_compiled_user_rates_equal_the_numpy_definitions(k):
 def _mean_of_points(user):
     """The mean symmetric rate of each (slot, cell) of `user` (T, C, M, K), point by point in
     :func:`symmetric_point` and summed in draw order: what :func:`mean_symmetric` vectorises."""
-    from uavmaneuver.symmetric import symmetric_point
+    from uavmaneuver.physics.symmetric import symmetric_point
 
     out = np.empty(user.shape[:2])
     for index in np.ndindex(*out.shape):
@@ -258,9 +258,9 @@ def _mean_of_points(user):
 
 
 def test_the_fair_designs_run_in_the_families_that_decide_the_fairness_claims(test_yaml_config):
-    from uavmaneuver.configuration import city_config, city_families
-    from uavmaneuver.ensemble import run_keys
+    from uavmaneuver.ensembles.ensemble import run_keys
     from uavmaneuver.names import FAIR_POLICIES
+    from uavmaneuver.pipeline.configuration import city_config, city_families
 
     headline = test_yaml_config["cities"]["headline"]
     other = next(f for f in city_families(test_yaml_config) if f != headline)
@@ -272,11 +272,11 @@ def test_the_fair_designs_run_in_the_families_that_decide_the_fairness_claims(te
 def test_the_multiverse_specifications_run_no_fair_design(test_yaml_config):
     """The multiverse's batches take the headline's config with fairness off: the same runs as a
     regime-map family, and no per-user summaries kept."""
-    from uavmaneuver.configuration import city_config
-    from uavmaneuver.ensemble import run_keys, summary_parts
-    from uavmaneuver.per_user import FAIR_SUMMARIES
+    from uavmaneuver.agents.per_user import FAIR_SUMMARIES
+    from uavmaneuver.ensembles.ensemble import run_keys, summary_parts
+    from uavmaneuver.ensembles.specification import CitySpec
     from uavmaneuver.names import FAIR_POLICIES
-    from uavmaneuver.specification import CitySpec
+    from uavmaneuver.pipeline.configuration import city_config
 
     headline = test_yaml_config["cities"]["headline"]
     multiverse = CitySpec.from_config(city_config(test_yaml_config, headline, fairness=False), headline,

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from uavmaneuver.geometry import (
+from uavmaneuver.physics.geometry import (
     ACTION_STEPS,
     ACTIONS,
     Grid,
@@ -15,7 +15,7 @@ from uavmaneuver.geometry import (
     manhattan_layout,
     segment_blocked,
 )
-from uavmaneuver.scenario import compute_los
+from uavmaneuver.physics.scenario import compute_los
 
 N_SAMPLES = 20_000
 #: hover, left (-x), right (+x), forward (+y), backward (-y), as in the paper

@@ -4,7 +4,7 @@ the regime map's and the multiverse's verdicts with their sizes."""
 import numpy as np
 import pandas as pd
 
-from uavmaneuver.glance import glance_markdown, map_cell, robustness_cell, tally
+from uavmaneuver.report.glance import glance_markdown, map_cell, robustness_cell, tally
 
 
 def _shares(n):

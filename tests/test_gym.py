@@ -12,14 +12,15 @@ import pytest
 
 gymnasium = pytest.importorskip("gymnasium")
 
-import uavmaneuver.gym  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
-from uavmaneuver.artifacts import provenance  # noqa: E402
-from uavmaneuver.channel import ExpertModel, SegmentedChannel  # noqa: E402
-from uavmaneuver.geometry import ACTIONS  # noqa: E402
+
+import uavmaneuver.gym  # noqa: E402
+from uavmaneuver.agents.learning import QLearningParams  # noqa: E402
+from uavmaneuver.agents.runs import run_policy  # noqa: E402
+from uavmaneuver.core.artifacts import provenance  # noqa: E402
 from uavmaneuver.gym import flight  # noqa: E402
-from uavmaneuver.learning import QLearningParams  # noqa: E402
-from uavmaneuver.runs import run_policy  # noqa: E402
+from uavmaneuver.physics.channel import ExpertModel, SegmentedChannel  # noqa: E402
+from uavmaneuver.physics.geometry import ACTIONS  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV_ID = uavmaneuver.gym.ENV_ID
@@ -218,7 +219,7 @@ def test_vector_env_equals_single_envs_bit_for_bit(config, scenario, observation
 
 
 def test_missing_default_config_names_the_argument(monkeypatch, tmp_path):
-    monkeypatch.setattr(uavmaneuver.validation, "PAPER_CONFIG", tmp_path / "config.yaml")
+    monkeypatch.setattr(uavmaneuver.pipeline.validation, "PAPER_CONFIG", tmp_path / "config.yaml")
     with pytest.raises(FileNotFoundError, match="config="):
         uavmaneuver.gym.UavNomaEnv()
     with pytest.raises(FileNotFoundError, match=r"config='nowhere.yaml'"):
@@ -237,15 +238,15 @@ def test_cached_scenario_file_keeps_its_stream_name(config, scenario, tmp_path):
 
 
 def test_the_package_imports_without_gymnasium():
-    code = ("import sys, uavmaneuver, uavmaneuver.plugins, uavmaneuver.runs, uavmaneuver.policies; "
+    code = ("import sys, uavmaneuver, uavmaneuver.agents.plugins, uavmaneuver.agents.runs, uavmaneuver.agents.policies; "
             "assert 'gymnasium' not in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
 
 
 def test_the_readme_examples_run():
-    from uavmaneuver.environment import Environment
-    from uavmaneuver.plugins import PluginPolicy
-    from uavmaneuver.policies import simulate
+    from uavmaneuver.agents.plugins import PluginPolicy
+    from uavmaneuver.agents.policies import simulate
+    from uavmaneuver.physics.environment import Environment
 
     section = (ROOT / "README.md").read_text().split("## Bring your own agent")[1].split("\n## ")[0]
     namespace = {}

@@ -12,7 +12,6 @@ import os
 import signal
 
 import pytest
-
 import workflow_helpers as wh
 
 pytestmark = pytest.mark.workflow

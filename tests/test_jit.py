@@ -48,7 +48,7 @@ def test_the_scan_finds_blas_calls():
 def test_no_compiled_function_uses_blas():
     """Skipping the BLAS probe changes no compiled result only while none of them calls these."""
     uses, n_functions = {}, 0
-    for path in sorted(PACKAGE.glob("*.py")):
+    for path in sorted(PACKAGE.rglob("*.py")):
         for function in compiled_functions(ast.parse(path.read_text())):
             n_functions += 1
             if blas_uses(function):
@@ -61,7 +61,7 @@ def test_loading_compiled_code_does_not_import_scipy_linalg():
     """A compiled loop runs without scipy.linalg, the import the probe costs every job."""
     code = (
         "import sys, numpy as np\n"
-        "from uavmaneuver.online import _row_max\n"
+        "from uavmaneuver.agents.online import _row_max\n"
         "assert _row_max(np.arange(10.0).reshape(1, 2, 5), 0, 1) == 9.0\n"
         "print('scipy.linalg' in sys.modules)\n"
     )

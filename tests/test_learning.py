@@ -7,21 +7,20 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from uavmaneuver.environment import Chunk, Environment
-from uavmaneuver.geometry import Grid
-from uavmaneuver.channel import expert_rates
-from uavmaneuver.geometry import N_ACTIONS
-from uavmaneuver.learning import (
+from uavmaneuver.agents.learning import (
     QLearningParams,
     action_rewards,
     pretrain,
     pretrain_q_learning,
     pretrain_value_iteration,
 )
-from uavmaneuver.online import OnlineQLearner
-from uavmaneuver.policies import simulate
-from uavmaneuver.reference import plain_online_q_learning
-from uavmaneuver.streams import stream
+from uavmaneuver.agents.online import OnlineQLearner
+from uavmaneuver.agents.policies import simulate
+from uavmaneuver.agents.reference import plain_online_q_learning
+from uavmaneuver.core.streams import stream
+from uavmaneuver.physics.channel import expert_rates
+from uavmaneuver.physics.environment import Chunk, Environment
+from uavmaneuver.physics.geometry import N_ACTIONS, Grid
 
 HOVER, LEFT, RIGHT, FORWARD, BACKWARD = range(5)
 

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from uavmaneuver.geometry import inside_footprints, manhattan_layout, segment_blocked
-from uavmaneuver.mobility import random_waypoint_walk, random_waypoints, walk_polyline
-from uavmaneuver.scenario import build_scenario, users_in_buildings
+from uavmaneuver.physics.geometry import inside_footprints, manhattan_layout, segment_blocked
+from uavmaneuver.physics.mobility import random_waypoint_walk, random_waypoints, walk_polyline
+from uavmaneuver.physics.scenario import build_scenario, users_in_buildings
 
 SQUARE = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 4.0]])  # legs of 3 m and 4 m: 7 m in total
 

@@ -13,13 +13,23 @@ import yaml
 from hypothesis import given
 from hypothesis import strategies as st
 
-from uavmaneuver.ensemble import run_cities, run_specs
-from uavmaneuver.ensemble_claims import evaluate_ensemble_claims
-from uavmaneuver.multiverse import (ANALYSIS_KEYS, Choices, MultiverseUnavailable, Specification, claims_settings,
-                                    pick_favourable, robustness_table, same_reading, specification_table, wording)
-from uavmaneuver.keypaths import key_path_problem, set_key_path, spec_id
-from uavmaneuver.specification import CitySpec
-from uavmaneuver.streams import stream
+from uavmaneuver.analysis.ensemble_claims import evaluate_ensemble_claims
+from uavmaneuver.analysis.multiverse import (
+    ANALYSIS_KEYS,
+    Choices,
+    MultiverseUnavailable,
+    Specification,
+    claims_settings,
+    pick_favourable,
+    robustness_table,
+    same_reading,
+    specification_table,
+    wording,
+)
+from uavmaneuver.core.keypaths import key_path_problem, set_key_path, spec_id
+from uavmaneuver.core.streams import stream
+from uavmaneuver.ensembles.ensemble import run_cities, run_specs
+from uavmaneuver.ensembles.specification import CitySpec
 
 ROOT = Path(__file__).resolve().parents[1]
 FAMILY = "dense_urban_40m"
@@ -104,7 +114,7 @@ def test_choices_are_checked_against_the_config(config):
 
 @pytest.fixture(scope="module")
 def schema():
-    from uavmaneuver.validation import read_yaml
+    from uavmaneuver.pipeline.validation import read_yaml
 
     return read_yaml(ROOT / "workflow" / "schemas" / "config.schema.yaml")
 
@@ -250,7 +260,7 @@ def test_value_iteration_tables_are_shared_where_gamma_and_penalty_agree(small, 
     decay, whose results still equal its own run alone; a changed penalty trains its own tables;
     episodes (a budget) are shared between specifications that differ in epsilon only, never
     between sets (each has its own stream)."""
-    import uavmaneuver.ensemble as ensemble
+    import uavmaneuver.ensembles.ensemble as ensemble
 
     calls = []
     real = ensemble.pretrain
@@ -290,8 +300,8 @@ def test_value_iteration_tables_are_shared_where_gamma_and_penalty_agree(small, 
 
 
 def test_a_pretraining_budget_runs_exactly_its_episodes(small):
-    from uavmaneuver.cities import build_city
-    from uavmaneuver.learning import pretrain
+    from uavmaneuver.agents.learning import pretrain
+    from uavmaneuver.physics.cities import build_city
 
     spec = CitySpec.from_config(small, FAMILY, [("pretrain.budget_episodes", 3)])
     sc = build_city(spec.family_params, spec.scenario, spec.horizon_slots, 1, FAMILY, 0)

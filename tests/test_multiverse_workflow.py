@@ -4,10 +4,10 @@ specification equal to the headline claims table."""
 
 import pandas as pd
 import pytest
-
 import workflow_helpers as wh
-from uavmaneuver.claims import series
-from uavmaneuver.multiverse import CLAIM_COLUMNS, ROBUSTNESS_COLUMNS, Choices
+
+from uavmaneuver.analysis.claims import series
+from uavmaneuver.analysis.multiverse import CLAIM_COLUMNS, ROBUSTNESS_COLUMNS, Choices
 
 pytestmark = pytest.mark.workflow
 

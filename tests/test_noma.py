@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from uavmaneuver.noma import max_min_rates, sic_rates, sum_rate, symmetric_rate
+from uavmaneuver.physics.noma import max_min_rates, sic_rates, sum_rate, symmetric_rate
 
 
 def test_sum_rate_hand_values():

@@ -7,16 +7,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uavmaneuver.validation import layered_config
-from uavmaneuver.channel import ExpertModel
-from uavmaneuver.configuration import channel_model, scenario_section
-from uavmaneuver.environment import Chunk, Environment
-from uavmaneuver.geometry import Grid
+from uavmaneuver.agents.oracle import expected_rates, plan_oracle
+from uavmaneuver.agents.policies import SlotPolicy, make_policy, measure_path, simulate
+from uavmaneuver.core.streams import stream
 from uavmaneuver.names import MAIN_SCENARIO
-from uavmaneuver.oracle import expected_rates, plan_oracle
-from uavmaneuver.policies import SlotPolicy, make_policy, measure_path, simulate
-from uavmaneuver.scenario import build_scenario
-from uavmaneuver.streams import stream
+from uavmaneuver.physics.channel import ExpertModel
+from uavmaneuver.physics.environment import Chunk, Environment
+from uavmaneuver.physics.geometry import Grid
+from uavmaneuver.physics.scenario import build_scenario
+from uavmaneuver.pipeline.configuration import channel_model, scenario_section
+from uavmaneuver.pipeline.validation import layered_config
 
 TEST_CONFIG = Path(__file__).resolve().parents[1] / "config" / "test.yaml"
 OPEN_LOOP = ("heuristic", "static_best", "oracle", "random")

@@ -11,9 +11,10 @@ import subprocess
 
 import pandas as pd
 import pytest
-
 import workflow_helpers as wh
-from uavmaneuver import names, report_text as rt
+
+from uavmaneuver import names
+from uavmaneuver.report import report_text as rt
 
 #: Every figure of the pipeline is in the report (the test config has a multiverse).
 N_FIGURES = len(names.FIGURES)

@@ -21,11 +21,12 @@ import pytest
 from matplotlib.container import BarContainer
 from matplotlib.patches import Rectangle
 
-from uavmaneuver import claims as claim_text
-from uavmaneuver import names, plotting, plotting_cities, plotting_studies, plotting_style, plotting_text
-from uavmaneuver.aggregate import locations_table, occupancy_table, study_table
-from uavmaneuver.geometry import Grid
-from uavmaneuver.scenario import Scenario
+from uavmaneuver import names
+from uavmaneuver.analysis import claims as claim_text
+from uavmaneuver.analysis.aggregate import locations_table, occupancy_table, study_table
+from uavmaneuver.physics.geometry import Grid
+from uavmaneuver.physics.scenario import Scenario
+from uavmaneuver.report import plotting, plotting_cities, plotting_studies, plotting_style, plotting_text
 
 REPORT_TEX = Path(__file__).parents[1] / "paper" / "report.tex"
 #: The figures of the default run and the report (the multiverse's come with its own target).
@@ -151,7 +152,7 @@ FAIR_DESIGNS = list(names.CITY_POLICIES + names.FAIR_POLICIES)
 
 
 def fairness_table():
-    """The fairness table's design totals (uavmaneuver.fairness.TABLE_COLUMNS) for every design."""
+    """The fairness table's design totals (uavmaneuver.analysis.fairness.TABLE_COLUMNS) for every design."""
     rows = []
     for p in FAIR_DESIGNS:
         for metric, centre in (("sum_rate", 9.0), ("worst_user_rate", 1.5), ("jain_index", 0.8)):
@@ -179,8 +180,8 @@ def specifications_table():
     joint specifications with random readings, every paper claim and part; a conjunctive claim
     carries one part's interval (claim 6 that of 6a, claim 5 that of 5a) and its own verdict, which
     is the conjunction's (6 never holds, since 6b never does)."""
-    from uavmaneuver.multiverse import Choices
-    from uavmaneuver.validation import layered_config
+    from uavmaneuver.analysis.multiverse import Choices
+    from uavmaneuver.pipeline.validation import layered_config
 
     rng = np.random.default_rng(11)  # the same table at every call
     choices = Choices.from_config(layered_config())
@@ -220,15 +221,15 @@ def claim_threshold_of(claim):
 
 def specification_curve_inputs():
     """The specification curve's rows (plotting.specification_rows of curve_table) and choices."""
-    from uavmaneuver.multiverse import curve_table
+    from uavmaneuver.analysis.multiverse import curve_table
 
     specs, choices = specifications_table()
     return plotting.specification_rows(curve_table(specs, choices), specs, claim_definitions()), choices
 
 
 def _changes():
-    from uavmaneuver.studies import changes_phrase
-    from uavmaneuver.validation import layered_config
+    from uavmaneuver.ensembles.studies import changes_phrase
+    from uavmaneuver.pipeline.validation import layered_config
 
     config = layered_config()
     return {s: changes_phrase(config, s) for s in names.STUDIES}
@@ -753,8 +754,8 @@ def test_specification_curve_colours_each_mark_by_the_interval_it_draws(figures)
 def test_specification_curve_indicator_lists_the_alternative_readings(figures):
     """The indicator panel's labels (first column) give every reading but the pre-registered one of
     each choice (no mark: that one); a null pre-training budget reads as run to its tolerance."""
-    from uavmaneuver.multiverse import Choices
-    from uavmaneuver.validation import layered_config
+    from uavmaneuver.analysis.multiverse import Choices
+    from uavmaneuver.pipeline.validation import layered_config
 
     choices = Choices.from_config(layered_config())
     every = {**choices.simulation, **choices.analysis}

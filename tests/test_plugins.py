@@ -9,13 +9,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uavmaneuver.channel import ExpertModel, SegmentedChannel
-from uavmaneuver.environment import Environment
-from uavmaneuver.learning import QLearningParams
-from uavmaneuver.plugins import PluginError, PluginPolicy, agent_streams, check_entry, load_agent
-from uavmaneuver.plugins import run_plugin as run_plugin_by_entry
-from uavmaneuver.policies import Heuristic, simulate
-from uavmaneuver.runs import run_policy
+from uavmaneuver.agents.learning import QLearningParams
+from uavmaneuver.agents.plugins import PluginError, PluginPolicy, agent_streams, check_entry, load_agent
+from uavmaneuver.agents.plugins import run_plugin as run_plugin_by_entry
+from uavmaneuver.agents.policies import Heuristic, simulate
+from uavmaneuver.agents.runs import run_policy
+from uavmaneuver.physics.channel import ExpertModel, SegmentedChannel
+from uavmaneuver.physics.environment import Environment
 
 ROOT = Path(__file__).resolve().parents[1]
 SEEDS = np.array([0, 1, 5])
@@ -187,7 +187,7 @@ SARSA = {"name": "greedy_sarsa", "entry": "examples.sarsa:Sarsa", "params": {"ep
 
 
 def test_a_plugins_list_adds_to_the_inherited_policies():
-    from uavmaneuver.validation import add_plugins, layered_config
+    from uavmaneuver.pipeline.validation import add_plugins, layered_config
 
     base = layered_config()["policies"]
     assert all(isinstance(p, str) for p in base) and "rl" in base
@@ -200,7 +200,7 @@ def test_a_plugins_list_adds_to_the_inherited_policies():
 
 
 def test_a_policies_list_of_plugins_only_points_to_the_plugins_list():
-    from uavmaneuver.validation import add_plugins
+    from uavmaneuver.pipeline.validation import add_plugins
 
     with pytest.raises(ValueError, match=r"^policies: 'greedy_sarsa' replaces the whole list, so no built-in policy "
                                          r"would run; .* under the top-level key 'plugins'"):

@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from uavmaneuver.environment import Environment
-from uavmaneuver.geometry import Grid
-from uavmaneuver.oracle import best_static_cell, expected_rates, plan_oracle
-from uavmaneuver.policies import POLICIES, Heuristic, check_policy, make_policy, simulate, toward_table
-from uavmaneuver.learning import pretrain
-from uavmaneuver.runs import run_policy
-from uavmaneuver.scenario import Scenario, build_scenario
+from uavmaneuver.agents.learning import pretrain
+from uavmaneuver.agents.oracle import best_static_cell, expected_rates, plan_oracle
+from uavmaneuver.agents.policies import POLICIES, Heuristic, check_policy, make_policy, simulate, toward_table
+from uavmaneuver.agents.runs import run_policy
+from uavmaneuver.physics.environment import Environment
+from uavmaneuver.physics.geometry import Grid
+from uavmaneuver.physics.scenario import Scenario, build_scenario
 
 
 def expert_sum_rate(users_xy, cell_xy, height, expert, snr_scale):

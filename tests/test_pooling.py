@@ -4,10 +4,10 @@ t interval that keeps its coverage at the regime map's six cities."""
 import numpy as np
 import pytest
 
-from uavmaneuver.pooling import Pooling, city_t_interval, conjunction, decide_pairs, quantity_stream
-from uavmaneuver.stats import nested_mean_ci
-from uavmaneuver.streams import stream
-from uavmaneuver.verdicts import HOLDS, NOT_SHOWN, REFUTED
+from uavmaneuver.analysis.pooling import Pooling, city_t_interval, conjunction, decide_pairs, quantity_stream
+from uavmaneuver.analysis.stats import nested_mean_ci
+from uavmaneuver.analysis.verdicts import HOLDS, NOT_SHOWN, REFUTED
+from uavmaneuver.core.streams import stream
 
 
 def test_a_quantitys_stream_depends_on_its_name_and_parent_not_on_the_parents_state():

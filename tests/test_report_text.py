@@ -3,7 +3,7 @@
 import pandas as pd
 import pytest
 
-from uavmaneuver import report_text as rt
+from uavmaneuver.report import report_text as rt
 
 
 def claims_table(rows):

@@ -9,12 +9,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from uavmaneuver.validation import layered_config
-from uavmaneuver.configuration import scenario_section
-from uavmaneuver.geometry import line_of_sight
 from uavmaneuver.names import MAIN_SCENARIO
-from uavmaneuver.scenario import build_scenario, compute_los
-from uavmaneuver.sightlines import los_flags
+from uavmaneuver.physics.geometry import line_of_sight
+from uavmaneuver.physics.scenario import build_scenario, compute_los
+from uavmaneuver.physics.sightlines import los_flags
+from uavmaneuver.pipeline.configuration import scenario_section
+from uavmaneuver.pipeline.validation import layered_config
 
 TEST_CONFIG = Path(__file__).resolve().parents[1] / "config" / "test.yaml"
 
@@ -143,6 +143,6 @@ def test_compute_los_reports_progress_per_chunk_and_checks_its_inputs(scenario):
 
 
 def test_importing_the_scenario_module_loads_no_compiler():
-    code = "import sys, uavmaneuver.scenario; print('numba' in sys.modules)"
+    code = "import sys, uavmaneuver.physics.scenario; print('numba' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

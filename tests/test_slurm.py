@@ -34,11 +34,11 @@ import sys
 from pathlib import Path
 
 import pytest
+import workflow_helpers as wh
 import yaml
 
-import workflow_helpers as wh
 from uavmaneuver import names
-from uavmaneuver.configuration import seed_batches
+from uavmaneuver.pipeline.configuration import seed_batches
 
 REPO = Path(__file__).resolve().parents[1]
 CLUSTER_MODULE = REPO / "tests" / "slurm" / "cluster.py"

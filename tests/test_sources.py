@@ -1,4 +1,4 @@
-"""Which package code each pipeline step runs and tracks (uavmaneuver.sources), and what the DAG
+"""Which package code each pipeline step runs and tracks (uavmaneuver.core.sources), and what the DAG
 imports."""
 
 import json
@@ -11,11 +11,14 @@ import pytest
 
 import uavmaneuver
 from uavmaneuver import names
-from uavmaneuver.sources import code_digest, imported_modules, module_name, script_modules, tree_digest
+from uavmaneuver.core.sources import code_digest, imported_modules, module_name, script_modules, tree_digest
 
 REPO = Path(__file__).resolve().parents[1]
 SCRIPTS = REPO / "workflow" / "scripts"
 PACKAGE = Path(uavmaneuver.__file__).parent
+#: Where each module of the tests below lives, relative to the package folder.
+FILES = {"online": "agents/online", "plotting": "report/plotting", "ensemble_claims": "analysis/ensemble_claims",
+         "gym/flight": "gym/flight"}
 COMPILED = {"jit", "draws", "environment", "online", "sightlines"}  # the modules that load numba
 
 
@@ -25,7 +28,7 @@ def modules(dotted):
 
 
 def test_imports_follow_module_level_imports_only():
-    found = modules(imported_modules("uavmaneuver.runs"))
+    found = modules(imported_modules("uavmaneuver.agents.runs"))
     assert {"runs", "environment", "policies", "draws", "jit", "streams", "channel", "noma", "__init__"} <= found
     assert not {"online", "learning", "plotting", "claims"} & found  # loaded at run time, for learners only
 
@@ -35,8 +38,8 @@ def test_a_subpackages_relative_imports_resolve_to_its_parents_modules():
     and the modules two levels up are all found; ``gym/sb3.py``'s ``from .flight import`` too."""
     found = imported_modules("uavmaneuver.gym.sb3")
     assert {"uavmaneuver", "uavmaneuver.gym", "uavmaneuver.gym.flight", "uavmaneuver.gym.uav_noma_vector",
-            "uavmaneuver.artifacts", "uavmaneuver.environment", "uavmaneuver.validation"} <= set(found)
-    assert "uavmaneuver.online" not in found and found == sorted(found)
+            "uavmaneuver.core.artifacts", "uavmaneuver.physics.environment", "uavmaneuver.pipeline.validation"} <= set(found)
+    assert "uavmaneuver.agents.online" not in found and found == sorted(found)
 
 
 def test_simulate_tracks_the_learner_only_when_asked():
@@ -49,7 +52,7 @@ def test_simulate_tracks_the_learner_only_when_asked():
 def test_a_module_name_that_is_no_module_is_an_error():
     """A rule asking for a module by a name that resolves to none (a typo, or a module moved
     away) must stop the build, not leave the module untracked."""
-    assert module_name("online") == module_name("uavmaneuver.online") == "uavmaneuver.online"
+    assert module_name("online") == module_name("uavmaneuver.agents.online") == "uavmaneuver.agents.online"
     assert module_name("flight") == "uavmaneuver.gym.flight"  # its last part alone, as it is unique
     with pytest.raises(ValueError, match="'onlin' is not a module of the package"):
         module_name("onlin")
@@ -69,10 +72,15 @@ def test_every_table_and_figure_has_its_script():
         assert (SCRIPTS / "tables" / f"{table}.py").is_file(), table
 
 
-def test_building_the_dag_imports_no_numba_and_no_matplotlib():
-    """What the workflow imports while it plans (config checks, names, code tracking)."""
-    code = ("import sys; import uavmaneuver.configuration, uavmaneuver.names, uavmaneuver.sources; "
-            "print(sorted(m for m in ('numba', 'matplotlib', 'llvmlite') if m in sys.modules))")
+def test_building_the_dag_imports_no_numba_no_matplotlib_and_no_scipy():
+    """What the workflow imports while it plans (every package import of the Snakefile and its rule
+    files, read from them): none of the heavy libraries, which only jobs load."""
+    rules = [REPO / "Snakefile", *sorted((REPO / "workflow" / "rules").glob("*.smk"))]
+    imports = sorted({line.strip() for path in rules for line in path.read_text().splitlines()
+                      if line.startswith(("from uavmaneuver", "import uavmaneuver"))})
+    assert len(imports) >= 5, imports
+    code = "; ".join(["import sys", *imports]) + ("; print(sorted({m.split('.')[0] for m in sys.modules} & "
+                                                  "{'numba', 'llvmlite', 'matplotlib', 'scipy'}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout
 
@@ -94,7 +102,7 @@ STEPS = [(str(SCRIPTS / "simulate.py"), ["online", "learning"]), (str(SCRIPTS / 
 def ask(package_parent, steps=STEPS):
     """What the package copy under `package_parent` says, in a fresh process (each copy resolves
     its own tree): its tree digest, and the code digest and modules of each of `steps`."""
-    code = ("import json, sys; from uavmaneuver.sources import code_digest, tree_digest, script_modules; "
+    code = ("import json, sys; from uavmaneuver.core.sources import code_digest, tree_digest, script_modules; "
             "steps = json.loads(sys.argv[1]); print(json.dumps([tree_digest(), "
             "[code_digest(s, *m) for s, m in steps], [script_modules(s, *m) for s, m in steps]]))")
     out = subprocess.run([sys.executable, "-c", code, json.dumps(steps)], capture_output=True, text=True,
@@ -108,7 +116,7 @@ def test_the_same_code_anywhere_has_the_same_digests(tmp_path):
     here = [tree_digest(), [code_digest(s, *m) for s, m in STEPS]]
     first = copy_package(tmp_path / "a")
     copy_package(tmp_path / "b")
-    (first / "online.py").touch()  # a newer time, the same bytes
+    (first / "agents" / "online.py").touch()  # a newer time, the same bytes
     assert ask(tmp_path / "a")[:2] == ask(tmp_path / "b")[:2] == here
 
 
@@ -116,40 +124,48 @@ def test_the_same_code_anywhere_has_the_same_digests(tmp_path):
 def test_an_edited_module_changes_the_digests_of_exactly_the_steps_that_import_it(tmp_path, module):
     base = ask(copy_package(tmp_path / "base").parent)
     package = copy_package(tmp_path / "edited")
-    with open(package / f"{module}.py", "a") as f:
+    with open(package / f"{FILES[module]}.py", "a") as f:
         f.write("\n# an edit\n")
     tree, codes, imported = ask(package.parent)
     assert tree != base[0]  # every edit changes the tree's digest, a subpackage's too
-    dotted = "uavmaneuver." + module.replace("/", ".")
+    dotted = "uavmaneuver." + FILES[module].replace("/", ".")
     assert [a != b for a, b in zip(codes, base[1])] == [dotted in names for names in imported]
     assert any(dotted in names for names in imported) == (module != "gym/flight")  # no step runs the gym
 
 
-def test_a_module_moved_into_a_subpackage_is_still_found(tmp_path):
-    """The online learner moved into a subpackage ``agents`` (its importers updated): a script
-    importing it under its new name, and a rule asking for it by its old short name, both reach it."""
-    package = copy_package(tmp_path)
-    (package / "agents").mkdir()
-    (package / "agents" / "__init__.py").write_text('"""Agents."""\n')
-    moved = (package / "online.py").read_text().replace("from .", "from ..")
-    (package / "agents" / "online.py").write_text(moved)
-    (package / "online.py").unlink()
-    for path in package.glob("*.py"):
-        path.write_text(path.read_text().replace("from .online import", "from .agents.online import"))
+def test_a_module_moved_into_another_subpackage_reruns_exactly_the_steps_that_import_it(tmp_path):
+    """The online learner moved from ``agents`` to ``physics`` in a copy (its own and its importers'
+    imports rewritten, nothing else): the digests of exactly the steps that run it change (its
+    dotted name is part of their code), every other step keeps its digest, and the moved module is
+    found both by its new name and by the short name a rule asks for."""
+    base = ask(copy_package(tmp_path / "base").parent)
+    package = copy_package(tmp_path / "moved")
+    source = (package / "agents" / "online.py").read_text()
+    (package / "physics" / "online.py").write_text(source.replace("from ..physics.", "from ."))
+    (package / "agents" / "online.py").unlink()
+    edited = {"uavmaneuver.agents.online"}  # the moved module and every module whose imports name it
+    for path in package.rglob("*.py"):
+        text = path.read_text()
+        if "from .online import" in text:
+            path.write_text(text.replace("from .online import", "from ..physics.online import"))
+            edited.add("uavmaneuver." + path.relative_to(package).with_suffix("").as_posix().replace("/", "."))
+    assert edited == {"uavmaneuver.agents.online", "uavmaneuver.agents.policies"}
     script = tmp_path / "script.py"
-    script.write_text("from uavmaneuver.agents.online import run_online\n")
-    _, _, (by_import, by_name) = ask(tmp_path, [(str(script), []), (str(SCRIPTS / "simulate.py"), ["online"])])
-    assert {"uavmaneuver.agents.online", "uavmaneuver.agents", "uavmaneuver"} <= set(by_import)
-    assert "uavmaneuver.streams" in by_import  # what the moved module imports from two levels up
-    assert "uavmaneuver.agents.online" in by_name
+    script.write_text("from uavmaneuver.physics.online import run_online\n")
+    tree, codes, imported = ask(package.parent, STEPS + [(str(script), [])])
+    assert tree != base[0]
+    assert [a != b for a, b in zip(codes, base[1])] == [bool(edited & set(m)) for m in base[2]]
+    assert codes[2] == base[1][2] and codes[0] != base[1][0]  # a figure keeps its digest, a learner's does not
+    assert {"uavmaneuver.physics.online", "uavmaneuver.physics", "uavmaneuver.core.streams"} <= set(imported[-1])
+    assert "uavmaneuver.physics.online" in imported[0] and "uavmaneuver.agents.online" not in imported[0]
 
 
 def test_the_provenance_hash_and_the_compiled_code_cache_cover_the_whole_tree():
-    """One digest of every module, subpackages included, names both (uavmaneuver.sources)."""
-    from uavmaneuver.artifacts import source_hash
+    """One digest of every module, subpackages included, names both (uavmaneuver.core.sources)."""
+    from uavmaneuver.core.artifacts import source_hash
 
     assert source_hash() == tree_digest()
-    code = "import numba, uavmaneuver.jit; print(numba.config.CACHE_DIR)"
+    code = "import numba, uavmaneuver.core.jit; print(numba.config.CACHE_DIR)"
     cache = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert cache.strip().endswith(f"uavmaneuver-{tree_digest()[:16]}"), cache
 

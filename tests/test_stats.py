@@ -1,10 +1,10 @@
-"""Known answers and coverage for the statistics behind every verdict (uavmaneuver.stats)."""
+"""Known answers and coverage for the statistics behind every verdict (uavmaneuver.analysis.stats)."""
 
 import numpy as np
 import pytest
 from scipy import stats as st
 
-from uavmaneuver.stats import (
+from uavmaneuver.analysis.stats import (
     NESTED_BOOTSTRAP_SEED,
     bootstrap,
     convergence_slot,
@@ -287,7 +287,7 @@ def test_share_ci_validates_its_input():
 # -- jain_index ------------------------------------------------------------------------------------
 
 def test_jain_index_known_answers():
-    from uavmaneuver.stats import jain_index
+    from uavmaneuver.analysis.stats import jain_index
 
     assert jain_index(np.full(4, 2.5)) == pytest.approx(1.0)
     for k in (2, 3, 6):

@@ -10,15 +10,15 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from uavmaneuver.artifacts import load_runs, save_npz
-from uavmaneuver.draws import standard_normal_block, uniform_block
-from uavmaneuver.environment import Environment
-from uavmaneuver.learning import pretrain
-from uavmaneuver.online import OnlineQLearner
-from uavmaneuver.policies import simulate
-from uavmaneuver.runs import run_policy
-from uavmaneuver.scenario import build_scenario
-from uavmaneuver.streams import name_key, states, stream
+from uavmaneuver.agents.learning import pretrain
+from uavmaneuver.agents.online import OnlineQLearner
+from uavmaneuver.agents.policies import simulate
+from uavmaneuver.agents.runs import run_policy
+from uavmaneuver.core.artifacts import load_runs, save_npz
+from uavmaneuver.core.draws import standard_normal_block, uniform_block
+from uavmaneuver.core.streams import name_key, states, stream
+from uavmaneuver.physics.environment import Environment
+from uavmaneuver.physics.scenario import build_scenario
 
 RANDOMISED = ("rl", "enhanced_plos", "random")
 KEYS = ("rate", "cell", "los_users")
@@ -50,7 +50,7 @@ def test_streams_differ_by_every_name_and_root_seed():
 
 
 def test_stream_is_stable_across_processes():
-    code = ("from uavmaneuver.streams import stream, name_key; "
+    code = ("from uavmaneuver.core.streams import stream, name_key; "
             "print(repr(stream(20240607, 'tiny', 'channel', 5).random()), name_key('enhanced_plos'))")
     values = set()
     for hash_seed in ("0", "12345"):
@@ -102,7 +102,7 @@ def test_editing_any_module_moves_the_compiled_code_cache(tmp_path):
     shutil.copytree(Path(uavmaneuver.__file__).parent, copy, ignore=shutil.ignore_patterns("__pycache__"))
 
     def cache_dir():
-        code = "import numba, uavmaneuver.jit; print(numba.config.CACHE_DIR)"
+        code = "import numba, uavmaneuver.core.jit; print(numba.config.CACHE_DIR)"
         env = {**os.environ, "PYTHONPATH": str(tmp_path)}
         env.pop("NUMBA_CACHE_DIR", None)
         return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
@@ -128,7 +128,7 @@ def test_a_copy_of_the_same_sources_finds_their_compiled_code(tmp_path):
         return dest
 
     def hits_and_misses(package):
-        code = ("from uavmaneuver.draws import standard_normal_block as f; from uavmaneuver.streams import "
+        code = ("from uavmaneuver.core.draws import standard_normal_block as f; from uavmaneuver.core.streams import "
                 "states, stream; f(states([stream(1, 'z')]), 4); print(sum(f.stats.cache_hits.values()), "
                 "sum(f.stats.cache_misses.values()))")
         env = {**os.environ, "PYTHONPATH": str(package.parent), "NUMBA_CACHE_DIR": str(tmp_path / "cache")}

@@ -11,10 +11,11 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from uavmaneuver import names, studies
-from uavmaneuver.aggregate import study_table
-from uavmaneuver.study_findings import identical_groups, studies_scope_phrase, study_finding
-from uavmaneuver.validation import layered_config
+from uavmaneuver import names
+from uavmaneuver.analysis.aggregate import study_table
+from uavmaneuver.ensembles import studies
+from uavmaneuver.pipeline.validation import layered_config
+from uavmaneuver.report.study_findings import identical_groups, studies_scope_phrase, study_finding
 
 REPO = Path(__file__).resolve().parents[1]
 SEEDS, SLOTS = 6, 5

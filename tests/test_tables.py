@@ -1,4 +1,4 @@
-"""Tests of the report's table and macro rendering (uavmaneuver.tables, uavmaneuver.report_text)."""
+"""Tests of the report's table and macro rendering (uavmaneuver.report.tables, uavmaneuver.report.report_text)."""
 
 import re
 
@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavmaneuver import report_text as rt, tables
+from uavmaneuver.report import report_text as rt
+from uavmaneuver.report import tables
 
 
 def verdicts_of(holds):
@@ -167,7 +168,7 @@ def test_duplicate_claim_ids_raise():
         tables.claims_to_markdown(df)
 
 
-# -- numbers: the report's macros (uavmaneuver.report_text) ---------------------------------------------
+# -- numbers: the report's macros (uavmaneuver.report.report_text) ---------------------------------------------
 
 def macros(text):
     return dict(re.findall(r"\\newcommand\{\\([A-Za-z]+)\}(?:\[\d\])?\{(.*)\}$", text, re.M))

@@ -11,10 +11,10 @@ import pytest
 pytest.importorskip("gymnasium")
 
 from examples.train_agent import agent_setup, main  # noqa: E402
-from uavmaneuver.channel import SegmentedChannel  # noqa: E402
-from uavmaneuver.configuration import learning_params, plugin_policies  # noqa: E402
-from uavmaneuver.plugins import run_plugin  # noqa: E402
-from uavmaneuver.runs import run_policy  # noqa: E402
+from uavmaneuver.agents.plugins import run_plugin  # noqa: E402
+from uavmaneuver.agents.runs import run_policy  # noqa: E402
+from uavmaneuver.physics.channel import SegmentedChannel  # noqa: E402
+from uavmaneuver.pipeline.configuration import learning_params, plugin_policies  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 TEST_YAML = str(ROOT / "config" / "test.yaml")

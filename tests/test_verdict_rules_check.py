@@ -1,4 +1,4 @@
-"""The check of a fresh run against the committed numbers (``uavmaneuver.digest.compare``): identical,
+"""The check of a fresh run against the committed numbers (``uavmaneuver.report.digest.compare``): identical,
 consistent or different, its tolerance in half-widths of the committed CI, the columns it compares
 and a change of claim ids, on small claims tables whose answers are plain arithmetic."""
 
@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavmaneuver.digest import compare
+from uavmaneuver.report.digest import compare
 
 # every committed CI has half-width 0.5: a tolerance t allows a value to move by 0.5 t
 COMMITTED = pd.DataFrame({

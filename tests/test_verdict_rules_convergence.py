@@ -10,11 +10,15 @@ design converges at block t + 4, slot 10 (t + 4).
 
 import numpy as np
 import pytest
+from claim_worlds import CFG, G1, N_BLOCKS, WOBBLE, B, S, by_id, summarise
 from scipy import stats
 
-from claim_worlds import B, CFG, G1, N_BLOCKS, S, WOBBLE, by_id, summarise
-from uavmaneuver.ensemble_claims import ONE_CITY_COLUMNS, city_effects_table, evaluate_city_claims, \
-    evaluate_ensemble_claims
+from uavmaneuver.analysis.ensemble_claims import (
+    ONE_CITY_COLUMNS,
+    city_effects_table,
+    evaluate_city_claims,
+    evaluate_ensemble_claims,
+)
 
 LOW = 0.625
 DURATIONS = [100, 200, 500, 1000]

@@ -9,9 +9,9 @@ six of those cities, far more than the 2.5% below the bound.
 
 import numpy as np
 import pytest
-
 from claim_worlds import CFG, DURATIONS, G1, by_id, group, piecewise, seeds, world
-from uavmaneuver.ensemble_claims import evaluate_ensemble_claims
+
+from uavmaneuver.analysis.ensemble_claims import evaluate_ensemble_claims
 
 CITIES_3_TO_5 = 0.5
 

@@ -11,10 +11,10 @@ are not stable.
 
 import numpy as np
 import pytest
+from claim_worlds import CFG, DURATIONS, G1, S, by_id, by_metric, group, piecewise, seeds, world
 from scipy import stats
 
-from claim_worlds import CFG, DURATIONS, G1, S, by_id, by_metric, group, piecewise, seeds, world
-from uavmaneuver.ensemble_claims import city_effects_table, evaluate_ensemble_claims, regime_map_table
+from uavmaneuver.analysis.ensemble_claims import city_effects_table, evaluate_ensemble_claims, regime_map_table
 
 CITIES = np.arange(10, 16)  # city ids as a batch of cities 10 ... 15 names them
 RL_SEEDS = 2.0

@@ -12,10 +12,16 @@ import math
 import pandas as pd
 import pytest
 
-from uavmaneuver.glance import robustness_cell
-from uavmaneuver.multiverse import (DIGEST_COLUMNS, Choices, compare_robustness, pick_favourable, robustness_digest,
-                                    robustness_table)
-from uavmaneuver.multiverse_render import robustness_markdown
+from uavmaneuver.analysis.multiverse import (
+    DIGEST_COLUMNS,
+    Choices,
+    compare_robustness,
+    pick_favourable,
+    robustness_digest,
+    robustness_table,
+)
+from uavmaneuver.report.glance import robustness_cell
+from uavmaneuver.report.multiverse_render import robustness_markdown
 
 CHOICES = Choices.parse({"choices": {"a.x": [1, 2, 3], "a.y": ["p", "q"], "pretrain.budget_episodes": [None, 20]},
                          "analysis": {"claims.convergence_tolerance": [0.05, 0.02]}, "joint": {}, "favourable": {}})

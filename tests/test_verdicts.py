@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from uavmaneuver import verdicts as v
+from uavmaneuver.analysis import verdicts as v
 
 
 @pytest.mark.parametrize("low, high, expected", [

@@ -3,7 +3,7 @@
 import numpy as np
 import pandas as pd
 
-from uavmaneuver.why import collapse, collapse_sentence, limits, mechanisms
+from uavmaneuver.report.why import collapse, collapse_sentence, limits, mechanisms
 
 N = 32
 

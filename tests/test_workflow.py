@@ -20,11 +20,10 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import workflow_helpers as wh
 
 import uavmaneuver
 from uavmaneuver import names
-
-import workflow_helpers as wh
 
 pytestmark = pytest.mark.workflow
 
@@ -92,7 +91,7 @@ def test_figure_csv_is_a_tidy_table(full_run, fig):
 def test_decline_tables(full_run):
     """The late decline over the headline cities, every design the batches store, and the
     registered test of its explanation: 3 variants x its designs, 3 predictions x 2 learners."""
-    from uavmaneuver.decline import COLUMNS, MECHANISM_COLUMNS, PREDICTION_COLUMNS
+    from uavmaneuver.analysis.decline import COLUMNS, MECHANISM_COLUMNS, PREDICTION_COLUMNS
 
     config = wh.load_test_config(full_run.workdir)
     folder = full_run.workdir / wh.RESULTS / "aggregates"
@@ -178,7 +177,7 @@ def test_check_finds_the_committed_numbers_identical(full_run, tmp_path):
 
 
 def test_the_glance_is_the_claims_tables_paper_rows(full_run):
-    from uavmaneuver.glance import glance_markdown
+    from uavmaneuver.report.glance import glance_markdown
 
     results = full_run.workdir / wh.RESULTS / "claims"
     claims, censoring = (pd.read_csv(results / f"{t}.csv", dtype={"claim_id": str}) for t in ("claims", "censoring"))
@@ -201,9 +200,9 @@ def test_artifacts_load_without_pickle_and_carry_provenance(full_run):
 def test_a_city_batch_rebuilds_from_its_recorded_provenance(full_run, tmp_path, monkeypatch):
     """The config and job recorded in a city batch are all it depends on: running the ensemble on
     them alone gives the artifact again, byte for byte."""
-    from uavmaneuver.artifacts import load_npz, save_npz
-    from uavmaneuver.configuration import city_families
-    from uavmaneuver.ensemble import run_cities
+    from uavmaneuver.core.artifacts import load_npz, save_npz
+    from uavmaneuver.ensembles.ensemble import run_cities
+    from uavmaneuver.pipeline.configuration import city_families
 
     monkeypatch.chdir(full_run.workdir)
     monkeypatch.syspath_prepend(str(full_run.workdir))  # the plug-in imports from the workflow's root
@@ -222,11 +221,11 @@ def test_a_simulation_rebuilds_from_its_recorded_provenance(full_run, tmp_path, 
     pre-trained table of an enhanced learner), give the batch again, byte for byte."""
     import numpy as np
 
-    from uavmaneuver.artifacts import load_npz, save_npz
-    from uavmaneuver.channel import ExpertModel, SegmentedChannel
-    from uavmaneuver.plugins import run_plugin
-    from uavmaneuver.runs import run_policy
-    from uavmaneuver.scenario import Scenario
+    from uavmaneuver.agents.plugins import run_plugin
+    from uavmaneuver.agents.runs import run_policy
+    from uavmaneuver.core.artifacts import load_npz, save_npz
+    from uavmaneuver.physics.channel import ExpertModel, SegmentedChannel
+    from uavmaneuver.physics.scenario import Scenario
 
     monkeypatch.chdir(full_run.workdir)
     monkeypatch.syspath_prepend(str(full_run.workdir))

@@ -11,7 +11,7 @@ to ``pyproject.toml``, so it can be installed (``pip install -e <copy>``, or wit
 default put first on ``PYTHONPATH`` for Snakemake and every job it starts (the installed package
 is an editable install through a ``.pth`` path entry, which ``PYTHONPATH`` precedes). The rules
 track the package's code by content (a digest of the modules each script imports is one of its
-params, ``uavmaneuver.sources``), so in a copy they track the copy's modules, and a test can edit
+params, ``uavmaneuver.core.sources``), so in a copy they track the copy's modules, and a test can edit
 a module (:func:`edited_module`) without touching the repository's ``src/``: nothing outside the
 scratch folder changes, a crash cannot leave the repository edited, and other processes using the
 installed package are not disturbed. Only bumping a module's mtime would change nothing: the edit
@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from uavmaneuver.validation import layered_config
+from uavmaneuver.pipeline.validation import layered_config
 
 REPO = Path(__file__).resolve().parents[1]
 PACKAGE_SRC = REPO / "src" / "uavmaneuver"
@@ -50,7 +50,7 @@ _IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints", "
 
 #: Where the jobs of every copy keep their compiled code: the repository package's own cache,
 #: which the tests in this process fill too. It holds a folder per source hash
-#: (``uavmaneuver.jit``), so a copy with an edited module compiles afresh.
+#: (``uavmaneuver.core.jit``), so a copy with an edited module compiles afresh.
 NUMBA_CACHE = PACKAGE_SRC / "__pycache__"
 
 #: Seconds one Snakemake invocation may take before the test gives up on it.
@@ -421,7 +421,7 @@ def load_artifact(path: Path) -> tuple[dict[str, np.ndarray], dict]:
 
 
 def package_source_hash(workdir: Path) -> str:
-    """``uavmaneuver.artifacts.source_hash()`` of the copy's package, as its jobs compute it."""
-    out = subprocess.run([sys.executable, "-c", "from uavmaneuver.artifacts import source_hash; print(source_hash())"],
+    """``uavmaneuver.core.artifacts.source_hash()`` of the copy's package, as its jobs compute it."""
+    out = subprocess.run([sys.executable, "-c", "from uavmaneuver.core.artifacts import source_hash; print(source_hash())"],
                          cwd=workdir, env=env_for(workdir), capture_output=True, text=True, check=True)
     return out.stdout.strip()

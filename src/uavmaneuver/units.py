@@ -2,7 +2,6 @@
 
 import numpy as np
 
-
 _LN10_OVER_10 = np.log(10.0) / 10.0
 
 

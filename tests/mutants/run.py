@@ -22,7 +22,7 @@ the function around its old text (any that call into the file, for a line outsid
 those whose subprocesses could not be followed. A module that never runs the mutated code cannot
 fail on it, so the verdicts are those of the whole suite, in a fraction of the time.
 
-The package's compiled loops are cached under a hash of all its sources (``uavmaneuver.jit``),
+The package's compiled loops are cached under a hash of all its sources (``uavmaneuver.core.jit``),
 so every edit would recompile them; a mutated file that compiles nothing changes no compiled
 code, and its run starts from a copy of the unmutated cache.
 """
@@ -76,7 +76,7 @@ def environment(root):
 
 def cache_dir(root):
     """The compiled-code cache folder the package in `root` would use, or None if it cannot say."""
-    code = "from uavmaneuver.jit import _source_keyed_cache_dir as d; print(d())"
+    code = "from uavmaneuver.core.jit import _source_keyed_cache_dir as d; print(d())"
     proc = subprocess.run([sys.executable, "-c", code], cwd=root, env=environment(root), capture_output=True, text=True)
     return Path(proc.stdout.strip()) if proc.returncode == 0 and proc.stdout.strip() else None
 

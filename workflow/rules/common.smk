@@ -7,11 +7,11 @@ import sys
 
 from snakemake.utils import validate
 
-from uavmaneuver import configuration as conf
+from uavmaneuver.pipeline import configuration as conf
 from uavmaneuver import names
-from uavmaneuver import validation
-from uavmaneuver.learning import FAIR_SUFFIX, fair_expert_key
-from uavmaneuver.sources import code_digest, script_imports
+from uavmaneuver.pipeline import validation
+from uavmaneuver.agents.learning import FAIR_SUFFIX, fair_expert_key
+from uavmaneuver.core.sources import code_digest, script_imports
 
 # config/config.yaml is the base (Snakefile); --configfile files and --config values layer over it.
 BASE_CONFIG = validation.read_yaml(f"{workflow.basedir}/config/config.yaml")
@@ -70,7 +70,7 @@ def multiverse_unavailable():
     the config's own values, which a layered config or --config may have changed. A multiverse
     section wrong in itself (a typo in a key path, one reading written twice) is an error of
     every run: every build of the DAG asks this (the Snakefile, paper.smk)."""
-    from uavmaneuver.multiverse import Choices, MultiverseUnavailable
+    from uavmaneuver.analysis.multiverse import Choices, MultiverseUnavailable
 
     try:
         Choices.from_config(config, SCHEMA)
@@ -125,7 +125,7 @@ LEARNING_SETS = list(config["learning_sweep"])
 
 def code(script, *modules, plugins=()):
     """A digest of the code a workflow script runs, as a rule's `code` param: the package modules
-    its imports reach (uavmaneuver.sources), `modules` it loads at run time and the modules of the
+    its imports reach (uavmaneuver.core.sources), `modules` it loads at run time and the modules of the
     plug-in agents `plugins` (names) it runs, by content. Editing one of them reruns exactly the
     jobs that run it; the same code installed anywhere keeps the cache."""
     files = tuple(conf.plugin_source(PLUGINS[name]["entry"]) for name in plugins)

@@ -1,8 +1,8 @@
 # The late decline's settings, checked before any job, and the helpers of its rules
 # (workflow/rules/decline.smk).
 
-from uavmaneuver import decline, multiverse
-from uavmaneuver.specification import CitySpec
+from uavmaneuver.analysis import decline, multiverse
+from uavmaneuver.ensembles.specification import CitySpec
 
 DECLINE = config["decline"]
 DECLINE_HEADLINE = CITIES["headline"]

@@ -1,7 +1,7 @@
 # Figures, one rule each (`snakemake -j2 fig2`): plots only, from the aggregate tables. Each writes
 # its PDF, its PNG (in `snakemake --report`) and the CSV of exactly what it draws.
 
-from uavmaneuver.studies import changes_phrase
+from uavmaneuver.ensembles.studies import changes_phrase
 
 ALL_FIGURES = figure_files(
     t

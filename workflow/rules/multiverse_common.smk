@@ -1,7 +1,7 @@
 # The multiverse's specifications, grouped into jobs, and the helpers its rules use
 # (workflow/rules/multiverse.smk).
 
-from uavmaneuver import multiverse
+from uavmaneuver.analysis import multiverse
 
 MV = multiverse.Choices.from_config(config)
 MV_HEADLINE = CITIES["headline"]
@@ -30,7 +30,7 @@ MV_CITIES = {
     ),
 }
 MV_FRESH = "fresh"
-# Committed verdict counts (python -m uavmaneuver.digest update): checked whenever they exist.
+# Committed verdict counts (python -m uavmaneuver.report.digest update): checked whenever they exist.
 MV_EXPECTED = f"expected/{RUN}-multiverse.csv"
 MV_CHECK = [results("multiverse/check.txt")] if os.path.isfile(MV_EXPECTED) else []
 MV_OUTPUTS = [

@@ -3,9 +3,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from uavmaneuver.artifacts import read_table, write_text
-from uavmaneuver.digest import compare
-from uavmaneuver.progress import log, log_to
+from uavmaneuver.core.artifacts import read_table, write_text
+from uavmaneuver.core.progress import log, log_to
+from uavmaneuver.report.digest import compare
 
 log_to(snakemake.log[0])
 p = snakemake.params

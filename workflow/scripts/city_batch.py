@@ -1,7 +1,7 @@
 """Run every policy, learning set and expert on a batch of generated cities; keep per-city summaries."""
-from uavmaneuver.artifacts import provenance, save_npz
-from uavmaneuver.ensemble import run_cities
-from uavmaneuver.progress import log_to
+from uavmaneuver.core.artifacts import provenance, save_npz
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.ensembles.ensemble import run_cities
 
 log_to(snakemake.log[0])
 p, w = snakemake.params, snakemake.wildcards

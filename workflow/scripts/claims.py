@@ -1,15 +1,15 @@
 """Decide the paper's claims on the headline family of cities: pooled effect with a CI over
 cities and seeds, the shares of cities, where in flight duration a claim holds, and the
 convergence claims' censoring."""
-from uavmaneuver.artifacts import load_npz, write_table, write_text
-from uavmaneuver.claims import is_part
-from uavmaneuver.ensemble import merge_batches
-from uavmaneuver.ensemble_claims import claims_and_pairs, convergence_tables
-from uavmaneuver.fairness import append_fairness_claims
-from uavmaneuver.glance import tally
-from uavmaneuver.progress import log, log_to
-from uavmaneuver.streams import stream
-from uavmaneuver.tables import claims_to_latex, claims_to_markdown
+from uavmaneuver.analysis.claims import is_part
+from uavmaneuver.analysis.ensemble_claims import claims_and_pairs, convergence_tables
+from uavmaneuver.analysis.fairness import append_fairness_claims
+from uavmaneuver.core.artifacts import load_npz, write_table, write_text
+from uavmaneuver.core.progress import log, log_to
+from uavmaneuver.core.streams import stream
+from uavmaneuver.ensembles.ensemble import merge_batches
+from uavmaneuver.report.glance import tally
+from uavmaneuver.report.tables import claims_to_latex, claims_to_markdown
 
 log_to(snakemake.log[0])
 p, out = snakemake.params, snakemake.output

@@ -1,12 +1,12 @@
 """The paper's claims measured on the illustrative (hand-drawn) city alone, by the claims engine
 on an ensemble of that one city: value, CI over its seeds, verdict, part by part."""
-from uavmaneuver.artifacts import load_runs, write_table, write_text
-from uavmaneuver.claims import is_part
-from uavmaneuver.ensemble_claims import evaluate_city_claims
-from uavmaneuver.glance import tally
-from uavmaneuver.progress import log, log_to
-from uavmaneuver.streams import stream
-from uavmaneuver.tables import claims_to_latex, claims_to_markdown
+from uavmaneuver.analysis.claims import is_part
+from uavmaneuver.analysis.ensemble_claims import evaluate_city_claims
+from uavmaneuver.core.artifacts import load_runs, write_table, write_text
+from uavmaneuver.core.progress import log, log_to
+from uavmaneuver.core.streams import stream
+from uavmaneuver.report.glance import tally
+from uavmaneuver.report.tables import claims_to_latex, claims_to_markdown
 
 log_to(snakemake.log[0])
 i, p, out = snakemake.input, snakemake.params, snakemake.output

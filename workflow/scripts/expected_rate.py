@@ -5,12 +5,12 @@ import time
 
 import numpy as np
 
-from uavmaneuver.artifacts import provenance, save_npz
-from uavmaneuver.channel import SegmentedChannel
-from uavmaneuver.oracle import expected_rates
-from uavmaneuver.progress import Progress, log, log_to
-from uavmaneuver.scenario import Scenario
-from uavmaneuver.streams import stream
+from uavmaneuver.agents.oracle import expected_rates
+from uavmaneuver.core.artifacts import provenance, save_npz
+from uavmaneuver.core.progress import Progress, log, log_to
+from uavmaneuver.core.streams import stream
+from uavmaneuver.physics.channel import SegmentedChannel
+from uavmaneuver.physics.scenario import Scenario
 
 log_to(snakemake.log[0])
 p, name = snakemake.params, snakemake.wildcards.scenario

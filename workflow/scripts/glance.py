@@ -1,7 +1,7 @@
 """The README's "Results at a glance": the paper's claims, verdict and effect, one line each."""
-from uavmaneuver.artifacts import read_table, write_text
-from uavmaneuver.glance import glance_markdown
-from uavmaneuver.progress import log_to
+from uavmaneuver.core.artifacts import read_table, write_text
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.report.glance import glance_markdown
 
 log_to(snakemake.log[0])
 i = snakemake.input

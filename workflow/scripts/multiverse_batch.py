@@ -3,11 +3,11 @@ the runs of the headline's batch of these cities, where their inputs agree); the
 reading's fresh run picks its specification from the joint tables first."""
 import pandas as pd
 
-from uavmaneuver.artifacts import load_npz, provenance, read_table, save_npz
-from uavmaneuver.ensemble import run_specs
-from uavmaneuver.multiverse import pack, pick_favourable
-from uavmaneuver.progress import log, log_to
-from uavmaneuver.specification import CitySpec
+from uavmaneuver.analysis.multiverse import pack, pick_favourable
+from uavmaneuver.core.artifacts import load_npz, provenance, read_table, save_npz
+from uavmaneuver.core.progress import log, log_to
+from uavmaneuver.ensembles.ensemble import run_specs
+from uavmaneuver.ensembles.specification import CitySpec
 
 log_to(snakemake.log[0])
 p, w = snakemake.params, snakemake.wildcards

@@ -1,10 +1,10 @@
 """Compare this run's multiverse verdicts and counts with the committed ones
-(expected/<run>-multiverse.csv, written by `python -m uavmaneuver.digest update`)."""
+(expected/<run>-multiverse.csv, written by `python -m uavmaneuver.report.digest update`)."""
 import pandas as pd
 
-from uavmaneuver.artifacts import read_table, write_text
-from uavmaneuver.multiverse import compare_robustness
-from uavmaneuver.progress import log, log_to
+from uavmaneuver.analysis.multiverse import compare_robustness
+from uavmaneuver.core.artifacts import read_table, write_text
+from uavmaneuver.core.progress import log, log_to
 
 log_to(snakemake.log[0])
 expected = snakemake.input.expected

@@ -2,11 +2,11 @@
 specifications.csv (the favourable reading's fresh run is named by the joint tables)."""
 import pandas as pd
 
-from uavmaneuver.artifacts import load_npz, read_table, write_table
-from uavmaneuver.ensemble import merge_batches
-from uavmaneuver.multiverse import Choices, pick_favourable, specification, specification_table, unpack
-from uavmaneuver.progress import log, log_to
-from uavmaneuver.streams import stream
+from uavmaneuver.analysis.multiverse import Choices, pick_favourable, specification, specification_table, unpack
+from uavmaneuver.core.artifacts import load_npz, read_table, write_table
+from uavmaneuver.core.progress import log, log_to
+from uavmaneuver.core.streams import stream
+from uavmaneuver.ensembles.ensemble import merge_batches
 
 log_to(snakemake.log[0])
 p, w = snakemake.params, snakemake.wildcards

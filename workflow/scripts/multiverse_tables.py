@@ -2,10 +2,10 @@
 robust its verdict is to the readings (robustness.csv, .md, .tex)."""
 import pandas as pd
 
-from uavmaneuver.artifacts import read_table, write_table, write_text
-from uavmaneuver.multiverse import Choices, robustness_table
-from uavmaneuver.multiverse_render import robustness_latex, robustness_markdown
-from uavmaneuver.progress import log, log_to
+from uavmaneuver.analysis.multiverse import Choices, robustness_table
+from uavmaneuver.core.artifacts import read_table, write_table, write_text
+from uavmaneuver.core.progress import log, log_to
+from uavmaneuver.report.multiverse_render import robustness_latex, robustness_markdown
 
 log_to(snakemake.log[0])
 choices = Choices.parse(snakemake.params.multiverse)

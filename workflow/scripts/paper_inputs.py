@@ -1,18 +1,21 @@
 """The report's generated LaTeX: setup table, claims and definitions tables, macros, figure path.
 
 Every number and every verdict word the report's text quotes is defined here, from the config
-and the outputs, with its wording chosen by the data (uavmaneuver.report_text).
+and the outputs, with its wording chosen by the data (uavmaneuver.report.report_text).
 """
 import os
 
 import numpy as np
-from uavmaneuver import decline, names, report_text as rt, report_verdicts, study_findings, tables, why
-from uavmaneuver.artifacts import read_table, write_text
-from uavmaneuver.channel import elevation_deg, los_probability
-from uavmaneuver.configuration import n_users
-from uavmaneuver.progress import log, log_to
-from uavmaneuver.scenario import Scenario
-from uavmaneuver.studies import changes_phrase, mixed_phrase
+
+from uavmaneuver import names
+from uavmaneuver.core.artifacts import read_table, write_text
+from uavmaneuver.core.progress import log, log_to
+from uavmaneuver.ensembles.studies import changes_phrase, mixed_phrase
+from uavmaneuver.physics.channel import elevation_deg, los_probability
+from uavmaneuver.physics.scenario import Scenario
+from uavmaneuver.pipeline.configuration import n_users
+from uavmaneuver.report import decline_text, report_verdicts, study_findings, tables, why
+from uavmaneuver.report import report_text as rt
 
 log_to(snakemake.log[0])
 i, p, out = snakemake.input, snakemake.params, snakemake.output
@@ -80,7 +83,7 @@ numbers["FairSumRatePhrase"] = rt.fairness_phrase(fair, "sum_rate", [*names.FAIR
 # The multiverse: would the verdicts survive another reading of the original? Where this config has one.
 mv = config["multiverse"]
 if p.multiverse_absent is None:
-    from uavmaneuver.multiverse import Choices
+    from uavmaneuver.analysis.multiverse import Choices
 
     robustness, specs, choices = read_table(i.robustness), read_table(i.specifications), Choices.parse(mv)
     numbers.update({
@@ -114,7 +117,7 @@ verdict_list, findings_list, verdict_macros = report_verdicts.verdict_inputs(
 write_text(out.verdicts, verdict_list)
 write_text(out.findings, findings_list)
 numbers.update(verdict_macros)
-numbers["DeclinePhrase"] = tables.latex_escape(decline.decline_sentences(trend, mechanism, predictions, floor=p.floor))
+numbers["DeclinePhrase"] = tables.latex_escape(decline_text.decline_sentences(trend, mechanism, predictions, floor=p.floor))
 numbers["HeuristicCollapsePhrase"] = tables.latex_escape(why.collapse_sentence(read_table(i.convergence)))
 numbers["CensoringSlot"] = int(read_table(i.survival).censoring_slot.iloc[0])
 macros = {**rt.claim_macros(claims, durations=durations),

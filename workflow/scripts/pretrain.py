@@ -1,11 +1,11 @@
 """Pre-train an enhanced learner's Q-table on an expert model (paper Section III-B)."""
 import time
 
-from uavmaneuver.artifacts import provenance, save_npz
-from uavmaneuver.channel import ExpertModel, SegmentedChannel
-from uavmaneuver.learning import QLearningParams, pretrain, pretrain_rng
-from uavmaneuver.progress import log, log_to
-from uavmaneuver.scenario import Scenario
+from uavmaneuver.agents.learning import QLearningParams, pretrain, pretrain_rng
+from uavmaneuver.core.artifacts import provenance, save_npz
+from uavmaneuver.core.progress import log, log_to
+from uavmaneuver.physics.channel import ExpertModel, SegmentedChannel
+from uavmaneuver.physics.scenario import Scenario
 
 log_to(snakemake.log[0])
 p, w = snakemake.params, snakemake.wildcards

@@ -10,8 +10,8 @@ import jupytext
 import nbconvert
 from nbclient import NotebookClient
 
-from uavmaneuver.artifacts import write_text
-from uavmaneuver.progress import log, log_to
+from uavmaneuver.core.artifacts import write_text
+from uavmaneuver.core.progress import log, log_to
 
 log_to(snakemake.log[0])
 source = snakemake.input.notebook

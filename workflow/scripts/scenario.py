@@ -1,9 +1,9 @@
 """Build one scenario: city, grid, user walks and the exact LoS flags of every link."""
 import time
 
-from uavmaneuver.artifacts import provenance
-from uavmaneuver.progress import Progress, log, log_to
-from uavmaneuver.scenario import build_scenario
+from uavmaneuver.core.artifacts import provenance
+from uavmaneuver.core.progress import Progress, log, log_to
+from uavmaneuver.physics.scenario import build_scenario
 
 log_to(snakemake.log[0])
 p, name = snakemake.params, snakemake.wildcards.scenario

@@ -1,11 +1,11 @@
 """Run one policy for one batch of seeds, vectorised across the seeds."""
 import numpy as np
 
-from uavmaneuver.artifacts import load_npz, provenance, save_npz
-from uavmaneuver.channel import ExpertModel, SegmentedChannel
-from uavmaneuver.progress import Progress, log, log_to
-from uavmaneuver.runs import run_policy
-from uavmaneuver.scenario import Scenario
+from uavmaneuver.agents.runs import run_policy
+from uavmaneuver.core.artifacts import load_npz, provenance, save_npz
+from uavmaneuver.core.progress import Progress, log, log_to
+from uavmaneuver.physics.channel import ExpertModel, SegmentedChannel
+from uavmaneuver.physics.scenario import Scenario
 
 log_to(snakemake.log[0])
 i, p, w = snakemake.input, snakemake.params, snakemake.wildcards
@@ -19,7 +19,7 @@ channel, progress = SegmentedChannel.from_config(p.channel), Progress(f"{w.polic
 if p.plugin:  # a user's agent (README, "Bring your own agent"), on the same seeds and channel draws
     import sys
 
-    from uavmaneuver.plugins import run_plugin
+    from uavmaneuver.agents.plugins import run_plugin
 
     sys.path.insert(0, ".")  # plug-ins import from the repository root, like examples/
     out = run_plugin(p.plugin["entry"], p.plugin["params"], sc, channel, seeds, root_seed=p.root_seed,

@@ -1,6 +1,6 @@
 """The simulation core under both Gymnasium environments: S seeds flown in lockstep.
 
-A thin shell over :class:`~uavmaneuver.environment.Environment`: the channel of seed s is drawn
+A thin shell over :class:`~uavmaneuver.physics.environment.Environment`: the channel of seed s is drawn
 from the stream (scenario, "channel", s), chunk by chunk, exactly as in the pipeline, so seed s here
 is seed s of every pipeline run, and a score here means what it means there.
 """
@@ -13,14 +13,14 @@ from pathlib import Path
 import numpy as np
 from gymnasium import spaces
 
-from ..artifacts import load_npz
-from ..channel import rician_gain
-from ..configuration import channel_model, learning_params, scenario_section
-from ..environment import Environment
+from ..core.artifacts import load_npz
 from ..names import MAIN_SCENARIO, REWARDS
-from ..noma import symmetric_rate
-from ..scenario import Scenario, build_scenario
-from ..validation import layered_config
+from ..physics.channel import rician_gain
+from ..physics.environment import Environment
+from ..physics.noma import symmetric_rate
+from ..physics.scenario import Scenario, build_scenario
+from ..pipeline.configuration import channel_model, learning_params, scenario_section
+from ..pipeline.validation import layered_config
 
 OBSERVATIONS = ("cell", "rich", "flat")
 RATE_HALF_BPS = 10.0
@@ -66,7 +66,7 @@ def load_scenario(scenario, config, scenario_name=None):
 
 
 def measure(chunk, t, cells):
-    """:meth:`Chunk.measure <uavmaneuver.environment.Chunk.measure>` with the per-user SNRs.
+    """:meth:`Chunk.measure <uavmaneuver.physics.environment.Chunk.measure>` with the per-user SNRs.
 
     Each link's fading is computed only in the state it is in: ``Chunk.factors`` computes both
     states of every link, which for a thousand seeds costs more than the step itself. Per link the
@@ -104,7 +104,7 @@ class Flight:
         Slots of channel draws held at once; does not change any number.
     reward : {"sum_rate", "symmetric_rate"}
         What a step rewards: the measured sum rate (the paper's), or the slot's symmetric rate
-        (:func:`~uavmaneuver.noma.symmetric_rate`, the fair learners').
+        (:func:`~uavmaneuver.physics.noma.symmetric_rate`, the fair learners').
     """
 
     def __init__(self, scenario, channel, root_seed, scenario_name, offgrid_penalty, chunk_slots=512,

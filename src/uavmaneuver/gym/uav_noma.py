@@ -7,14 +7,14 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.wrappers import TimeLimit
 
-from ..geometry import N_ACTIONS, inside_footprints
+from ..physics.geometry import N_ACTIONS, inside_footprints
 from .flight import draw_seed, flight_from, observation_space, observe
 
 
 class UavNomaEnv(gymnasium.Env):
     """The UAV of the paper over its grid, one channel seed per episode.
 
-    Actions ``Discrete(5)`` in the paper's order (:data:`uavmaneuver.geometry.ACTIONS`: hover,
+    Actions ``Discrete(5)`` in the paper's order (:data:`uavmaneuver.physics.geometry.ACTIONS`: hover,
     left, right, forward, backward). The observation is the UAV's cell, ``Discrete(C)``, or with
     ``observation="rich"`` a ``Dict`` with the cell, the users' current positions (metres) and the
     rate just measured (bps/Hz, unbounded above), or with ``observation="flat"`` the same and the
@@ -38,7 +38,7 @@ class UavNomaEnv(gymnasium.Env):
     reward : {"sum_rate", "symmetric_rate"}
         ``"symmetric_rate"`` rewards the slot's symmetric (max-min) rate instead of the sum rate,
         what the fair learners ``rl_fair`` and ``enhanced_fair`` are given; info's ``rate`` stays the
-        sum rate, and ``snr`` gives every user's rate (:func:`uavmaneuver.noma.max_min_rates`).
+        sum rate, and ``snr`` gives every user's rate (:func:`uavmaneuver.physics.noma.max_min_rates`).
     render_mode : {None, "rgb_array"}
         ``"rgb_array"``: the grid seen from above (buildings grey, users blue, UAV red). There is
         no ``"human"`` window: it is refused.

@@ -5,7 +5,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from ..geometry import N_ACTIONS
+from ..physics.geometry import N_ACTIONS
 from .flight import draw_seed, flight_from, observation_space, observe
 from .uav_noma import checked_scale
 

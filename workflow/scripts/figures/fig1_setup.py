@@ -1,9 +1,9 @@
 """Fig. 1: the city, the grid, the users' walks, the UAV's start and each user's LoS cells."""
-from uavmaneuver import plotting
-from uavmaneuver.aggregate import setup_table
-from uavmaneuver.artifacts import write_table
-from uavmaneuver.progress import log_to
-from uavmaneuver.scenario import Scenario
+from uavmaneuver.analysis.aggregate import setup_table
+from uavmaneuver.core.artifacts import write_table
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.physics.scenario import Scenario
+from uavmaneuver.report import plotting
 
 log_to(snakemake.log[0])
 sc, p, out = Scenario.load(snakemake.input.scenario), snakemake.params, snakemake.output

@@ -1,8 +1,8 @@
 """Fig. 3: the learners' UAV positions at chosen slots (one seed), and one learner's cell occupancy."""
-from uavmaneuver import plotting
-from uavmaneuver.artifacts import read_table, write_table
-from uavmaneuver.progress import log_to
-from uavmaneuver.scenario import Scenario
+from uavmaneuver.core.artifacts import read_table, write_table
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.physics.scenario import Scenario
+from uavmaneuver.report import plotting
 
 log_to(snakemake.log[0])
 i, out, p = snakemake.input, snakemake.output, snakemake.params

@@ -1,7 +1,7 @@
 """Regret of every policy against the oracle and the best static cell (ours)."""
-from uavmaneuver import plotting
-from uavmaneuver.artifacts import read_table, write_table
-from uavmaneuver.progress import log_to
+from uavmaneuver.core.artifacts import read_table, write_table
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.report import plotting
 
 log_to(snakemake.log[0])
 table, out, p = read_table(snakemake.input.table), snakemake.output, snakemake.params

@@ -2,10 +2,10 @@
 their CIs, each coloured by the verdict of the interval it draws against the threshold drawn, the
 pre-registered specification's effect marked, above an indicator panel of each specification's
 readings."""
-from uavmaneuver import plotting
-from uavmaneuver.artifacts import read_table, write_table
-from uavmaneuver.multiverse import Choices, curve_table
-from uavmaneuver.progress import log_to
+from uavmaneuver.analysis.multiverse import Choices, curve_table
+from uavmaneuver.core.artifacts import read_table, write_table
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.report import plotting
 
 log_to(snakemake.log[0])
 p, out, i = snakemake.params, snakemake.output, snakemake.input

@@ -1,7 +1,7 @@
 """Moving-average throughput against the slot, mean and CI over seeds, per policy (fig2)."""
-from uavmaneuver.aggregate import convergence_table
-from uavmaneuver.artifacts import load_runs, write_table
-from uavmaneuver.progress import log_to
+from uavmaneuver.analysis.aggregate import convergence_table
+from uavmaneuver.core.artifacts import load_runs, write_table
+from uavmaneuver.core.progress import log_to
 
 log_to(snakemake.log[0])
 p = snakemake.params

@@ -1,9 +1,9 @@
 """Each design's peak, final level and late decline over the headline cities, with nested CIs."""
-from uavmaneuver.artifacts import load_npz, write_table
-from uavmaneuver.decline import decline_table
-from uavmaneuver.ensemble import merge_batches
-from uavmaneuver.progress import log_to
-from uavmaneuver.streams import stream
+from uavmaneuver.analysis.decline import decline_table
+from uavmaneuver.core.artifacts import load_npz, write_table
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.core.streams import stream
+from uavmaneuver.ensembles.ensemble import merge_batches
 
 log_to(snakemake.log[0])
 p = snakemake.params

@@ -1,11 +1,11 @@
 """The registered test of the late decline's explanation: each variant's decline on the test cities
 (the headline's own runs, then the variants' batches) and the verdict of every prediction."""
-from uavmaneuver.artifacts import load_npz, write_table
-from uavmaneuver.decline import PREREGISTERED, city_subset, mechanism_tables
-from uavmaneuver.ensemble import merge_batches
-from uavmaneuver.multiverse import unpack
-from uavmaneuver.progress import log_to
-from uavmaneuver.streams import stream
+from uavmaneuver.analysis.decline import PREREGISTERED, city_subset, mechanism_tables
+from uavmaneuver.analysis.multiverse import unpack
+from uavmaneuver.core.artifacts import load_npz, write_table
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.core.streams import stream
+from uavmaneuver.ensembles.ensemble import merge_batches
 
 log_to(snakemake.log[0])
 p = snakemake.params

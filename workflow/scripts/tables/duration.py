@@ -1,7 +1,7 @@
 """Average throughput over the first N slots, per policy and flight duration N (fig4)."""
-from uavmaneuver.aggregate import duration_table
-from uavmaneuver.artifacts import load_runs, write_table
-from uavmaneuver.progress import log_to
+from uavmaneuver.analysis.aggregate import duration_table
+from uavmaneuver.core.artifacts import load_runs, write_table
+from uavmaneuver.core.progress import log_to
 
 log_to(snakemake.log[0])
 p = snakemake.params

@@ -1,10 +1,10 @@
 """Average throughput against the flight duration over the headline cities, mean and CI over
 cities then seeds, per policy (fig4_ensemble)."""
-from uavmaneuver.aggregate import ensemble_duration_table
-from uavmaneuver.artifacts import load_npz, write_table
-from uavmaneuver.ensemble import merge_batches
-from uavmaneuver.progress import log_to
-from uavmaneuver.streams import stream
+from uavmaneuver.analysis.aggregate import ensemble_duration_table
+from uavmaneuver.core.artifacts import load_npz, write_table
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.core.streams import stream
+from uavmaneuver.ensembles.ensemble import merge_batches
 
 log_to(snakemake.log[0])
 p = snakemake.params

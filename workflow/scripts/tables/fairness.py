@@ -1,10 +1,10 @@
 """Every design's fairness over the headline city ensemble: each user's average rate, the worst
 user's, Jain's index, the regrets for both objectives, with nested CIs over cities and seeds."""
-from uavmaneuver.artifacts import load_npz, write_table
-from uavmaneuver.ensemble import merge_batches
-from uavmaneuver.fairness import fairness_table
-from uavmaneuver.progress import log_to
-from uavmaneuver.streams import stream
+from uavmaneuver.analysis.fairness import fairness_table
+from uavmaneuver.core.artifacts import load_npz, write_table
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.core.streams import stream
+from uavmaneuver.ensembles.ensemble import merge_batches
 
 log_to(snakemake.log[0])
 p = snakemake.params

@@ -1,8 +1,8 @@
 """Average throughput of the showcase learner under each learning-parameter set (fig5)."""
-from uavmaneuver.aggregate import learning_table
-from uavmaneuver.artifacts import load_runs, write_table
-from uavmaneuver.learning import QLearningParams
-from uavmaneuver.progress import log_to
+from uavmaneuver.agents.learning import QLearningParams
+from uavmaneuver.analysis.aggregate import learning_table
+from uavmaneuver.core.artifacts import load_runs, write_table
+from uavmaneuver.core.progress import log_to
 
 log_to(snakemake.log[0])
 sets = snakemake.params.learning

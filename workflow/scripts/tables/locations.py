@@ -1,10 +1,10 @@
 """UAV and user positions at chosen slots for one representative seed (fig3)."""
 import numpy as np
 
-from uavmaneuver.aggregate import locations_table
-from uavmaneuver.artifacts import load_runs, write_table
-from uavmaneuver.progress import log_to
-from uavmaneuver.scenario import Scenario
+from uavmaneuver.analysis.aggregate import locations_table
+from uavmaneuver.core.artifacts import load_runs, write_table
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.physics.scenario import Scenario
 
 log_to(snakemake.log[0])
 p = snakemake.params

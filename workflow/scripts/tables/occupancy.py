@@ -1,8 +1,8 @@
 """Share of seed-slots one learner's UAV spends over each cell after convergence (fig3)."""
-from uavmaneuver.aggregate import occupancy_table
-from uavmaneuver.artifacts import load_runs, write_table
-from uavmaneuver.progress import log_to
-from uavmaneuver.scenario import Scenario
+from uavmaneuver.analysis.aggregate import occupancy_table
+from uavmaneuver.core.artifacts import load_runs, write_table
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.physics.scenario import Scenario
 
 log_to(snakemake.log[0])
 table = occupancy_table(Scenario.load(snakemake.input.scenario), load_runs(snakemake.input.runs),

@@ -4,11 +4,11 @@ The headline's level pools as the claims table does (its rows are the claims tab
 other level, of few cities, with the t interval of its city means."""
 import pandas as pd
 
-from uavmaneuver.artifacts import load_npz, write_table
-from uavmaneuver.ensemble import merge_batches
-from uavmaneuver.ensemble_claims import city_effects_table, regime_map_table
-from uavmaneuver.progress import log_to
-from uavmaneuver.streams import stream
+from uavmaneuver.analysis.ensemble_claims import city_effects_table, regime_map_table
+from uavmaneuver.core.artifacts import load_npz, write_table
+from uavmaneuver.core.progress import log_to
+from uavmaneuver.core.streams import stream
+from uavmaneuver.ensembles.ensemble import merge_batches
 
 log_to(snakemake.log[0])
 p, out = snakemake.params, snakemake.output

@@ -2,9 +2,9 @@
 difference against its reference (the heuristic at the same value, or the paper's expert's cell)
 and the runs that are bit-identical; a point may pool the runs of several layouts."""
 from uavmaneuver import names
-from uavmaneuver.aggregate import study_table
-from uavmaneuver.artifacts import load_runs, write_table
-from uavmaneuver.progress import log_to
+from uavmaneuver.analysis.aggregate import study_table
+from uavmaneuver.core.artifacts import load_runs, write_table
+from uavmaneuver.core.progress import log_to
 
 log_to(snakemake.log[0])
 p = snakemake.params

@@ -1,0 +1,283 @@
+"""From the pipeline's config dict to the package's objects, and the study variants it implies.
+
+The pipeline names every scenario, expert and learning-parameter set; this module is the one place
+that says what a name means, so rules, scripts, notebooks and tests agree.
+"""
+
+import copy
+
+import numpy as np
+
+from ..agents.learning import QLearningParams
+from ..names import MAIN_SCENARIO, PAPER_LEARNING_SET, POLICIES, REQUIRED_POLICIES
+from ..physics.channel import ExpertModel, SegmentedChannel
+
+
+def learning_params(config, set_name=PAPER_LEARNING_SET):
+    """:class:`QLearningParams` of a named set in ``learning_sweep`` (``paper`` = ``learning``)."""
+    sweep = config.get("learning_sweep", {})
+    if set_name != PAPER_LEARNING_SET and set_name not in sweep:
+        allowed = [PAPER_LEARNING_SET, *(name for name in sweep if name != PAPER_LEARNING_SET)]
+        raise ValueError(f"unknown learning set {set_name!r}; allowed: {', '.join(allowed)}")
+    values = {**config["learning"], **(sweep.get(set_name) or {})}
+    return QLearningParams(**values)
+
+
+def channel_model(config):
+    return SegmentedChannel.from_config(config["channel"])
+
+
+def _fmt(value):
+    return f"{value:g}"
+
+
+def mismatch_expert_name(C, D):
+    return f"plosC{_fmt(C)}D{_fmt(D)}"
+
+
+def expert_sections(config):
+    """Every expert the pipeline may need: the configured ones and the mismatch-study grid."""
+    experts = dict(config["experts"])
+    mismatch = config.get("studies", {}).get("mismatch")
+    if mismatch:
+        for C in mismatch["C"]:
+            for D in mismatch["D"]:
+                experts[mismatch_expert_name(C, D)] = {**config["experts"]["plos"], "C": C, "D": D}
+    return experts
+
+
+def expert_model(config, name):
+    experts = expert_sections(config)
+    if name not in experts:
+        raise ValueError(f"unknown expert {name!r}; allowed: {', '.join(experts)}")
+    return ExpertModel.from_config(experts[name])
+
+
+def study_scenarios(config):
+    """Names of the scenarios the sensitivity studies run on, grouped by study."""
+    studies = config.get("studies", {})
+    out = {}
+    if "user_speed_m_per_slot" in studies:
+        out["speed"] = [f"speed{_fmt(v)}" for v in studies["user_speed_m_per_slot"]]
+    if "n_users" in studies:
+        out["users"] = [f"users{k}" for k in studies["n_users"]]
+    if "density" in studies:
+        d = studies["density"]
+        out["density"] = [
+            f"density{_fmt(p)}layout{j}" for p in d["fill_probability"] for j in range(d["layouts"])
+        ]
+    return out
+
+
+def scenario_section(config, name):
+    """(scenario config dict, horizon_slots) for a scenario name."""
+    base = copy.deepcopy(config["scenario"])
+    if name == MAIN_SCENARIO:
+        return base, int(config["horizon_slots"])
+    studies = config.get("studies", {})
+    horizon = int(studies.get("horizon_slots", config["horizon_slots"]))
+    for v in studies.get("user_speed_m_per_slot", []):
+        if name == f"speed{_fmt(v)}":
+            base["users"]["speed_m_per_slot"] = v
+            return base, horizon
+    for k in studies.get("n_users", []):
+        if name == f"users{k}":
+            base["users"] = {
+                "mobility": "random_waypoint",
+                "n_users": int(k),
+                "speed_m_per_slot": base["users"]["speed_m_per_slot"],
+            }
+            return base, horizon
+    d = studies.get("density")
+    if d:
+        for p in d["fill_probability"]:
+            for j in range(d["layouts"]):
+                if name == f"density{_fmt(p)}layout{j}":
+                    base["buildings"] = {
+                        "layout": "manhattan",
+                        "block_m": d["block_m"],
+                        "street_m": d["street_m"],
+                        "height_m": d["height_m"],
+                        "height_std_m": d.get("height_std_m", 0.0),
+                        "fill_probability": p,
+                        "layout_seed": j,
+                    }
+                    base["users"] = {
+                        "mobility": "random_waypoint",
+                        "n_users": len(config["scenario"]["users"].get("waypoints", [])) or 3,
+                        "speed_m_per_slot": base["users"]["speed_m_per_slot"],
+                    }
+                    return base, horizon
+    known = [MAIN_SCENARIO] + [s for group in study_scenarios(config).values() for s in group]
+    raise ValueError(f"unknown scenario {name!r}; allowed: {', '.join(known)}")
+
+
+def seed_batches(n_seeds, per_job):
+    """Split seeds 0..n_seeds-1 into consecutive batches of at most `per_job`: [(first, last), ...]."""
+    return [(lo, min(lo + per_job, n_seeds) - 1) for lo in range(0, n_seeds, per_job)]
+
+
+def learning_section(config, set_name=PAPER_LEARNING_SET):
+    """The resolved learning parameters of a named set, as a plain dict (for Snakemake params)."""
+    return learning_params(config, set_name).section()
+
+
+def check_config(config):
+    """Semantic checks the schema cannot express, run before any job: cheap object construction
+    that raises a ValueError naming the offending key."""
+    from ..physics.geometry import Grid, check_buildings
+
+    builtin = [p for p in config["policies"] if not isinstance(p, dict)]
+    for key, policies in (("policies", builtin), ("studies.policies", config.get("studies", {}).get("policies", []))):
+        for policy in policies:
+            if policy not in POLICIES:
+                raise ValueError(f"{key}: unknown policy {policy!r}; allowed: {', '.join(POLICIES)}, "
+                                 "or a plug-in {name: ..., entry: 'module:Class', params: {...}}")
+    for required in REQUIRED_POLICIES:
+        if required not in builtin:
+            raise ValueError(f"policies: {required!r} is required by the figures and claims; got {builtin}")
+    check_plugins(config)
+    cities = config.get("cities")
+    if cities:
+        families = [name for name, family in cities["families"].items() if family is not None]
+        if cities["headline"] not in families:
+            raise ValueError(f"cities.headline: {cities['headline']!r} is not a family of cities.families; "
+                             f"families: {', '.join(families) or 'none'}")
+    channel_model(config)
+    for name in expert_sections(config):
+        expert_model(config, name)
+    for set_name in [PAPER_LEARNING_SET, *config.get("learning_sweep", {})]:
+        learning_params(config, set_name)
+    if PAPER_LEARNING_SET not in config.get("learning_sweep", {PAPER_LEARNING_SET: {}}):
+        raise ValueError(f"learning_sweep must contain the paper's set under the name {PAPER_LEARNING_SET!r}")
+    sc = config["scenario"]
+    grid = Grid(float(sc["area_m"]), int(sc["grid_cells"]))
+    grid.cell_of(sc["uav_start_m"], name="scenario.uav_start_m")
+    cells = sc["step_m"] / grid.cell_m
+    if abs(cells - round(cells)) > 1e-9 or round(cells) < 1:
+        raise ValueError(f"scenario.step_m ({sc['step_m']}) must be a whole number of cells ({grid.cell_m} m each)")
+    b = sc["buildings"]
+    if b["layout"] == "explicit":
+        try:
+            check_buildings(b["boxes"])
+        except ValueError as err:
+            raise ValueError(f"scenario.buildings.boxes: {err}") from None
+    if b["layout"] == "file":
+        from pathlib import Path
+
+        if "path" not in b or not Path(b["path"]).is_file():
+            raise ValueError(f"scenario.buildings.path: buildings file {b.get('path')!r} does not exist "
+                             "(layout 'file' needs a CSV with columns xmin,ymin,xmax,ymax,height_m)")
+        from ..physics.scenario import load_buildings_csv
+
+        load_buildings_csv(b["path"])
+    if b["layout"] == "manhattan":
+        for key in ("block_m", "street_m", "height_m"):
+            if key not in b:
+                raise ValueError(f"scenario.buildings.{key} is required for layout 'manhattan'")
+    users = sc["users"]
+    if users["mobility"] == "random_waypoint" and "n_users" not in users:
+        raise ValueError("scenario.users.n_users is required for mobility 'random_waypoint'")
+    if users["mobility"] == "waypoints":
+        if len(users.get("waypoints", [])) == 0:
+            raise ValueError("scenario.users.waypoints: need at least one user (K >= 1)")
+        half = grid.area_m / 2
+        for k, path in enumerate(users["waypoints"]):
+            pts = np.asarray(path, float)
+            if pts.ndim != 2 or pts.shape[1] != 2:
+                raise ValueError(f"scenario.users.waypoints[{k}]: expected a list of [x, y] points")
+            if np.any(np.abs(pts) > half):
+                raise ValueError(f"scenario.users.waypoints[{k}]: points must lie in [-{half}, {half}] m")
+    horizon = int(config["horizon_slots"])
+    for key in ("durations",):
+        bad = [n for n in config["figures"][key] if n > horizon or n < 1]
+        if bad:
+            raise ValueError(f"figures.{key}: {bad} outside 1..horizon_slots ({horizon})")
+    bad = [n for n in config["figures"]["location_slots"] if n >= horizon]
+    if bad:
+        raise ValueError(f"figures.location_slots: {bad} must be < horizon_slots ({horizon})")
+    if config["figures"]["representative_seed"] >= config["seeds"]:
+        raise ValueError("figures.representative_seed must be < seeds")
+
+
+def n_users(config):
+    """K of the main scenario."""
+    users = config["scenario"]["users"]
+    return len(users["waypoints"]) if users["mobility"] == "waypoints" else int(users["n_users"])
+
+
+def map_family(config, built_share):
+    """Name of the regime map's family at `built_share`: the headline family itself at its own
+    share, else the headline family with alpha replaced."""
+    cities = config["cities"]
+    head = cities["families"][cities["headline"]]
+    return cities["headline"] if built_share == head["alpha"] else f"built{_fmt(built_share)}"
+
+
+def city_families(config):
+    """Every family the ensemble runs: name -> (generator parameters, number of cities, seeds)."""
+    cities = config["cities"]
+    head = cities["families"][cities["headline"]]
+    families = {cities["headline"]: (head, cities["count"], cities["seeds"])}
+    for share in cities["map"]["built_share"]:
+        name = map_family(config, share)
+        if name not in families:
+            families[name] = ({**head, "alpha": share}, cities["map"]["count"], cities["map"]["seeds"])
+    return families
+
+
+def city_config(config, family, fairness=True):
+    """What a city batch of `family` depends on, as the config dict the ensemble reads: a changed
+    city count or an unrelated key reruns no batch. ``cities.fairness`` (the fair designs and
+    per-user rates) is on for the headline family only, and off everywhere with ``fairness=False``
+    (the multiverse's specifications, which decide the paper's claims and ours, not fairness)."""
+    keys = ("root_seed", "horizon_slots", "chunk_slots", "scenario", "channel", "experts", "learning",
+            "learning_sweep", "pretrain", "policies")
+    cities = {k: v for k, v in config["cities"].items() if k in ("mc_samples", "pretrain_method", "block_slots")}
+    return {**{k: config[k] for k in keys}, "figures": {"durations": config["figures"]["durations"]},
+            "cities": {**cities, "families": {family: city_families(config)[family][0]},
+                       "fairness": fairness and family == config["cities"]["headline"]}}
+
+
+def plugin_policies(config):
+    """The plug-in agents of ``policies``, in config order: name -> {"entry", "params"}."""
+    return {p["name"]: {"entry": p["entry"], "params": dict(p.get("params") or {})}
+            for p in config["policies"] if isinstance(p, dict)}
+
+
+def policy_names(config):
+    """Every policy of ``policies`` by name, built-in and plug-in, in config order."""
+    return [p["name"] if isinstance(p, dict) else p for p in config["policies"]]
+
+
+def check_plugins(config):
+    """Each plug-in imports and has the agent interface, under a name of its own (a built-in's
+    name would share that policy's random stream); a ValueError naming the entry otherwise."""
+    from ..agents.plugins import check_entry
+    from ..names import CITY_POLICIES, FAIR_POLICIES
+
+    built_in = CITY_POLICIES + FAIR_POLICIES
+    for name in dict.fromkeys(p["name"] for p in config["policies"] if isinstance(p, dict)):
+        entries = [p["entry"] for p in config["policies"] if isinstance(p, dict) and p["name"] == name]
+        if name in built_in:
+            raise ValueError(f"policies: plug-in name {name!r} is a built-in policy's; give the plug-in a name "
+                             f"of its own (built-in: {', '.join(built_in)})")
+        if len(entries) > 1:
+            raise ValueError(f"policies (with plugins): {len(entries)} plug-ins are named {name!r} (entries "
+                             f"{', '.join(map(repr, entries))}); give each a name of its own")
+    for name, spec in plugin_policies(config).items():
+        try:
+            check_entry(spec["entry"], spec["params"])
+        except ValueError as err:
+            raise ValueError(f"policies: plug-in {name!r}: {err}") from None
+
+
+def plugin_source(entry):
+    """The file of a plug-in's module (a tracked input: editing the agent reruns its jobs),
+    relative to the working directory when it lies in it, so a copied workflow tracks its own."""
+    import importlib.util
+    import os
+
+    origin = importlib.util.find_spec(entry.partition(":")[0]).origin
+    relative = os.path.relpath(origin)
+    return origin if relative.startswith("..") else relative
