@@ -397,6 +397,32 @@ def test_editing_pretraining_reruns_pretrain_and_learners_not_references(full_ru
     assert planned == set(full_run.simulate_outputs(names.LEARNERS + names.FAIR_LEARNERS)), planned
 
 
+def test_a_module_moved_to_another_subpackage_reruns_exactly_what_editing_its_importer_does(full_run, tmp_path):
+    """The online learner moved from ``agents`` to ``physics`` in a copy of the finished run (its own
+    imports and its one importer's, ``agents/policies.py``, rewritten): Snakemake plans exactly the
+    jobs that editing ``policies`` plans (the moved module's every importer runs ``policies``), and
+    the moved code still runs (one learner's simulation, rebuilt, is byte-identical)."""
+    copy = wh.copy_finished_run(full_run.workdir, tmp_path / "moved")
+    package = wh.package_dir(copy)
+    online = (package / "agents" / "online.py").read_text()
+    (package / "physics" / "online.py").write_text(online.replace("from ..physics.", "from ."))
+    (package / "agents" / "online.py").unlink()
+    policies = package / "agents" / "policies.py"
+    assert "from .online import" in policies.read_text()
+    policies.write_text(policies.read_text().replace("from .online import", "from ..physics.online import"))
+    moved = wh.run_snakemake(copy, "-n")
+    wh.assert_ok(moved, "the dry run after moving online.py to physics/")
+    assert wh.job_counts(moved.stdout) == dry_run_after_editing(full_run, "policies").counts
+    target = copy / full_run.simulate_outputs(["rl"])[0]
+    before, before_meta = wh.load_artifact(target)
+    rebuilt = wh.run_snakemake(copy, str(target.relative_to(copy)), "--forcerun", "simulate", jobs=1)
+    wh.assert_ok(rebuilt, f"rebuilding {target} with the moved learner")
+    after, after_meta = wh.load_artifact(target)
+    assert before.keys() == after.keys() and all(np.array_equal(before[k], after[k]) for k in before)
+    assert after_meta.pop("source_sha256") != before_meta.pop("source_sha256")  # the moved tree's own hash
+    assert after_meta == before_meta
+
+
 def test_editing_a_plugins_module_reruns_its_runs_and_the_city_batches(full_run):
     """What the README says: the plug-in's own runs on the illustrative city (no other policy's),
     and every city batch (each runs every policy, the plug-in included), with what reads them."""

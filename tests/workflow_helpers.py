@@ -90,11 +90,20 @@ def package_dir(workdir: Path) -> Path:
 
 @contextmanager
 def edited_module(workdir: Path, module: str, package: Path | None = None):
-    """Edit the copy's ``<module>.py`` (a trailing comment, newer mtime) for the duration of the
-    block; restore its bytes and times afterwards, whatever happens. `package`: the package folder
-    the copy's jobs import, if not the copy's own ``src/uavmaneuver`` (an installed copy)."""
-    with edited_file(workdir, Path(package or package_dir(workdir)) / f"{module}.py") as path:
+    """Edit the copy's module `module` (its file name without ``.py``, found in whichever layer's
+    subpackage holds it: a trailing comment, newer mtime) for the duration of the block; restore
+    its bytes and times afterwards, whatever happens. `package`: the package folder the copy's
+    jobs import, if not the copy's own ``src/uavmaneuver`` (an installed copy)."""
+    with edited_file(workdir, module_file(package or package_dir(workdir), module)) as path:
         yield path
+
+
+def module_file(package: Path, module: str) -> Path:
+    """The one file ``<module>.py`` under the package folder `package`, in any subpackage."""
+    found = sorted(Path(package).rglob(f"{module}.py"))
+    if len(found) != 1:
+        raise LookupError(f"{module}.py: {len(found)} files under {package}: {found}")
+    return found[0]
 
 
 @contextmanager
