@@ -1,6 +1,6 @@
 """The sensitivity studies as they are: their tables' paired comparisons and bit-identical runs
 (known answers), their findings drawn from the paired intervals, and what each study changes beside
-its own parameter, read from its scenarios and said the same way by the README and config/README.md.
+its own parameter, read from its scenarios and said the same way by the README and docs/studies.md.
 """
 
 import copy
@@ -189,16 +189,16 @@ def test_changes_phrase_is_one_sentence_per_study():
 
 @pytest.mark.parametrize("study", [s for s in names.STUDIES if s != "mismatch"])
 def test_readmes_say_what_each_study_changes_as_its_figure_does(study):
-    """The README's row of the study's figure and config/README.md's studies section name every
-    change the default config's study makes, in the words its figure and the report use."""
+    """The README's row of the study's figure and docs/studies.md name every change the default
+    config's study makes, in the words its figure and the report use."""
     config = layered_config()
     row = next(line for line in (REPO / "README.md").read_text().splitlines()
                if line.startswith(f"| `figures/study_{study}.*`"))
-    section = (REPO / "config" / "README.md").read_text().split("## `studies`")[1].split("\n## ")[0]
-    section = " ".join(section.split())  # the section's lines are wrapped
+    section = (REPO / "docs" / "studies.md").read_text().split("## What each study changes")[1].split("\n## ")[0]
+    section = " ".join(section.split())  # the page's lines are wrapped
     for change in studies.study_changes(config, study):
         assert change in row, f"README's study_{study} row does not say {change!r}"
-        assert change in section, f"config/README.md does not say {change!r} for {study}"
+        assert change in section, f"docs/studies.md does not say {change!r} for {study}"
 
 
 def test_readmes_say_the_mismatch_study_runs_the_illustrative_city_itself():
@@ -206,7 +206,7 @@ def test_readmes_say_the_mismatch_study_runs_the_illustrative_city_itself():
                if line.startswith("| `figures/study_mismatch.*`"))
     assert "illustrative city itself" in row and "paired" in row and "bit-identical" in row
     assert "on the illustrative city itself, as its main runs fly it" in " ".join(
-        (REPO / "config" / "README.md").read_text().split())
+        (REPO / "docs" / "studies.md").read_text().split())
 
 
 def test_mixed_phrase_names_the_studies_that_change_more_than_their_quantity():
