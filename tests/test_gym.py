@@ -248,6 +248,7 @@ def test_the_readme_examples_run():
     from uavmaneuver.policies import simulate
 
     section = (ROOT / "README.md").read_text().split("## Bring your own agent")[1].split("\n## ")[0]
+    section += (ROOT / "docs" / "agents.md").read_text()  # the environment's example
     namespace = {}
     for block in re.findall(r"```python\n(.*?)```", section, re.S):
         exec(block, namespace)  # noqa: S102 (our own README)

@@ -1,4 +1,4 @@
-"""The README's promises: its Python example runs, and CI runs the README's own commands."""
+"""The README's promises: its Python example runs, CI runs the README's own commands, and every\nSnakemake command the README and docs/ show plans as a dry run."""
 
 import re
 import shlex
@@ -33,10 +33,14 @@ def test_ci_runs_the_readme_commands():
     assert commands[1].split(" && ", 1)[1] in ci  # the test command, verbatim
 
 
+#: The README and the documentation pages whose commands are dry-run: a command a page shows works.
+COMMAND_PAGES = "\n".join([README, *(p.read_text() for p in sorted((ROOT / "docs").glob("*.md")))])
+
+
 def readme_snakemake_commands():
-    """Every `snakemake ...` command the README shows, in code blocks or inline."""
-    inline = re.findall(r"`(snakemake [^`]+)`", README)
-    blocks = [line.strip() for block in re.findall(r"```bash\n(.*?)```", README, re.S)
+    """Every `snakemake ...` command the README and docs/ show, in code blocks or inline."""
+    inline = re.findall(r"`(snakemake [^`]+)`", COMMAND_PAGES)
+    blocks = [line.strip() for block in re.findall(r"```bash\n(.*?)```", COMMAND_PAGES, re.S)
               for line in block.splitlines() if line.strip().startswith("snakemake")]
     commands = []
     for command in inline + blocks:
