@@ -7,7 +7,7 @@ Both learn on the flat observation (UAV, users, slot and last rate in [0, 1]) th
 :class:`uavmaneuver.gym.sb3.Sb3VecEnv`, on training seeds from ``--train-seed`` upwards (then
 seeds drawn by the sub-environments' generators), none of which is an evaluation seed (checked).
 DQN sees the rewards in bps/Hz; PPO sees them scaled by ``--ppo-reward-scale`` and normalised by
-SB3's ``VecNormalize``, since episode returns in bps/Hz run to thousands (README: Stable-Baselines3).
+SB3's ``VecNormalize``, since episode returns in bps/Hz run to thousands (docs/agents.md, "Stable-Baselines3").
 Each trained policy then flies, frozen and greedy, the evaluation seeds ``0 .. seeds - 1`` (the
 pipeline's seeds) on the pipeline's channel draws; the script prints every policy's throughput
 and regret against the clairvoyant oracle on those seeds, beside the pipeline's zero-Q online
