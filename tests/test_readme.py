@@ -206,13 +206,13 @@ def test_every_schema_key_is_documented_in_config_readme():
 
 
 def test_the_layout_names_every_package_module_and_benchmark():
-    """The README's layer table names each module of the package, and its layout each benchmark
-    script: a module or benchmark added without a word in the README fails here."""
+    """The README's layer table names each module of the package, and benchmarks/README.md each
+    benchmark script: a module or benchmark added without a word about it fails here."""
     layers = README.split("The package in layers", 1)[1].split("\n\n", 2)[1]
     modules = sorted(p.stem for p in (ROOT / "src" / "uavmaneuver").glob("*.py") if p.stem != "__init__")
     missing = [m for m in modules if f"`{m}`" not in layers]
     assert not missing, f"modules the README's layer table leaves out: {missing}"
-    layout = README.split("## Layout", 1)[1].split("\n\n", 2)[1]
+    listed = (ROOT / "benchmarks" / "README.md").read_text().split("## The scripts", 1)[1]
     scripts = sorted(p.name for p in (ROOT / "benchmarks").glob("*.py"))
-    missing = [s for s in scripts if f"`{s}`" not in layout]
-    assert not missing, f"benchmarks the README's layout leaves out: {missing}"
+    missing = [s for s in scripts if f"`{s}`" not in listed]
+    assert not missing, f"benchmarks benchmarks/README.md leaves out: {missing}"
