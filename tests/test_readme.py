@@ -1,4 +1,4 @@
-"""The README's promises: its Python example runs, and CI runs the README's own commands."""
+"""The README's promises: its Python example runs, CI runs the README's own commands, and every\nSnakemake command the README and docs/ show plans as a dry run."""
 
 import re
 import shlex
@@ -32,10 +32,14 @@ def test_ci_runs_the_readme_commands():
     assert commands[1].split(" && ", 1)[1] in ci  # the test command, verbatim
 
 
+#: The README and the documentation pages whose commands are dry-run: a command a page shows works.
+COMMAND_PAGES = "\n".join([README, *(p.read_text() for p in sorted((ROOT / "docs").glob("*.md")))])
+
+
 def readme_snakemake_commands():
-    """Every `snakemake ...` command the README shows, in code blocks or inline."""
-    inline = re.findall(r"`(snakemake [^`]+)`", README)
-    blocks = [line.strip() for block in re.findall(r"```bash\n(.*?)```", README, re.S)
+    """Every `snakemake ...` command the README and docs/ show, in code blocks or inline."""
+    inline = re.findall(r"`(snakemake [^`]+)`", COMMAND_PAGES)
+    blocks = [line.strip() for block in re.findall(r"```bash\n(.*?)```", COMMAND_PAGES, re.S)
               for line in block.splitlines() if line.strip().startswith("snakemake")]
     commands = []
     for command in inline + blocks:
@@ -201,13 +205,13 @@ def test_every_schema_key_is_documented_in_config_readme():
 
 
 def test_the_layout_names_every_package_module_and_benchmark():
-    """The README's layer table names each module of the package, and its layout each benchmark
-    script: a module or benchmark added without a word in the README fails here."""
+    """The README's layer table names each module of the package, and benchmarks/README.md each
+    benchmark script: a module or benchmark added without a word about it fails here."""
     layers = README.split("The package in layers", 1)[1].split("\n\n", 2)[1]
     modules = sorted(p.stem for p in (ROOT / "src" / "uavmaneuver").glob("*.py") if p.stem != "__init__")
     missing = [m for m in modules if f"`{m}`" not in layers]
     assert not missing, f"modules the README's layer table leaves out: {missing}"
-    layout = README.split("## Layout", 1)[1].split("\n\n", 2)[1]
+    listed = (ROOT / "benchmarks" / "README.md").read_text().split("## The scripts", 1)[1]
     scripts = sorted(p.name for p in (ROOT / "benchmarks").glob("*.py"))
-    missing = [s for s in scripts if f"`{s}`" not in layout]
-    assert not missing, f"benchmarks the README's layout leaves out: {missing}"
+    missing = [s for s in scripts if f"`{s}`" not in listed]
+    assert not missing, f"benchmarks benchmarks/README.md leaves out: {missing}"
