@@ -353,7 +353,7 @@ def test_claims2_3_are_paired_across_designs():
 
 def test_a_lettered_series_sorts_after_the_numbered_claims_and_is_ours():
     from uavmaneuver.analysis.claims import parent, series, sort_key, source
-    from uavmaneuver.report.tables import claim_suffix
+    from uavmaneuver.report.claim_labels import claim_suffix
 
     ids = ["F2", "10", "5a", "F1", "1", "5"]
     assert sorted(ids, key=sort_key) == ["1", "5", "5a", "10", "F1", "F2"]

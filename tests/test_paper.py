@@ -14,7 +14,8 @@ import pytest
 import workflow_helpers as wh
 
 from uavmaneuver import names
-from uavmaneuver.report import report_text as rt
+from uavmaneuver.report import claim_labels
+from uavmaneuver.analysis.verdicts import predicate
 
 #: Every figure of the pipeline is in the report (the test config has a multiverse).
 N_FIGURES = len(names.FIGURES)
@@ -65,7 +66,7 @@ def test_report_contains_every_claim(built_report):
     missing = [r.claim_id for r in stated.itertuples() if normalise(str(r.claim)).lower().rstrip(".") not in flat]
     assert not missing, f"claims missing from the PDF text: {missing}"
     sanity = normalise(text[text.index("sanity checks (claims"):].split(")")[0])
-    assert all(normalise(rt.claim_label(c)) in sanity for c in claims[claims.kind == "sanity"].claim_id)
+    assert all(normalise(claim_labels.claim_label(c)) in sanity for c in claims[claims.kind == "sanity"].claim_id)
 
 
 def test_report_has_every_figure_caption(built_report):
@@ -81,7 +82,7 @@ def test_report_has_claims_and_setup_tables(built_report):
     assert "??" not in text, "unresolved reference in the report"
 
 
-PREDICATES = {normalise(rt.verdict_word(w)): rt.verdict_word(w) for w in ("holds", "refuted", "not shown")}
+PREDICATES = {normalise(predicate(w)): predicate(w) for w in ("holds", "refuted", "not shown")}
 
 
 def verdict_after(flat: str, anchor: str) -> str:
@@ -102,14 +103,14 @@ def test_every_verdict_item_agrees_with_the_claims_tables(built_report):
     wrong = []
     whole = claims[~claims.claim_id.str.fullmatch(r"\d+[a-z]") & (claims.kind != "sanity")]
     for r in whole.itertuples():
-        item = normalise(f"Claim {rt.claim_label(r.claim_id)}. {r.claim} It")
+        item = normalise(f"Claim {claim_labels.claim_label(r.claim_id)}. {r.claim} It")
         assert item in flat, f"no verdict item for claim {r.claim_id}"
-        if verdict_after(flat, item) != rt.verdict_word(r.verdict):
+        if verdict_after(flat, item) != predicate(r.verdict):
             wrong.append((r.claim_id, "ensemble", verdict_after(flat, item)))
         if r.claim_id in illus:
             at = flat.index(item)
             local = verdict_after(flat[at:], normalise("On the illustrative city alone it"))
-            if local != rt.verdict_word(illus[r.claim_id]):
+            if local != predicate(illus[r.claim_id]):
                 wrong.append((r.claim_id, "illustrative", local))
     assert not wrong, f"verdict words that disagree with the claims tables: {wrong}"
 
@@ -118,9 +119,9 @@ def test_every_part_is_stated_with_its_own_verdict(built_report):
     text, claims, _ = built_report
     flat = normalise(text).lower()
     for r in claims[claims.claim_id.str.fullmatch(r"\d+[a-z]")].itertuples():
-        part = normalise(f"Part {rt.claim_label(r.claim_id)}, {r.claim[:1].lower()}{r.claim[1:]}").lower().rstrip(".")
+        part = normalise(f"Part {claim_labels.claim_label(r.claim_id)}, {r.claim[:1].lower()}{r.claim[1:]}").lower().rstrip(".")
         assert part in flat, f"no sentence for part {r.claim_id}"
-        assert verdict_after(flat, part + ",") == rt.verdict_word(r.verdict), r.claim_id
+        assert verdict_after(flat, part + ",") == predicate(r.verdict), r.claim_id
 
 
 def test_the_multiverse_section_quotes_each_claims_robustness(built_report):
@@ -132,7 +133,7 @@ def test_the_multiverse_section_quotes_each_claims_robustness(built_report):
     flat = normalise(text[text.index("Would the verdicts survive"):])
     paper = claims[claims.source == "paper"].claim_id
     for r in robustness[robustness.claim_id.isin(paper)].itertuples():
-        row = normalise(f"{rt.claim_label(r.claim_id)} {r.verdict_preregistered} "
+        row = normalise(f"{claim_labels.claim_label(r.claim_id)} {r.verdict_preregistered} "
                         f"{int(r.joint_holding)} of {int(r.joint_total)}")
         assert row in flat, f"claim {r.claim_id}: no robustness row {row!r}"
         assert normalise(str(r.wording).replace("`", "")) in flat, r.claim_id
@@ -144,7 +145,7 @@ def test_every_verdict_macro_agrees_with_the_claims_table(built_report):
     _, claims, pdf = built_report
     numbers = (pdf.parent / "generated" / "numbers.tex").read_text()
     for r in claims.itertuples():
-        suffix = rt.claim_suffix(r.claim_id)
+        suffix = claim_labels.claim_suffix(r.claim_id)
         defined = re.search(r"\\newcommand\{\\ClaimVerdict" + suffix + r"\}\{([^}]*)\}", numbers)
         assert defined, f"no \\ClaimVerdict{suffix} for claim {r.claim_id}"
         assert defined.group(1) == r.verdict, r.claim_id

@@ -3,7 +3,9 @@
 import pandas as pd
 import pytest
 
-from uavmaneuver.report import report_text as rt
+from uavmaneuver.report import macros as tex_macros
+from uavmaneuver.report import claim_labels, multiverse_text, phrases, report_tables
+from uavmaneuver.analysis.claims import sort_key
 
 
 def claims_table(rows):
@@ -24,18 +26,18 @@ TABLE = claims_table([(9, True, 1.0, ""), ("6", False, 0.25, "N >= 100"), ("5", 
 
 
 def test_claim_ids_sort_parts_after_their_parent_and_get_letter_suffixes():
-    assert sorted(["6", "10", "5b", "5", "5a"], key=rt.claim_order) == ["5", "5a", "5b", "6", "10"]
-    assert [rt.claim_suffix(c) for c in ("5", "5a", "6b", 14)] == ["V", "Va", "VIb", "XIV"]
+    assert sorted(["6", "10", "5b", "5", "5a"], key=sort_key) == ["5", "5a", "5b", "6", "10"]
+    assert [claim_labels.claim_suffix(c) for c in ("5", "5a", "6b", 14)] == ["V", "Va", "VIb", "XIV"]
     with pytest.raises(ValueError, match="claim_id"):
-        rt.claim_suffix("5-a")
+        claim_labels.claim_suffix("5-a")
 
 
 def test_verdict_macros_follow_holds_for_every_row_of_the_table():
-    macros = rt.claim_macros(TABLE, durations=[100, 250, 500])
+    macros = tex_macros.claim_macros(TABLE, durations=[100, 250, 500])
     for r in TABLE.itertuples():
-        body = macros[f"ClaimHolds{rt.claim_suffix(r.claim_id)}"][1]
+        body = macros[f"ClaimHolds{claim_labels.claim_suffix(r.claim_id)}"][1]
         assert body == ("holds" if str(r.holds) == "True" else "is refuted"), r.claim_id
-        assert macros[f"ClaimIfHolds{rt.claim_suffix(r.claim_id)}"] == (2, "#1" if str(r.holds) == "True" else "#2")
+        assert macros[f"ClaimIfHolds{claim_labels.claim_suffix(r.claim_id)}"] == (2, "#1" if str(r.holds) == "True" else "#2")
     assert macros["ClaimCitiesVb"][1] == "11 of 32"
     assert macros["NClaims"][1] == "4" and macros["NClaimsHold"][1] == "2"  # whole claims: 5, 6, 7, 9
     # the parts are not claims of the paper of their own: 5, 6, 7 are; of them only 7 holds
@@ -46,32 +48,32 @@ def test_verdict_macros_follow_holds_for_every_row_of_the_table():
 
 
 def test_parts_sentence_names_each_part_with_its_own_verdict():
-    parts = rt.claim_macros(TABLE, durations=[100, 250, 500])["ClaimPartsV"][1]
+    parts = tex_macros.claim_macros(TABLE, durations=[100, 250, 500])["ClaimPartsV"][1]
     assert "Part V(a), claim 5a says something, is refuted" in parts
     assert "Part V(b), claim 5b says something, holds" in parts
     assert "(by itself on 11 of 32 cities)" in parts
-    assert "ClaimPartsVI" not in rt.claim_macros(TABLE)  # claim 6 has no part rows here
+    assert "ClaimPartsVI" not in tex_macros.claim_macros(TABLE)  # claim 6 has no part rows here
 
 
 def test_durations_and_levels_in_words():
-    assert rt.durations_phrase("none", [100, 500]) == "at none of the flight durations"
-    assert rt.durations_phrase("N >= 100", [100, 500]) == "at every flight duration"
-    assert rt.durations_phrase("N >= 2,000", [100, 2000, 4000]) == "from a flight of N = 2,000 slots on"
-    assert rt.durations_phrase("100, 300", [100, 300, 600]) == "only at N = 100 and 300 slots"
-    assert rt.levels_phrase([], [0.1, 0.5]) == "at no built-up share"
-    assert rt.levels_phrase([0.5, 0.1], [0.1, 0.5]) == "at every built-up share"
-    assert rt.levels_phrase([0.3, 0.1], [0.1, 0.3, 0.5]) == "at built-up shares 0.1 and 0.3"
+    assert phrases.durations_phrase("none", [100, 500]) == "at none of the flight durations"
+    assert phrases.durations_phrase("N >= 100", [100, 500]) == "at every flight duration"
+    assert phrases.durations_phrase("N >= 2,000", [100, 2000, 4000]) == "from a flight of N = 2,000 slots on"
+    assert phrases.durations_phrase("100, 300", [100, 300, 600]) == "only at N = 100 and 300 slots"
+    assert phrases.levels_phrase([], [0.1, 0.5]) == "at no built-up share"
+    assert phrases.levels_phrase([0.5, 0.1], [0.1, 0.5]) == "at every built-up share"
+    assert phrases.levels_phrase([0.3, 0.1], [0.1, 0.3, 0.5]) == "at built-up shares 0.1 and 0.3"
 
 
 def test_each_definition_and_ci_method_is_written_once():
     table = claims_table([(c, True, 1.0, "") for c in (11, 12, 13)])
     table["definition"] = [f"per seed, oracle minus {p}; pooled: 95% CI (a; b); holds if above 0"
                            for p in ("rl", "heuristic", "random")]
-    groups, methods, key_of = rt.definition_groups(table, ["rl", "heuristic", "random", "oracle"])
+    groups, methods, key_of = report_tables.definition_groups(table, ["rl", "heuristic", "random", "oracle"])
     assert groups == [(["11", "12", "13"], "per seed, oracle minus rl; holds if above 0")]
     assert methods == ["pooled: 95% CI (a; b)"]  # the ";" inside parentheses does not split
     assert set(key_of.values()) == {"D1"}
-    latex = rt.definitions_table_latex(table, ["rl", "heuristic", "random", "oracle"], "c", "tab:d")
+    latex = report_tables.definitions_table_latex(table, ["rl", "heuristic", "random", "oracle"], "c", "tab:d")
     assert latex.count("oracle minus rl") == 1 and latex.count("95\\% CI (a; b)") == 1
 
 
@@ -79,7 +81,7 @@ def test_definition_keys_list_non_adjacent_rows_one_by_one():
     table = claims_table([(c, True, 1.0, "") for c in (7, 8, 9, 10, 11, 26)])
     table["definition"] = ["gain of a over b", "other", "gain of a over c", "gain of a over rl",
                            "gain of a over heuristic", "gain of a over random"]
-    latex = rt.definitions_table_latex(table, ["rl", "heuristic", "random", "b", "c"], "c", "tab:d")
+    latex = report_tables.definitions_table_latex(table, ["rl", "heuristic", "random", "b", "c"], "c", "tab:d")
     assert "D1 & VII, IX--XI, XXVI & gain of a over b" in latex  # not "VII--XXVI": VIII is not D1
 
 
@@ -90,7 +92,7 @@ def test_locations_phrase_measures_the_nearest_user():
         {"policy": "", "slot": 9, "who": "user", "index": 0, "x_m": 30.0, "y_m": 40.0, "los_users": 0},
         {"policy": "", "slot": 9, "who": "user", "index": 1, "x_m": -60.0, "y_m": 80.0, "los_users": 0},
     ])
-    assert rt.locations_phrase(locations, {"rl": "zero-Q"}) == (
+    assert phrases.locations_phrase(locations, {"rl": "zero-Q"}) == (
         "at slot 9, the zero-Q UAV is 50~m from the nearest user and sees 1 of 2 users in LoS")
 
 
@@ -104,7 +106,7 @@ def fairness_rows(values):
 def test_fairness_phrase_quotes_the_design_totals_in_the_order_asked_and_skips_missing_designs():
     table = fairness_rows([("rl", "jain_index", -1, 0.5), ("rl", "jain_index", 0, 9.0),  # a per-user row: not quoted
                            ("rl_fair", "jain_index", -1, 0.75), ("rl", "sum_rate", -1, 8.0)])
-    text = rt.fairness_phrase(table, "jain_index", ["rl_fair", "oracle", "rl"])
+    text = phrases.fairness_phrase(table, "jain_index", ["rl_fair", "oracle", "rl"])
     assert text == "0.75 [0.65, 0.85] for fair zero-initialised Q-learning and 0.5 [0.4, 0.6] for zero-initialised Q-learning"
 
 
@@ -129,12 +131,12 @@ MV = robustness_rows([
 
 
 def test_robustness_phrase_groups_the_papers_whole_claims_by_their_wording_in_table_order():
-    assert rt.robustness_phrase(MV, TABLE) == ("claims V and VII fail under every reading; "
+    assert multiverse_text.robustness_phrase(MV, TABLE) == ("claims V and VII fail under every reading; "
                                                "claim VI depends on combinations of choices")
 
 
 def test_robustness_table_has_one_row_per_paper_claim_and_part_with_counts_and_flipping_keys():
-    tex = rt.robustness_table_latex(MV.assign(claim_id=["5", "5a", "6", "7", "9", "8"]), TABLE, "cap", "tab:r")
+    tex = multiverse_text.robustness_table_latex(MV.assign(claim_id=["5", "5a", "6", "7", "9", "8"]), TABLE, "cap", "tab:r")
     rows = [line for line in tex.splitlines() if line.endswith(r"\\") and line[:1] in "V"]
     assert [r.split(" & ")[0] for r in rows] == ["V", "V(a)", "VI", "VII"]
     assert rows[2].split(" & ")[2].startswith("3 of 64 [")
@@ -142,7 +144,7 @@ def test_robustness_table_has_one_row_per_paper_claim_and_part_with_counts_and_f
 
 
 def test_ours_robustness_phrase_counts_our_rows_by_wording():
-    assert rt.ours_robustness_phrase(MV, TABLE) == ("of our 1 numbered checks, 1 holds under every reading, "
+    assert multiverse_text.ours_robustness_phrase(MV, TABLE) == ("of our 1 numbered checks, 1 holds under every reading, "
                                                     "0 fail under every reading and 0 depend on the choices")
 
 
@@ -155,12 +157,12 @@ def test_favourable_phrase_names_the_choices_it_changes_and_both_counts():
         for cid, h in held.items():  # c.d is missing (the null reading) in both: the same reading
             rows.append({"spec_id": spec, "design": design, "a.b": a, "c.d": float("nan"), "claim_id": cid, "holds": h,
                          "verdict": "holds" if h else "not shown", "n_cities": 32 if design == "favourable_fresh" else 8})
-    text = rt.favourable_phrase(pd.DataFrame(rows), MV, TABLE, keys)
+    text = multiverse_text.favourable_phrase(pd.DataFrame(rows), MV, TABLE, keys)
     assert text == (r"it differs from the pre-registered reading in \texttt{a.b} = 2 (pre-registered 1); under it "
                     "2 of the original's 3 claims hold on the joint design's cities and 1 on 32 fresh cities")
 
 
 def test_choices_phrase_names_known_choices_in_words_and_others_by_key():
-    assert rt.choices_phrase(["channel.los.rician_k_db", "learning.offgrid_penalty"]) == (
+    assert multiverse_text.choices_phrase(["channel.los.rician_k_db", "learning.offgrid_penalty"]) == (
         "the LoS Rician factor and the out-of-grid penalty")
-    assert rt.choices_phrase(["a.new_key"]) == r"\texttt{a.new\_\allowbreak{}key}"
+    assert multiverse_text.choices_phrase(["a.new_key"]) == r"\texttt{a.new\_\allowbreak{}key}"

@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavmaneuver.report import report_text as rt
+from uavmaneuver.report import macros as tex_macros
+from uavmaneuver.report import claim_labels, formatting, render, report_tables
 from uavmaneuver.report import tables
 
 
@@ -51,17 +52,17 @@ def body_rows(latex):
     ("back\\slash", r"back\textbackslash{}slash"),
 ])
 def test_latex_escape_special_characters(raw, escaped):
-    assert tables.latex_escape(raw) == escaped
+    assert render.latex_escape(raw) == escaped
 
 
 def test_latex_escape_does_not_escape_twice():
     # The backslash that escape inserts must not itself be escaped again.
-    assert tables.latex_escape("a_b%c") == r"a\_b\%c"
-    assert "textbackslash" not in tables.latex_escape("_%&#")
+    assert render.latex_escape("a_b%c") == r"a\_b\%c"
+    assert "textbackslash" not in render.latex_escape("_%&#")
 
 
 def test_latex_escape_breakable_allows_breaks_after_underscores():
-    out = tables.latex_escape("slots_to_final", breakable=True)
+    out = render.latex_escape("slots_to_final", breakable=True)
     assert out == r"slots\_\allowbreak{}to\_\allowbreak{}final"
 
 
@@ -84,18 +85,18 @@ def test_no_unescaped_specials_in_claims_latex():
     (9, "IX"), (10, "X"), (12, "XII"), (14, "XIV"), (40, "XL"), (1994, "MCMXCIV"),
 ])
 def test_to_roman(n, roman):
-    assert tables.to_roman(n) == roman
+    assert claim_labels.to_roman(n) == roman
 
 
 def test_to_roman_rejects_zero():
     with pytest.raises(ValueError):
-        tables.to_roman(0)
+        claim_labels.to_roman(0)
 
 
 def test_macro_name_is_letters_only():
-    name = tables.macro_name("cfg", "channel.los.beta_db", 2)
+    name = claim_labels.macro_name("cfg", "channel.los.beta_db", 2)
     assert name == "CfgChannelLosBetaDbTwo"
-    assert re.fullmatch(r"[A-Za-z]+", tables.macro_name("x1.y_23"))
+    assert re.fullmatch(r"[A-Za-z]+", claim_labels.macro_name("x1.y_23"))
 
 
 # -- claims tables ---------------------------------------------------------------
@@ -106,7 +107,7 @@ def test_claims_latex_one_row_per_claim_sorted():
     rows = body_rows(latex)
     assert len(rows) == 10
     ids = [row.split(" & ", 1)[0] for row in rows]
-    assert ids == [tables.to_roman(i) for i in range(1, 11)]
+    assert ids == [claim_labels.to_roman(i) for i in range(1, 11)]
     assert latex.count(r"\begin{longtable}") == 1
     assert r"\toprule" in latex and r"\bottomrule" in latex
 
@@ -175,14 +176,14 @@ def macros(text):
 
 
 def numbers_latex(df, extra=None):
-    return rt.macros_to_latex({**rt.claim_macros(df), **(extra or {})})
+    return tex_macros.macros_to_latex({**tex_macros.claim_macros(df), **(extra or {})})
 
 
 def test_numbers_macros_per_claim_with_roman_suffixes():
     df = make_claims(12, holds=[True] * 6 + [False] * 6)
     out = macros(numbers_latex(df, {"NSeeds": 32, "HorizonSlots": 10000}))
     for i in range(1, 13):
-        r = tables.to_roman(i)
+        r = claim_labels.to_roman(i)
         for stem in ("ClaimValue", "ClaimCIlow", "ClaimCIhigh", "ClaimHolds", "ClaimText"):
             assert stem + r in out
     assert out["ClaimHoldsI"] == "holds" and out["ClaimVerdictI"] == "holds"
@@ -221,7 +222,7 @@ def test_numbers_have_no_digits_in_macro_names():
     (np.int64(7), "7"), (True, "true"), (None, "n/a"),
 ])
 def test_format_number(value, text):
-    assert tables.format_number(value) == text
+    assert formatting.format_number(value) == text
 
 
 # -- params --------------------------------------------------------------------------
@@ -238,7 +239,7 @@ CONFIG = {
 
 
 def test_flatten_config_paths():
-    flat = dict(tables.flatten_config(CONFIG))
+    flat = dict(formatting.flatten_config(CONFIG))
     assert flat["scenario.users.speed_mps"] == 0.5
     assert flat["channel.los.beta_db"] == -30
     assert flat["scenario.start_m"] == [-95, -95]
@@ -246,7 +247,7 @@ def test_flatten_config_paths():
 
 
 def test_params_latex_one_row_per_section_escaped_with_units():
-    latex = rt.params_table_latex(CONFIG, caption="c", label="tab:p", skip=["outputs"])
+    latex = report_tables.params_table_latex(CONFIG, caption="c", label="tab:p", skip=["outputs"])
     rows = body_rows(latex)
     assert len(rows) == 6  # (top level), scenario, scenario.users, channel, channel.los, learning
     assert r"\texttt{uav\_\allowbreak{}height\_\allowbreak{}m} = 100~m" in latex
@@ -259,7 +260,7 @@ def test_params_latex_one_row_per_section_escaped_with_units():
 
 
 def test_params_latex_escapes_values():
-    latex = rt.params_table_latex({"tag_x": "a_b & 5%"}, caption="c", label="tab:p")
+    latex = report_tables.params_table_latex({"tag_x": "a_b & 5%"}, caption="c", label="tab:p")
     assert r"a\_b \& 5\%" in latex
 
 
@@ -282,7 +283,7 @@ def test_parts_follow_their_parent_in_every_table():
     assert [line.split(" | ", 1)[0].lstrip("| ") for line in md] == order
     latex = [row.split(" & ", 1)[0] for row in body_rows(tables.claims_to_latex(with_parts()))]
     assert latex == ["IV", "V", "Va", "Vb", "VI", "VIa", "VIb", "VII"]
-    assert tables.claim_suffix("10") == "X" and tables.claim_suffix(9) == "IX"
+    assert claim_labels.claim_suffix("10") == "X" and claim_labels.claim_suffix(9) == "IX"
 
 
 def test_numbers_count_whole_claims_and_name_parts_by_letter():

@@ -60,6 +60,35 @@ DESIGN_WORDS = {"rl": "zero-initialised Q-learning", "enhanced_plos": "the proba
                 "random": "the random walk", "rl_fair": "fair zero-initialised Q-learning",
                 "enhanced_fair": "the fair enhanced learner", "oracle_fair": "the fair oracle"}
 
+#: How a sentence names a learner's UAV ("the zero-Q UAV is 12 m from the nearest user").
+UAV_WORDS = {"rl": "zero-Q", "enhanced_plos": "probabilistic-LoS enhanced", "enhanced_los": "pure-LoS enhanced"}
+#: How the figures' legends and tick labels name each design.
+DESIGN_LABELS = {
+    "rl": "RL (zero Q-table)",
+    "enhanced_plos": "Enhanced RL, prob.-LoS expert",
+    "enhanced_los": "Enhanced RL, LoS expert",
+    "heuristic": "Heuristic (prob.-LoS)",
+    "oracle": "Oracle (clairvoyant DP)",
+    "static_best": "Best static cell",
+    "random": "Random walk",
+    "rl_fair": "Fair RL (zero Q-table)",
+    "enhanced_fair": "Fair enhanced RL, prob.-LoS expert",
+    "oracle_fair": "Fair oracle (clairvoyant DP)",
+}
+#: The same for the half-width figures, where the long ones do not fit at print size.
+DESIGN_SHORT_LABELS = {
+    "rl": "RL (zero Q)",
+    "enhanced_plos": "Enh. RL, p-LoS",
+    "enhanced_los": "Enh. RL, LoS",
+    "enhanced_fitted": "Enh. RL, fitted",
+    "heuristic": "Heuristic",
+    "oracle": "Oracle (DP)",
+    "static_best": "Best static",
+    "random": "Random walk",
+    "rl_fair": "Fair RL",
+    "enhanced_fair": "Fair enh. RL",
+    "oracle_fair": "Fair oracle",
+}
 #: Run keys of the showcase learner under the other learning sets: ``sweep.<set>``.
 SWEEP_PREFIX = "sweep."
 

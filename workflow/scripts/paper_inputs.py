@@ -1,7 +1,8 @@
 """The report's generated LaTeX: setup table, claims and definitions tables, macros, figure path.
 
 Every number and every verdict word the report's text quotes is defined here, from the config
-and the outputs, with its wording chosen by the data (uavmaneuver.report.report_text).
+and the outputs, with its wording chosen by the data (uavmaneuver.report: macros, phrases, report_tables,
+multiverse_text).
 """
 import os
 
@@ -14,8 +15,10 @@ from uavmaneuver.ensembles.studies import changes_phrase, mixed_phrase
 from uavmaneuver.physics.channel import elevation_deg, los_probability
 from uavmaneuver.physics.scenario import Scenario
 from uavmaneuver.pipeline.configuration import n_users
-from uavmaneuver.report import decline_text, report_verdicts, study_findings, tables, why
-from uavmaneuver.report import report_text as rt
+from uavmaneuver.report import decline_text, multiverse_text, phrases, report_tables, report_verdicts, study_findings, why
+from uavmaneuver.report.claim_labels import claim_suffix, macro_name
+from uavmaneuver.report.macros import claim_macros, macros_to_latex
+from uavmaneuver.report.render import latex_escape
 
 log_to(snakemake.log[0])
 i, p, out = snakemake.input, snakemake.params, snakemake.output
@@ -47,21 +50,20 @@ numbers.update({
     "HeadlineHeightM": head.get("height_m", 0),
     "HeadlineLoSSharePct": 100 * headline.los_share.mean(),
     "HeadlineNoLoSTargetPct": 100 * headline.heuristic_no_los_share.mean(),
-    "MapSizes": rt.map_sizes_phrase(regime, {cities["map"]["count"]: cities["map"]["seeds"],
+    "MapSizes": phrases.map_sizes_phrase(regime, {cities["map"]["count"]: cities["map"]["seeds"],
                                              cities["count"]: cities["seeds"]}),
     "PaperPLoSMinPct": 100 * float(los_probability(elevation_deg(farthest, scenario["uav_height_m"]), plos["C"], plos["D"])),
 })
 for cid, rows in regime.groupby("claim_id"):  # the paper's claims, level by level
     held = rows.built_share[rows.verdict == "holds"]
-    numbers[f"MapHolds{rt.claim_suffix(cid)}"] = rt.levels_phrase(held, levels)
+    numbers[f"MapHolds{claim_suffix(cid)}"] = phrases.levels_phrase(held, levels)
 for policy, row in full.iterrows():
-    numbers[tables.macro_name("avg", policy)] = row.throughput_bps_hz_mean
+    numbers[macro_name("avg", policy)] = row.throughput_bps_hz_mean
 for policy, row in vs_oracle.iterrows():
-    numbers[tables.macro_name("regret", "pct", policy)] = row.regret_pct_mean
-labels = {"rl": "zero-Q", "enhanced_plos": "probabilistic-LoS enhanced", "enhanced_los": "pure-LoS enhanced"}
-numbers["LocationsPhrase"] = rt.locations_phrase(read_table(i.locations), labels)
-numbers["EnsembleRegretPhrase"] = rt.regret_phrase(claims, "oracle", {})
-numbers["IllusAgreePhrase"] = rt.agreement_phrase(claims, illustrative)
+    numbers[macro_name("regret", "pct", policy)] = row.regret_pct_mean
+numbers["LocationsPhrase"] = phrases.locations_phrase(read_table(i.locations), names.UAV_WORDS)
+numbers["EnsembleRegretPhrase"] = phrases.regret_phrase(claims, "oracle", {})
+numbers["IllusAgreePhrase"] = phrases.agreement_phrase(claims, illustrative)
 numbers["NLearningSets"] = len(config["learning_sweep"])
 # The slot at which the exploration probability epsilon exp(-decay n) falls to 1 %.
 numbers["EpsilonOnePctSlot"] = int(np.ceil(np.log(learning["epsilon"] / 0.01) / learning["epsilon_decay_per_slot"]))
@@ -69,17 +71,17 @@ causal = [q for q in (*names.POLICIES, *names.CITY_LEARNERS) if q not in names.C
 # The studies: what each changes beside its own parameter (config), what it found (its table, paired).
 study_tables = {study: read_table(path) for study, path in zip(p.studies, i.studies)}
 numbers["StudiesScopePhrase"] = study_findings.studies_scope_phrase(study_tables)
-numbers["StudiesMixedPhrase"] = tables.latex_escape(mixed_phrase(config, list(study_tables)))
+numbers["StudiesMixedPhrase"] = latex_escape(mixed_phrase(config, list(study_tables)))
 for study, table in study_tables.items():
-    numbers[tables.macro_name("study", "finding", study)] = tables.latex_escape(
-        rt.study_finding(table, causal, names.STUDIES[study]))
-    numbers[tables.macro_name("study", "changes", study)] = tables.latex_escape(changes_phrase(config, study))
+    numbers[macro_name("study", "finding", study)] = latex_escape(
+        study_findings.study_finding(table, causal, names.STUDIES[study]))
+    numbers[macro_name("study", "changes", study)] = latex_escape(changes_phrase(config, study))
 # Every user's rate (ours): the fairness table of the headline ensemble.
 fair = read_table(i.fairness)
-numbers["FairSharePhrase"] = rt.fairness_phrase(fair, "equal_share_ratio", [*names.SUM_RATE_DESIGNS, "oracle"])
-numbers["FairSharePhraseFair"] = rt.fairness_phrase(fair, "equal_share_ratio", names.FAIR_POLICIES)
-numbers["FairJainPhrase"] = rt.fairness_phrase(fair, "jain_index", ["rl", *names.FAIR_LEARNERS])
-numbers["FairSumRatePhrase"] = rt.fairness_phrase(fair, "sum_rate", [*names.FAIR_COUNTERPART.values(), *names.FAIR_LEARNERS])
+numbers["FairSharePhrase"] = phrases.fairness_phrase(fair, "equal_share_ratio", [*names.SUM_RATE_DESIGNS, "oracle"])
+numbers["FairSharePhraseFair"] = phrases.fairness_phrase(fair, "equal_share_ratio", names.FAIR_POLICIES)
+numbers["FairJainPhrase"] = phrases.fairness_phrase(fair, "jain_index", ["rl", *names.FAIR_LEARNERS])
+numbers["FairSumRatePhrase"] = phrases.fairness_phrase(fair, "sum_rate", [*names.FAIR_COUNTERPART.values(), *names.FAIR_LEARNERS])
 # The multiverse: would the verdicts survive another reading of the original? Where this config has one.
 mv = config["multiverse"]
 if p.multiverse_absent is None:
@@ -88,15 +90,15 @@ if p.multiverse_absent is None:
     robustness, specs, choices = read_table(i.robustness), read_table(i.specifications), Choices.parse(mv)
     numbers.update({
         "MvNChoices": len(choices.simulation), "MvNAnalysis": len(choices.analysis),
-        "MvChoicesPhrase": rt.choices_phrase(choices.simulation), "MvAnalysisPhrase": rt.choices_phrase(choices.analysis),
+        "MvChoicesPhrase": multiverse_text.choices_phrase(choices.simulation), "MvAnalysisPhrase": multiverse_text.choices_phrase(choices.analysis),
         "MvNReadings": sum(len(v) for v in choices.readings.values()),
         "MvNJoint": mv["joint"]["samples"], "MvJointCities": mv["joint"]["cities"], "MvJointSeeds": mv["joint"]["seeds"],
         "MvFreshCities": mv["favourable"]["cities"], "MvFreshSeeds": mv["favourable"]["seeds"],
-        "MvPaperPhrase": rt.robustness_phrase(robustness, claims),
-        "MvFavourablePhrase": rt.favourable_phrase(specs, robustness, claims, [*choices.simulation, *choices.analysis]),
-        "MvOursPhrase": rt.ours_robustness_phrase(robustness, claims),
+        "MvPaperPhrase": multiverse_text.robustness_phrase(robustness, claims),
+        "MvFavourablePhrase": multiverse_text.favourable_phrase(specs, robustness, claims, [*choices.simulation, *choices.analysis]),
+        "MvOursPhrase": multiverse_text.ours_robustness_phrase(robustness, claims),
     })
-    write_text(out.robustness, rt.robustness_table_latex(
+    write_text(out.robustness, multiverse_text.robustness_table_latex(
         robustness, claims, label="tab:robustness",
         caption=rf"The original's claims under the multiverse: verdict at the pre-registered reading (the "
                 rf"headline table), in how many of the {mv['joint']['samples']} joint readings the claim holds "
@@ -104,7 +106,7 @@ if p.multiverse_absent is None:
                 r"ensemble flips the verdict, and the favourable reading's verdict on fresh cities."))
 else:
     robustness = None
-    numbers["MvAbsent"] = tables.latex_escape(p.multiverse_absent)
+    numbers["MvAbsent"] = latex_escape(p.multiverse_absent)
     write_text(out.robustness, "% Generated: this configuration has no multiverse.\n")
 # The verdicts, each stated once, with why; the late decline and the illustrative heuristic's collapse.
 shortest = min(durations)
@@ -117,23 +119,23 @@ verdict_list, findings_list, verdict_macros = report_verdicts.verdict_inputs(
 write_text(out.verdicts, verdict_list)
 write_text(out.findings, findings_list)
 numbers.update(verdict_macros)
-numbers["DeclinePhrase"] = tables.latex_escape(decline_text.decline_sentences(trend, mechanism, predictions, floor=p.floor))
-numbers["HeuristicCollapsePhrase"] = tables.latex_escape(why.collapse_sentence(read_table(i.convergence)))
+numbers["DeclinePhrase"] = latex_escape(decline_text.decline_sentences(trend, mechanism, predictions, floor=p.floor))
+numbers["HeuristicCollapsePhrase"] = latex_escape(why.collapse_sentence(read_table(i.convergence)))
 numbers["CensoringSlot"] = int(read_table(i.survival).censoring_slot.iloc[0])
-macros = {**rt.claim_macros(claims, durations=durations),
-          **rt.claim_macros(illustrative, prefix="Illus", durations=durations), **numbers}
+macros = {**claim_macros(claims, durations=durations),
+          **claim_macros(illustrative, prefix="Illus", durations=durations), **numbers}
 
 policy_names = [*names.CITY_POLICIES, *p.plugins]
-write_text(out.params, rt.params_table_latex(
+write_text(out.params, report_tables.params_table_latex(
     config, caption=r"Setup of the run behind this report, generated from its configuration, one row per "
                     r"section; units are part of the key names. (The multiverse's readings of the open choices "
                     r"are listed in config/README.md.)", label="tab:params", skip=("multiverse",)))
-write_text(out.claims, rt.definitions_table_latex(
+write_text(out.claims, report_tables.definitions_table_latex(
     claims, policy_names, label="tab:definitions",
     caption=r"Each claim's measure and each interval method, once; claims that share a key differ only by the "
             r"policies their measures name. Every value, interval and verdict is in Section~\ref{sec:verdicts} "
             r"(and, as one table, in results/<run>/claims/claims.md)."))
-write_text(out.numbers, rt.macros_to_latex(macros))
+write_text(out.numbers, macros_to_latex(macros))
 relative = os.path.relpath(os.path.dirname(i.figures[0])).replace(os.sep, "/").rstrip("/") + "/"
 write_text(out.paths, f"% Generated: where the report finds the figures.\n\\graphicspath{{{{{relative}}}}}\n")
 log.info("report inputs: %d claims, %d macros", len(claims), len(macros))

@@ -5,7 +5,7 @@ read from those tables for the report and the README."""
 
 from ..analysis.decline import FLOOR, PREDICTIONS, PREREGISTERED, STILL, TESTED
 from ..names import DESIGN_WORDS
-from .tables import format_number
+from .formatting import format_number
 
 __all__ = ["decline_sentences"]
 

@@ -8,18 +8,18 @@ Every word of it comes from those tables: a verdict is one of the three words of
 import numpy as np
 
 from ..analysis.claims import is_part, parent, series
-from ..analysis.verdicts import HOLDS, NOT_SHOWN, REFUTED, word
+from ..analysis.verdicts import HOLDS, NOT_SHOWN, REFUTED, predicate, word
+from .render import markdown_table
 
-HEADER = ("| # | the paper's claim | verdict | effect [95% CI] | cities (95% CI): in its direction; holds; refuted |"
-          " regime map, by built-up share (cities per level) | multiverse: k of M joint readings |")
+#: The columns of the paper's claims' table.
+HEADER = ("#", "the paper's claim", "verdict", "effect [95% CI]", "cities (95% CI): in its direction; holds; refuted",
+          "regime map, by built-up share (cities per level)", "multiverse: k of M joint readings")
+#: The columns of our fairness claims' table.
+FAIR_HEADER = ("#", "our claim", "verdict", "effect [95% CI]", "cities (95% CI): in its direction; holds; refuted")
 
 
 def _first_lower(text):
     return text[:1].lower() + text[1:]
-
-
-#: The verb of each verdict for one claim and for several.
-VERBS = {HOLDS: ("holds", "hold"), REFUTED: ("is refuted", "are refuted"), NOT_SHOWN: ("is not shown", "are not shown")}
 
 
 def tally(rows):
@@ -28,7 +28,7 @@ def tally(rows):
     for w in (HOLDS, REFUTED, NOT_SHOWN):
         ids = [str(c) for c, v in zip(rows.claim_id, rows.verdict) if word(v) == w]
         if ids:
-            parts.append(f"{len(ids)} {VERBS[w][len(ids) > 1]} ({', '.join(ids)})")
+            parts.append(f"{len(ids)} {predicate(w, len(ids))} ({', '.join(ids)})")
     if not parts:
         return "none"
     return ", ".join(parts[:-1]) + (" and " if len(parts) > 1 else "") + parts[-1]
@@ -61,6 +61,11 @@ def verdict_cell(row, parts=(), censoring=None):
             text += f"; censoring-aware reading: {word(reading.verdict)}"
         text += ")"
     return text
+
+
+def _effect(r):
+    """ "0.123 [0.1, 0.15]": a claim's effect and its CI, to three significant figures."""
+    return f"{r.value:.3g} [{r.ci_low:.3g}, {r.ci_high:.3g}]"
 
 
 def cities_cell(r):
@@ -114,15 +119,15 @@ def glance_markdown(claims, regime=None, robustness=None, censoring=None):
     paper = rows[(rows.source == "paper") & ~rows.claim_id.map(is_part)]
     parts = rows[rows.claim_id.map(is_part)]
     n_cities = int(paper.n_cities.max())
-    lines = [f"Of the paper's {len(paper)} claims, over {n_cities} cities: {tally(paper)}.", "", HEADER,
-             "|---:|---|---|---|---|---|---|"]
+    body = []
     for r in paper.itertuples(index=False):
         verdict = verdict_cell(r, list(parts[parts.claim_id.map(parent) == r.claim_id].itertuples(index=False)),
                                censoring)
-        cells = [r.claim_id, r.claim, verdict, f"{r.value:.3g} [{r.ci_low:.3g}, {r.ci_high:.3g}]", cities_cell(r),
-                 map_cell(regime, r.claim_id) if regime is not None else "not run",
-                 robustness_cell(robustness, r.claim_id) if robustness is not None else "not run"]
-        lines.append("| " + " | ".join(str(c) for c in cells) + " |")
+        body.append([r.claim_id, r.claim, verdict, _effect(r), cities_cell(r),
+                     map_cell(regime, r.claim_id) if regime is not None else "not run",
+                     robustness_cell(robustness, r.claim_id) if robustness is not None else "not run"])
+    lines = [f"Of the paper's {len(paper)} claims, over {n_cities} cities: {tally(paper)}.", "",
+             *markdown_table(HEADER, body, align="rllllll")]
     return "\n".join(lines + fairness_lines(rows)) + "\n"
 
 
@@ -132,11 +137,6 @@ def fairness_lines(rows):
     fair = rows[rows.claim_id.map(series) == "F"]
     if fair.empty:
         return []
-    lines = ["", "Our fairness claims on every user's rate (the paper's future work; thresholds fixed before the "
-             f"first run), on the same cities: {tally(fair)}.", "",
-             "| # | our claim | verdict | effect [95% CI] | cities (95% CI): in its direction; holds; refuted |",
-             "|---:|---|---|---|---|"]
-    for r in fair.itertuples(index=False):
-        lines.append(f"| {r.claim_id} | {r.claim} | {word(r.verdict)} | {r.value:.3g} [{r.ci_low:.3g}, "
-                     f"{r.ci_high:.3g}] | {cities_cell(r)} |")
-    return lines
+    body = [[r.claim_id, r.claim, word(r.verdict), _effect(r), cities_cell(r)] for r in fair.itertuples(index=False)]
+    return ["", "Our fairness claims on every user's rate (the paper's future work; thresholds fixed before the "
+            f"first run), on the same cities: {tally(fair)}.", "", *markdown_table(FAIR_HEADER, body, align="rllll")]

@@ -11,8 +11,10 @@ import pandas as pd
 
 from ..analysis.claims import PARTS, is_part, parent
 from ..analysis.verdicts import HOLDS, REFUTED, predicate, word
-from .report_text import claim_label, durations_phrase, join_words
-from .tables import format_number, latex_escape
+from .claim_labels import claim_label
+from .formatting import format_number
+from .phrases import durations_phrase, join_words
+from .render import latex_escape
 
 
 def _num(value):
@@ -127,7 +129,7 @@ def as_frame(claims, why):
 def limits_sentence(robustness):
     """Every choice whose single change flips a claim's registered verdict, in words: "how slow
     the users walk flips claims II, III, VI(a) and VII; the LoS Rician factor flips claim VII"."""
-    from .report_text import choices_phrase
+    from .multiverse_text import choices_phrase
     from .why import limits
 
     flips = limits(robustness)

@@ -1,14 +1,15 @@
 """What each sensitivity study found, from the paired intervals of its table
 (:func:`uavmaneuver.analysis.aggregate.study_table`): every comparison within a study is the paired
 difference of two policies (or two settings) run on the same seeds and channel draws, never two
-overlapping unpaired intervals. Re-exported by :mod:`.report_text`.
+overlapping unpaired intervals.
 """
 
 from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
-from .tables import format_number
+from .formatting import format_number
+from .phrases import join_words
 
 
 def horizon_seeds_phrase(table):
@@ -38,7 +39,7 @@ def identical_groups(study):
     return [rows for _, rows in classes if len(rows) > 1]
 
 
-def _identical_phrase(study, join_words):
+def _identical_phrase(study):
     """Which settings' runs are bit-identical, in words."""
     groups = identical_groups(study)
     if not groups:
@@ -49,7 +50,7 @@ def _identical_phrase(study, join_words):
             "there the setting does not change the flights")
 
 
-def _single_policy_finding(study, parameter, join_words):
+def _single_policy_finding(study, parameter):
     """The mismatch study: each cell paired with the reference cell (the paper's expert)."""
     mean = "throughput_bps_hz_mean"
     text = (f"With {horizon_seeds_phrase(study)} at each of its {len(study)} settings of the {parameter}, the "
@@ -57,7 +58,7 @@ def _single_policy_finding(study, parameter, join_words):
             f"{format_number(study[mean].max())} bps/Hz")
     paired = study.dropna(subset=["paired_gain_bps_hz_mean"])
     if paired.empty:
-        return f"{text}; no setting is paired with a reference; {_identical_phrase(study, join_words)}."
+        return f"{text}; no setting is paired with a reference; {_identical_phrase(study)}."
     ref = study[study.value.astype(str) == str(paired.paired_against.iloc[0])].iloc[0]
     apart = [f"{_cell_name(r)}: {_interval(r)}" for _, r in paired.iterrows() if _excludes_zero(r)]
     gains = paired.paired_gain_bps_hz_mean
@@ -65,7 +66,7 @@ def _single_policy_finding(study, parameter, join_words):
             f"others differ by {format_number(gains.min())} to {format_number(gains.max())} bps/Hz, with a paired "
             f"interval that excludes 0 at {len(apart) or 'none'} of the {len(paired)}"
             f"{' (' + '; '.join(apart) + ')' if apart else ''}; "
-            f"{_identical_phrase(study, join_words)}.")
+            f"{_identical_phrase(study)}.")
 
 
 def _leaders(study, causal):
@@ -91,10 +92,8 @@ def study_finding(study: pd.DataFrame, causal: Sequence[str], parameter: str) ->
     or the best causal learner (highest mean) is ahead by their paired difference, where that
     paired interval excludes 0, and the largest gains either way; horizon and seeds from the table.
     """
-    from .report_text import join_words
-
     if study.policy.nunique() == 1:
-        return _single_policy_finding(study, parameter, join_words)
+        return _single_policy_finding(study, parameter)
     scope = f"With {horizon_seeds_phrase(study)} at each setting of the {parameter}"
     if study.paired_gain_bps_hz_mean.isna().all():
         return f"{scope}, the study's table pairs no policy with a reference, so it draws no comparison."
@@ -122,8 +121,6 @@ def studies_scope_phrase(tables: Mapping[str, pd.DataFrame]) -> str:
     """How many seeds and slots the studies run, from their tables, grouped: "the mismatch study
     runs 16 seeds over 10,000 slots and the speed, users and density studies run 16 seeds over
     4,000 slots" (`tables`: study name -> its table)."""
-    from .report_text import join_words
-
     groups: dict[str, list[str]] = {}
     for study, table in tables.items():
         groups.setdefault(horizon_seeds_phrase(table), []).append(study)

@@ -6,7 +6,7 @@ cell, the experts), from the claims table, its pairs table (every pair a claim i
 with its own interval), the convergence claims' censoring and, where they exist, the late
 decline and the multiverse's flips. Descriptions, not claims: no sentence here carries a verdict
 of its own. Plain text (the report escapes it for LaTeX); numbers in
-:func:`uavmaneuver.report.tables.format_number`'s form.
+:func:`uavmaneuver.report.formatting.format_number`'s form.
 """
 
 import numpy as np
@@ -15,7 +15,7 @@ import pandas as pd
 from ..analysis.claims import PARTS
 from ..analysis.verdicts import HOLDS, REFUTED, predicate, word
 from ..names import DESIGN_WORDS
-from .tables import format_number as num
+from .formatting import format_number as num
 
 
 def _ci(r):
