@@ -26,7 +26,7 @@ from uavmaneuver.analysis import claims as claim_text
 from uavmaneuver.analysis.aggregate import locations_table, occupancy_table, study_table
 from uavmaneuver.physics.geometry import Grid
 from uavmaneuver.physics.scenario import Scenario
-from uavmaneuver.report import plotting, plotting_cities, plotting_studies, plotting_style, plotting_text
+from uavmaneuver.report import plotting, plotting_cities, plotting_multiverse, plotting_studies, plotting_style, plotting_text
 
 REPORT_TEX = Path(__file__).parents[1] / "paper" / "report.tex"
 #: The figures of the default run and the report (the multiverse's come with its own target).
@@ -761,6 +761,6 @@ def test_specification_curve_indicator_lists_the_alternative_readings(figures):
     every = {**choices.simulation, **choices.analysis}
     first_indicator = figures["multiverse"][0].axes[1]  # after the first claim's curve
     labels = [t.get_text() for t in first_indicator.get_yticklabels()]
-    assert labels == [plotting_cities._reading_label(p, v) for p, values in every.items() for v in values[1:]]
-    assert plotting_cities._reading_label("pretrain.budget_episodes", None) == "pretrain ep. to tol."
+    assert labels == [plotting_multiverse._reading_label(p, v) for p, values in every.items() for v in values[1:]]
+    assert plotting_multiverse._reading_label("pretrain.budget_episodes", None) == "pretrain ep. to tol."
     assert not any("None" in label for label in labels)

@@ -15,24 +15,17 @@ import pandas as pd
 from matplotlib.lines import Line2D
 from matplotlib.patches import Rectangle
 
+from ..names import DESIGN_LABELS as LABELS  # noqa: F401  (re-exported: notebooks use plotting.LABELS)
+from ..names import DESIGN_SHORT_LABELS as SHORT_LABELS
 from ..names import PAPER_LEARNING_SET
-from .plotting_cities import (  # noqa: F401
-    CHOICE_LABELS,
-    claim_threshold,
-    fig7_fairness,
-    regime_map,
-    regime_map_cells,
-    specification_curve,
-    specification_rows,
-)
+from .plotting_cities import fig7_fairness, regime_map, regime_map_cells  # noqa: F401
+from .plotting_multiverse import CHOICE_LABELS, claim_threshold, specification_curve, specification_rows  # noqa: F401
 from .plotting_studies import mismatch_cells, study_density, study_mismatch, study_speed, study_users  # noqa: F401
 from .plotting_style import (  # noqa: F401  (re-exported: notebooks use plotting.<name>)
     COLOURS,
-    LABELS,
     LAYOUT,
     LINESTYLES,
     MARKERS,
-    SHORT_LABELS,
     STYLE,
     UAV_MARKERS,
     USER_COLOURS,
@@ -140,6 +133,43 @@ def locations_drawn(locations, occupancy, occupancy_policy, representative_seed)
     return pd.concat([locations.assign(seed=representative_seed), occ], ignore_index=True)
 
 
+def _draw_positions(ax, scenario, at):
+    """One slot's panel of fig3: the city, each user as a numbered open circle and each learner's
+    UAV in its marker; `at` holds that slot's rows of the locations table (positions in m)."""
+    draw_city(ax, scenario, grid_lines=False, axis_labels=False)
+    for _, u in at[at.who == "user"].iterrows():
+        ax.plot(u.x_m, u.y_m, "o", markerfacecolor="white", markeredgecolor="black", markersize=5, zorder=4)
+        ax.annotate(f"{int(u['index']) + 1}", (u.x_m, u.y_m), xytext=(3, 3), textcoords="offset points",
+                    fontsize=7, zorder=6)
+    for _, u in at[at.who == "uav"].iterrows():
+        ax.plot(u.x_m, u.y_m, marker(u.policy), color=colour(u.policy), markersize=6,
+                markeredgecolor="black", markeredgewidth=0.5, zorder=5)
+
+
+def _draw_occupancy(fig, ax, scenario, occupancy, policy, n_seeds, from_slot):
+    """fig3's occupancy panel: the share of seed-slots `policy`'s UAV spends in each cell (the
+    occupancy table's ``share``, one value per grid cell), buildings outlined, with its colour bar."""
+    half = scenario.grid.area_m / 2
+    share = occupancy.share.to_numpy().reshape(scenario.grid.n, scenario.grid.n)
+    im = ax.imshow(share, origin="lower", extent=(-half, half, -half, half), cmap="viridis")
+    for xmin, ymin, xmax, ymax, _ in scenario.buildings:
+        ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, edgecolor="white", linewidth=0.4))
+    since = f", slots \u2265 {from_slot}" if from_slot is not None else ""
+    ax.set_title(f"time share per cell, {SHORT_LABELS.get(policy, policy)}\n"
+                 f"(all {n_text(n_seeds) if n_seeds is not None else 'seeds'}{since})", fontsize=7)
+    ax.grid(False)
+    fig.colorbar(im, ax=ax, label="share of seed-slots")
+
+
+def _fig3_handles(policies):
+    """fig3's legend: a user, each of `policies`' UAVs in its marker and colour, a building."""
+    handles = [Line2D([], [], marker="o", linestyle="none", markerfacecolor="white", markeredgecolor="black",
+                      markersize=5, label="user (its number)")]
+    handles += [Line2D([], [], marker=marker(p), linestyle="none", color=colour(p), markeredgecolor="black",
+                       markeredgewidth=0.5, markersize=6, label=f"UAV, {label(p, short=True)}") for p in policies]
+    return handles + [building_patch(label="building")]
+
+
 def fig3_locations(scenario, locations, occupancy, occupancy_policy, representative_seed=None, n_seeds=None,
                    horizon_slots=None, occupancy_from_slot=None):
     """UAV positions of each learner at chosen slots (one panel per slot, one seed) and the
@@ -157,27 +187,9 @@ def fig3_locations(scenario, locations, occupancy, occupancy_policy, representat
                                  layout="compressed")  # for equal-aspect panels
         flat = axes.ravel()
         for ax, n in zip(flat, slots):
-            draw_city(ax, scenario, grid_lines=False, axis_labels=False)
-            d = locations[locations.slot == n]
-            for _, u in d[d.who == "user"].iterrows():
-                ax.plot(u.x_m, u.y_m, "o", markerfacecolor="white", markeredgecolor="black", markersize=5, zorder=4)
-                ax.annotate(f"{int(u['index']) + 1}", (u.x_m, u.y_m), xytext=(3, 3), textcoords="offset points",
-                            fontsize=7, zorder=6)
-            for _, u in d[d.who == "uav"].iterrows():
-                ax.plot(u.x_m, u.y_m, marker(u.policy), color=colour(u.policy), markersize=6,
-                        markeredgecolor="black", markeredgewidth=0.5, zorder=5)
+            _draw_positions(ax, scenario, locations[locations.slot == n])
             ax.set_title(f"slot {n}")
-        ax = flat[last]
-        half = scenario.grid.area_m / 2
-        share = occupancy.share.to_numpy().reshape(scenario.grid.n, scenario.grid.n)
-        im = ax.imshow(share, origin="lower", extent=(-half, half, -half, half), cmap="viridis")
-        for xmin, ymin, xmax, ymax, _ in scenario.buildings:
-            ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, edgecolor="white", linewidth=0.4))
-        since = f", slots \u2265 {occupancy_from_slot}" if occupancy_from_slot is not None else ""
-        ax.set_title(f"time share per cell, {SHORT_LABELS.get(occupancy_policy, occupancy_policy)}\n"
-                     f"(all {n_text(n_seeds) if n_seeds is not None else 'seeds'}{since})", fontsize=7)
-        ax.grid(False)
-        fig.colorbar(im, ax=ax, label="share of seed-slots")
+        _draw_occupancy(fig, flat[last], scenario, occupancy, occupancy_policy, n_seeds, occupancy_from_slot)
         for i, ax in enumerate(flat):
             if i not in used:
                 ax.axis("off")
@@ -187,12 +199,7 @@ def fig3_locations(scenario, locations, occupancy, occupancy_policy, representat
                 ax.set_xlabel("x (m)")
             if i % ncols == 0:
                 ax.set_ylabel("y (m)")
-        handles = [Line2D([], [], marker="o", linestyle="none", markerfacecolor="white", markeredgecolor="black",
-                          markersize=5, label="user (its number)")]
-        handles += [Line2D([], [], marker=marker(p), linestyle="none", color=colour(p), markeredgecolor="black",
-                           markeredgewidth=0.5, markersize=6, label=f"UAV, {label(p, short=True)}")
-                    for p in locations[locations.who == "uav"].policy.unique()]
-        handles.append(building_patch(label="building"))
+        handles = _fig3_handles(locations[locations.who == "uav"].policy.unique())
         if legend_cell is not None:
             flat[legend_cell].legend(handles=handles, loc="center").set_in_layout(False)  # fits the cell
         else:

@@ -1,4 +1,4 @@
-"""The figures' shared style: palette, markers, verdict colours, labels, print sizes, the city
+"""The figures' shared style: palette, markers, verdict colours, print sizes, the city
 map, saving (their texts, titles and tick labels: :mod:`.plotting_text`).
 
 Print sizes: ``paper/report.tex`` scales each figure into a box (its ``\\figfull``, ``\\figwide``
@@ -13,8 +13,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.patches import Rectangle  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch, Rectangle  # noqa: E402
 
+from ..analysis.verdicts import HOLDS, NOT_SHOWN, REFUTED  # noqa: E402
 from ..core.artifacts import atomic_path  # noqa: E402
 
 # Okabe-Ito palette: distinguishable under the common colour-vision deficiencies.
@@ -32,32 +34,6 @@ COLOURS = {
     "enhanced_fitted": "#332288",  # indigo, from Paul Tol's colour-blind-safe palette
 }
 PLUGIN_COLOUR = "#882255"  # wine, from Paul Tol's colour-blind-safe palette
-LABELS = {
-    "rl": "RL (zero Q-table)",
-    "enhanced_plos": "Enhanced RL, prob.-LoS expert",
-    "enhanced_los": "Enhanced RL, LoS expert",
-    "heuristic": "Heuristic (prob.-LoS)",
-    "oracle": "Oracle (clairvoyant DP)",
-    "static_best": "Best static cell",
-    "random": "Random walk",
-    "rl_fair": "Fair RL (zero Q-table)",
-    "enhanced_fair": "Fair enhanced RL, prob.-LoS expert",
-    "oracle_fair": "Fair oracle (clairvoyant DP)",
-}
-#: Labels for the half-width figures, where the long ones do not fit at print size.
-SHORT_LABELS = {
-    "rl": "RL (zero Q)",
-    "enhanced_plos": "Enh. RL, p-LoS",
-    "enhanced_los": "Enh. RL, LoS",
-    "enhanced_fitted": "Enh. RL, fitted",
-    "heuristic": "Heuristic",
-    "oracle": "Oracle (DP)",
-    "static_best": "Best static",
-    "random": "Random walk",
-    "rl_fair": "Fair RL",
-    "enhanced_fair": "Fair enh. RL",
-    "oracle_fair": "Fair oracle",
-}
 #: One colour per user in fig1 (its paths and LoS cells), Okabe-Ito without its blues, which
 #: the buildings' blue shades would swallow, and without its yellow, faint on white; fig3 draws
 #: users as numbered open circles instead, so that they cannot be mistaken for the learners' UAVs.
@@ -86,7 +62,7 @@ UAV_MARKERS = {p: MARKERS[p] for p in ("rl", "enhanced_plos", "enhanced_los")}
 #: The three verdicts a claims table gives (its ``verdict`` column) and their colours: the claim
 #: holds (its interval lies where the claim says), is refuted (its interval lies wholly where the
 #: claim says it should not) or is not shown (neither).
-VERDICT_COLOURS = {"holds": "#009E73", "refuted": "#D55E00", "not shown": "#8C8C8C"}
+VERDICT_COLOURS = {HOLDS: "#009E73", REFUTED: "#D55E00", NOT_SHOWN: "#8C8C8C"}
 
 #: Smallest text size at print size, points.
 MIN_PRINT_PT = 7.0
@@ -238,3 +214,10 @@ def building_colour(height_share):
 def building_patch(**kw):
     """Legend proxy for a building."""
     return Rectangle((0, 0), 1, 1, facecolor=building_colour(0.5), edgecolor="#08306B", linewidth=0.5, **kw)
+
+
+def verdict_handles(kind="patch"):
+    """Legend entries for the three verdicts: shaded patches (``kind="patch"``) or coloured points."""
+    if kind == "patch":
+        return [Patch(facecolor=c, alpha=0.3, edgecolor="none", label=v) for v, c in VERDICT_COLOURS.items()]
+    return [Line2D([], [], color=c, marker="o", markersize=4, linestyle="", label=v) for v, c in VERDICT_COLOURS.items()]

@@ -5,11 +5,12 @@ points-with-whiskers lines the duration and study figures share."""
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .plotting_style import LABELS, LINESTYLES, SHORT_LABELS, STYLE, colour, marker, print_box_in
+from ..names import DESIGN_LABELS, DESIGN_SHORT_LABELS
+from .plotting_style import LINESTYLES, STYLE, colour, marker, print_box_in
 
 
 def label(policy, n=None, short=False):
-    text = (SHORT_LABELS if short else LABELS).get(policy, policy)
+    text = (DESIGN_SHORT_LABELS if short else DESIGN_LABELS).get(policy, policy)
     return f"{text} (n={n})" if n is not None else text
 
 
