@@ -4,6 +4,7 @@ walk-and-exploration explanation found (:func:`uavmaneuver.analysis.decline.mech
 read from those tables for the report and the README."""
 
 from ..analysis.decline import FLOOR, PREDICTIONS, PREREGISTERED, STILL, TESTED
+from ..analysis.verdicts import HOLDS, word
 from ..names import DESIGN_WORDS
 from .formatting import format_number
 
@@ -58,7 +59,7 @@ def _mechanism_sentence(mechanism, predictions, learners, floor, n_headline):
     """The second sentence: the drop beyond the oracle's under each variant and the verdicts."""
 
     drop = mechanism.set_index(["variant", "policy"])
-    said = predictions.set_index(["prediction", "policy"])["verdict"]
+    said = predictions.set_index(["prediction", "policy"])["verdict"].map(word)
     n_cities, n_seeds = int(mechanism.n_cities.iloc[0]), int(mechanism.n_seeds.iloc[0])
     floor_words = "an exploration floor" + (f" of {_num(floor)}" if floor is not None else "")
 
@@ -71,7 +72,7 @@ def _mechanism_sentence(mechanism, predictions, learners, floor, n_headline):
              f"and {value(FLOOR, learner)} with {floor_words} (E1 {said['E1', learner]})" for learner in learners]
     def holding(predictions_):
         return [DESIGN_WORDS.get(learner, learner) for learner in learners
-                if all(said[p, learner] == "holds" for p in predictions_)]
+                if all(said[p, learner] == HOLDS for p in predictions_)]
 
     supported, walk = holding(PREDICTIONS), holding(("W1", "W2"))
     walk_only = [w for w in walk if w not in supported]

@@ -177,7 +177,7 @@ def verdicts(table):
         if unknown:
             raise ValueError(f"verdict column: unknown verdicts {unknown}; allowed: {', '.join(VERDICT_COLOURS)}")
         return words
-    return table["holds"].map(lambda h: "holds" if parse_flag(h) is True else "not shown")
+    return table["holds"].map(lambda h: HOLDS if parse_flag(h) is True else NOT_SHOWN)
 
 
 def verdict_colours(table):

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..analysis.verdicts import word
+from ..analysis.verdicts import REFUTED, word
 from .claim_labels import claim_suffix, in_claim_order
 from .formatting import ci_text, format_number
 from .render import WRAP, latex_escape, latex_longtable, markdown_table
@@ -29,7 +29,7 @@ CLAIM_COLUMNS = (
 #: (header, share, low, high).
 CITY_SHARES = (("in its direction", "share_of_cities_in_direction", "direction_ci_low", "direction_ci_high"),
                ("holding", "share_of_cities_holding", "share_ci_low", "share_ci_high"),
-               ("refuted", "share_of_cities_refuted", "refuted_ci_low", "refuted_ci_high"))
+               (REFUTED, "share_of_cities_refuted", "refuted_ci_low", "refuted_ci_high"))
 
 
 
