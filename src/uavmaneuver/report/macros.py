@@ -28,6 +28,7 @@ Macros = dict[str, tuple[int, str]]
 
 
 def _share_pct(value: Any) -> str:
+    """A share in [0, 1] as a percentage for the text ("34.4")."""
     return format_number(100 * float(value))
 
 
@@ -117,6 +118,7 @@ def claim_macros(claims: pd.DataFrame, prefix: str = "", durations: Sequence[int
 
 
 def _parts(rows: pd.DataFrame) -> dict[str, list[Any]]:
+    """The part rows ("5a", "5b") of each conjunctive claim, keyed by the claim's number ("5"), in table order."""
     parts: dict[str, list[Any]] = {}
     for r in rows.itertuples(index=False):
         number, part = split_id(r.claim_id)
@@ -126,6 +128,8 @@ def _parts(rows: pd.DataFrame) -> dict[str, list[Any]]:
 
 
 def _parts_sentence(part_rows: list[Any], over_cities: bool, durations: Sequence[int]) -> str:
+    """One sentence per part: its wording and verdict, where along the durations it holds when it
+    does not hold as stated, and over a city ensemble on how many cities it holds by itself."""
     sentences = []
     for r in part_rows:
         text = f"Part {claim_label(r.claim_id)}, {latex_escape(lower_first(r.claim)).rstrip('.')}, {predicate(r.verdict)}"
@@ -150,6 +154,7 @@ def macros_to_latex(macros: Mapping[str, Any]) -> str:
 
 
 def _macro_body(value: Any) -> str:
+    """A macro's body: a string as it is (LaTeX already), a number formatted and escaped."""
     if isinstance(value, str):
         return value
     return latex_escape(format_number(value))

@@ -62,6 +62,7 @@ def _agreeing(text: str, n: int) -> str:
 
 
 def _keys_text(flipped: Any) -> str:
+    """The robustness table's ``flipped_by`` cell (key paths joined by ";") as typewriter keys, "none" when empty."""
     keys = [k for k in str(flipped).split(";") if k and k != "nan"]
     return ", ".join(_key(k) for k in keys) if keys else "none"
 
@@ -121,6 +122,7 @@ def favourable_phrase(specifications: pd.DataFrame, robustness: pd.DataFrame, cl
     joint, fresh = (mine[(mine.design == d) & mine.claim_id.isin(whole)] for d in ("joint", "favourable_fresh"))
 
     def held(part):
+        """How many of `part`'s claims hold."""
         return sum(word(v) == HOLDS for v in part.verdict)
 
     n_fresh = int(fresh.n_cities.iloc[0]) if len(fresh) else 0

@@ -10,6 +10,7 @@ from .plotting_style import LINESTYLES, STYLE, colour, marker, print_box_in
 
 
 def label(policy, n=None, short=False):
+    """A design's legend label from the name registry (its short form for half-width figures), with its n."""
     text = (DESIGN_SHORT_LABELS if short else DESIGN_LABELS).get(policy, policy)
     return f"{text} (n={n})" if n is not None else text
 

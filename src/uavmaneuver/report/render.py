@@ -107,6 +107,7 @@ def markdown_table(header: Sequence[Any], rows: Iterable[Sequence[Any]], align: 
         raise ValueError(f"align needs one of 'l', 'r' per column ({len(header)}), got {align!r}")
 
     def line(cells):
+        """One row, every cell escaped; a row of the wrong width is an error, not a shifted column."""
         cells = [markdown_escape(c) for c in cells]
         if len(cells) != len(header):
             raise ValueError(f"a row has {len(cells)} cells, the header {len(header)}: {cells}")

@@ -25,6 +25,7 @@ _CI_HEADS = ("pooled:", "per city:")
 
 
 def _split_outside_parentheses(text: str) -> list[str]:
+    """`text` split at the semicolons not inside parentheses, pieces stripped, empty ones dropped."""
     parts, depth, start = [], 0, 0
     for i, ch in enumerate(text):
         depth += (ch == "(") - (ch == ")")
@@ -36,6 +37,7 @@ def _split_outside_parentheses(text: str) -> list[str]:
 
 
 def _measure_and_methods(definition: Any) -> tuple[str, tuple[str, ...]]:
+    """A definition cell split into its measure and its CI methods (the pieces starting :data:`_CI_HEADS`)."""
     text = str(definition).strip() if isinstance(definition, str) else ""
     pieces = _split_outside_parentheses(text)
     methods = tuple(p for p in pieces if p.startswith(_CI_HEADS))

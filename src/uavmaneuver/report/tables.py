@@ -34,6 +34,7 @@ CITY_SHARES = (("in its direction", "share_of_cities_in_direction", "direction_c
 
 
 def _sorted_claims(df: pd.DataFrame) -> pd.DataFrame:
+    """`df` in claim order, after checking it has every column of :data:`CLAIM_COLUMNS`."""
     missing = [c for c in CLAIM_COLUMNS if c not in df.columns]
     if missing:
         raise ValueError(f"claims table lacks columns {missing}")
@@ -59,6 +60,7 @@ def _city_counts(r: Any) -> str:
 
 
 def _censored(r: Any) -> str:
+    """A row's share of censored cities (convergence claims), empty for the other claims."""
     value = getattr(r, "censored_share", np.nan)
     return "" if pd.isna(value) else format_number(value)
 
