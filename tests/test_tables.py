@@ -1,4 +1,4 @@
-"""Tests of the report's table and macro rendering (uavmaneuver.report.tables, uavmaneuver.report.report_text)."""
+"""Tests of the report's table and macro rendering (uavmaneuver.report.tables, .macros, .report_tables, .formatting)."""
 
 import re
 
@@ -169,7 +169,7 @@ def test_duplicate_claim_ids_raise():
         tables.claims_to_markdown(df)
 
 
-# -- numbers: the report's macros (uavmaneuver.report.report_text) ---------------------------------------------
+# -- numbers: the report's macros (uavmaneuver.report.macros) ---------------------------------------------
 
 def macros(text):
     return dict(re.findall(r"\\newcommand\{\\([A-Za-z]+)\}(?:\[\d\])?\{(.*)\}$", text, re.M))
