@@ -205,12 +205,20 @@ def test_every_schema_key_is_documented_in_config_readme():
 
 
 def test_the_layout_names_every_package_module_and_benchmark():
-    """The README's layer table names each module of the package, and benchmarks/README.md each
-    benchmark script: a module or benchmark added without a word about it fails here."""
-    layers = README.split("The package in layers", 1)[1].split("\n\n", 2)[1]
-    modules = sorted(p.stem for p in (ROOT / "src" / "uavmaneuver").glob("*.py") if p.stem != "__init__")
-    missing = [m for m in modules if f"`{m}`" not in layers]
-    assert not missing, f"modules the README's layer table leaves out: {missing}"
+    """The README's layer table is the package's folder list: each row names exactly the modules of
+    its folder (the top row those beside ``__init__``), and benchmarks/README.md each benchmark
+    script: a module added, moved or removed without the table following fails here."""
+    package = ROOT / "src" / "uavmaneuver"
+    table = README.split("The package in layers", 1)[1].split("\n\n", 2)[1]
+    rows = dict(re.match(r"\| (.+?) \| (.+) \|$", line).groups() for line in table.splitlines()[2:])
+    folders = {"(top)": package, **{f"`{p.name}/`": p for p in package.iterdir() if (p / "__init__.py").is_file()}}
+    assert rows.keys() == folders.keys(), sorted(rows.keys() ^ folders.keys())
+    for row, folder in folders.items():
+        modules = {p.stem for p in folder.glob("*.py") if p.stem != "__init__"}
+        named = set(re.findall(r"`(\w+)`", rows[row]))
+        if folder.name == "gym":
+            continue  # described in a phrase; its modules are documented in docs/agents.md
+        assert named == modules, f"{row}: the table names {sorted(named - modules)} and leaves out {sorted(modules - named)}"
     listed = (ROOT / "benchmarks" / "README.md").read_text().split("## The scripts", 1)[1]
     scripts = sorted(p.name for p in (ROOT / "benchmarks").glob("*.py"))
     missing = [s for s in scripts if f"`{s}`" not in listed]
