@@ -260,7 +260,7 @@ def test_value_iteration_tables_are_shared_where_gamma_and_penalty_agree(small, 
     decay, whose results still equal its own run alone; a changed penalty trains its own tables;
     episodes (a budget) are shared between specifications that differ in epsilon only, never
     between sets (each has its own stream)."""
-    import uavmaneuver.ensembles.ensemble as ensemble
+    import uavmaneuver.ensembles.city as ensemble  # the module whose pre-training the runs call
 
     calls = []
     real = ensemble.pretrain

@@ -1,0 +1,45 @@
+"""The summaries kept of every run of a city (:mod:`uavmaneuver.ensembles.ensemble` lists them):
+what a run's per-slot records are reduced to before they are dropped."""
+
+import numpy as np
+
+from ..agents.per_user import FAIR_SUMMARIES
+
+SUMMARIES = ("prefix", "blocks", "majority")
+#: Per-city scalars, each a (B,) array: city index, :func:`~uavmaneuver.physics.cities.city_properties`,
+#: and the (C, D) fitted to the building map.
+CITY_KEYS = ("cities", "built_share", "n_boxes", "los_share", "heuristic_no_los_share", "fit_C", "fit_D")
+
+
+def summary_parts(spec):
+    """The summaries kept of every run of `spec`: the per-user ones too where it decides fairness."""
+    return SUMMARIES + (FAIR_SUMMARIES if spec.fairness else ())
+
+
+def summarise(rate, los_users, durations, block_slots, n_users):
+    """Summaries of one run (see :mod:`uavmaneuver.ensembles.ensemble`).
+
+    Parameters
+    ----------
+    rate : ndarray, shape (S, N), bps/Hz
+    los_users : ndarray of int, shape (S, N)
+    durations : sequence of int, each in 1..N
+    block_slots : int, dividing N
+    n_users : int, K
+
+    Returns
+    -------
+    dict with ``prefix`` (S, D) float64, ``blocks`` and ``majority`` (S, N / block) float32
+    """
+    n_seeds, n_slots = rate.shape
+    durations = np.asarray(durations, dtype=np.int64)
+    if n_slots % block_slots or np.any((durations < 1) | (durations > n_slots)):
+        raise ValueError(f"cities: block_slots ({block_slots}) must divide and durations {durations.tolist()} "
+                         f"lie within the horizon ({n_slots} slots)")
+    csum = np.cumsum(rate.astype(float), axis=1)
+    shape = (n_seeds, n_slots // block_slots, block_slots)
+    return {
+        "prefix": csum[:, durations - 1] / durations,
+        "blocks": rate.reshape(shape).mean(axis=2, dtype=np.float64).astype(np.float32),
+        "majority": (los_users >= n_users // 2 + 1).reshape(shape).mean(axis=2).astype(np.float32),
+    }
