@@ -164,21 +164,44 @@ def with_parts(whole, parts):
     return [whole, *parts]
 
 
-def claim_5(ens):
-    """Every RL design beats the heuristic at every duration: 5a (rl) and 5b (the enhanced designs)."""
-    return with_parts(over_durations(ens, "5", LEARNERS, "heuristic"),
-                      [over_durations(ens, "5a", ("rl",), "heuristic"), over_durations(ens, "5b", ENHANCED, "heuristic")])
+def part_5a(ens):
+    """5a: rl beats the heuristic at every duration."""
+    return over_durations(ens, "5a", ("rl",), "heuristic")
 
 
-def claim_6(ens):
-    """The enhanced designs beat rl, most for short durations: 6a (at every duration) and 6b (each
-    design's gain larger at the shortest duration than at the longest, paired per seed)."""
+def part_5b(ens):
+    """5b: both enhanced designs beat the heuristic at every duration."""
+    return over_durations(ens, "5b", ENHANCED, "heuristic")
+
+
+def part_6a(ens):
+    """6a: both enhanced designs beat rl at every duration."""
+    return over_durations(ens, "6a", ENHANCED, "rl")
+
+
+def part_6b(ens):
+    """6b: each enhanced design's gain over rl is larger at the shortest duration than at the
+    longest, paired per seed (:func:`shrink`)."""
     s, durations = ens.summaries, ens.durations
     short, long_ = int(np.argmin(durations)), int(np.argmax(durations))
     gain = np.asarray([shrink(s[f"prefix__{p}"] - s["prefix__rl"], short, long_) for p in ENHANCED])  # (2, B, S)
     keys = [("shrink", p, "rl", durations[short], durations[long_]) for p in ENHANCED]
-    part_b = pairs_row(ens, "6b", TEXT["6b"], gain, ENHANCED, keys, lambda p: {"p": p, **_sl(ens)})
-    return with_parts(over_durations(ens, "6", ENHANCED, "rl"), [over_durations(ens, "6a", ENHANCED, "rl"), part_b])
+    return pairs_row(ens, "6b", TEXT["6b"], gain, ENHANCED, keys, lambda p: {"p": p, **_sl(ens)})
+
+
+#: The parts of each conjunctive claim, in table order: the claim holds where all of them hold.
+CLAIM_PARTS = {"5": (part_5a, part_5b), "6": (part_6a, part_6b)}
+
+
+def claim_5(ens):
+    """Every RL design beats the heuristic at every duration: 5a (rl) and 5b (the enhanced designs)."""
+    return with_parts(over_durations(ens, "5", LEARNERS, "heuristic"), [part(ens) for part in CLAIM_PARTS["5"]])
+
+
+def claim_6(ens):
+    """The enhanced designs beat rl, most for short durations: 6a (at every duration) and 6b (each
+    design's gain larger at the shortest duration than at the longest)."""
+    return with_parts(over_durations(ens, "6", ENHANCED, "rl"), [part(ens) for part in CLAIM_PARTS["6"]])
 
 
 def claim_7(ens):
