@@ -218,6 +218,23 @@ def manhattan_layout(rng, area_m, block_m, street_m, height_m, fill_probability=
 SLIVER_M = 1.0
 
 
+def _check_itu(area_m, alpha, beta_per_km2, height_m, gamma_m, jitter):
+    """Raise a ValueError naming the first of :func:`itu_city`'s arguments out of range."""
+    if not area_m > 0:
+        raise ValueError(f"area_m must be > 0, got {area_m}")
+    if not 0 < alpha < 1:
+        raise ValueError(f"alpha (built-up share) must be in (0, 1), got {alpha}")
+    if not beta_per_km2 > 0:
+        raise ValueError(f"beta_per_km2 (buildings per km^2) must be > 0, got {beta_per_km2}")
+    if (height_m is None) == (gamma_m is None):
+        raise ValueError("give exactly one of height_m (fixed heights) and gamma_m (Rayleigh scale)")
+    if not (height_m if gamma_m is None else gamma_m) > 0:
+        name, value = ("height_m", height_m) if gamma_m is None else ("gamma_m", gamma_m)
+        raise ValueError(f"{name} must be > 0, got {value}")
+    if not 0 <= jitter <= 1:
+        raise ValueError(f"jitter must be in [0, 1], got {jitter}")
+
+
 def itu_city(rng, area_m, alpha, beta_per_km2, height_m=None, gamma_m=None, *, jitter=0.5):
     """A seeded ITU-R P.1410 built-up area: square buildings on a randomly shifted square lattice.
 
@@ -262,24 +279,11 @@ def itu_city(rng, area_m, alpha, beta_per_km2, height_m=None, gamma_m=None, *, j
     ndarray, shape (B, 5)
         ``xmin, ymin, xmax, ymax, height_m`` in metres, inside ``[-area_m / 2, area_m / 2]^2``.
     """
-    if not area_m > 0:
-        raise ValueError(f"area_m must be > 0, got {area_m}")
-    if not 0 < alpha < 1:
-        raise ValueError(f"alpha (built-up share) must be in (0, 1), got {alpha}")
-    if not beta_per_km2 > 0:
-        raise ValueError(f"beta_per_km2 (buildings per km^2) must be > 0, got {beta_per_km2}")
-    if (height_m is None) == (gamma_m is None):
-        raise ValueError("give exactly one of height_m (fixed heights) and gamma_m (Rayleigh scale)")
-    if not (height_m if gamma_m is None else gamma_m) > 0:
-        name, value = ("height_m", height_m) if gamma_m is None else ("gamma_m", gamma_m)
-        raise ValueError(f"{name} must be > 0, got {value}")
-    if not 0 <= jitter <= 1:
-        raise ValueError(f"jitter must be in [0, 1], got {jitter}")
+    _check_itu(area_m, alpha, beta_per_km2, height_m, gamma_m, jitter)
     pitch = 1000.0 / np.sqrt(beta_per_km2)
     side = np.sqrt(alpha) * pitch
-    street = pitch - side
-    half = area_m / 2
-    n = int(np.ceil(area_m / pitch)) + 1
+    street = pitch - side  # width of the streets, m
+    half, n = area_m / 2, int(np.ceil(area_m / pitch)) + 1
     phase = rng.uniform(0.0, pitch, size=2)
     shift = rng.uniform(-1.0, 1.0, size=(n * n, 2))
     heights = np.full(n * n, float(height_m)) if gamma_m is None else rng.rayleigh(gamma_m, size=n * n)

@@ -116,6 +116,43 @@ def street_centre_lines(area_m, buildings):
     return _gap_midlines(boxes[:, [0, 2]], boxes[:, [1, 3]], half), _gap_midlines(boxes[:, [1, 3]], boxes[:, [0, 2]], half)
 
 
+def _street_start(rng, stops, n_x, n_y, half):
+    """A walk's start on the street network of `stops` (per axis, the border ends and the
+    crossings; `n_x`, `n_y` streets, area [-half, half]^2 m), drawing an integer, a uniform and an
+    integer from `rng`: (start point (2,) m, the first node ahead [i, j], the axis walked along,
+    the sign of the direction)."""
+    line = int(rng.integers(n_x + n_y))
+    axis = 1 if line < n_x else 0  # walking along a vertical line moves in y
+    across = line + 1 if axis == 1 else line - n_x + 1
+    along = rng.uniform(-half, half)
+    sign = 1 if rng.integers(2) else -1
+    if sign > 0:
+        ahead = int(np.searchsorted(stops[axis], along, side="right"))
+    else:
+        ahead = int(np.searchsorted(stops[axis], along, side="left")) - 1
+    if ahead < 0:  # started on the border facing out
+        sign, ahead = 1, int(np.searchsorted(stops[axis], along, side="right"))
+    node = [0, 0]
+    node[axis], node[1 - axis] = ahead, across
+    start = np.empty(2)
+    start[axis], start[1 - axis] = along, stops[1 - axis][across]
+    return start, node, axis, sign
+
+
+def _street_options(stops, node, axis, sign):
+    """(axis, sign, weight) of every street leaving `node` for a walker arriving along `axis` in
+    direction `sign`: straight ahead, a turn, or back (weight 0)."""
+    options = []
+    for a in (0, 1):
+        if not 0 < node[1 - a] < len(stops[1 - a]) - 1:
+            continue  # no street along axis a through this node
+        for s in (1, -1):
+            if 0 <= node[a] + s < len(stops[a]):
+                back = (a, s) == (axis, -sign)
+                options.append((a, s, 0.0 if back else STRAIGHT_WEIGHT if a == axis else TURN_WEIGHT))
+    return options
+
+
 def street_waypoints(rng, area_m, buildings, length_m):
     """Turning points of a seeded walk of at least `length_m` metres along the street centre lines.
 
@@ -152,32 +189,11 @@ def street_waypoints(rng, area_m, buildings, length_m):
     # Stops along each axis: the border ends and the crossings with the other axis's streets. A node
     # (i, j) indexes stops[0] x stops[1]; moving along axis a needs the other index on a street.
     stops = [np.concatenate([[-half], lines[a], [half]]) for a in (0, 1)]
-    line = int(rng.integers(len(x_lines) + len(y_lines)))
-    axis = 1 if line < len(x_lines) else 0  # walking along a vertical line moves in y
-    across = line + 1 if axis == 1 else line - len(x_lines) + 1
-    along = rng.uniform(-half, half)
-    sign = 1 if rng.integers(2) else -1
-    if sign > 0:
-        ahead = int(np.searchsorted(stops[axis], along, side="right"))
-    else:
-        ahead = int(np.searchsorted(stops[axis], along, side="left")) - 1
-    if ahead < 0:  # started on the border facing out
-        sign, ahead = 1, int(np.searchsorted(stops[axis], along, side="right"))
-    node = [0, 0]
-    node[axis], node[1 - axis] = ahead, across
-    start = np.empty(2)
-    start[axis], start[1 - axis] = along, stops[1 - axis][across]
+    start, node, axis, sign = _street_start(rng, stops, len(x_lines), len(y_lines), half)
     points = [start, np.array([stops[0][node[0]], stops[1][node[1]]])]
     walked = float(np.linalg.norm(points[1] - points[0]))
     while walked < length_m:
-        options = []  # (axis, sign, weight) of every street leaving the node
-        for a in (0, 1):
-            if not 0 < node[1 - a] < len(stops[1 - a]) - 1:
-                continue  # no street along axis a through this node
-            for s in (1, -1):
-                if 0 <= node[a] + s < len(stops[a]):
-                    back = (a, s) == (axis, -sign)
-                    options.append((a, s, 0.0 if back else STRAIGHT_WEIGHT if a == axis else TURN_WEIGHT))
+        options = _street_options(stops, node, axis, sign)
         cum = np.cumsum([w for *_, w in options])
         u = rng.random()
         if cum[-1] > 0:

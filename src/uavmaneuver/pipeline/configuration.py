@@ -11,6 +11,11 @@ import numpy as np
 from ..agents.learning import QLearningParams
 from ..names import MAIN_SCENARIO, PAPER_LEARNING_SET, POLICIES, REQUIRED_POLICIES
 from ..physics.channel import ExpertModel, SegmentedChannel
+from .plugin_config import check_plugins, plugin_policies, plugin_source, policy_names
+
+__all__ = ["channel_model", "check_config", "check_plugins", "city_config", "city_families", "expert_model",
+           "expert_sections", "learning_params", "learning_section", "map_family", "mismatch_expert_name", "n_users",
+           "plugin_policies", "plugin_source", "policy_names", "scenario_section", "seed_batches", "study_scenarios"]
 
 
 def learning_params(config, set_name=PAPER_LEARNING_SET):
@@ -125,18 +130,7 @@ def learning_section(config, set_name=PAPER_LEARNING_SET):
 def check_config(config):
     """Semantic checks the schema cannot express, run before any job: cheap object construction
     that raises a ValueError naming the offending key."""
-    from ..physics.geometry import Grid, check_buildings
-
-    builtin = [p for p in config["policies"] if not isinstance(p, dict)]
-    for key, policies in (("policies", builtin), ("studies.policies", config.get("studies", {}).get("policies", []))):
-        for policy in policies:
-            if policy not in POLICIES:
-                raise ValueError(f"{key}: unknown policy {policy!r}; allowed: {', '.join(POLICIES)}, "
-                                 "or a plug-in {name: ..., entry: 'module:Class', params: {...}}")
-    for required in REQUIRED_POLICIES:
-        if required not in builtin:
-            raise ValueError(f"policies: {required!r} is required by the figures and claims; got {builtin}")
-    check_plugins(config)
+    _check_policies(config)
     cities = config.get("cities")
     if cities:
         families = [name for name, family in cities["families"].items() if family is not None]
@@ -150,14 +144,44 @@ def check_config(config):
         learning_params(config, set_name)
     if PAPER_LEARNING_SET not in config.get("learning_sweep", {PAPER_LEARNING_SET: {}}):
         raise ValueError(f"learning_sweep must contain the paper's set under the name {PAPER_LEARNING_SET!r}")
-    sc = config["scenario"]
+    grid = _check_scenario(config["scenario"])
+    _check_buildings(config["scenario"]["buildings"])
+    _check_users(config["scenario"]["users"], grid)
+    _check_figures(config)
+
+
+def _check_policies(config):
+    """The built-in policies are known and include the required ones; the plug-ins load."""
+    builtin = [p for p in config["policies"] if not isinstance(p, dict)]
+    for key, policies in (("policies", builtin), ("studies.policies", config.get("studies", {}).get("policies", []))):
+        for policy in policies:
+            if policy not in POLICIES:
+                raise ValueError(f"{key}: unknown policy {policy!r}; allowed: {', '.join(POLICIES)}, "
+                                 "or a plug-in {name: ..., entry: 'module:Class', params: {...}}")
+    for required in REQUIRED_POLICIES:
+        if required not in builtin:
+            raise ValueError(f"policies: {required!r} is required by the figures and claims; got {builtin}")
+    check_plugins(config)
+
+
+def _check_scenario(sc):
+    """The grid of ``scenario``, checked: the UAV starts in it and moves whole cells."""
+    from ..physics.geometry import Grid
+
     grid = Grid(float(sc["area_m"]), int(sc["grid_cells"]))
     grid.cell_of(sc["uav_start_m"], name="scenario.uav_start_m")
     cells = sc["step_m"] / grid.cell_m
     if abs(cells - round(cells)) > 1e-9 or round(cells) < 1:
         raise ValueError(f"scenario.step_m ({sc['step_m']}) must be a whole number of cells ({grid.cell_m} m each)")
-    b = sc["buildings"]
+    return grid
+
+
+def _check_buildings(b):
+    """``scenario.buildings``: explicit boxes valid, a buildings file present and readable, a
+    Manhattan layout's sizes given."""
     if b["layout"] == "explicit":
+        from ..physics.geometry import check_buildings
+
         try:
             check_buildings(b["boxes"])
         except ValueError as err:
@@ -175,7 +199,10 @@ def check_config(config):
         for key in ("block_m", "street_m", "height_m"):
             if key not in b:
                 raise ValueError(f"scenario.buildings.{key} is required for layout 'manhattan'")
-    users = sc["users"]
+
+
+def _check_users(users, grid):
+    """``scenario.users``: a count for random waypoints, paths of [x, y] points inside the area."""
     if users["mobility"] == "random_waypoint" and "n_users" not in users:
         raise ValueError("scenario.users.n_users is required for mobility 'random_waypoint'")
     if users["mobility"] == "waypoints":
@@ -188,11 +215,14 @@ def check_config(config):
                 raise ValueError(f"scenario.users.waypoints[{k}]: expected a list of [x, y] points")
             if np.any(np.abs(pts) > half):
                 raise ValueError(f"scenario.users.waypoints[{k}]: points must lie in [-{half}, {half}] m")
+
+
+def _check_figures(config):
+    """The figures' durations and location slots lie within the horizon, the seed shown is run."""
     horizon = int(config["horizon_slots"])
-    for key in ("durations",):
-        bad = [n for n in config["figures"][key] if n > horizon or n < 1]
-        if bad:
-            raise ValueError(f"figures.{key}: {bad} outside 1..horizon_slots ({horizon})")
+    bad = [n for n in config["figures"]["durations"] if n > horizon or n < 1]
+    if bad:
+        raise ValueError(f"figures.durations: {bad} outside 1..horizon_slots ({horizon})")
     bad = [n for n in config["figures"]["location_slots"] if n >= horizon]
     if bad:
         raise ValueError(f"figures.location_slots: {bad} must be < horizon_slots ({horizon})")
@@ -237,47 +267,3 @@ def city_config(config, family, fairness=True):
     return {**{k: config[k] for k in keys}, "figures": {"durations": config["figures"]["durations"]},
             "cities": {**cities, "families": {family: city_families(config)[family][0]},
                        "fairness": fairness and family == config["cities"]["headline"]}}
-
-
-def plugin_policies(config):
-    """The plug-in agents of ``policies``, in config order: name -> {"entry", "params"}."""
-    return {p["name"]: {"entry": p["entry"], "params": dict(p.get("params") or {})}
-            for p in config["policies"] if isinstance(p, dict)}
-
-
-def policy_names(config):
-    """Every policy of ``policies`` by name, built-in and plug-in, in config order."""
-    return [p["name"] if isinstance(p, dict) else p for p in config["policies"]]
-
-
-def check_plugins(config):
-    """Each plug-in imports and has the agent interface, under a name of its own (a built-in's
-    name would share that policy's random stream); a ValueError naming the entry otherwise."""
-    from ..agents.plugins import check_entry
-    from ..names import CITY_POLICIES, FAIR_POLICIES
-
-    built_in = CITY_POLICIES + FAIR_POLICIES
-    for name in dict.fromkeys(p["name"] for p in config["policies"] if isinstance(p, dict)):
-        entries = [p["entry"] for p in config["policies"] if isinstance(p, dict) and p["name"] == name]
-        if name in built_in:
-            raise ValueError(f"policies: plug-in name {name!r} is a built-in policy's; give the plug-in a name "
-                             f"of its own (built-in: {', '.join(built_in)})")
-        if len(entries) > 1:
-            raise ValueError(f"policies (with plugins): {len(entries)} plug-ins are named {name!r} (entries "
-                             f"{', '.join(map(repr, entries))}); give each a name of its own")
-    for name, spec in plugin_policies(config).items():
-        try:
-            check_entry(spec["entry"], spec["params"])
-        except ValueError as err:
-            raise ValueError(f"policies: plug-in {name!r}: {err}") from None
-
-
-def plugin_source(entry):
-    """The file of a plug-in's module (a tracked input: editing the agent reruns its jobs),
-    relative to the working directory when it lies in it, so a copied workflow tracks its own."""
-    import importlib.util
-    import os
-
-    origin = importlib.util.find_spec(entry.partition(":")[0]).origin
-    relative = os.path.relpath(origin)
-    return origin if relative.startswith("..") else relative
