@@ -1,6 +1,6 @@
 """The paper's online Q-learner (built-in policy ``rl``) rewritten as a plug-in, in numpy.
 
-It draws the same random numbers in the same order as :class:`uavmaneuver.agents.learning.OnlineQLearner`
+It draws the same random numbers in the same order as :class:`uavmaneuver.agents.online.OnlineQLearner`
 (two uniforms per slot and seed: explore-or-not, then the tie-break), so run under the policy key
 ``"rl"`` it flies exactly the built-in learner's cells: a reference to start your own agent from.
 """

@@ -139,7 +139,7 @@ class PluginPolicy:
 
     The agent is built in :meth:`start` from the generators `simulate` derives for the policy key,
     and sees each slot's measured rate plus the penalty of its previous action, as
-    :class:`~uavmaneuver.agents.learning.OnlineQLearner` does.
+    :class:`~uavmaneuver.agents.online.OnlineQLearner` does.
 
     Parameters
     ----------

@@ -17,7 +17,7 @@ from ..physics.geometry import N_ACTIONS
 def plain_online_q_learning(scenario, channel, seeds, root_seed, scenario_name, q0, params, policy_key, n_slots=None):
     """Run online Q-learning seed by seed, slot by slot.
 
-    Draws exactly the random numbers of :class:`~uavmaneuver.agents.learning.OnlineQLearner` run in
+    Draws exactly the random numbers of :class:`~uavmaneuver.agents.online.OnlineQLearner` run in
     :func:`~uavmaneuver.agents.policies.simulate` (the streams are sequential, so one draw per slot equals
     one draw per chunk), hence gives the same cells and, up to rounding, the same rates.
 

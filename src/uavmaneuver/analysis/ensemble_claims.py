@@ -2,7 +2,7 @@
 each conjunctive claim part by part.
 
 The city is the unit of uncertainty. Seeds of one city share its buildings, so a pooled CI
-resamples cities first (:func:`stats.nested_mean_ci`); treating all cities x seeds as one sample
+resamples cities first (:func:`~uavmaneuver.analysis.stats.nested_mean_ci`); treating all cities x seeds as one sample
 would make it far too narrow when cities differ. Each claim is also decided in every city on that
 city's seeds alone, and the share of cities in which it holds gets a Wilson interval: a pooled
 effect can hold while many cities disagree. One city is an ensemble too: the illustrative city's
@@ -107,7 +107,7 @@ def evaluate_ensemble_claims(summaries, durations, block_slots, cfg, rng, method
     -------
     pandas.DataFrame
         Columns :data:`COLUMNS`, one row per claim: the paper's (``source`` "paper") first, each
-        conjunctive claim followed by its parts (:data:`claims.PARTS`), then ours. ``claim_id``
+        conjunctive claim followed by its parts (:data:`~uavmaneuver.analysis.claims.PARTS`), then ours. ``claim_id``
         is a string. ``n_seeds`` is per city; ``holds_at`` lists the durations at which a claim
         over durations holds (claims 5 and 6 and the parts 5a, 5b, 6a; empty for the others);
         ``censored_share`` is the share of cities whose convergence slot is censored (claims
