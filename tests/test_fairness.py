@@ -286,3 +286,20 @@ def test_the_multiverse_specifications_run_no_fair_design(test_yaml_config):
     assert run_keys(multiverse) == run_keys(headline_spec)[:-len(FAIR_POLICIES)]
     assert not set(FAIR_SUMMARIES) & set(summary_parts(multiverse))
     assert set(FAIR_SUMMARIES) <= set(summary_parts(headline_spec))
+
+
+def test_each_registered_fairness_claim_is_decided_alone_as_in_the_table():
+    """A fairness claim is one function registered under its id: called alone, in any order, it
+    gives its own row of the table, number for number (no state shared between claims)."""
+    from uavmaneuver.analysis.fairness import FAIRNESS_CLAIMS
+    from uavmaneuver.analysis.pooling import Pooling
+
+    summaries = synthetic(failing_city=1)
+    table = claims(summaries)
+    assert list(FAIRNESS_CLAIMS) == table.index.tolist()
+    for claim_id in reversed(list(FAIRNESS_CLAIMS)):
+        pooling = Pooling(np.random.default_rng(1), int(CFG["bootstrap_resamples"]))
+        (row,) = FAIRNESS_CLAIMS[claim_id](summaries, CFG, pooling)
+        assert row["claim_id"] == claim_id
+        for column in ("claim", "metric", "definition", "value", "ci_low", "ci_high", "holds", "verdict"):
+            assert row[column] == table.loc[claim_id, column], (claim_id, column)
