@@ -130,16 +130,3 @@ def test_the_registry_labels_every_design_the_figures_and_sentences_name():
     assert set(names.UAV_WORDS) == set(names.LEARNERS)
     lines = markdown_table(["policy"], [[names.DESIGN_SHORT_LABELS[p]] for p in names.POLICIES])
     assert len(set(lines[2:])) == len(names.POLICIES)  # no two designs share a label
-
-
-# -- small pieces ---------------------------------------------------------------------------------
-
-def test_report_modules_and_functions_are_small():
-    """Every module of the report layer at most 300 lines, every function at most 60."""
-    for path in REPORT.glob("*.py"):
-        source = path.read_text()
-        assert len(source.splitlines()) <= 300, f"{path.name}: {len(source.splitlines())} lines"
-        for node in ast.walk(ast.parse(source)):
-            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
-                size = node.end_lineno - node.lineno + 1
-                assert size <= 60, f"{path.name}: {node.name} is {size} lines"

@@ -2,8 +2,7 @@
 most 60, or the module's docstring says why in one line starting ``Size:``.
 
 A function's length runs from its ``def`` line to its last line, docstring included (decorators
-not). The report layer's offenders that are being split apart are listed in
-:data:`KNOWN_EXCEPTIONS`; an entry that no longer offends fails the test, so the list only shrinks.
+not).
 """
 
 import ast
@@ -13,14 +12,6 @@ from typing import NamedTuple
 PACKAGE = Path(__file__).resolve().parents[1] / "src" / "uavmaneuver"
 MAX_MODULE_LINES = 300
 MAX_FUNCTION_LINES = 60
-#: (module path under the package, function name or None for the module itself), to be split.
-KNOWN_EXCEPTIONS = {
-    ("report/plotting.py", "fig3_locations"),
-    ("report/plotting_cities.py", None),
-    ("report/report_text.py", None),
-    ("report/report_text.py", "claim_macros"),
-    ("report/tables.py", None),
-}
 
 
 class Offender(NamedTuple):
@@ -55,7 +46,8 @@ def size_reason(source):
 
 
 def unexplained(root, known=frozenset()):
-    """Offenders of `root` neither in `known` nor explained by their module's ``Size:`` line."""
+    """Offenders of `root` neither in `known` ((path, function or None) pairs) nor explained by
+    their module's ``Size:`` line."""
     return [o for o in offenders(root) if (o.path, o.function) not in known
             and size_reason((root / o.path).read_text(encoding="utf-8")) is None]
 
@@ -66,14 +58,8 @@ def describe(found):
 
 
 def test_every_module_and_function_is_small_or_says_why():
-    found = unexplained(PACKAGE, KNOWN_EXCEPTIONS)
+    found = unexplained(PACKAGE)
     assert not found, ("split these, or give the module's docstring a line 'Size: <why>':\n" + describe(found))
-
-
-def test_every_known_exception_still_offends():
-    current = {(o.path, o.function) for o in offenders(PACKAGE)}
-    stale = sorted(KNOWN_EXCEPTIONS - current, key=str)
-    assert not stale, f"no longer too long, remove from KNOWN_EXCEPTIONS: {stale}"
 
 
 def _function(name, lines):

@@ -1,4 +1,4 @@
-# The late decline (config/README.md, "The late decline"): each design's peak and decline over the
+# The late decline (docs/preregistration.md, "The late decline"): each design's peak and decline over the
 # headline cities, and the registered test of its explanation, whose variants of the headline
 # family run through the multiverse's city batches. Target: `snakemake -j2 decline`.
 

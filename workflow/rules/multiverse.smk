@@ -1,4 +1,4 @@
-# The multiverse (config/README.md, "The multiverse"): the claims under every pre-registered reading
+# The multiverse (docs/preregistration.md, "The multiverse"): the claims under every pre-registered reading
 # of the paper's open choices, in results/<run>/multiverse/. Its own target: `snakemake multiverse`.
 
 

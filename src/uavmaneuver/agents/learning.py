@@ -26,7 +26,7 @@ class QLearningParams:
     epsilon decays as ``max(epsilon * exp(-epsilon_decay_per_slot * n), epsilon_min)``: the paper
     says only that it decreases from 0.9, the rate is our choice (config/README.md). The floor
     ``epsilon_min`` (ours, default 0: no floor, the paper's schedule) keeps the learner exploring;
-    the decline experiment sets it (config/README.md, "The late decline").
+    the decline experiment sets it (docs/preregistration.md, "The late decline").
     """
 
     alpha: float = 0.3

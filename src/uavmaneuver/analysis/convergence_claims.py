@@ -9,7 +9,7 @@ cities, the t interval of the city values.
 A slot is *censored* when the curve has not stayed within the tolerance for a whole final window
 before the horizon (slot > horizon - final window): the rule's target level is itself measured
 on that window, so such a curve has not been seen to converge by the censoring slot
-``horizon - final window`` (config/README.md, "Censored convergence"). The registered verdicts
+``horizon - final window`` (docs/preregistration.md, "Censored convergence"). The registered verdicts
 keep the slot as it is; :func:`survival_table` and :func:`censoring_readings` report the
 censoring-aware readings beside them.
 """

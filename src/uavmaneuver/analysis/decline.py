@@ -1,5 +1,5 @@
 """The late decline: where each design's ensemble curve peaks, how far it falls by the end, and a
-test of why (config/README.md, "The late decline").
+test of why (docs/preregistration.md, "The late decline").
 
 The curve is the one :func:`~uavmaneuver.analysis.aggregate.ensemble_convergence_table` draws: a trailing
 moving average over ``window`` slots of the stored block means ``blocks__<policy>`` (B, S, N /
@@ -45,7 +45,7 @@ MECHANISM_COLUMNS = ("variant", *COLUMNS[:10], "from_slot", "drop_beyond_bps_hz"
                      "n_cities", "n_seeds")
 PREDICTION_COLUMNS = ("prediction", "policy", "statement", "value_bps_hz", "ci_low", "ci_high", "threshold_bps_hz",
                       "verdict", "n_cities", "n_seeds")
-#: The registered variants (config/README.md, "The late decline") and the learners predicted on.
+#: The registered variants (docs/preregistration.md, "The late decline") and the learners predicted on.
 PREREGISTERED, STILL, FLOOR = "preregistered", "users_still", "exploration_floor"
 TESTED = ("rl", "enhanced_plos")
 #: Prediction -> (variant, kind, statement): "below" D_v < bound, "shrinks" D_pre - D_v > 0.
@@ -178,7 +178,7 @@ def city_subset(summaries, indices):
 def mechanism_tables(variants, selection, policies, window_slots, final_window_slots, block_slots, bound,
                      resamples, rng):
     """The registered test of the decline's explanation: every variant's decline on the test
-    cities, and the verdict of each prediction (config/README.md, "The late decline").
+    cities, and the verdict of each prediction (docs/preregistration.md, "The late decline").
 
     Parameters
     ----------

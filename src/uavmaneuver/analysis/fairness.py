@@ -2,7 +2,7 @@
 
 They read every user's rates that each run records (:mod:`~uavmaneuver.agents.per_user`).
 
-The claims (config/README.md, "Fairness claims (ours, pre-registered)") are decided on the city
+The claims (docs/preregistration.md, "Fairness claims (ours, pre-registered)") are decided on the city
 ensemble's summaries ``users__<run>`` (B, S, K), ``prefix__<run>`` (B, S, D) and
 ``symmetric__<run>`` (B, S, N / block): pooled with the nested (cities, then seeds) bootstrap CI,
 and in every city with a t-based CI over its seeds for the share of cities holding.

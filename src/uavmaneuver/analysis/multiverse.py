@@ -1,7 +1,7 @@
 """The multiverse: the claims decided under every pre-registered reading of the paper's open choices.
 
 The ``multiverse`` config section lists each open choice by its config key path with its
-readings, the pre-registered one first (config/README.md, "The multiverse"). A specification is
+readings, the pre-registered one first (docs/preregistration.md, "The multiverse"). A specification is
 one reading of every choice. Three designs: *one at a time* (every other reading of one choice on
 the headline ensemble), *joint* (a seeded sample of full combinations on cities of their own) and
 *favourable_fresh* (the joint specification under which most of the paper's claims hold, on fresh

@@ -2,7 +2,7 @@
 they make (one reading of every choice) under each design.
 
 The ``multiverse`` section lists each open choice by its config key path with its readings, the
-pre-registered one first (config/README.md, "The multiverse"); :mod:`uavmaneuver.analysis.multiverse`
+pre-registered one first (docs/preregistration.md, "The multiverse"); :mod:`uavmaneuver.analysis.multiverse`
 says what the designs are and how the claims are decided under each specification.
 """
 
@@ -68,7 +68,7 @@ class Choices:
         """The choices of a ``multiverse`` section as they stand (checked by :meth:`from_config`)."""
         for key in ("choices", "analysis", "joint", "favourable"):
             if key not in (section or {}):
-                raise ValueError(f"multiverse.{key} is missing (config/README.md, 'The multiverse')")
+                raise ValueError(f"multiverse.{key} is missing (docs/preregistration.md, 'The multiverse')")
         simulation = {k: tuple(v) for k, v in section["choices"].items() if v is not None}
         analysis = {k: tuple(v) for k, v in section["analysis"].items() if v is not None}
         return cls(simulation, analysis, dict(section["joint"]), dict(section["favourable"]))

@@ -8,7 +8,7 @@ same design, the regime map's headline level and the claims table), and adding o
 moves no other row's interval. Two methods pool a quantity over cities: the two-stage (cities,
 then seeds) bootstrap of the claims table (:func:`uavmaneuver.analysis.stats.nested_mean_ci`), and the t
 interval of the city means (``"t"``), which keeps its coverage with the few cities of a regime
-map level, where the percentile bootstrap's falls short (config/README.md, "Small levels").
+map level, where the percentile bootstrap's falls short (docs/preregistration.md, "Small levels").
 """
 
 import hashlib

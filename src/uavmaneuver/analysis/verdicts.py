@@ -10,7 +10,7 @@ conjunction of parts holds when every part holds and is refuted when any part is
 
 The rules are plain functions of interval bounds, so that each can be tested on known answers,
 and every table, figure and sentence takes its verdict words from here (:func:`word`).
-Registered in config/README.md ("Three verdicts"); numpy only.
+Registered in docs/preregistration.md ("Three verdicts"); numpy only.
 """
 
 import numpy as np

@@ -132,7 +132,7 @@ def glance_markdown(claims, regime=None, robustness=None, censoring=None):
 
 
 def fairness_lines(rows):
-    """Our fairness claims (the F series, pre-registered in config/README.md) as a second table,
+    """Our fairness claims (the F series, pre-registered in docs/preregistration.md) as a second table,
     with the same verdict, effect and cities columns; none when the table has no F rows."""
     fair = rows[rows.claim_id.map(series) == "F"]
     if fair.empty:
