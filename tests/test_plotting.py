@@ -331,7 +331,7 @@ def test_print_boxes_match_report_tex():
     assert set(PLOTTED) == set(used)
     for macro, share in plotting_style.PRINT_BOXES.items():
         assert macros[macro] == pytest.approx(list(share)), macro
-    assert "margin=25mm" in REPORT_TEX.read_text() and "a4paper" in REPORT_TEX.read_text()
+    assert f"margin={plotting_style.MARGIN_MM}mm" in REPORT_TEX.read_text() and "a4paper" in REPORT_TEX.read_text()
 
 
 @pytest.mark.parametrize("name", PLOTTED)

@@ -114,13 +114,14 @@ def fig3_locations(scenario, locations, occupancy, occupancy_policy, representat
     """UAV positions of each learner at chosen slots (one panel per slot, one seed) and the
     occupancy of one learner over all seeds."""
     slots = sorted(locations.slot.unique())
-    ncols = 3
+    ncols = min(len(slots) + 1, 5)  # one row of maps where they fit, so the figure takes little of a page
     nrows = -(-(len(slots) + 1) // ncols)
     last = nrows * ncols - 1  # the occupancy map: last cell, so its colour bar shifts no column
     used = set(range(len(slots))) | {last}
     legend_cell = len(slots) if len(slots) < last else None  # else the legend goes below
     width, height = figsize("fig3_locations")
-    height = min(height, 2.3 * nrows + 0.35 + (0 if legend_cell is not None else 0.45))
+    panel = width / ncols  # square maps: a row is about as tall as a panel is wide
+    height = min(height, (panel + 0.3) * nrows + 0.35 + (0 if legend_cell is not None else 0.45))
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(nrows, ncols, figsize=(width, height), sharex=True, sharey=True, squeeze=False,
                                  layout="compressed")  # for equal-aspect panels
