@@ -128,11 +128,6 @@ MV = robustness_rows([
 ])
 
 
-def test_robustness_phrase_groups_the_papers_whole_claims_by_their_wording_in_table_order():
-    assert rt.robustness_phrase(MV, TABLE) == ("claims V and VII fail under every reading; "
-                                               "claim VI depends on combinations of choices")
-
-
 def test_robustness_table_has_one_row_per_paper_claim_and_part_with_counts_and_flipping_keys():
     tex = rt.robustness_table_latex(MV.assign(claim_id=["5", "5a", "6", "7", "9", "8"]), TABLE, "cap", "tab:r")
     rows = [line for line in tex.splitlines() if line.endswith(r"\\") and line[:1] in "V"]

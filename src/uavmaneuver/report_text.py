@@ -499,21 +499,6 @@ def robustness_table_latex(robustness: pd.DataFrame, claims: pd.DataFrame, capti
     return "\n".join(out) + "\n"
 
 
-def robustness_phrase(robustness: pd.DataFrame, claims: pd.DataFrame) -> str:
-    """The original's whole claims grouped by their pre-registered robustness wording, e.g.
-    "claims I, IV and V fail under every reading; claim II depends on ..."."""
-    rows = _robustness_rows(robustness, claims)
-    rows = rows[~rows.claim_id.map(is_part)]
-    groups: dict[str, list[str]] = {}
-    for r in rows.itertuples(index=False):
-        groups.setdefault(str(r.wording), []).append(claim_label(r.claim_id))
-    parts = []
-    for wording, labels in groups.items():
-        text = _agreeing(latex_escape(wording.replace("`", ""), breakable=True), len(labels))
-        parts.append(f"{'claim' if len(labels) == 1 else 'claims'} {join_words(labels)} {text}")
-    return "; ".join(parts)
-
-
 def favourable_phrase(specifications: pd.DataFrame, robustness: pd.DataFrame, claims: pd.DataFrame,
                       keys: Sequence[str]) -> str:
     """The favourable reading: where it differs from the pre-registered one, and how many of the

@@ -73,7 +73,6 @@ for study, table in study_tables.items():
     numbers[tables.macro_name("study", "changes", study)] = tables.latex_escape(changes_phrase(config, study))
 # Every user's rate (ours): the fairness table of the headline ensemble.
 fair = read_table(i.fairness)
-numbers["FairSharePhrase"] = rt.fairness_phrase(fair, "equal_share_ratio", [*names.SUM_RATE_DESIGNS, "oracle"])
 numbers["FairSharePhraseFair"] = rt.fairness_phrase(fair, "equal_share_ratio", names.FAIR_POLICIES)
 numbers["FairJainPhrase"] = rt.fairness_phrase(fair, "jain_index", ["rl", *names.FAIR_LEARNERS])
 numbers["FairSumRatePhrase"] = rt.fairness_phrase(fair, "sum_rate", [*names.FAIR_COUNTERPART.values(), *names.FAIR_LEARNERS])
@@ -89,7 +88,6 @@ if p.multiverse_absent is None:
         "MvNReadings": sum(len(v) for v in choices.readings.values()),
         "MvNJoint": mv["joint"]["samples"], "MvJointCities": mv["joint"]["cities"], "MvJointSeeds": mv["joint"]["seeds"],
         "MvFreshCities": mv["favourable"]["cities"], "MvFreshSeeds": mv["favourable"]["seeds"],
-        "MvPaperPhrase": rt.robustness_phrase(robustness, claims),
         "MvFavourablePhrase": rt.favourable_phrase(specs, robustness, claims, [*choices.simulation, *choices.analysis]),
         "MvOursPhrase": rt.ours_robustness_phrase(robustness, claims),
     })
