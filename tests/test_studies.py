@@ -115,7 +115,7 @@ def finding_table(gains):
 def test_study_finding_names_the_leader_at_each_setting_from_the_paired_interval():
     text = study_finding(finding_table({0: (-1.0, -1.5, -0.5), 1: (0.5, 0.2, 0.8), 2: (0.1, -0.2, 0.4)}), CAUSAL,
                          "user speed")
-    assert text.startswith("With 16 seeds over 4,000 slots at each setting of the user speed, the best learner, "
+    assert text.startswith("At each setting of the user speed, the best learner, "
                            "enhanced_plos, compared with the heuristic seed by seed:")  # never the oracle
     assert "the heuristic is ahead at 0 and enhanced_plos at 1 and 2;" in text
     assert "gain runs from -1 [-1.5, -0.5] to 0.5 [0.2, 0.8] bps/Hz" in text
@@ -136,7 +136,7 @@ def test_mismatch_finding_states_the_paired_differences_and_the_identical_cells(
     parts[3] = ("C20", "enhanced_plos", run(BASE + np.array([0.2, -0.2, 0.1, -0.1, 0.0, 0.0])))
     table = study_table("mismatch", "expert (C, D)", parts, versus_value="C10").assign(C=[5, 10, 15, 20], D=0.6)
     text = study_finding(table, CAUSAL, "expert (C, D)")
-    assert "With 6 seeds over 5 slots at each of its 4 settings" in text
+    assert text.startswith("At each of its 4 settings of the expert (C, D)")
     assert "paired with the cell (C, D) = (10, 0.6) seed by seed" in text
     assert "excludes 0 at 1 of the 3 ((15, 0.6): 0.4 [0.4, 0.4])" in text
     assert "2 settings fly bit-identical runs, seed by seed ((C, D) = (5, 0.6) and (10, 0.6))" in text

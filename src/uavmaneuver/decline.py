@@ -271,14 +271,13 @@ def decline_sentences(decline, mechanism=None, predictions=None, learners=TESTED
     for learner in learners:
         r = rows.loc[learner]
         parts.append(f"{DESIGN_WORDS.get(learner, learner)} peaks at {_num(r.peak_bps_hz)} bps/Hz at slot "
-                     f"{int(r.peak_slot):,} and ends at {_num(r.final_bps_hz)} (its final window), a decline beyond "
+                     f"{int(r.peak_slot):,} and ends at {_num(r.final_bps_hz)} in its final window, a decline beyond "
                      f"the oracle's of {_num(r.beyond_oracle_bps_hz)} {_interval(r, 'beyond_ci_low', 'beyond_ci_high')}"
-                     f" bps/Hz, or {_num(r.heldout_beyond_bps_hz)} {_interval(r, 'heldout_ci_low', 'heldout_ci_high')}"
-                     " measured at the peak slot of the other half of the cities")
+                     f" bps/Hz ({_num(r.heldout_beyond_bps_hz)} {_interval(r, 'heldout_ci_low', 'heldout_ci_high')}"
+                     " from the other half of the cities' peak slot)")
     text = (f"Over the headline ensemble ({int(first.n_cities)} cities x {int(first.n_seeds)} seeds), "
-            + "; ".join(parts) + " (the peak picked on the same cities biases the first decline upward and its "
-            "interval, over cities then seeds at that slot, leaves the pick out; the second is measured where no "
-            "city's own data picked the slot).")
+            + "; ".join(parts) + ". A peak picked on the same cities biases the first value upward (its interval, "
+            "over cities then seeds at that slot, leaves the pick out); the second is free of the pick.")
     if mechanism is None or predictions is None:
         return text
     return text + " " + _mechanism_sentence(mechanism, predictions, learners, floor, int(first.n_cities))
@@ -297,16 +296,16 @@ def _mechanism_sentence(mechanism, predictions, learners, floor, n_headline):
         return f"{_num(r.drop_beyond_bps_hz)} {_interval(r, 'drop_ci_low', 'drop_ci_high')}"
 
     parts = [f"{value(PREREGISTERED, learner)} bps/Hz for {DESIGN_WORDS.get(learner, learner)} as registered, "
-             f"{value(STILL, learner)} with users standing still (W1 {said['W1', learner]}, W2 {said['W2', learner]}) "
-             f"and {value(FLOOR, learner)} with {floor_words} (E1 {said['E1', learner]})" for learner in learners]
+             f"{value(STILL, learner)} with users standing still (W1 {said['W1', learner]}, W2 {said['W2', learner]}), "
+             f"{value(FLOOR, learner)} with {floor_words} (E1 {said['E1', learner]})" for learner in learners]
     def holding(predictions_):
         return [DESIGN_WORDS.get(learner, learner) for learner in learners
                 if all(said[p, learner] == "holds" for p in predictions_)]
 
     supported, walk = holding(PREDICTIONS), holding(("W1", "W2"))
     walk_only = [w for w in walk if w not in supported]
-    return (f"In the registered test of the walk-and-exploration explanation, on {n_cities} of these cities with "
-            f"{n_seeds} seeds each, measured from the slot where the other {n_headline - n_cities} cities peak, the "
-            "decline beyond the oracle's is " + "; ".join(parts) + ", so the explanation (all three predictions "
+    return (f"The registered test of the walk-and-exploration explanation ({n_cities} of these cities, {n_seeds} "
+            f"seeds each, from the slot where the other {n_headline - n_cities} cities peak) finds declines beyond "
+            "the oracle's of " + "; ".join(parts) + ", so the explanation (all three predictions "
             f"holding) is supported for {' and '.join(supported) if supported else 'neither learner'}"
             + (f", and the walk's part alone (W1 and W2) for {' and '.join(walk_only)}" if walk_only else "") + ".")

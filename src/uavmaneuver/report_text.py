@@ -379,7 +379,7 @@ def params_table_latex(config: Mapping[str, Any], caption: str, label: str, skip
         text = tables.value_text(value, max_items=12)
         grouped.setdefault(section or "(top level)", []).append(
             f"\\texttt{{{latex_escape(key, breakable=True)}}} = {latex_escape(text)}" + (f"~{unit}" if unit else ""))
-    spec = f"@{{}}{_WRAP}p{{0.29\\linewidth}}{_WRAP}p{{0.69\\linewidth}}@{{}}"
+    spec = f"@{{}}{_WRAP}p{{0.22\\linewidth}}{_WRAP}p{{0.76\\linewidth}}@{{}}"
     out = _longtable(spec, r"Section & Settings \\", caption, label)
     dot = r".\allowbreak{}"
     for section, settings in grouped.items():
@@ -484,18 +484,21 @@ def robustness_table_latex(robustness: pd.DataFrame, claims: pd.DataFrame, capti
     readings it holds in (with the CI of that share), the choices whose single change flips it,
     the favourable reading's verdict on fresh cities and the pre-registered wording."""
     rows = _robustness_rows(robustness, claims)
-    spec = (f"@{{}}l l {_WRAP}p{{0.17\\linewidth}}{_WRAP}p{{0.27\\linewidth}} l "
-            f"{_WRAP}p{{0.22\\linewidth}}@{{}}")
+    spec = (f"@{{}}l l {_WRAP}p{{0.15\\linewidth}}{_WRAP}p{{0.33\\linewidth}} l "
+            f"{_WRAP}p{{0.24\\linewidth}}@{{}}")
     header = (r"\# & Pre-reg. & Joint: holds in [95\,\% CI of share] & Flipped by (one at a time) & "
               r"Fresh cities & Robustness \\")
-    out = _longtable(spec, header, caption, label)
+    # a float of one page at most (one row per claim and part), so that it packs with the figures
+    out = [r"\begin{table}[tbp]", r"\footnotesize\setlength{\tabcolsep}{3pt}",
+           f"\\caption{{{caption}}}\\label{{{label}}}", f"\\begin{{tabular}}{{{spec}}}", r"\toprule", header,
+           r"\midrule"]
     for r in rows.itertuples(index=False):
         share = latex_escape(f"[{r.joint_share_ci_low:.2f}, {r.joint_share_ci_high:.2f}]")
         wording = latex_escape(str(r.wording).replace("`", ""), breakable=True)
         out.append(f"{claim_label(r.claim_id)} & {word(r.verdict_preregistered)} & "
                    f"{int(r.joint_holding)} of {int(r.joint_total)} {share} & {_keys_text(r.flipped_by)} & "
                    f"{word(r.verdict_favourable_fresh)} & {wording} \\\\")
-    out += [r"\end{longtable}", r"\endgroup"]
+    out += [r"\bottomrule", r"\end{tabular}", r"\end{table}"]
     return "\n".join(out) + "\n"
 
 

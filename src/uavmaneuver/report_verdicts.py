@@ -28,20 +28,25 @@ def _count(share, n):
 
 
 def cities_sentence(r):
-    """ "Of the 32 cities, 16 point its way, it holds in 11 and is refuted in 13." """
+    """ "City by city, 16 of 32 point its way; it holds in 11 and is refuted in 13." """
     n = int(r.n_cities)
-    return (f"Of the {n} cities, {_count(r.share_of_cities_in_direction, n)} point its way; it holds in "
-            f"{_count(r.share_of_cities_holding, n)} by itself and is refuted in {_count(r.share_of_cities_refuted, n)}.")
+    return (f"City by city, {_count(r.share_of_cities_in_direction, n)} of {n} point its way; it holds in "
+            f"{_count(r.share_of_cities_holding, n)} and is refuted in {_count(r.share_of_cities_refuted, n)}.")
 
 
 def map_sentence(regime, claim_id):
-    """Where on the regime map the claim holds and where it is refuted, each level with its cities."""
+    """Where on the regime map the claim holds and where it is refuted, the levels grouped by their
+    number of cities: "is refuted at built-up shares 0.1, 0.2 (6 cities each) and 0.5 (32 cities)"."""
     rows = regime[regime.claim_id.astype(str) == str(claim_id)].sort_values("built_share")
     parts = []
     for w in (HOLDS, REFUTED):
         at = rows[rows.verdict.map(word) == w]
         if len(at):
-            levels = join_words([f"{a:g} ({int(n)} cities)" for a, n in zip(at.built_share, at.n_cities)])
+            by_n = {}
+            for a, n in zip(at.built_share, at.n_cities):
+                by_n.setdefault(int(n), []).append(f"{a:g}")
+            levels = join_words([f"{', '.join(shares)} ({n} {'cities each' if len(shares) > 1 else 'cities'})"
+                                 for n, shares in by_n.items()])
             parts.append(f"{predicate(w)} at built-up share{'s' if len(at) > 1 else ''} {levels}")
     rest = len(rows) - sum(rows.verdict.map(word).isin([HOLDS, REFUTED]))
     text = "; ".join(parts) if parts else "is neither shown nor refuted at any built-up share"
@@ -57,8 +62,8 @@ def multiverse_sentence(robustness, claim_id):
         return ""
     r = row.iloc[0]
     wording = latex_escape(str(r.wording).replace("`", ""), breakable=True)
-    return (f"In the multiverse it holds in {int(r.joint_holding)}, is refuted in {int(r.joint_refuted)} and is not "
-            f"shown in {int(r.joint_not_shown)} of {int(r.joint_total)} joint readings ({wording}).")
+    return (f"Of the multiverse's {int(r.joint_total)} joint readings it holds in {int(r.joint_holding)}, is refuted "
+            f"in {int(r.joint_refuted)} and not shown in {int(r.joint_not_shown)} ({wording}).")
 
 
 def claim_item(r, parts=(), illustrative=None, regime=None, robustness=None, why=None, durations=()):

@@ -52,7 +52,7 @@ def _identical_phrase(study, join_words):
 def _single_policy_finding(study, parameter, join_words):
     """The mismatch study: each cell paired with the reference cell (the paper's expert)."""
     mean = "throughput_bps_hz_mean"
-    text = (f"With {horizon_seeds_phrase(study)} at each of its {len(study)} settings of the {parameter}, the "
+    text = (f"At each of its {len(study)} settings of the {parameter}, the "
             f"{study.policy.iloc[0]} learner's mean ranges from {format_number(study[mean].min())} to "
             f"{format_number(study[mean].max())} bps/Hz")
     paired = study.dropna(subset=["paired_gain_bps_hz_mean"])
@@ -89,13 +89,14 @@ def study_finding(study: pd.DataFrame, causal: Sequence[str], parameter: str) ->
     setting with the reference cell and where its interval excludes 0, and the settings whose
     runs are bit-identical. With several: at each setting, whether the reference (the heuristic)
     or the best causal learner (highest mean) is ahead by their paired difference, where that
-    paired interval excludes 0, and the largest gains either way; horizon and seeds from the table.
+    paired interval excludes 0, and the largest gains either way. The study's seeds and horizon are
+    :func:`studies_scope_phrase`'s (the report says them once, before the verdicts).
     """
     from .report_text import join_words
 
     if study.policy.nunique() == 1:
         return _single_policy_finding(study, parameter, join_words)
-    scope = f"With {horizon_seeds_phrase(study)} at each setting of the {parameter}"
+    scope = f"At each setting of the {parameter}"  # seeds and horizon: studies_scope_phrase, the figures
     if study.paired_gain_bps_hz_mean.isna().all():
         return f"{scope}, the study's table pairs no policy with a reference, so it draws no comparison."
     leaders = _leaders(study, causal)

@@ -36,25 +36,17 @@ def _pairs(pairs, claim_id, role=None):
     return rows if role is None else rows[rows.role == role]
 
 
-def _cities(r):
-    """ "in 16 of 32 cities its point estimate points the claim's way, it holds in 11 and is refuted in 13"."""
-    n = int(r.n_cities)
-
-    def k(share):
-        return int(round(float(share) * n))
-    return (f"in {k(r.share_of_cities_in_direction)} of {n} cities the effect points the claim's way, it holds "
-            f"in {k(r.share_of_cities_holding)} of them by itself and is refuted in {k(r.share_of_cities_refuted)}")
-
-
 def convergence(r, survival, censoring, design="rl"):
     """Claims 1-3: how many cities' slots are censored, and the Kaplan-Meier median."""
     s = survival.set_index("policy").loc[design]
     tau = int(s.censoring_slot)
     median = ("is not reached by slot " + f"{tau:,}" if not np.isfinite(s.km_median_slot)
               else f"is slot {int(s.km_median_slot):,}")
+    # the claim's item states its censored share already; the design's is said where it differs
+    own = getattr(r, "censored_share", None)
     text = (f"{_capital(_name(design))}'s convergence slot is censored in {num(100 * s.censored_share, 2)}% of "
-            f"the cities (its curve has not stayed within the tolerance for a whole final window by slot {tau:,}); "
-            f"its Kaplan-Meier median {median}")
+            f"the cities; its Kaplan-Meier median {median}" if own is None or not np.isclose(own, s.censored_share)
+            else f"{_capital(_name(design))}'s Kaplan-Meier median {median}")
     reading = [] if censoring is None else censoring[censoring.claim_id.astype(str) == str(r.claim_id)]
     if len(reading):
         text += f", and the censoring-aware reading of this claim is {word(reading.verdict.iloc[0])}"
@@ -117,7 +109,8 @@ def claim_5(r, pairs, durations):
     for design, group in rows.groupby(rows.pair.str.split(" at ").str[0], sort=False):
         bad = [p.split("N=")[1] for p in group[group.verdict == REFUTED].pair]
         horizon = group[group.pair.str.endswith(f"N={max(durations)}")].iloc[0]
-        where = f"over the first {', '.join(f'{int(n):,}' for n in bad)} slots" if bad else "at no duration"
+        where = ("at every duration" if len(bad) == len(group) else
+                 f"over the first {', '.join(f'{int(n):,}' for n in bad)} slots" if bad else "at no duration")
         out.append(f"{_name(design)} is below the heuristic beyond its interval {where} "
                    f"(over the horizon: {_ci(horizon)})")
     return _capital("; ".join(out)) + "."
@@ -147,7 +140,7 @@ def claim_10(r, pairs):
     best = rows.iloc[-1]
     return (f"The best static cell in hindsight beats every learner: the worst, {_name(rows.iloc[0].pair)}, "
             f"by {num(-rows.iloc[0].value)}, and even the best, {_name(best.pair)}, by {num(-best.value)} "
-            f"[{num(-best.ci_high)}, {num(-best.ci_low)}] bps/Hz; {_cities(r)}.")
+            f"[{num(-best.ci_high)}, {num(-best.ci_low)}] bps/Hz.")
 
 
 def fairness_f1(r, pairs):
