@@ -231,24 +231,23 @@ def decline_rows():
 def test_the_decline_sentence_names_each_learners_numbers_and_the_scope():
     text = decline_sentences(decline_rows())
     assert text.startswith("Over the headline ensemble (32 cities x 16 seeds), zero-initialised Q-learning peaks at 9.37 bps/Hz "
-                           "at slot 3,179 and ends at 8.41 (its final window), a decline beyond the oracle's of 1.05 "
-                           "[0.41, 1.68] bps/Hz, or 0.834 [0.265, 1.45] measured at the peak slot of the other half "
-                           "of the cities; the probabilistic-LoS enhanced learner peaks at 11.4 bps/Hz at slot 2,079")
+                           "at slot 3,179 and ends at 8.41 in its final window, a decline beyond the oracle's of 1.05 "
+                           "[0.41, 1.68] bps/Hz (0.834 [0.265, 1.45] from the other half of the cities' peak slot); "
+                           "the probabilistic-LoS enhanced learner peaks at 11.4 bps/Hz at slot 2,079")
     assert "0.672 [0.419, 0.946]" in text and "oracle peaks" not in text
-    assert text.endswith("(the peak picked on the same cities biases the first decline upward and its interval, "
-                         "over cities then seeds at that slot, leaves the pick out; the second is measured where no "
-                         "city's own data picked the slot).")
+    assert text.endswith("A peak picked on the same cities biases the first value upward (its interval, over cities "
+                         "then seeds at that slot, leaves the pick out); the second is free of the pick.")
 
 
 def test_the_mechanism_sentence_reads_the_tables(registered):
     mechanism, predictions = run_registered(*registered)
     predictions.loc[(predictions.prediction == "E1") & (predictions.policy == "rl"), "verdict"] = "refuted"
     text = decline_sentences(decline_rows(), mechanism, predictions, floor=0.05)
-    second = text.split(". ", 1)[1]
-    assert second.startswith("In the registered test of the walk-and-exploration explanation, on 4 of these cities "
-                             "with 3 seeds each, measured from the slot where the other 28 cities peak, the decline "
-                             "beyond the oracle's is 2 [2, 2] bps/Hz for zero-initialised Q-learning as registered, 0 [0, 0] with "
-                             "users standing still (W1 holds, W2 holds) and 1 [1, 1] with an exploration floor of "
+    second = text[text.index("The registered test"):]
+    assert second.startswith("The registered test of the walk-and-exploration explanation (4 of these cities, 3 seeds "
+                             "each, from the slot where the other 28 cities peak) finds declines beyond the oracle's "
+                             "of 2 [2, 2] bps/Hz for zero-initialised Q-learning as registered, 0 [0, 0] with "
+                             "users standing still (W1 holds, W2 holds), 1 [1, 1] with an exploration floor of "
                              "0.05 (E1 refuted); 2 [2, 2] bps/Hz for the probabilistic-LoS enhanced learner")
     assert second.count("E1 holds") == 1  # enhanced_plos's, as its table row says
     assert second.endswith("so the explanation (all three predictions holding) is supported for the probabilistic-LoS "

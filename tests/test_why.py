@@ -24,7 +24,7 @@ def test_a_claim_that_holds_gets_no_sentence_and_a_split_one_says_how_the_cities
     pairs = pd.DataFrame([pair("7", "", -0.07, -0.19, 0.05, "not shown", "deciding")])
     out = mechanisms(claims, pairs)
     assert set(out) == {"7"}
-    assert out["7"] == "The cities disagree: it holds by itself in 8 of the 32 cities and is refuted in 4."
+    assert out["7"] == "The cities disagree: it holds by itself in some and is refuted in others."
     undecided = pd.DataFrame([claim("7", "not shown", -0.07, -0.19, 0.05, holding=0, refuted=0)])
     assert mechanisms(undecided, pairs)["7"] == (
         "The cities do not decide it either way: it holds by itself in 0 of the 32 cities and is refuted in 0, and its "
@@ -62,15 +62,43 @@ def test_claim_6b_compares_the_lead_at_the_shortest_and_longest_duration():
     assert text.endswith("explores with probability at least 0.81, so a pre-trained table can change little there.")
 
 
+def test_claim_5s_parts_name_the_durations_each_design_loses_at_and_group_designs_that_agree():
+    """Designs below the heuristic at the same durations share a clause; all durations read
+    "at every duration", none "at no duration"; each keeps its own horizon interval."""
+    pairs = pd.DataFrame([pair("5b", "enhanced_plos at N=100", -1.0, -1.5, -0.5, "refuted"),
+                          pair("5b", "enhanced_plos at N=10000", 1.0, 0.5, 1.6, "holds"),
+                          pair("5b", "enhanced_los at N=100", -0.9, -1.4, -0.4, "refuted"),
+                          pair("5b", "enhanced_los at N=10000", 1.1, 0.6, 1.7, "holds"),
+                          pair("5a", "rl at N=100", -4.0, -5.0, -3.0, "refuted"),
+                          pair("5a", "rl at N=10000", -1.3, -2.0, -0.5, "refuted")])
+    claims = pd.DataFrame([claim("5a", "refuted", -4.0, -5.0, -3.0), claim("5b", "refuted", -1.0, -1.5, -0.5)])
+    out = mechanisms(claims, pairs, durations=[100, 10000])
+    assert out["5b"] == ("The probabilistic-LoS enhanced learner and the pure-LoS enhanced learner are below the "
+                         "heuristic beyond their intervals over the first 100 slots (over the horizon: 1 [0.5, 1.6] "
+                         "and 1.1 [0.6, 1.7]).")
+    assert out["5a"] == ("Zero-initialised Q-learning is below the heuristic beyond its interval at every duration "
+                         "(over the horizon: -1.3 [-2, -0.5]).")
+    late = pairs.assign(verdict=np.where(pairs.pair == "enhanced_los at N=100", "holds", pairs.verdict))
+    text = mechanisms(claims, late, durations=[100, 10000])["5b"]
+    assert "learner is below the heuristic beyond its interval over the first 100 slots (over the horizon: 1 [" in text
+    assert text.endswith("the pure-LoS enhanced learner is below the heuristic beyond its interval at no duration "
+                         "(over the horizon: 1.1 [0.6, 1.7]).")
+
+
 def test_a_convergence_claim_quotes_its_censoring():
     claims = pd.DataFrame([claim("1", "refuted", 9400, 9000, 9700)])
     survival = pd.DataFrame({"policy": ["rl"], "censoring_slot": [9000], "censored_share": [0.75],
                              "km_median_slot": [np.inf]})
     censoring = pd.DataFrame({"claim_id": ["1"], "verdict": ["refuted"]})
     text = mechanisms(claims, pd.DataFrame(columns=["claim_id"]), survival, censoring)["1"]
-    assert text == ("Zero-initialised Q-learning's convergence slot is censored in 75% of the cities (its curve has "
-                    "not stayed within the tolerance for a whole final window by slot 9,000); its Kaplan-Meier median "
-                    "is not reached by slot 9,000, and the censoring-aware reading of this claim is refuted.")
+    assert text == ("Zero-initialised Q-learning's convergence slot is censored in 75% of the cities; its Kaplan-Meier "
+                    "median is not reached by slot 9,000, and the censoring-aware reading of this claim is refuted.")
+    # the claim's item states the same share already: the sentence does not repeat it
+    same = mechanisms(claims.assign(censored_share=0.75), pd.DataFrame(columns=["claim_id"]), survival, censoring)["1"]
+    assert same == ("Zero-initialised Q-learning's Kaplan-Meier median is not reached by slot 9,000, and the "
+                    "censoring-aware reading of this claim is refuted.")
+    other = mechanisms(claims.assign(censored_share=0.5), pd.DataFrame(columns=["claim_id"]), survival, censoring)["1"]
+    assert "censored in 75% of the cities" in other
 
 
 def test_a_conjunction_points_at_its_parts():

@@ -60,8 +60,9 @@ def one_quantity(r):
         return None
     n = int(r.n_cities)
     held, refuted = (int(round(float(x) * n)) for x in (r.share_of_cities_holding, r.share_of_cities_refuted))
+    # the verdict's item gives the cities' counts just before this sentence
     if held and refuted:
-        return f"The cities disagree: it holds by itself in {held} of the {n} cities and is refuted in {refuted}."
+        return "The cities disagree: it holds by itself in some and is refuted in others."
     return (f"The cities do not decide it either way: it holds by itself in {held} of the {n} cities and is refuted "
             f"in {refuted}, and its pooled interval, {_ci(r)}, straddles the threshold.")
 
@@ -105,14 +106,19 @@ def claim_4(r, pairs):
 def claim_5(r, pairs, durations):
     """A part of claim 5 refuted: at which durations each design loses to the heuristic."""
     rows = _pairs(pairs, r.claim_id)
-    out = []
+    by_where = {}  # designs below the heuristic at the same durations share one clause
     for design, group in rows.groupby(rows.pair.str.split(" at ").str[0], sort=False):
         bad = [p.split("N=")[1] for p in group[group.verdict == REFUTED].pair]
         horizon = group[group.pair.str.endswith(f"N={max(durations)}")].iloc[0]
         where = ("at every duration" if len(bad) == len(group) else
                  f"over the first {', '.join(f'{int(n):,}' for n in bad)} slots" if bad else "at no duration")
-        out.append(f"{_name(design)} is below the heuristic beyond its interval {where} "
-                   f"(over the horizon: {_ci(horizon)})")
+        by_where.setdefault(where, []).append((_name(design), _ci(horizon)))
+    out = []
+    for where, said in by_where.items():
+        one = len(said) == 1
+        out.append(f"{' and '.join(d for d, _ in said)} {'is' if one else 'are'} below the heuristic beyond "
+                   f"{'its interval' if one else 'their intervals'} {where} (over the horizon: "
+                   f"{' and '.join(c for _, c in said)})")
     return _capital("; ".join(out)) + "."
 
 
@@ -197,7 +203,8 @@ def mechanisms(claims, pairs, survival=None, censoring=None, durations=(), explo
         elif one_quantity(r) is not None:
             out[cid] = one_quantity(r)
         if cid in ("1", "5a") and cid in out and decline is not None and decline_clause(decline, "rl"):
-            out[cid] += f" Its curve does not settle: {decline_clause(decline, 'rl')}."
+            out[cid] += (f" Its curve does not settle: {decline_clause(decline, 'rl')}." if cid == "1"
+                         else " Its curve does not settle after its early peak (claim I).")
     return out
 
 
