@@ -85,6 +85,14 @@ def test_claim_5s_parts_name_the_durations_each_design_loses_at_and_group_design
                          "(over the horizon: 1.1 [0.6, 1.7]).")
 
 
+def test_a_claim_refuted_by_many_pairs_lists_the_first_and_counts_the_rest():
+    claims = pd.DataFrame([claim("8", "refuted", -0.13, -0.17, -0.1)])
+    pairs = pd.DataFrame([pair("8", f"set{i}", -0.1 * i, -0.1 * i - 0.05, -0.1 * i + 0.05, "refuted") for i in (1, 2, 3)]
+                         + [pair("8", "set4", 0.1, -0.05, 0.2, "not shown")])
+    assert mechanisms(claims, pairs)["8"] == ("3 of its 4 pairs lie wholly on the wrong side (set1: -0.1 [-0.15, -0.05]; "
+                                              "set2: -0.2 [-0.25, -0.15]; and 1 more).")
+
+
 def test_a_convergence_claim_quotes_its_censoring():
     claims = pd.DataFrame([claim("1", "refuted", 9400, 9000, 9700)])
     survival = pd.DataFrame({"policy": ["rl"], "censoring_slot": [9000], "censored_share": [0.75],

@@ -353,7 +353,7 @@ def definitions_table_latex(claims: pd.DataFrame, names: Iterable[str], caption:
     it defines, then the CI methods. The verdicts themselves are the report's verdict list's."""
     rows = _rows(claims)
     groups, methods, _ = definition_groups(rows, names)
-    spec = f"@{{}}l{_WRAP}p{{0.14\\linewidth}}{_WRAP}p{{0.76\\linewidth}}@{{}}"
+    spec = f"@{{}}l{_WRAP}p{{0.1\\linewidth}}{_WRAP}p{{0.82\\linewidth}}@{{}}"
     out = _longtable(spec, r"Key & Claims & Definition \\", caption, label)
     for i, (ids, measure) in enumerate(groups):
         out.append(f"D{i + 1} & {_id_span(ids, list(rows.claim_id))} & {latex_escape(measure, breakable=True)} \\\\")

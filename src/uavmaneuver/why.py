@@ -74,13 +74,18 @@ def parent_of_parts(r, claims):
     return f"Its verdict is its parts': {', '.join(said)}."
 
 
+#: How many refuting pairs a why sentence lists (the worst is the verdict's own; the rest are in
+#: the pairs table).
+LISTED = 2
+
+
 def refuting_pairs(r, pairs):
     """A claim over several pairs refuted: which pairs refute it, each with its interval."""
     refuting = _pairs(pairs, r.claim_id)
     refuting = refuting[refuting.role != "context"]
     bad = refuting[refuting.verdict == REFUTED]
-    listed = "; ".join(f"{row.pair}: {_ci(row)}" for row in bad.head(4).itertuples())
-    more = f" and {len(bad) - 4} more" if len(bad) > 4 else ""
+    listed = "; ".join(f"{row.pair}: {_ci(row)}" for row in bad.head(LISTED).itertuples())
+    more = f"; and {len(bad) - LISTED} more" if len(bad) > LISTED else ""
     return f"{len(bad)} of its {len(refuting)} pairs lie wholly on the wrong side ({listed}{more})."
 
 
