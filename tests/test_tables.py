@@ -257,6 +257,15 @@ def test_params_latex_one_row_per_section_escaped_with_units():
     assert "results" not in latex          # skipped section
 
 
+def test_params_latex_folds_a_one_setting_section_into_its_enclosing_row():
+    config = {"sweep": {"paper": {}, "a1": {"alpha": 0.1}, "g5": {"gamma": 0.5, "epsilon": 0.2}},
+              "oracle": {"mc_samples": 64}}
+    rows = body_rows(rt.params_table_latex(config, caption="c", label="tab:p"))
+    assert len(rows) == 3  # sweep (with a1 folded in), sweep.g5 (two settings), oracle (nothing encloses it)
+    sweep = next(r for r in rows if r.startswith(r"\texttt{sweep} &"))
+    assert r"\texttt{a1.alpha} = 0.1" in sweep and "gamma" not in sweep
+
+
 def test_params_latex_escapes_values():
     latex = rt.params_table_latex({"tag_x": "a_b & 5%"}, caption="c", label="tab:p")
     assert r"a\_b \& 5\%" in latex

@@ -368,17 +368,25 @@ def definitions_table_latex(claims: pd.DataFrame, names: Iterable[str], caption:
 def params_table_latex(config: Mapping[str, Any], caption: str, label: str, skip: Iterable[str] = ()) -> str:
     """The run's configuration, one row per section: its path and its settings as
     ``key = value unit`` separated by semicolons, so that long key paths wrap and the table stays
-    short whatever the schema."""
+    short whatever the schema. A section of one setting joins the row of its nearest enclosing
+    section, its key path written from there (``alpha0.1.alpha = 0.1`` in ``learning_sweep``)."""
     skip = tuple(skip)
-    grouped: dict[str, list[str]] = {}
+    grouped: dict[str, list[tuple[str, str]]] = {}
     for path, value in tables.flatten_config(config):
         if any(path == s or path.startswith(s + ".") for s in skip):
             continue
         section, _, key = path.rpartition(".")
         unit = tables.unit_of(path)
         text = tables.value_text(value, max_items=12)
-        grouped.setdefault(section or "(top level)", []).append(
-            f"\\texttt{{{latex_escape(key, breakable=True)}}} = {latex_escape(text)}" + (f"~{unit}" if unit else ""))
+        grouped.setdefault(section or "(top level)", []).append((key, latex_escape(text) + (f"~{unit}" if unit else "")))
+    for section in sorted(grouped, key=lambda s: -s.count(".")):  # deepest first: folds nest
+        enclosing = [a for a in grouped if a != section and section.startswith(a + ".")]
+        if len(grouped[section]) == 1 and enclosing:
+            into = max(enclosing, key=len)
+            (key, text), = grouped.pop(section)
+            grouped[into].append((f"{section[len(into) + 1:]}.{key}", text))
+    grouped = {section: [f"\\texttt{{{latex_escape(key, breakable=True)}}} = {text}" for key, text in settings]
+               for section, settings in grouped.items()}
     spec = f"@{{}}{_WRAP}p{{0.22\\linewidth}}{_WRAP}p{{0.76\\linewidth}}@{{}}"
     out = _longtable(spec, r"Section & Settings \\", caption, label)
     dot = r".\allowbreak{}"
