@@ -113,7 +113,10 @@ write_text(out.verdicts, verdict_list)
 write_text(out.findings, findings_list)
 numbers.update(verdict_macros)
 numbers["DeclinePhrase"] = tables.latex_escape(decline.decline_sentences(trend, mechanism, predictions, floor=p.floor))
-numbers["HeuristicCollapsePhrase"] = tables.latex_escape(why.collapse_sentence(read_table(i.convergence)))
+collapse = why.collapse_sentence(read_table(i.convergence))  # "" where the heuristic never collapses
+numbers["HeuristicCollapsePhrase"] = tables.latex_escape(
+    f"{collapse} A comparison with the heuristic on that city therefore depends on the horizon, one reason the "
+    "verdicts rest on the ensemble." if collapse else "")
 numbers["CensoringSlot"] = int(read_table(i.survival).censoring_slot.iloc[0])
 macros = {**rt.claim_macros(claims, durations=durations),
           **rt.claim_macros(illustrative, prefix="Illus", durations=durations), **numbers}
