@@ -18,8 +18,9 @@ from uavmaneuver import names, report_text as rt
 #: Every figure of the pipeline is in the report (the test config has a multiverse).
 N_FIGURES = len(names.FIGURES)
 #: The report stays short (the claims table once ran over 9 pages on its own): each verdict is stated
-#: once, in its verdict list, with why, and the figures take about half of its 14 pages.
-MAX_PAGES = 14
+#: once, in its verdict list, with why, and the figures take about half of its 11 pages (the test
+#: config's report and the default run's alike).
+MAX_PAGES = 11
 
 pytestmark = pytest.mark.paper
 
@@ -151,7 +152,7 @@ def test_every_verdict_macro_agrees_with_the_claims_table(built_report):
         assert branch == ("#1" if str(r.holds) == "True" else "#2"), r.claim_id
 
 
-def test_report_fits_in_about_twelve_pages(built_report):
+def test_report_fits_in_about_eleven_pages(built_report):
     *_, pdf = built_report
     info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True, check=True).stdout
     pages = int(re.search(r"^Pages:\s+(\d+)", info, re.M).group(1))
