@@ -763,3 +763,17 @@ def test_specification_curve_indicator_lists_the_alternative_readings(figures):
     assert labels == [plotting_cities._reading_label(p, v) for p, values in every.items() for v in values[1:]]
     assert plotting_cities._reading_label("pretrain.budget_episodes", None) == "pretrain ep. to tol."
     assert not any("None" in label for label in labels)
+
+
+def test_a_title_too_wide_for_its_box_breaks_after_a_comma_before_it_breaks_a_note():
+    """'horizon 40 slots' stays on one line (the n-and-horizon test reads it so) when the joined
+    title must wrap; a note wider than a line still wraps at spaces."""
+    from uavmaneuver.plotting_text import pack_lines, text_width_in
+
+    what = "Density study: n = 6 runs (2 layouts \u00d7 seeds), horizon 40 slots"
+    width = text_width_in("Density study: n = 6 runs (2 layouts \u00d7 seeds), horizon") + 0.01
+    assert pack_lines([what], width).split("\n") == ["Density study: n = 6 runs (2 layouts \u00d7 seeds),",
+                                                    "horizon 40 slots"]
+    long = pack_lines(["one two three four five six seven eight nine ten"], text_width_in("one two three"))
+    assert all(text_width_in(line) <= text_width_in("one two three") for line in long.split("\n"))
+    assert long.replace("\n", " ") == "one two three four five six seven eight nine ten"

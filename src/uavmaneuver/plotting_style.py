@@ -116,7 +116,7 @@ TEXT_WIDTH_IN = (210 - 2 * MARGIN_MM) / 25.4
 TEXT_HEIGHT_IN = (297 - 2 * MARGIN_MM) / 25.4
 #: report.tex's figure macros: (share of \textwidth, share of \textheight) of the box a figure is
 #: scaled into. fighalf: the full \linewidth of one of \figpair's 0.485\linewidth minipages.
-PRINT_BOXES = {"figfull": (0.8, 0.28), "figwide": (1.0, 0.46), "fighalf": (0.485, 0.28), "figpage": (1.0, 0.55)}
+PRINT_BOXES = {"figfull": (0.8, 0.28), "figwide": (1.0, 0.5), "fighalf": (0.485, 0.28), "figpage": (1.0, 0.7)}
 #: The macro report.tex includes each figure with.
 FIGURE_BOX = {
     "fig1_setup": "figfull",

@@ -70,16 +70,29 @@ def pack_lines(parts, width_in, size=None, sep=", "):
         line = part
     lines.append(line)
     out = []
-    for line in lines:  # wrap what is still too wide at spaces
-        words, current = line.split(" "), ""
-        for word in words:
-            trial = f"{current} {word}" if current else word
+    for line in lines:  # wrap what is still too wide: after a separator where one fits, else at spaces
+        pieces = line.split(sep.rstrip() + " ")
+        words = [w for i, piece in enumerate(pieces)
+                 for w in [f"{piece}{sep.rstrip()}" if i < len(pieces) - 1 else piece]]
+        chunks, current = [], ""
+        for chunk in words:
+            trial = f"{current} {chunk}" if current else chunk
             if current and text_width_in(trial, size) > width_in:
-                out.append(current)
-                current = word
+                chunks.append(current)
+                current = chunk
             else:
                 current = trial
-        out.append(current)
+        chunks.append(current)
+        for chunk in chunks:
+            current = ""
+            for word in chunk.split(" "):
+                trial = f"{current} {word}" if current else word
+                if current and text_width_in(trial, size) > width_in:
+                    out.append(current)
+                    current = word
+                else:
+                    current = trial
+            out.append(current)
     return "\n".join(out)
 
 

@@ -110,7 +110,7 @@ def verdict_list(claims, source="paper", kinds=None, **context):
     for r in whole.itertuples(index=False):
         parts = list(rows[rows.claim_id.map(parent) == r.claim_id].itertuples(index=False)) if r.claim_id in PARTS else []
         items.append(claim_item(r, [p for p in parts if p.claim_id != r.claim_id], **context))
-    return "\\begin{description}\\setlength{\\itemsep}{2pt}\n" + "\n".join(items) + "\n\\end{description}\n"
+    return "\\begin{description}\\setlength{\\itemsep}{0pt}\n" + "\n".join(items) + "\n\\end{description}\n"
 
 
 def sanity_sentence(claims):

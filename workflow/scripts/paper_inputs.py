@@ -93,10 +93,9 @@ if p.multiverse_absent is None:
     })
     write_text(out.robustness, rt.robustness_table_latex(
         robustness, claims, label="tab:robustness",
-        caption=rf"The original's claims under the multiverse: verdict at the pre-registered reading (the "
-                rf"headline table), in how many of the {mv['joint']['samples']} joint readings the claim holds "
-                r"(each on its own cities and seeds), which single choice changed one at a time on the headline "
-                r"ensemble flips the verdict, and the favourable reading's verdict on fresh cities."))
+        caption=rf"The original's claims under the multiverse: verdict as registered, in how many of the "
+                rf"{mv['joint']['samples']} joint readings the claim holds, which single choice (one at a time, "
+                r"headline ensemble) flips it, and the favourable reading's verdict on fresh cities."))
 else:
     robustness = None
     numbers["MvAbsent"] = tables.latex_escape(p.multiverse_absent)
@@ -123,9 +122,9 @@ macros = {**rt.claim_macros(claims, durations=durations),
 
 policy_names = [*names.CITY_POLICIES, *p.plugins]
 write_text(out.params, rt.params_table_latex(
-    config, caption=r"Setup of the run behind this report, generated from its configuration, one row per "
-                    r"section; units are part of the key names. (The multiverse's readings of the open choices "
-                    r"are listed in config/README.md.)", label="tab:params", skip=("multiverse",)))
+    config, caption=r"Setup of the run behind this report, from its configuration, one row per section (units "
+                    r"in the key names; the multiverse's readings are in config/README.md).", label="tab:params",
+    skip=("multiverse",)))
 write_text(out.claims, rt.definitions_table_latex(
     claims, policy_names, label="tab:definitions",
     caption=r"Each claim's measure and each interval method, once; claims that share a key differ only by the "
