@@ -78,7 +78,6 @@ for study, table in study_tables.items():
     numbers[macro_name("study", "changes", study)] = latex_escape(changes_phrase(config, study))
 # Every user's rate (ours): the fairness table of the headline ensemble.
 fair = read_table(i.fairness)
-numbers["FairSharePhrase"] = phrases.fairness_phrase(fair, "equal_share_ratio", [*names.SUM_RATE_DESIGNS, "oracle"])
 numbers["FairSharePhraseFair"] = phrases.fairness_phrase(fair, "equal_share_ratio", names.FAIR_POLICIES)
 numbers["FairJainPhrase"] = phrases.fairness_phrase(fair, "jain_index", ["rl", *names.FAIR_LEARNERS])
 numbers["FairSumRatePhrase"] = phrases.fairness_phrase(fair, "sum_rate", [*names.FAIR_COUNTERPART.values(), *names.FAIR_LEARNERS])
@@ -94,16 +93,14 @@ if p.multiverse_absent is None:
         "MvNReadings": sum(len(v) for v in choices.readings.values()),
         "MvNJoint": mv["joint"]["samples"], "MvJointCities": mv["joint"]["cities"], "MvJointSeeds": mv["joint"]["seeds"],
         "MvFreshCities": mv["favourable"]["cities"], "MvFreshSeeds": mv["favourable"]["seeds"],
-        "MvPaperPhrase": multiverse_text.robustness_phrase(robustness, claims),
         "MvFavourablePhrase": multiverse_text.favourable_phrase(specs, robustness, claims, [*choices.simulation, *choices.analysis]),
         "MvOursPhrase": multiverse_text.ours_robustness_phrase(robustness, claims),
     })
     write_text(out.robustness, multiverse_text.robustness_table_latex(
         robustness, claims, label="tab:robustness",
-        caption=rf"The original's claims under the multiverse: verdict at the pre-registered reading (the "
-                rf"headline table), in how many of the {mv['joint']['samples']} joint readings the claim holds "
-                r"(each on its own cities and seeds), which single choice changed one at a time on the headline "
-                r"ensemble flips the verdict, and the favourable reading's verdict on fresh cities."))
+        caption=rf"The original's claims under the multiverse: verdict as registered, in how many of the "
+                rf"{mv['joint']['samples']} joint readings the claim holds, which single choice (one at a time, "
+                r"headline ensemble) flips it, and the favourable reading's verdict on fresh cities."))
 else:
     robustness = None
     numbers["MvAbsent"] = latex_escape(p.multiverse_absent)
@@ -120,16 +117,19 @@ write_text(out.verdicts, verdict_list)
 write_text(out.findings, findings_list)
 numbers.update(verdict_macros)
 numbers["DeclinePhrase"] = latex_escape(decline_text.decline_sentences(trend, mechanism, predictions, floor=p.floor))
-numbers["HeuristicCollapsePhrase"] = latex_escape(why.collapse_sentence(read_table(i.convergence)))
+collapse = why.collapse_sentence(read_table(i.convergence))  # "" where the heuristic never collapses
+numbers["HeuristicCollapsePhrase"] = latex_escape(
+    f"{collapse} A comparison with the heuristic on that city therefore depends on the horizon, one reason the "
+    "verdicts rest on the ensemble." if collapse else "")
 numbers["CensoringSlot"] = int(read_table(i.survival).censoring_slot.iloc[0])
 macros = {**claim_macros(claims, durations=durations),
           **claim_macros(illustrative, prefix="Illus", durations=durations), **numbers}
 
 policy_names = [*names.CITY_POLICIES, *p.plugins]
 write_text(out.params, report_tables.params_table_latex(
-    config, caption=r"Setup of the run behind this report, generated from its configuration, one row per "
-                    r"section; units are part of the key names. (The multiverse's readings of the open choices "
-                    r"are listed in config/README.md.)", label="tab:params", skip=("multiverse",)))
+    config, caption=r"Setup of the run behind this report, from its configuration, one row per section (units "
+                    r"in the key names; the multiverse's readings are in docs/preregistration.md).",
+    label="tab:params", skip=("multiverse",)))
 write_text(out.claims, report_tables.definitions_table_latex(
     claims, policy_names, label="tab:definitions",
     caption=r"Each claim's measure and each interval method, once; claims that share a key differ only by the "

@@ -20,9 +20,9 @@ from ..analysis.claims import is_part
 from ..analysis.verdicts import HOLDS, word
 from .claim_labels import claim_label, in_claim_order
 from .phrases import join_words
-from .render import WRAP, latex_escape, latex_longtable
+from .render import WRAP, latex_escape, latex_float
 
-__all__ = ["CHOICE_WORDS", "choices_phrase", "favourable_phrase", "ours_robustness_phrase", "robustness_phrase",
+__all__ = ["CHOICE_WORDS", "choices_phrase", "favourable_phrase", "ours_robustness_phrase", 
            "robustness_table_latex"]
 
 #: How the report's prose names the multiverse's choices (a key path without words here is printed as it is).
@@ -72,8 +72,8 @@ def robustness_table_latex(robustness: pd.DataFrame, claims: pd.DataFrame, capti
     readings it holds in (with the CI of that share), the choices whose single change flips it,
     the favourable reading's verdict on fresh cities and the pre-registered wording."""
     rows = _robustness_rows(robustness, claims)
-    spec = (f"@{{}}l l {WRAP}p{{0.17\\linewidth}}{WRAP}p{{0.27\\linewidth}} l "
-            f"{WRAP}p{{0.22\\linewidth}}@{{}}")
+    spec = (f"@{{}}l l {WRAP}p{{0.15\\linewidth}}{WRAP}p{{0.33\\linewidth}} l "
+            f"{WRAP}p{{0.24\\linewidth}}@{{}}")
     header = [r"\#", "Pre-reg.", r"Joint: holds in [95\,\% CI of share]", "Flipped by (one at a time)",
               "Fresh cities", "Robustness"]
     body = []
@@ -82,22 +82,7 @@ def robustness_table_latex(robustness: pd.DataFrame, claims: pd.DataFrame, capti
         body.append([claim_label(r.claim_id), word(r.verdict_preregistered),
                      f"{int(r.joint_holding)} of {int(r.joint_total)} {share}", _keys_text(r.flipped_by),
                      word(r.verdict_favourable_fresh), latex_escape(str(r.wording).replace("`", ""), breakable=True)])
-    return latex_longtable(spec, header, body, caption, label)
-
-
-def robustness_phrase(robustness: pd.DataFrame, claims: pd.DataFrame) -> str:
-    """The original's whole claims grouped by their pre-registered robustness wording, e.g.
-    "claims I, IV and V fail under every reading; claim II depends on ..."."""
-    rows = _robustness_rows(robustness, claims)
-    rows = rows[~rows.claim_id.map(is_part)]
-    groups: dict[str, list[str]] = {}
-    for r in rows.itertuples(index=False):
-        groups.setdefault(str(r.wording), []).append(claim_label(r.claim_id))
-    parts = []
-    for wording, labels in groups.items():
-        text = _agreeing(latex_escape(wording.replace("`", ""), breakable=True), len(labels))
-        parts.append(f"{'claim' if len(labels) == 1 else 'claims'} {join_words(labels)} {text}")
-    return "; ".join(parts)
+    return latex_float(spec, header, body, caption, label)  # one row per claim and part: one page at most
 
 
 def _reading_text(value: Any) -> str:

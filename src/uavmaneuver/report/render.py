@@ -175,3 +175,20 @@ def latex_tabular(spec: str, header: Sequence[str], rows: Iterable[Sequence[Any]
     out += _latex_rows(rows)
     out += [r"\bottomrule", r"\end{tabular}"]
     return "\n".join(out) + "\n"
+
+
+def latex_float(spec: str, header: Sequence[str], rows: Iterable[Sequence[Any] | str], caption: str,
+                label: str | None = None, colsep_pt: int = 3) -> str:
+    """A :func:`latex_tabular` in a ``table`` float in footnote size, with its caption: for a table
+    known to fit one page (one row per claim), which then packs with the figures around it where a
+    ``longtable`` would start a new page.
+
+    Returns
+    -------
+    str
+        The environment, newline-terminated.
+    """
+    head = [r"\begin{table}[tbp]", f"\\footnotesize\\setlength{{\\tabcolsep}}{{{colsep_pt}pt}}",
+            f"\\caption{{{caption}}}" + (f"\\label{{{label}}}" if label else "")]
+    return "\n".join(head) + "\n" + latex_tabular(spec, header, rows) + "\\end{table}\n"
+

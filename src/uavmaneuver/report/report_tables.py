@@ -104,7 +104,7 @@ def definitions_table_latex(claims: pd.DataFrame, names: Iterable[str], caption:
     it defines, then the CI methods. The verdicts themselves are the report's verdict list's."""
     rows = in_claim_order(claims)
     groups, methods, _ = definition_groups(rows, names)
-    spec = f"@{{}}l{WRAP}p{{0.14\\linewidth}}{WRAP}p{{0.76\\linewidth}}@{{}}"
+    spec = f"@{{}}l{WRAP}p{{0.1\\linewidth}}{WRAP}p{{0.82\\linewidth}}@{{}}"
     body: list[Any] = [[f"D{i + 1}", _id_span(ids, list(rows.claim_id)), latex_escape(measure, breakable=True)]
                        for i, (ids, measure) in enumerate(groups)]
     body.append(r"\midrule")
@@ -117,19 +117,26 @@ def definitions_table_latex(claims: pd.DataFrame, names: Iterable[str], caption:
 def params_table_latex(config: Mapping[str, Any], caption: str, label: str, skip: Iterable[str] = ()) -> str:
     """The run's configuration, one row per section: its path and its settings as
     ``key = value unit`` separated by semicolons, so that long key paths wrap and the table stays
-    short whatever the schema."""
+    short whatever the schema. A section of one setting joins the row of its nearest enclosing
+    section, its key path written from there (``alpha0.1.alpha = 0.1`` in ``learning_sweep``)."""
     skip = tuple(skip)
-    grouped: dict[str, list[str]] = {}
+    grouped: dict[str, list[tuple[str, str]]] = {}
     for path, value in flatten_config(config):
         if any(path == s or path.startswith(s + ".") for s in skip):
             continue
         section, _, key = path.rpartition(".")
         unit = unit_of(path)
-        text = value_text(value, max_items=12)
-        grouped.setdefault(section or "(top level)", []).append(
-            f"\\texttt{{{latex_escape(key, breakable=True)}}} = {latex_escape(text)}" + (f"~{unit}" if unit else ""))
-    spec = f"@{{}}{WRAP}p{{0.29\\linewidth}}{WRAP}p{{0.69\\linewidth}}@{{}}"
+        text = latex_escape(value_text(value, max_items=12)) + (f"~{unit}" if unit else "")
+        grouped.setdefault(section or "(top level)", []).append((key, text))
+    for section in sorted(grouped, key=lambda s: -s.count(".")):  # deepest first: folds nest
+        enclosing = [a for a in grouped if a != section and section.startswith(a + ".")]
+        if len(grouped[section]) == 1 and enclosing:
+            into = max(enclosing, key=len)
+            (key, text), = grouped.pop(section)
+            grouped[into].append((f"{section[len(into) + 1:]}.{key}", text))
+    spec = f"@{{}}{WRAP}p{{0.22\\linewidth}}{WRAP}p{{0.76\\linewidth}}@{{}}"
     dot = r".\allowbreak{}"
-    body = [[f"\\texttt{{{latex_escape(section, breakable=True).replace('.', dot)}}}", "; ".join(settings)]
+    body = [[f"\\texttt{{{latex_escape(section, breakable=True).replace('.', dot)}}}",
+             "; ".join(f"\\texttt{{{latex_escape(key, breakable=True)}}} = {text}" for key, text in settings)]
             for section, settings in grouped.items()]
     return latex_longtable(spec, ["Section", "Settings"], body, caption, label)

@@ -36,25 +36,17 @@ def _pairs(pairs, claim_id, role=None):
     return rows if role is None else rows[rows.role == role]
 
 
-def _cities(r):
-    """ "in 16 of 32 cities its point estimate points the claim's way, it holds in 11 and is refuted in 13"."""
-    n = int(r.n_cities)
-
-    def k(share):
-        return int(round(float(share) * n))
-    return (f"in {k(r.share_of_cities_in_direction)} of {n} cities the effect points the claim's way, it holds "
-            f"in {k(r.share_of_cities_holding)} of them by itself and is refuted in {k(r.share_of_cities_refuted)}")
-
-
 def convergence(r, survival, censoring, design="rl"):
     """Claims 1-3: how many cities' slots are censored, and the Kaplan-Meier median."""
     s = survival.set_index("policy").loc[design]
     tau = int(s.censoring_slot)
     median = ("is not reached by slot " + f"{tau:,}" if not np.isfinite(s.km_median_slot)
               else f"is slot {int(s.km_median_slot):,}")
+    # the claim's item states its censored share already; the design's is said where it differs
+    own = getattr(r, "censored_share", None)
     text = (f"{_capital(_name(design))}'s convergence slot is censored in {num(100 * s.censored_share, 2)}% of "
-            f"the cities (its curve has not stayed within the tolerance for a whole final window by slot {tau:,}); "
-            f"its Kaplan-Meier median {median}")
+            f"the cities; its Kaplan-Meier median {median}" if own is None or not np.isclose(own, s.censored_share)
+            else f"{_capital(_name(design))}'s Kaplan-Meier median {median}")
     reading = [] if censoring is None else censoring[censoring.claim_id.astype(str) == str(r.claim_id)]
     if len(reading):
         text += f", and the censoring-aware reading of this claim is {word(reading.verdict.iloc[0])}"
@@ -68,8 +60,9 @@ def one_quantity(r):
         return None
     n = int(r.n_cities)
     held, refuted = (int(round(float(x) * n)) for x in (r.share_of_cities_holding, r.share_of_cities_refuted))
+    # the verdict's item gives the cities' counts just before this sentence
     if held and refuted:
-        return f"The cities disagree: it holds by itself in {held} of the {n} cities and is refuted in {refuted}."
+        return "The cities disagree: it holds by itself in some and is refuted in others."
     return (f"The cities do not decide it either way: it holds by itself in {held} of the {n} cities and is refuted "
             f"in {refuted}, and its pooled interval, {_ci(r)}, straddles the threshold.")
 
@@ -81,13 +74,18 @@ def parent_of_parts(r, claims):
     return f"Its verdict is its parts': {', '.join(said)}."
 
 
+#: How many refuting pairs a why sentence lists (the worst is the verdict's own; the rest are in
+#: the pairs table).
+LISTED = 2
+
+
 def refuting_pairs(r, pairs):
     """A claim over several pairs refuted: which pairs refute it, each with its interval."""
     refuting = _pairs(pairs, r.claim_id)
     refuting = refuting[refuting.role != "context"]
     bad = refuting[refuting.verdict == REFUTED]
-    listed = "; ".join(f"{row.pair}: {_ci(row)}" for row in bad.head(4).itertuples())
-    more = f" and {len(bad) - 4} more" if len(bad) > 4 else ""
+    listed = "; ".join(f"{row.pair}: {_ci(row)}" for row in bad.head(LISTED).itertuples())
+    more = f"; and {len(bad) - LISTED} more" if len(bad) > LISTED else ""
     return f"{len(bad)} of its {len(refuting)} pairs lie wholly on the wrong side ({listed}{more})."
 
 
@@ -113,13 +111,19 @@ def claim_4(r, pairs):
 def claim_5(r, pairs, durations):
     """A part of claim 5 refuted: at which durations each design loses to the heuristic."""
     rows = _pairs(pairs, r.claim_id)
-    out = []
+    by_where = {}  # designs below the heuristic at the same durations share one clause
     for design, group in rows.groupby(rows.pair.str.split(" at ").str[0], sort=False):
         bad = [p.split("N=")[1] for p in group[group.verdict == REFUTED].pair]
         horizon = group[group.pair.str.endswith(f"N={max(durations)}")].iloc[0]
-        where = f"over the first {', '.join(f'{int(n):,}' for n in bad)} slots" if bad else "at no duration"
-        out.append(f"{_name(design)} is below the heuristic beyond its interval {where} "
-                   f"(over the horizon: {_ci(horizon)})")
+        where = ("at every duration" if len(bad) == len(group) else
+                 f"over the first {', '.join(f'{int(n):,}' for n in bad)} slots" if bad else "at no duration")
+        by_where.setdefault(where, []).append((_name(design), _ci(horizon)))
+    out = []
+    for where, said in by_where.items():
+        one = len(said) == 1
+        out.append(f"{' and '.join(d for d, _ in said)} {'is' if one else 'are'} below the heuristic beyond "
+                   f"{'its interval' if one else 'their intervals'} {where} (over the horizon: "
+                   f"{' and '.join(c for _, c in said)})")
     return _capital("; ".join(out)) + "."
 
 
@@ -147,7 +151,7 @@ def claim_10(r, pairs):
     best = rows.iloc[-1]
     return (f"The best static cell in hindsight beats every learner: the worst, {_name(rows.iloc[0].pair)}, "
             f"by {num(-rows.iloc[0].value)}, and even the best, {_name(best.pair)}, by {num(-best.value)} "
-            f"[{num(-best.ci_high)}, {num(-best.ci_low)}] bps/Hz; {_cities(r)}.")
+            f"[{num(-best.ci_high)}, {num(-best.ci_low)}] bps/Hz.")
 
 
 def fairness_f1(r, pairs):
@@ -204,7 +208,8 @@ def mechanisms(claims, pairs, survival=None, censoring=None, durations=(), explo
         elif one_quantity(r) is not None:
             out[cid] = one_quantity(r)
         if cid in ("1", "5a") and cid in out and decline is not None and decline_clause(decline, "rl"):
-            out[cid] += f" Its curve does not settle: {decline_clause(decline, 'rl')}."
+            out[cid] += (f" Its curve does not settle: {decline_clause(decline, 'rl')}." if cid == "1"
+                         else " Its curve does not settle after its early peak (claim I).")
     return out
 
 
