@@ -33,8 +33,12 @@ def same_npz(a, b):
     for meta in (meta_a, meta_b):
         meta.pop("source_sha256", None)
     return (arrays_a.keys() == arrays_b.keys() and meta_a == meta_b
-            and all(arrays_a[k].dtype == arrays_b[k].dtype and np.array_equal(arrays_a[k], arrays_b[k], equal_nan=True)
-                    for k in arrays_a))
+            and all(_same_array(arrays_a[k], arrays_b[k]) for k in arrays_a))
+
+
+def _same_array(a, b):
+    """Same dtype, shape and values (NaN equal to NaN in float arrays; strings compared as they are)."""
+    return a.dtype == b.dtype and np.array_equal(a, b, equal_nan=a.dtype.kind in "fc")
 
 
 def differences(first, second):

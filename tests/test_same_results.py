@@ -11,7 +11,7 @@ def make(root, value=1.0, source="a", table="x,y\n1,2\n"):
     (root / "claims").mkdir(parents=True)
     (root / "claims" / "claims.csv").write_text(table)
     (root / "figure.pdf").write_bytes(source.encode())  # a rendering: never compared
-    save_npz(root / "run.npz", {"rate": np.array([value, 2.0])}, {"config": {"k": 1}, "source_sha256": source})
+    save_npz(root / "run.npz", {"rate": np.array([value, np.nan]), "policy": np.array(["rl", "oracle"])}, {"config": {"k": 1}, "source_sha256": source})
     return root
 
 
