@@ -109,3 +109,41 @@ def test_the_decline_joins_claim_1s_why_only_where_its_interval_is_above_0():
                          "[0.41, 1.68] bps/Hz beyond the oracle's by the end of the flight.")
     flat = decline.assign(beyond_ci_low=-0.1)
     assert "settle" not in mechanisms(claims, pd.DataFrame(columns=["claim_id"]), survival, None, decline=flat)["1"]
+
+
+# -- each sentence reads the verdict it is about: refuted, not shown and holds told apart -----------
+
+
+def test_a_claim_over_pairs_not_shown_is_described_by_its_cities_not_its_refuting_pairs():
+    claims = pd.DataFrame([claim("8", "not shown", 0.02, -0.01, 0.05)])
+    pairs = pd.DataFrame([pair("8", "gamma0.5", 0.02, -0.01, 0.05, "not shown", "deciding"),
+                          pair("8", "alpha0.1", 0.1, 0.05, 0.15, "holds")])
+    assert mechanisms(claims, pairs)["8"] == "The cities disagree: it holds by itself in 8 of the 32 cities and is refuted in 4."
+
+
+def test_claim_4_says_flights_with_most_users_in_los_exist_only_where_the_oracles_share_holds():
+    claims = pd.DataFrame([claim("4", "refuted", 0.3, 0.24, 0.37)])
+    rows = [pair("4", "rl", 0.3, 0.24, 0.37, "refuted", "deciding"),
+            pair("4", "oracle (every slot)", 0.52, 0.45, 0.6, "not shown", "context")]
+    assert mechanisms(claims, pd.DataFrame(rows))["4"].endswith(
+        "in these cities even the clairvoyant flight does not keep most users in LoS.")
+
+
+def test_f1_names_every_design_it_does_not_hold_for():
+    claims = pd.DataFrame([claim("F1", "not shown", 0.55, 0.45, 0.6)])
+    pairs = pd.DataFrame([pair("F1", "enhanced_los", 0.55, 0.45, 0.6, "not shown", "deciding"),
+                          pair("F1", "rl", 0.6, 0.52, 0.7, "refuted"),
+                          pair("F1", "heuristic", 0.3, 0.2, 0.4, "holds")])
+    assert mechanisms(claims, pairs)["F1"] == (
+        "It fails on the pure-LoS enhanced learner (0.55 [0.45, 0.6]), zero-initialised Q-learning (0.6 [0.52, 0.7]); "
+        "every other sum-rate design's worst user is below the threshold, the highest upper bound among them 0.4.")
+
+
+def test_claim_5_lists_the_durations_where_a_design_is_refuted_not_merely_not_shown():
+    claims = pd.DataFrame([claim("5a", "refuted", -0.5, -0.8, -0.2)])
+    pairs = pd.DataFrame([pair("5a", "rl at N=100", -0.5, -0.8, -0.2, "refuted", "deciding"),
+                          pair("5a", "rl at N=200", -0.1, -0.3, 0.1, "not shown"),
+                          pair("5a", "rl at N=1000", 0.2, 0.1, 0.3, "holds")])
+    assert mechanisms(claims, pairs, durations=[100, 200, 1000])["5a"] == (
+        "Zero-initialised Q-learning is below the heuristic beyond its interval over the first 100 slots "
+        "(over the horizon: 0.2 [0.1, 0.3]).")
