@@ -94,6 +94,9 @@ def test_the_multiverse_column_counts_by_verdict_in_the_preregistered_wording():
                                                  "`learning.offgrid_penalty`")
     assert robustness_cell(digest_rows, "4").endswith("depends on combinations of choices")
     assert robustness_cell(digest_rows, "9") == "not run"
+    # read back from a CSV as text cells, "False" is a verdict that fails, not a non-empty string
+    as_text = digest_rows.astype(str)
+    assert [robustness_cell(as_text, c) for c in "1234"] == [robustness_cell(digest_rows, c) for c in "1234"]
 
 
 def test_glance_adds_our_fairness_claims_as_a_second_table_only_when_the_table_has_them():
