@@ -2,6 +2,8 @@
 consistent or different, its tolerance in half-widths of the committed CI, the columns it compares
 and a change of claim ids, on small claims tables whose answers are plain arithmetic."""
 
+import io
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -16,7 +18,7 @@ COMMITTED = pd.DataFrame({
     "ci_high": [1.5, -1.5, -1.5, 0.75, 1.1], "holds": [True, False, False, False, True], "n_seeds": 4,
     "n_cities": 8, "share_of_cities_holding": [0.5, 0.0, 0.0, 0.25, np.nan],
     "share_ci_low": [0.2, 0.0, 0.0, 0.05, np.nan], "share_ci_high": [0.8, 0.3, 0.3, 0.6, np.nan],
-    "holds_at": ["", "none", "none", "N >= 500", ""]})
+    "holds_at": ["", "none", "none", "N >= 500", ""], "censored_share": [0.25, np.nan, np.nan, np.nan, np.nan]})
 
 
 def fresh(**changes):
@@ -32,6 +34,15 @@ def test_the_same_table_is_identical_even_with_missing_numbers():
     assert compare(fresh(), COMMITTED) == ("identical", [])
     missing = fresh(ci_low={"F1": np.nan}, ci_high={"F1": np.nan})
     assert compare(missing, missing.copy()) == ("identical", [])
+
+
+def test_a_table_read_back_from_its_csv_is_identical_to_itself():
+    # the round trip turns the empty holds_at cells into NaN: still the same (empty) words
+    buffer = io.StringIO()
+    COMMITTED.to_csv(buffer, index=False)
+    back = pd.read_csv(io.StringIO(buffer.getvalue()))
+    assert back.holds_at.isna().sum() == 2
+    assert compare(fresh(), back) == ("identical", [])
 
 
 def test_row_order_and_id_type_do_not_matter():
@@ -65,7 +76,7 @@ def test_the_default_tolerance_is_half_a_half_width():
 
 @pytest.mark.parametrize("column, claim, value", [
     ("ci_low", "1", 0.55), ("ci_high", "5", -1.4), ("share_of_cities_holding", "5b", 0.375),
-    ("share_of_cities_holding", "F1", 0.5), ("value", "F1", 0.61),
+    ("share_of_cities_holding", "F1", 0.5), ("value", "F1", 0.61), ("censored_share", "1", 0.375),
 ])
 def test_every_number_is_compared_for_identical(column, claim, value):
     assert compare(fresh(**{column: {claim: value}}), COMMITTED, tolerance=0.5) == ("consistent", [])
