@@ -154,3 +154,13 @@ def test_a_tie_in_claims_goes_to_the_larger_sum_of_shares():
 def test_a_full_tie_goes_to_the_first_spec_id():
     assert pick_favourable(pd.concat([joint_rows("spec-z", 2, [0.3] * 2), joint_rows("spec-m", 2, [0.3] * 2)])) \
         == "spec-m"
+
+
+def test_the_markdown_counts_joint_readings_refuted_apart_from_those_not_shown():
+    specs = specifications()
+    specs.loc[(specs.spec_id == "spec-j0") & (specs.claim_id == "3"), "verdict"] = "not shown"
+    table = robustness_table(specs, CHOICES)
+    three = table.set_index("claim_id").loc["3"]
+    assert (three.joint_holding, three.joint_refuted, three.joint_not_shown) == (1, 2, 1)
+    line = next(x for x in robustness_markdown(table).splitlines() if x.startswith("| 3 |"))
+    assert line.startswith("| 3 | refuted | 1 of 4 [") and line.endswith("] | 2 of 4 | none | refuted (`spec-j1`) |")
