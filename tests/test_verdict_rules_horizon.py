@@ -163,3 +163,20 @@ def test_regime_map_keeps_the_claims_of_the_source_asked_for():
     ours = regime_map_table(levels, DURATIONS, 10, CFG, np.random.default_rng(4), source="ours")
     assert {"7", "9", "10"} <= set(every.claim_id)
     assert {"9", "10"} <= set(ours.claim_id) and not {"1", "7", "8"} & set(ours.claim_id)
+
+
+def test_the_fairness_tables_sum_rate_regret_is_the_claims_tables_interval_of_the_same_quantity(summaries, claims):
+    # one quantity, one interval: "the oracle does better than rl" over the horizon (0.5, noisy by
+    # seed and city) is pooled from the same stream in the claims table and as the fairness table's regret
+    from uavmaneuver.fairness import fairness_table
+
+    s = dict(summaries)
+    for p in ("oracle", "rl"):
+        s[f"users__{p}"] = s[f"users_sic__{p}"] = np.repeat(s[f"prefix__{p}"][..., -1:] / 3, 3, axis=-1)
+        s[f"symmetric__{p}"] = s[f"blocks__{p}"] / 3
+    fair = fairness_table(s, ["oracle", "rl"], CFG["bootstrap_resamples"], np.random.default_rng(3))
+    regret = fair[(fair.policy == "rl") & (fair.metric == "regret_sum_rate")].iloc[0]
+    row = by_metric(claims, "regret of rl against oracle, bps/Hz")
+    assert regret.value == pytest.approx(0.5) and row.value == pytest.approx(0.5)
+    assert row.ci_low < 0 < row.ci_high  # a CI of its own, not a point
+    assert (regret.ci_low, regret.ci_high) == (row.ci_low, row.ci_high)
