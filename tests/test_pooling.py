@@ -17,6 +17,8 @@ def test_a_quantitys_stream_depends_on_its_name_and_parent_not_on_the_parents_st
     assert np.array_equal(quantity_stream(parent, "gain", "rl", "heuristic", 100).random(4), first)
     assert not np.array_equal(quantity_stream(parent, "gain", "rl", "heuristic", 250).random(4), first)
     assert not np.array_equal(quantity_stream(stream(8, "claims"), "gain", "rl", "heuristic", 100).random(4), first)
+    # another table's generator of the same root seed (another stream name) gives other resamples
+    assert not np.array_equal(quantity_stream(stream(7, "fairness"), "gain", "rl", "heuristic", 100).random(4), first)
 
 
 def test_one_quantity_gets_one_interval_whatever_else_a_table_pools():
@@ -60,6 +62,15 @@ def test_by_mean_the_worst_design_decides_but_any_refuted_pair_refutes():
     assert not d.holds and d.verdict == REFUTED
 
 
+def test_a_narrow_refuted_pair_refutes_although_a_wide_pair_decides():
+    # "a" straddles 0 widely and has the lowest lower bound; "b" lies narrowly below 0
+    rng = np.random.default_rng(2)
+    values = np.stack([3.0 * rng.standard_normal((6, 8)), -0.2 + 0.01 * rng.standard_normal((6, 8))])
+    d = decide_pairs(values, ["a", "b"], [("q", 0), ("q", 1)], Pooling(stream(0), 200))
+    assert d.pooled[0] == "a" and d.low[0] < 0 < d.high[0] and d.high[1] < 0
+    assert not d.holds and d.verdict == REFUTED and list(d.verdicts) == [NOT_SHOWN, REFUTED]
+
+
 def test_a_claim_below_its_threshold_is_decided_by_the_highest_upper_bound():
     values = _pairs([0.3, 0.45, 0.2])
     d = decide_pairs(values, ["a", "b", "c"], [("q", i) for i in range(3)], Pooling(stream(0), 200), 0.5, "below")
@@ -78,6 +89,9 @@ def test_a_conjunction_is_refuted_by_a_refuted_part_city_by_city():
     h, word, city = conjunction([holds, refuted])
     assert not h and word == REFUTED
     assert list(city["verdict"]) == [REFUTED, HOLDS] and list(city["holds"]) == [False, True]
+    assert list(city["direction"]) == [False, True]  # a city points the claim's way when every part does
+    h, word, city = conjunction([refuted, holds])  # the parts in the other order: the same verdicts
+    assert not h and word == REFUTED and list(city["verdict"]) == [REFUTED, HOLDS]
 
 
 def _coverage(interval, n_cities=6, n_seeds=8, reps=1500, seed=11):

@@ -119,6 +119,8 @@ def test_6b_holds_per_city_only_where_both_designs_shrink_significantly(claim6):
 def test_claim_6_holds_only_where_both_parts_hold(claim6):
     row = claim6["6"]
     assert claim6["6a"].holds and not claim6["6b"].holds and not row.holds
+    # its verdict word is its parts' (6a holds, 6b is not shown), not that of its own pairs (6a's)
+    assert (claim6["6a"].verdict, claim6["6b"].verdict, row.verdict) == ("holds", "not shown", "not shown")
     assert row.share_of_cities_holding == CITIES_3_TO_5  # 6a in every city, 6b in cities 0-2
     assert "(enhanced_plos - rl at N=1000)" in row.metric and row.value == pytest.approx(0.55)
 
@@ -173,3 +175,17 @@ def test_claim_8_is_decided_by_the_set_whose_ci_reaches_lowest(noisy):
     row = noisy["8"]
     assert "(wide)" in row.metric and row.value == pytest.approx(0.5)
     assert row.ci_low < 0 and not row.holds and row.share_of_cities_holding == 0
+
+
+def test_a_gain_at_a_duration_is_pooled_from_the_stream_named_by_its_pair_and_duration(noisy):
+    # one quantity, one stream: los - heuristic over the first 100 slots, named by both designs and N
+    from uavmaneuver.pooling import quantity_stream
+    from uavmaneuver.stats import nested_mean_ci
+
+    s = world({"heuristic": 0.0, "enhanced_los": piecewise(0.5 + CITY_SIGN + seeds(1.5), 0.5, 0.5, 0.5)})
+    gain = s["prefix__enhanced_los"][..., 0] - s["prefix__heuristic"][..., 0]
+    stream = quantity_stream(np.random.default_rng(11), "gain", "enhanced_los", "heuristic", 100)
+    _, low, high = nested_mean_ci(gain, 0.95, CFG["bootstrap_resamples"], stream)
+    row = noisy["5"]
+    assert "(enhanced_los - heuristic at N=100)" in row.metric
+    assert (row.ci_low, row.ci_high) == pytest.approx((low, high), abs=1e-12)
