@@ -162,6 +162,29 @@ def one_city():
     return table, by_id(table)
 
 
+# Claim 4's context: the references' shares of all slots with a majority in LoS, beside the
+# learners'. The oracle keeps a majority in every slot of the first 10 blocks and in 5/8 of the
+# rest (mean 0.6625, its first block 1); the best static cell in 7/16 of every block (0.4375):
+# the oracle's share is above one half, the static cell's wholly below it.
+def test_claim_4s_references_are_context_judged_against_one_half_over_every_block(summaries):
+    from uavmaneuver.ensemble_claims import claims_and_pairs
+
+    block = np.arange(N_BLOCKS)
+    s = dict(summaries)
+    s["majority__oracle"] = np.broadcast_to(np.where(block < 10, 1.0, 0.625), (B, S, N_BLOCKS)).astype(np.float32)
+    s["majority__static_best"] = np.full((B, S, N_BLOCKS), 0.4375, np.float32)
+    claims, pairs = claims_and_pairs(s, DURATIONS, 10, CFG, np.random.default_rng(5))
+    rows = pairs[pairs.claim_id == "4"].set_index("pair")
+    context = rows[rows.role == "context"]
+    assert list(context.index) == ["oracle (every slot)", "static_best (every slot)", "heuristic (every slot)"]
+    assert context.value.tolist() == pytest.approx([0.6625, 0.4375, 1.0])
+    assert context.verdict.tolist() == ["holds", "refuted", "holds"]
+    assert set(rows.role) == {"deciding", "pair", "context"} and (rows.role == "deciding").sum() == 1
+    assert by_id(claims)["4"].value == pytest.approx(by_id(evaluate_ensemble_claims(
+        summaries, DURATIONS, 10, CFG, np.random.default_rng(5)))["4"].value)  # the context decides nothing
+
+
+
 def test_one_city_convergence_is_read_at_slot_resolution(one_city):
     _, rows = one_city
     assert rows["1"].value == ONE_STEP["rl"] + 43 == 275  # not a multiple of 10
