@@ -81,6 +81,14 @@ def test_claim_1_holds_only_if_its_whole_ci_lies_in_the_band(claims):
     assert row.share_of_cities_holding == 4 / 6  # slots 450 ... 600 inside [300, 600], 650 and 700 not
 
 
+def test_with_the_t_method_claim_1_is_the_t_interval_of_the_city_slots(summaries):
+    # a small regime-map level: every city's seeds converge at the same slot, 450, 500, ..., 700
+    slots = 10 * (T_RL + 4)
+    half = stats.t.ppf(0.975, B - 1) * slots.std(ddof=1) / np.sqrt(B)
+    row = by_id(evaluate_ensemble_claims(summaries, DURATIONS, 10, CFG, np.random.default_rng(5), method="t"))["1"]
+    assert (row.value, row.ci_low, row.ci_high) == pytest.approx((575, 575 - half, 575 + half))
+
+
 def test_claim_2_needs_both_enhanced_designs_faster(claims):
     # plos converges 200 slots before rl everywhere; los 100 slots before in cities 0-2, 50 after in 3-5
     row = claims["2"]
