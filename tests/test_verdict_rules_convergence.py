@@ -79,6 +79,9 @@ def test_claim_1_holds_only_if_its_whole_ci_lies_in_the_band(claims):
     assert 300 <= row.ci_low < row.value < 600 < row.ci_high  # the cities reach 700
     assert not row.holds
     assert row.share_of_cities_holding == 4 / 6  # slots 450 ... 600 inside [300, 600], 650 and 700 not
+    assert row.share_of_cities_in_direction == 4 / 6  # the cities whose slot lies in the band
+    assert row.share_of_cities_refuted == 2 / 6  # 650 and 700, every seed alike: wholly above the band
+    assert row.verdict == "not shown"  # the pooled CI crosses the band's upper edge: neither inside nor outside
 
 
 def test_with_the_t_method_claim_1_is_the_t_interval_of_the_city_slots(summaries):
