@@ -50,6 +50,8 @@ def test_the_censoring_aware_readings_decide_on_the_median_and_restricted_means(
     # restricted: rl (1000, 3000, 9000, 9000) - plos (500, 1000, 8000, 8500): mean 1000; - los
     # (800, 900, 8000, 8500): mean 950, the smaller of the two
     assert readings.value["2"] == pytest.approx(950) and readings.verdict["2"] == "holds"
+    # identity resamples: the interval of "both designs" is the smaller gain's, 950, not the larger's
+    assert (readings.ci_low["2"], readings.ci_high["2"]) == pytest.approx((950, 950))
     # los - plos: (300, -100, 0, 0) / 4 = 50 with identity resamples: a point above 0
     assert readings.value["3"] == pytest.approx(50) and readings.verdict["3"] == "holds"
     assert (readings.censoring_slot == 9000).all() and (readings.n_cities == 4).all()

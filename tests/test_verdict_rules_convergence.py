@@ -24,12 +24,12 @@ STEPS = {"rl": T_RL, "enhanced_plos": T_RL - 20, "enhanced_los": T_RL + np.where
 CONVERGED = {p: t + 4 for p, t in STEPS.items()}  # block of each city's convergence slot
 
 
-def stepping_rates():
+def stepping_rates(steps=STEPS):
     block = np.arange(N_BLOCKS)
     oracle = (8 + np.arange(B)[:, None, None] / 4 + np.arange(S)[None, :, None] / 8) * (1 + 0.5 * block / 99)
     rates = {"oracle": oracle, "heuristic": 0.7 * oracle, "static_best": 0.6 * oracle, "random": 0.3 * oracle,
              "enhanced_fitted": 0.9 * oracle}
-    for p, t in STEPS.items():
+    for p, t in steps.items():
         rates[p] = oracle * np.where(block < t[:, None, None], LOW, 1.0)
     return rates
 
@@ -90,6 +90,33 @@ def test_with_the_t_method_claim_1_is_the_t_interval_of_the_city_slots(summaries
     half = stats.t.ppf(0.975, B - 1) * slots.std(ddof=1) / np.sqrt(B)
     row = by_id(evaluate_ensemble_claims(summaries, DURATIONS, 10, CFG, np.random.default_rng(5), method="t"))["1"]
     assert (row.value, row.ci_low, row.ci_high) == pytest.approx((575, 575 - half, 575 + half))
+
+
+# Censoring: with a 200-slot final window a curve is seen converging only up to slot 800. rl steps
+# up at block 82 in cities 3-5 and los at block 85 in city 0: not converged by 800, censored (their
+# slot is the horizon, 1,000). Claim 2 is censored where rl or an enhanced design is (cities 0, 3,
+# 4, 5), claim 3 where either expert is (city 0).
+LATE = {"rl": np.array([41, 46, 51, 82, 82, 82]), "enhanced_plos": T_RL - 20,
+        "enhanced_los": np.array([85, 36, 41, 61, 66, 71])}
+
+
+def test_slots_not_converged_a_final_window_before_the_horizon_are_censored():
+    from uavmaneuver.ensemble_claims import convergence_tables
+
+    late = summarise(stepping_rates(LATE), None, DURATIONS)
+    survival, _ = convergence_tables(late, DURATIONS, 10, CFG, np.random.default_rng(5))
+    survival = survival.set_index("policy")
+    assert (survival.censoring_slot == 800).all()
+    assert survival.censored_share.to_dict() == pytest.approx({"rl": 0.5, "enhanced_plos": 0, "enhanced_los": 1 / 6})
+    # los converges by the band's end (600) in cities 1 and 2, by the censoring slot in all but city 0
+    assert survival.converged_by_band_share["enhanced_los"] == pytest.approx(2 / 6)
+    assert survival.converged_by_censoring_share["enhanced_los"] == pytest.approx(5 / 6)
+    assert survival.km_median_slot["rl"] == 550  # 450, 500, 550 converged, three censored at 800
+    assert survival.restricted_mean_slot["rl"] == pytest.approx((450 + 500 + 550 + 3 * 800) / 6)
+    rows = by_id(evaluate_ensemble_claims(late, DURATIONS, 10, CFG, np.random.default_rng(5)))
+    assert rows["1"].value == pytest.approx((450 + 500 + 550 + 3 * 1000) / 6)  # the registered rule keeps the horizon
+    shares = {c: rows[c].censored_share for c in "123"}
+    assert shares == pytest.approx({"1": 0.5, "2": 4 / 6, "3": 1 / 6})
 
 
 def test_claim_2_needs_both_enhanced_designs_faster(claims):
