@@ -114,6 +114,8 @@ def test_6b_is_decided_by_the_design_whose_shrink_reaches_lowest(claim6):
 def test_6b_holds_per_city_only_where_both_designs_shrink_significantly(claim6):
     # cities 0-2: both shrink exactly (0.45 and 0.125); cities 3-5: los's seeds disagree
     assert claim6["6b"].share_of_cities_holding == CITIES_3_TO_5
+    assert claim6["6b"].share_of_cities_in_direction == 1  # los's mean shrink is 0.125 in every city
+    assert claim6["6b"].share_of_cities_refuted == 0  # in cities 3-5 it is not shown, not refuted
 
 
 def test_claim_6_holds_only_where_both_parts_hold(claim6):

@@ -157,6 +157,19 @@ def test_regime_map_rows_are_each_levels_own_verdicts():
     assert set(regime.claim_id) == {"1", "2", "3", "4", "5", "5a", "5b", "6", "6a", "6b", "7", "8"}
 
 
+def test_a_regime_map_level_pools_by_the_method_asked_for_it(summaries):
+    # the level of few cities takes the t interval of city means, the other the nested bootstrap:
+    # rl's regret against the oracle (row 11, noisy by city and seed) gets a different interval at each
+    regime = regime_map_table({0.2: summaries, 0.5: summaries}, DURATIONS, 10, CFG, np.random.default_rng(4),
+                              level="built_share", source=None, methods={0.2: "t"})
+    assert regime.groupby("built_share").ci_method.first().to_dict() == {0.2: "t", 0.5: "nested"}
+    t_rows = by_id(regime[regime.built_share == 0.2])
+    t_expected = by_id(evaluate_ensemble_claims(summaries, DURATIONS, 10, CFG, np.random.default_rng(4), method="t"))
+    nested = by_id(regime[regime.built_share == 0.5])
+    assert (t_rows["11"].ci_low, t_rows["11"].ci_high) == (t_expected["11"].ci_low, t_expected["11"].ci_high)
+    assert (nested["11"].ci_low, nested["11"].ci_high) != (t_rows["11"].ci_low, t_rows["11"].ci_high)
+
+
 def test_regime_map_keeps_the_claims_of_the_source_asked_for():
     levels = {0.2: horizon_world()}
     every = regime_map_table(levels, DURATIONS, 10, CFG, np.random.default_rng(4), source=None)
