@@ -7,6 +7,11 @@ applicable rather than silently skipped. This file is not a test module: pytest 
 Names: ``engine.*`` is the claims engine (the verdict rules, pooling, the claims, convergence and
 the tables), then fairness, the multiverse, the check, the glance, the why-sentences and the
 report's verdict list. A mutant keeps its name when the code it breaks moves to another module.
+
+Left out as equivalent (no input can change an output): ``engine.regret_of_the_oracle_design``
+(``if p != reference`` for ``if p not in (reference, "oracle")`` in our regret rows: the oracle
+against the best static cell gets no row id, :func:`uavmaneuver.claims.regret_id` returns None,
+so the row is skipped either way).
 """
 
 from collections import namedtuple
@@ -290,8 +295,6 @@ MUTANTS = [
            'ens.gains([("static_best", p) for p in designs])', "claim 10 reads 'static beats moving'"),
     Mutant("engine.regret_reversed", OURS, "values, keys = ens.gains([(reference, design)])",
            "values, keys = ens.gains([(design, reference)])", "regret rows read 'the design beats the reference'"),
-    Mutant("engine.regret_of_the_oracle_design", OURS, 'if p not in (reference, "oracle")]',
-           "if p != reference]", "a regret row of the oracle against the best static cell"),
     Mutant("engine.thesis_reversed", OURS, "values, keys = ens.gains([(FITTED, other)])",
            "values, keys = ens.gains([(other, FITTED)])", "thesis rows read 'the generic expert beats the fitted one'"),
     # -- the shares of cities and the per-city, regime-map and one-city tables -------------------------------
