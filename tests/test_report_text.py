@@ -164,3 +164,11 @@ def test_choices_phrase_names_known_choices_in_words_and_others_by_key():
     assert rt.choices_phrase(["channel.los.rician_k_db", "learning.offgrid_penalty"]) == (
         "the LoS Rician factor and the out-of-grid penalty")
     assert rt.choices_phrase(["a.new_key"]) == r"\texttt{a.new\_\allowbreak{}key}"
+
+
+def test_verdicts_phrase_counts_each_verdict_in_number_with_its_predicate():
+    rows = pd.DataFrame({"claim_id": ["1", "2", "4", "5", "7"],
+                         "verdict": ["refuted", "holds", "refuted", "refuted", "not shown"]})
+    assert rt.verdicts_phrase(rows) == ("claim II holds, claims I, IV and V are refuted and claim VII is not shown")
+    assert rt.verdicts_phrase(rows, named=False) == "1 holds, 3 are refuted and 1 is not shown"
+    assert rt.verdicts_phrase(rows.iloc[:0]) == "none is decided"
