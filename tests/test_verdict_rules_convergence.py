@@ -28,12 +28,12 @@ STEPS = {"rl": T_RL, "enhanced_plos": T_RL - 20, "enhanced_los": T_RL + np.where
 CONVERGED = {p: t + 4 for p, t in STEPS.items()}  # block of each city's convergence slot
 
 
-def stepping_rates():
+def stepping_rates(steps=STEPS):
     block = np.arange(N_BLOCKS)
     oracle = (8 + np.arange(B)[:, None, None] / 4 + np.arange(S)[None, :, None] / 8) * (1 + 0.5 * block / 99)
     rates = {"oracle": oracle, "heuristic": 0.7 * oracle, "static_best": 0.6 * oracle, "random": 0.3 * oracle,
              "enhanced_fitted": 0.9 * oracle}
-    for p, t in STEPS.items():
+    for p, t in steps.items():
         rates[p] = oracle * np.where(block < t[:, None, None], LOW, 1.0)
     return rates
 
@@ -83,6 +83,44 @@ def test_claim_1_holds_only_if_its_whole_ci_lies_in_the_band(claims):
     assert 300 <= row.ci_low < row.value < 600 < row.ci_high  # the cities reach 700
     assert not row.holds
     assert row.share_of_cities_holding == 4 / 6  # slots 450 ... 600 inside [300, 600], 650 and 700 not
+    assert row.share_of_cities_in_direction == 4 / 6  # the cities whose slot lies in the band
+    assert row.share_of_cities_refuted == 2 / 6  # 650 and 700, every seed alike: wholly above the band
+    assert row.verdict == "not shown"  # the pooled CI crosses the band's upper edge: neither inside nor outside
+
+
+def test_with_the_t_method_claim_1_is_the_t_interval_of_the_city_slots(summaries):
+    # a small regime-map level: every city's seeds converge at the same slot, 450, 500, ..., 700
+    slots = 10 * (T_RL + 4)
+    half = stats.t.ppf(0.975, B - 1) * slots.std(ddof=1) / np.sqrt(B)
+    row = by_id(evaluate_ensemble_claims(summaries, DURATIONS, 10, CFG, np.random.default_rng(5), method="t"))["1"]
+    assert (row.value, row.ci_low, row.ci_high) == pytest.approx((575, 575 - half, 575 + half))
+
+
+# Censoring: with a 200-slot final window a curve is seen converging only up to slot 800. rl steps
+# up at block 82 in cities 3-5 and los at block 85 in city 0: not converged by 800, censored (their
+# slot is the horizon, 1,000). Claim 2 is censored where rl or an enhanced design is (cities 0, 3,
+# 4, 5), claim 3 where either expert is (city 0).
+LATE = {"rl": np.array([41, 46, 51, 82, 82, 82]), "enhanced_plos": T_RL - 20,
+        "enhanced_los": np.array([85, 36, 41, 61, 66, 71])}
+
+
+def test_slots_not_converged_a_final_window_before_the_horizon_are_censored():
+    from uavmaneuver.analysis.ensemble_claims import convergence_tables
+
+    late = summarise(stepping_rates(LATE), None, DURATIONS)
+    survival, _ = convergence_tables(late, DURATIONS, 10, CFG, np.random.default_rng(5))
+    survival = survival.set_index("policy")
+    assert (survival.censoring_slot == 800).all()
+    assert survival.censored_share.to_dict() == pytest.approx({"rl": 0.5, "enhanced_plos": 0, "enhanced_los": 1 / 6})
+    # los converges by the band's end (600) in cities 1 and 2, by the censoring slot in all but city 0
+    assert survival.converged_by_band_share["enhanced_los"] == pytest.approx(2 / 6)
+    assert survival.converged_by_censoring_share["enhanced_los"] == pytest.approx(5 / 6)
+    assert survival.km_median_slot["rl"] == 550  # 450, 500, 550 converged, three censored at 800
+    assert survival.restricted_mean_slot["rl"] == pytest.approx((450 + 500 + 550 + 3 * 800) / 6)
+    rows = by_id(evaluate_ensemble_claims(late, DURATIONS, 10, CFG, np.random.default_rng(5)))
+    assert rows["1"].value == pytest.approx((450 + 500 + 550 + 3 * 1000) / 6)  # the registered rule keeps the horizon
+    shares = {c: rows[c].censored_share for c in "123"}
+    assert shares == pytest.approx({"1": 0.5, "2": 4 / 6, "3": 1 / 6})
 
 
 def test_claim_2_needs_both_enhanced_designs_faster(claims):
@@ -164,6 +202,29 @@ def one_city():
     runs, sweep = one_city_runs()
     table = evaluate_city_claims(runs, sweep, DURATIONS, CFG, np.random.default_rng(2), 3)
     return table, by_id(table)
+
+
+# Claim 4's context: the references' shares of all slots with a majority in LoS, beside the
+# learners'. The oracle keeps a majority in every slot of the first 10 blocks and in 5/8 of the
+# rest (mean 0.6625, its first block 1); the best static cell in 7/16 of every block (0.4375):
+# the oracle's share is above one half, the static cell's wholly below it.
+def test_claim_4s_references_are_context_judged_against_one_half_over_every_block(summaries):
+    from uavmaneuver.analysis.ensemble_claims import claims_and_pairs
+
+    block = np.arange(N_BLOCKS)
+    s = dict(summaries)
+    s["majority__oracle"] = np.broadcast_to(np.where(block < 10, 1.0, 0.625), (B, S, N_BLOCKS)).astype(np.float32)
+    s["majority__static_best"] = np.full((B, S, N_BLOCKS), 0.4375, np.float32)
+    claims, pairs = claims_and_pairs(s, DURATIONS, 10, CFG, np.random.default_rng(5))
+    rows = pairs[pairs.claim_id == "4"].set_index("pair")
+    context = rows[rows.role == "context"]
+    assert list(context.index) == ["oracle (every slot)", "static_best (every slot)", "heuristic (every slot)"]
+    assert context.value.tolist() == pytest.approx([0.6625, 0.4375, 1.0])
+    assert context.verdict.tolist() == ["holds", "refuted", "holds"]
+    assert set(rows.role) == {"deciding", "pair", "context"} and (rows.role == "deciding").sum() == 1
+    assert by_id(claims)["4"].value == pytest.approx(by_id(evaluate_ensemble_claims(
+        summaries, DURATIONS, 10, CFG, np.random.default_rng(5)))["4"].value)  # the context decides nothing
+
 
 
 def test_one_city_convergence_is_read_at_slot_resolution(one_city):
