@@ -59,6 +59,20 @@ def text_width_in(text, size=None):
         return TextPath((0, 0), text, size=size, prop=FontProperties()).get_extents().width / 72
 
 
+def _greedy(tokens, width_in, size):
+    """`tokens` joined by spaces into lines, each as long as fits `width_in` inches at `size`
+    points (a token wider than a line is a line of its own)."""
+    lines, current = [], ""
+    for token in tokens:
+        trial = f"{current} {token}" if current else token
+        if current and text_width_in(trial, size) > width_in:
+            lines.append(current)
+            current = token
+        else:
+            current = trial
+    return [*lines, current]
+
+
 def pack_lines(parts, width_in, size=None, sep=", "):
     """`parts` joined by `sep` into as few lines as fit `width_in` inches at `size` points (a
     part wider than a line gets a line of its own, wrapped at spaces)."""
@@ -76,25 +90,8 @@ def pack_lines(parts, width_in, size=None, sep=", "):
         pieces = line.split(sep.rstrip() + " ")
         words = [w for i, piece in enumerate(pieces)
                  for w in [f"{piece}{sep.rstrip()}" if i < len(pieces) - 1 else piece]]
-        chunks, current = [], ""
-        for chunk in words:
-            trial = f"{current} {chunk}" if current else chunk
-            if current and text_width_in(trial, size) > width_in:
-                chunks.append(current)
-                current = chunk
-            else:
-                current = trial
-        chunks.append(current)
-        for chunk in chunks:
-            current = ""
-            for word in chunk.split(" "):
-                trial = f"{current} {word}" if current else word
-                if current and text_width_in(trial, size) > width_in:
-                    out.append(current)
-                    current = word
-                else:
-                    current = trial
-            out.append(current)
+        for chunk in _greedy(words, width_in, size):
+            out += _greedy(chunk.split(" "), width_in, size)
     return "\n".join(out)
 
 
