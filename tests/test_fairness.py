@@ -10,7 +10,8 @@ from uavmaneuver.agents.per_user import fair_summaries, user_rates
 from uavmaneuver.agents.policies import make_policy, simulate
 from uavmaneuver.agents.runs import run_policy
 from uavmaneuver.analysis.ensemble_claims import COLUMNS
-from uavmaneuver.analysis.fairness import design_metrics, fairness_claims, fairness_table
+from uavmaneuver.analysis.fairness import design_metrics, fairness_table
+from uavmaneuver.analysis.fairness_claims import fairness_claims
 from uavmaneuver.names import FAIR_COUNTERPART, SUM_RATE_DESIGNS
 from uavmaneuver.physics.environment import Environment
 from uavmaneuver.physics.geometry import N_ACTIONS
@@ -291,7 +292,7 @@ def test_the_multiverse_specifications_run_no_fair_design(test_yaml_config):
 def test_each_registered_fairness_claim_is_decided_alone_as_in_the_table():
     """A fairness claim is one function registered under its id: called alone, in any order, it
     gives its own row of the table, number for number (no state shared between claims)."""
-    from uavmaneuver.analysis.fairness import FAIRNESS_CLAIMS
+    from uavmaneuver.analysis.fairness_claims import FAIRNESS_CLAIMS
     from uavmaneuver.analysis.pooling import Pooling
 
     summaries = synthetic(failing_city=1)

@@ -45,8 +45,7 @@ def test_the_regime_map_sentence_counts_holding_refuted_and_not_shown_levels():
     regime = pd.DataFrame({"claim_id": ["7"] * 4, "built_share": [0.2, 0.3, 0.4, 0.5], "n_cities": [6] * 4,
                            "verdict": ["holds", "refuted", "not shown", "refuted"]})
     assert map_sentence(regime, "7") == ("On the regime map it holds at built-up share 0.2 (6 cities); is refuted at "
-                                         "built-up shares 0.3 (6 cities) and 0.5 (6 cities), and is not shown at "
-                                         "the other 1.")
+                                         "built-up shares 0.3, 0.5 (6 cities each), and is not shown at the other 1.")
 
 
 def test_the_sanity_sentence_counts_only_checks_that_hold():

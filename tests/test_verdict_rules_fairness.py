@@ -10,7 +10,7 @@ lowest lower bound).
 import numpy as np
 import pytest
 
-from uavmaneuver.analysis.fairness import fairness_claims
+from uavmaneuver.analysis.fairness_claims import fairness_claims
 
 B, S = 6, 6
 G1 = np.arange(B) >= 3

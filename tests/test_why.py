@@ -155,7 +155,7 @@ def test_a_claim_over_pairs_not_shown_is_described_by_its_cities_not_its_refutin
     pairs = pd.DataFrame([pair("8", "gamma0.5", 0.02, -0.01, 0.05, "not shown", "deciding"),
                           pair("8", "alpha0.1", 0.1, 0.05, 0.15, "holds")])
     assert mechanisms(claims, pairs)["8"] == (
-        "The cities disagree: it holds by itself in 8 of the 32 cities and is refuted in 4.")
+        "The cities disagree: it holds by itself in some and is refuted in others.")
 
 
 def test_claim_4_says_flights_with_most_users_in_los_exist_only_where_the_oracles_share_holds():

@@ -3,7 +3,7 @@ cities and seeds, the shares of cities, where in flight duration a claim holds, 
 convergence claims' censoring."""
 from uavmaneuver.analysis.claims import is_part
 from uavmaneuver.analysis.ensemble_claims import claims_and_pairs, convergence_tables
-from uavmaneuver.analysis.fairness import append_fairness_claims
+from uavmaneuver.analysis.fairness_claims import append_fairness_claims
 from uavmaneuver.core.artifacts import load_npz, write_table, write_text
 from uavmaneuver.core.progress import log, log_to
 from uavmaneuver.core.streams import stream

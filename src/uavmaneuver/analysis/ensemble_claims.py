@@ -58,7 +58,7 @@ LEVEL = 0.95
 #: Every claim's function, under the id of its first row: the paper's 1-8 (the parts of 5 and 6
 #: are :data:`uavmaneuver.analysis.paper_claims.CLAIM_PARTS`), then ours (9, 10, the regret rows
 #: from 11, the thesis rows 20-21). The fairness claims F1-F3 are
-#: :data:`uavmaneuver.analysis.fairness.FAIRNESS_CLAIMS`, on the fair designs' runs.
+#: :data:`uavmaneuver.analysis.fairness_claims.FAIRNESS_CLAIMS`, on the fair designs' runs.
 CLAIMS = {
     "1": paper_claims.claim_1, "2": paper_claims.claim_2, "3": paper_claims.claim_3, "4": paper_claims.claim_4,
     "5": paper_claims.claim_5, "6": paper_claims.claim_6, "7": paper_claims.claim_7, "8": paper_claims.claim_8,
