@@ -124,12 +124,6 @@ def sanity_sentence(claims):
             f"by construction in expectation) are not findings; {held} of them hold over the headline cities.")
 
 
-def as_frame(claims, why):
-    """The why sentences beside their claims, for a CSV (claim_id, verdict, why)."""
-    rows = claims.assign(claim_id=claims.claim_id.astype(str))
-    return pd.DataFrame({"claim_id": rows.claim_id, "verdict": rows.verdict.map(word),
-                         "why": [why.get(c, "") for c in rows.claim_id]})
-
 
 def limits_sentence(robustness):
     """Every choice whose single change flips a claim's registered verdict, in words: "how slow

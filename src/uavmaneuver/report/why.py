@@ -259,8 +259,3 @@ def limits(robustness, claim_ids=None):
         for key in (k for k in str(r.flipped_by).split(";") if k and k != "nan"):
             flips.setdefault(key, []).append(r.claim_id)
     return flips
-
-
-def as_frame(sentences):
-    """The sentences as a table (claim_id, why), for a CSV beside the claims table."""
-    return pd.DataFrame(sorted(sentences.items()), columns=["claim_id", "why"])
