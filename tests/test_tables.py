@@ -301,3 +301,12 @@ def test_numbers_count_whole_claims_and_name_parts_by_letter():
     assert out["ClaimHoldsVIa"] == "holds" and out["ClaimIfHoldsVIb"] == "#2"
     assert out["NClaims"] == "4" and out["NClaimsHold"] == "2" and out["NPaperClaims"] == "4"
     assert out["PaperClaimsHoldPhrase"] == "claims IV and VII hold and claims V and VI are refuted"
+
+
+def test_a_key_takes_the_unit_of_its_longest_matching_suffix():
+    assert formatting.unit_of("decline.vanishes_below_bps_hz") == "bps/Hz"  # not Hz
+    assert formatting.unit_of("channel.bandwidth_hz") == "Hz"
+    assert formatting.unit_of("channel.noise_power_dbm") == "dBm"
+    assert formatting.unit_of("scenario.uav_height_m") == "m"
+    assert formatting.unit_of("learning.alpha") == ""
+

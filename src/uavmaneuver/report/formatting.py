@@ -112,9 +112,10 @@ def flatten_config(config: Mapping[str, Any], prefix: str = "") -> list[tuple[st
 
 
 def unit_of(path: str) -> str:
-    """The unit a config key's name carries (``scenario.uav_height_m`` -> ``m``), "" when none."""
+    """The unit a config key's name carries (``scenario.uav_height_m`` -> ``m``), "" when none; the
+    longest suffix that matches wins (``_bps_hz`` before ``_hz``)."""
     leaf = path.rsplit(".", 1)[-1].lower()
-    for suffix, unit in _UNIT_SUFFIXES:
+    for suffix, unit in sorted(_UNIT_SUFFIXES, key=lambda s: -len(s[0])):
         if leaf.endswith(suffix) and len(leaf) > len(suffix):
             return unit
     return ""
