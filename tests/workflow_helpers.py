@@ -281,12 +281,20 @@ def dry_run(workdir: Path, *args: str, timeout: float = RUN_TIMEOUT_S) -> subpro
         return subprocess.CompletedProcess(cmd, json.loads(reply)["code"], output.read(), "")
 
 
+def _interruptible():
+    """In the child before it runs: Ctrl-C's signal at its default, as a terminal gives it. A
+    process started in the background by a non-interactive shell (``nohup ... &``, some CI
+    runners) inherits SIGINT ignored, and Python then installs no KeyboardInterrupt handler."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def start_snakemake(workdir: Path, *args: str, log_path: Path, configfile: str = TEST_CONFIG,
                     jobs: int = 2) -> subprocess.Popen:
     """Start Snakemake in its own process group (so it can be interrupted like Ctrl-C would)."""
     log = open(log_path, "w")  # noqa: SIM115 (closed by the caller through `proc.log`)
     proc = subprocess.Popen(snakemake_cmd(*args, configfile=configfile, jobs=jobs), cwd=workdir, env=env_for(workdir),
-                            stdout=log, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+                            stdout=log, stderr=subprocess.STDOUT, text=True, start_new_session=True,
+                            preexec_fn=_interruptible)
     proc.log = log
     return proc
 
