@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 import uavmaneuver
-from uavmaneuver.core import artifacts
 from uavmaneuver.core.artifacts import (
     DamagedArtifactError,
     atomic_path,

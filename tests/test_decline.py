@@ -16,7 +16,6 @@ from uavmaneuver.analysis.decline import (
     mechanism_tables,
     peak_point,
 )
-from uavmaneuver.analysis.stats import moving_average
 from uavmaneuver.report.decline_text import decline_sentences
 
 BLOCK = 10  # slots per block

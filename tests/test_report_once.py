@@ -12,7 +12,7 @@ import pytest
 
 from uavmaneuver import names
 from uavmaneuver.analysis.claims import sort_key
-from uavmaneuver.analysis.verdicts import PREDICATES, UNDECIDED, predicate, word
+from uavmaneuver.analysis.verdicts import PREDICATES, UNDECIDED, predicate
 from uavmaneuver.report import glance, multiverse_render, report_tables, tables
 from uavmaneuver.report.claim_labels import claim_suffix, in_claim_order
 from uavmaneuver.report.macros import claim_macros

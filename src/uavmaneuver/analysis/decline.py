@@ -27,7 +27,6 @@ for the oracle itself.
 import numpy as np
 import pandas as pd
 
-from ..names import DESIGN_WORDS
 from .stats import moving_average, nested_mean_ci
 from .verdicts import holds_beyond, refuted_beyond, verdict
 

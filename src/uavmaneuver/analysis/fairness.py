@@ -7,7 +7,7 @@ They read every user's rates that each run records (:mod:`~uavmaneuver.agents.pe
 import numpy as np
 import pandas as pd
 
-from ..names import FAIR_COUNTERPART, FAIR_ORACLE, SUM_RATE_DESIGNS
+from ..names import FAIR_ORACLE
 from .pooling import Pooling
 from .stats import jain_index, mean_ci
 
