@@ -6,7 +6,7 @@ read from those tables for the report and the README."""
 from ..analysis.decline import FLOOR, PREDICTIONS, PREREGISTERED, STILL, TESTED
 from ..analysis.verdicts import HOLDS, word
 from ..names import DESIGN_WORDS
-from .formatting import format_number
+from .formatting import ci_text, format_number
 
 __all__ = ["decline_sentences"]
 
@@ -16,7 +16,7 @@ def _num(value):
 
 
 def _interval(row, low, high):
-    return f"[{_num(row[low])}, {_num(row[high])}]"
+    return ci_text(float(row[low]), float(row[high]))
 
 
 def decline_sentences(decline, mechanism=None, predictions=None, learners=TESTED, floor=None):

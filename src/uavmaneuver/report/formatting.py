@@ -80,6 +80,11 @@ def ci_text(low: Any, high: Any) -> str:
     return f"[{format_number(low)}, {format_number(high)}]"
 
 
+def value_ci_text(value: Any, low: Any, high: Any) -> str:
+    """A value with its interval, as the sentences write it: ``"0.23 [0.12, 0.34]"``."""
+    return f"{format_number(value)} {ci_text(low, high)}"
+
+
 def flatten_config(config: Mapping[str, Any], prefix: str = "") -> list[tuple[str, Any]]:
     """Flatten a nested config into ``(dotted.key.path, value)`` pairs.
 

@@ -7,22 +7,17 @@ is refuted or not shown, why (:mod:`uavmaneuver.report.why`). Every other part o
 these items rather than restating a verdict. LaTeX out, tables in; no Snakemake.
 """
 
-import pandas as pd
 
 from ..analysis.claims import PARTS, is_part, parent
 from ..analysis.verdicts import HOLDS, REFUTED, predicate, word
 from .claim_labels import claim_label
-from .formatting import format_number
+from .formatting import format_number, value_ci_text
 from .phrases import durations_phrase, join_words
 from .render import latex_escape
 
 
-def _num(value):
-    return latex_escape(format_number(value))
-
-
 def _ci(r):
-    return f"{_num(r.value)} [{_num(r.ci_low)}, {_num(r.ci_high)}]"
+    return latex_escape(value_ci_text(r.value, r.ci_low, r.ci_high))
 
 
 def _count(share, n):

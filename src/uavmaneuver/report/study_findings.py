@@ -8,7 +8,7 @@ from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
-from .formatting import format_number
+from .formatting import format_number, value_ci_text
 from .phrases import join_words
 
 
@@ -20,8 +20,7 @@ def horizon_seeds_phrase(table):
 
 
 def _interval(row, prefix="paired_gain_bps_hz"):
-    return (f"{format_number(row[f'{prefix}_mean'])} [{format_number(row[f'{prefix}_ci_low'])}, "
-            f"{format_number(row[f'{prefix}_ci_high'])}]")
+    return value_ci_text(row[f"{prefix}_mean"], row[f"{prefix}_ci_low"], row[f"{prefix}_ci_high"])
 
 
 def _excludes_zero(row, prefix="paired_gain_bps_hz"):

@@ -10,16 +10,16 @@ of its own. Plain text (the report escapes it for LaTeX); numbers in
 """
 
 import numpy as np
-import pandas as pd
 
 from ..analysis.claims import PARTS
 from ..analysis.verdicts import HOLDS, REFUTED, predicate, word
 from ..names import DESIGN_WORDS
+from .formatting import ci_text, value_ci_text
 from .formatting import format_number as num
 
 
 def _ci(r):
-    return f"{num(r.value)} [{num(r.ci_low)}, {num(r.ci_high)}]"
+    return value_ci_text(r.value, r.ci_low, r.ci_high)
 
 
 def _name(label):
@@ -151,7 +151,7 @@ def claim_10(r, pairs):
     best = rows.iloc[-1]
     return (f"The best static cell in hindsight beats every learner: the worst, {_name(rows.iloc[0].pair)}, "
             f"by {num(-rows.iloc[0].value)}, and even the best, {_name(best.pair)}, by {num(-best.value)} "
-            f"[{num(-best.ci_high)}, {num(-best.ci_low)}] bps/Hz.")
+            f"{ci_text(-best.ci_high, -best.ci_low)} bps/Hz.")
 
 
 def fairness_f1(r, pairs):
@@ -174,7 +174,7 @@ def decline_clause(decline, design):
         return ""
     r = rows.loc[design]
     return (f"after its peak at slot {int(r.peak_slot):,} its throughput falls by {num(r.beyond_oracle_bps_hz)} "
-            f"[{num(r.beyond_ci_low)}, {num(r.beyond_ci_high)}] bps/Hz beyond the oracle's by the end of the flight")
+            f"{ci_text(r.beyond_ci_low, r.beyond_ci_high)} bps/Hz beyond the oracle's by the end of the flight")
 
 
 def mechanisms(claims, pairs, survival=None, censoring=None, durations=(), exploration=None, decline=None):
