@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 import uavmaneuver
+from uavmaneuver.core.sources import dotted_name, import_target
 
 PACKAGE = Path(uavmaneuver.__file__).parent
 #: The layers, lowest first: each may import itself, those before it and the top modules.
@@ -18,8 +19,7 @@ TOP = {"uavmaneuver", "uavmaneuver.names", "uavmaneuver.units"}
 
 def dotted(path):
     """The dotted name of the package file `path`."""
-    parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
-    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+    return dotted_name(path.relative_to(PACKAGE).as_posix())
 
 
 def package_imports(path, source=None):
@@ -32,8 +32,7 @@ def package_imports(path, source=None):
         if isinstance(node, ast.Import):
             found += [alias.name for alias in node.names]
         elif isinstance(node, ast.ImportFrom):
-            base = package.split(".")[: len(package.split(".")) - node.level + 1] if node.level else []
-            found.append(".".join(base + ([node.module] if node.module else [])))
+            found.append(import_target(node, package))
     return sorted({f for f in found if f.split(".")[0] == "uavmaneuver"})
 
 

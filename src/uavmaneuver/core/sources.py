@@ -53,15 +53,16 @@ def _update(digest, name, data):
 
 
 @lru_cache(maxsize=None)
+def dotted_name(relative):
+    """The dotted name of the package file at POSIX path `relative` (from the package folder):
+    ``gym/flight.py`` is ``uavmaneuver.gym.flight``, ``gym/__init__.py`` is ``uavmaneuver.gym``."""
+    parts = relative.removesuffix(".py").split("/")
+    return ".".join([PACKAGE, *(parts[:-1] if parts[-1] == "__init__" else parts)])
+
+
 def package_modules():
     """The package's modules, dotted name -> file: ``uavmaneuver.gym`` is ``gym/__init__.py``."""
-    modules = {}
-    for relative, path in tree_files().items():
-        parts = relative.removesuffix(".py").split("/")
-        if parts[-1] == "__init__":
-            parts = parts[:-1]
-        modules[".".join([PACKAGE, *parts])] = path
-    return modules
+    return {dotted_name(relative): path for relative, path in tree_files().items()}
 
 
 def module_name(name):
@@ -91,16 +92,23 @@ def _imports(tree, package):
             continue
         if not isinstance(node, ast.ImportFrom):
             continue
-        if node.level:
-            if package is None:
-                continue
-            base = package.split(".")[: len(package.split(".")) - node.level + 1]
-            target = ".".join(base + ([node.module] if node.module else []))
-        else:
-            target = node.module
+        target = import_target(node, package)
+        if target is None:
+            continue
         found.append(target)
         found += [f"{target}.{alias.name}" for alias in node.names if f"{target}.{alias.name}" in modules]
     return [_canonical(name) for name in found if name == PACKAGE or name.startswith(PACKAGE + ".")]
+
+
+def import_target(node, package):
+    """The dotted name of the module an ``ast.ImportFrom`` `node` imports from, relative imports
+    resolved against `package` (None for a relative import outside any package)."""
+    if not node.level:
+        return node.module
+    if package is None:
+        return None
+    base = package.split(".")[: len(package.split(".")) - node.level + 1]
+    return ".".join(base + ([node.module] if node.module else []))
 
 
 def _canonical(name):
