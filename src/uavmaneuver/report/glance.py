@@ -9,6 +9,7 @@ import numpy as np
 
 from ..analysis.claims import is_part, parent, series
 from ..analysis.verdicts import HOLDS, NOT_SHOWN, REFUTED, predicate, word
+from .phrases import lower_first
 from .render import markdown_table
 
 #: The columns of the paper's claims' table.
@@ -16,10 +17,6 @@ HEADER = ("#", "the paper's claim", "verdict", "effect [95% CI]", "cities (95% C
           "regime map, by built-up share (cities per level)", "multiverse: k of M joint readings")
 #: The columns of our fairness claims' table.
 FAIR_HEADER = ("#", "our claim", "verdict", "effect [95% CI]", "cities (95% CI): in its direction; holds; refuted")
-
-
-def _first_lower(text):
-    return text[:1].lower() + text[1:]
 
 
 def tally(rows):
@@ -37,7 +34,7 @@ def tally(rows):
 def part_words(part):
     """One part of a conjunctive claim, e.g. "zero-initialised Q-learning beats ... (5a): refuted; its
     comparison holds at no duration"."""
-    text = _first_lower(str(part.claim).rstrip(".").removesuffix(" at every duration"))
+    text = lower_first(str(part.claim).rstrip(".").removesuffix(" at every duration"))
     at = part.holds_at if isinstance(part.holds_at, str) else ""
     out = f"{text} ({part.claim_id}): {word(part.verdict)}"
     if at and word(part.verdict) != HOLDS:

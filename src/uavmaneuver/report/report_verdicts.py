@@ -12,7 +12,7 @@ from ..analysis.claims import PARTS, is_part, parent
 from ..analysis.verdicts import HOLDS, REFUTED, predicate, word
 from .claim_labels import claim_label
 from .formatting import format_number, value_ci_text
-from .phrases import durations_phrase, join_words
+from .phrases import durations_phrase, join_words, lower_first
 from .render import latex_escape
 
 
@@ -75,7 +75,7 @@ def claim_item(r, parts=(), illustrative=None, regime=None, robustness=None, why
                     "of the cities.")
     for p in parts:
         at = p.holds_at if isinstance(p.holds_at, str) and p.holds_at else ""
-        said = f"Part~{claim_label(p.claim_id)}, {latex_escape(p.claim[:1].lower() + p.claim[1:]).rstrip('.')}, "
+        said = f"Part~{claim_label(p.claim_id)}, {latex_escape(lower_first(p.claim)).rstrip('.')}, "
         said += f"{predicate(p.verdict)} ({_ci(p)})"
         if at and word(p.verdict) != HOLDS:
             said += f"; one duration at a time its comparison holds {durations_phrase(at, durations)}"
