@@ -21,9 +21,13 @@ REGISTERED = (
     ("f667654131f5caa5fe6614709e35eaba86385ae3", "5a3f7b13f85deffb208a61cd12a53b8dc23650be423622fd1f7a78cb991508b5"),
     ("05d77cf23914f504bdc1b4abaacb6917ecdac66a", "d68bb929f5655d34ada4d3a8e926ae6cc20aa6b542811bfccbd9b19783db8fb9"),
     ("736f855fe8b1f40ebd3500285853e46bd68cd545", "01b2e98d4eafbbaabe20d4c3a81dff512cf526cb029e449234900d774a24066b"),
+    ("f3ae8340e7bccc4624a06549fbf77358f3bad7ff", "f30f4b6fe05ee67aa339327f0b649c465eb347b760c4cc3ed2827e352cecd49b"),
 )
 
 BLOCK = re.compile(r"<!-- registration ([0-9a-f]{40}) -->\n(.*?\n)<!-- end of registration -->\n", re.S)
+#: A block as its registering commit wrote it on this page: its commit's hash is not known until
+#: the commit exists, so the next commit writes it into the marker.
+PENDING = re.compile(r"<!-- registration pending -->\n(.*?\n)<!-- end of registration -->\n", re.S)
 
 
 def blocks(text):
@@ -70,11 +74,22 @@ def test_each_block_is_the_text_its_commit_registered():
     for commit, text in blocks(DOC.read_text(encoding="utf-8")):
         if _git("cat-file", "-e", f"{commit}^{{commit}}").returncode != 0:
             pytest.skip(f"commit {commit[:7]} is not in this clone's history")
-        then = _git("show", f"{commit}:config/README.md")
-        assert then.returncode == 0, then.stderr
         heading = text.split("\n", 1)[0]
-        assert section_at(then.stdout, heading) == text, (
+        assert registered_text(commit, heading) == text, (
             f"docs/preregistration.md's block '{heading}' is not the text commit {commit[:7]} registered")
+
+
+def registered_text(commit, heading):
+    """The text under `heading` as `commit` wrote it: a pending block of this page (registrations
+    from 2026-12-25 on), else the section of config/README.md (the earlier ones)."""
+    page = _git("show", f"{commit}:docs/preregistration.md")
+    if page.returncode == 0:
+        for text in PENDING.findall(page.stdout):
+            if text.split("\n", 1)[0] == heading:
+                return text
+    then = _git("show", f"{commit}:config/README.md")
+    assert then.returncode == 0, then.stderr
+    return section_at(then.stdout, heading)
 
 
 def test_blocks_are_read_as_written():
