@@ -10,6 +10,7 @@ The rules that decide them live in :mod:`uavmaneuver.analysis.ensemble_claims`.
 """
 
 import re
+from typing import NamedTuple, Optional
 
 CONVERGENCE_MEASURE = ("convergence slot: first slot after which the seed-mean {window}-slot moving average, "
                        "divided by the oracle's, stays within {tol:.0%} of its mean over the last {final} slots")
@@ -73,6 +74,37 @@ TEXT = {
 
 #: The parts of each conjunctive claim, in table order: the claim holds when all of them do.
 PARTS = {"5": ("5a", "5b"), "6": ("6a", "6b")}
+
+#: Claim 4's threshold: a majority of users is more than half of them.
+MAJORITY_SHARE = 0.5
+
+
+class Rule(NamedTuple):
+    """How an interval decides a claim (:mod:`uavmaneuver.analysis.verdicts`): wholly beyond
+    `threshold` on `side` ("above" or "below"), or, for a band claim, wholly inside `band`
+    (low, high), in the claim's unit."""
+
+    threshold: float = 0.0
+    side: str = "above"
+    band: Optional[tuple] = None
+
+
+def rule_of(claim_id, cfg):
+    """The registered rule of a claim row, or None for a conjunction (:data:`PARTS`: its parts
+    decide it). Every rule but claim 1's band, claim 4's majority and the fairness claims' bounds
+    (read from the ``claims`` config section `cfg`) is "above 0"; the claims engine decides
+    with the same values, and a test checks every row of the committed claims table against them."""
+    claim_id = str(claim_id)
+    if claim_id in PARTS:
+        return None
+    if claim_id == "1":
+        return Rule(band=tuple(float(b) for b in cfg["rl_convergence_band_slots"]))
+    if claim_id == "4":
+        return Rule(MAJORITY_SHARE)
+    bounds = {"F1": "fair_equal_share_below", "F3": "fair_sum_rate_loss_below"}
+    if claim_id in bounds:
+        return Rule(float(cfg[bounds[claim_id]]), "below")
+    return Rule()
 
 #: Claims 1-8 are the paper's (Section IV); the rest are ours.
 N_PAPER_CLAIMS = 8

@@ -10,7 +10,7 @@ import numpy as np
 from ..core.progress import log
 from ..names import ENHANCED, LEARNERS, PAPER_LEARNING_SET, SWEEP_PREFIX
 from .claim_context import pairs_row, row
-from .claims import TEXT
+from .claims import MAJORITY_SHARE, TEXT
 from .convergence_claims import claim_effects, rule
 from .pooling import city_t_interval, conjunction, decide_pairs
 from .verdicts import verdict
@@ -81,12 +81,12 @@ def claim_4(ens):
     shares = (majority * after[:, :, None]).sum(-1) / after.sum(-1)[..., None]  # (3, B, S)
     keys = [("majority after convergence", p) for p in LEARNERS]
     out = pairs_row(ens, "4", TEXT["4"], shares, LEARNERS, keys, lambda p: {"majority": "a majority of", "p": p},
-                    by="mean", threshold=0.5)
+                    by="mean", threshold=MAJORITY_SHARE)
     out["pairs"] += majority_context(ens)
     return [out]
 
 
-def majority_context(ens, threshold=0.5):
+def majority_context(ens, threshold=MAJORITY_SHARE):
     """Claim 4's context: each reference design's share of all slots with a majority of users in
     LoS (it learns nothing, so it has no convergence slot), pooled, beside the learners' shares."""
     refs = [p for p in ("oracle", "static_best", "heuristic") if f"majority__{p}" in ens.summaries]
