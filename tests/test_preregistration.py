@@ -22,6 +22,7 @@ REGISTERED = (
     ("05d77cf23914f504bdc1b4abaacb6917ecdac66a", "d68bb929f5655d34ada4d3a8e926ae6cc20aa6b542811bfccbd9b19783db8fb9"),
     ("736f855fe8b1f40ebd3500285853e46bd68cd545", "01b2e98d4eafbbaabe20d4c3a81dff512cf526cb029e449234900d774a24066b"),
     ("f3ae8340e7bccc4624a06549fbf77358f3bad7ff", "f30f4b6fe05ee67aa339327f0b649c465eb347b760c4cc3ed2827e352cecd49b"),
+    ("61383d6a9ca98f9e57faf6b407aedcf92bba61a3", "af6a84bd40c13a4ee2afdb2c6f9486c96ab4b68f035d774292ab4797298a4b83"),
 )
 
 BLOCK = re.compile(r"<!-- registration ([0-9a-f]{40}) -->\n(.*?\n)<!-- end of registration -->\n", re.S)
