@@ -39,6 +39,8 @@ GLANCE = "glance.py"
 WHY = "why.py"
 REPORT = "report_verdicts.py"
 REPORT_TEXT = "report_text.py"
+SCORES = "design_scores.py"
+COMPARE = "design_comparison.py"
 
 MUTANTS = [
     # -- the verdict rules ----------------------------------------------------------------------------
@@ -469,6 +471,27 @@ MUTANTS = [
            "held = sum(word(v) != REFUTED for v in rows.verdict)", "sanity checks not shown counted as holding"),
     Mutant("report.phrase_singular_for_several", REPORT_TEXT, 'parts.append(f"{len(ids)} {predicate(w, len(ids))}")',
            'parts.append(f"{len(ids)} {predicate(w)}")', "'5 is refuted' in the report's counts of our rows"),
+    # -- the statistics across designs -------------------------------------------------------------
+    Mutant("designs.iqm_cut_rounded", SCORES, "return int(n) // 4", "return int(round(n / 4))",
+           "the IQM cuts round(n / 4) values off each end, not floor(n / 4) as trim_mean does"),
+    Mutant("designs.ties_count_nothing", SCORES, "(left > right) + 0.5 * (left == right)",
+           "(left > right) + 0.0 * (left == right)", "a tie between two runs counts 0, not one half"),
+    Mutant("designs.improvement_pooled_across_cities", SCORES, "return float(comparisons(x, y).mean())",
+           "return float(comparisons(x.reshape(1, -1), y.reshape(1, -1)).mean())",
+           "P(X > Y) compares runs of different cities"),
+    Mutant("designs.profile_at_or_above", SCORES, 'np.searchsorted(x, taus, side="right")',
+           'np.searchsorted(x, taus, side="left")', "the profile counts scores at tau, not strictly above"),
+    Mutant("designs.improvement_y_not_resampled", COMPARE, 'np.einsum("ns,st,nt->n", w, wins[city], w)',
+           'np.einsum("ns,st,nt->n", w, wins[city], np.ones_like(w)) * n_seeds',
+           "the bootstrap of P(X > Y) resamples X's seeds but not Y's"),
+    Mutant("designs.iqm_seeds_only", COMPARE, "drawn = np.sort(scores[cities[..., None], seeds]",
+           "drawn = np.sort(scores[np.arange(scores.shape[0])[None, :, None], seeds]",
+           "the IQM's bootstrap resamples seeds but not cities"),
+    Mutant("designs.improvement_seeds_only", COMPARE, "        r = len(cities)\n        slots",
+           "        r = len(cities)\n        cities = np.broadcast_to(np.arange(n_cities), cities.shape)\n        slots",
+           "the bootstrap of P(X > Y) resamples seeds but not cities"),
+    Mutant("designs.profile_band_at_or_above", COMPARE, "above = (scores[..., None] > taus)",
+           "above = (scores[..., None] >= taus)", "the profile's bands count scores at tau"),
 ]
 
 

@@ -1,6 +1,13 @@
-"""Statistics over seeds: t-based confidence intervals, moving averages, convergence slots."""
+"""Statistics over seeds: t-based confidence intervals, moving averages, convergence slots.
+
+The statistics across designs (interquartile mean, probability of improvement, performance
+profiles) live in :mod:`.design_scores` and are re-exported here, so that
+``uavmaneuver.stats.iqm`` is :func:`.design_scores.iqm`.
+"""
 
 import numpy as np
+
+from .design_scores import iqm, performance_profile, probability_of_improvement  # noqa: F401  (re-exported)
 
 
 def mean_ci(x, axis=0, level=0.95):
