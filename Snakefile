@@ -38,6 +38,7 @@ rule all:
         ALL_FIGURES,
         CLAIMS_OUTPUTS,
         results("aggregates/fairness_illustrative.csv"),
+        DESIGN_TABLES,
         DECLINE_OUTPUTS,
         NOTEBOOK_OUTPUTS,
 

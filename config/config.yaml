@@ -107,6 +107,7 @@ figures:                    # config/README.md, `figures`
   representative_seed: 0
   los_region_slot: 0
   occupancy_from_slot: 5000
+  profile_points: 101
 
 claims:                     # config/README.md, `claims`
   convergence_tolerance: 0.05

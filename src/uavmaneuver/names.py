@@ -130,7 +130,7 @@ STUDY_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("stud
 #: Aggregate tables of the main scenario (results/aggregates/<name>.csv), one rule each.
 TABLES = ("convergence", "duration", "regret", "learning", "locations", "occupancy", "regime_map",
           "ensemble_convergence", "ensemble_duration", "fairness", "fairness_illustrative", "decline",
-          "decline_mechanism")
+          "decline_mechanism", "interquartile_mean", "probability_of_improvement", "performance_profile")
 
 #: Sensitivity studies and the quantity each varies (axis label of its figure).
 STUDIES = {

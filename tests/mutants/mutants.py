@@ -492,6 +492,20 @@ MUTANTS = [
            "the bootstrap of P(X > Y) resamples seeds but not cities"),
     Mutant("designs.profile_band_at_or_above", COMPARE, "above = (scores[..., None] > taus)",
            "above = (scores[..., None] >= taus)", "the profile's bands count scores at tau"),
+    Mutant("designs.run_value_of_the_first_duration", COMPARE, 'summaries[f"prefix__{d}"][..., -1]',
+           'summaries[f"prefix__{d}"][..., 0]', "a run is valued by its shortest flight, not by the horizon"),
+    Mutant("designs.sweep_variants_compared", COMPARE, "not in known and not p.startswith(SWEEP_PREFIX)]",
+           "not in known]", "the learning-sweep variants are compared as designs"),
+    Mutant("designs.reverse_pair_not_mirrored", COMPARE, "(1 - p, 1 - high, 1 - low)", "(1 - p, 1 - low, 1 - high)",
+           "P(Y > X)'s interval is not the mirror of P(X > Y)'s"),
+    Mutant("designs.improvement_stream_shared", COMPARE,
+           'quantity_stream(rng, "probability of improvement", x, y))',
+           'quantity_stream(rng, "probability of improvement"))',
+           "every pair draws the same resamples (one stream, not one per quantity)"),
+    Mutant("designs.profile_taus_of_the_design", COMPARE,
+           "share, low, high = profile_bands(s, taus,",
+           "share, low, high = profile_bands(s, np.linspace(s.min(), s.max(), int(points)),",
+           "each design's profile spans its own scores, not every design's"),
 ]
 
 

@@ -270,3 +270,59 @@ rule aggregate_fairness_illustrative:
         policies=MAIN_FAIR_POLICIES,
     script:
         "../scripts/tables/fairness_illustrative.py"
+
+
+# Every design against every other over the headline cities (docs/preregistration.md, registration 6).
+DESIGN_TABLES = [
+    results(f"aggregates/{t}.csv")
+    for t in ("interquartile_mean", "probability_of_improvement", "performance_profile")
+]
+
+
+rule aggregate_interquartile_mean:
+    input:
+        batches=city_batches(CITIES["headline"]),
+    output:
+        results("aggregates/interquartile_mean.csv"),
+    log:
+        logs("aggregate/interquartile_mean.log"),
+    localrule: True
+    params:
+        code=code("tables/interquartile_mean.py"),
+        resamples=config["claims"]["bootstrap_resamples"],
+        root_seed=config["root_seed"],
+    script:
+        "../scripts/tables/interquartile_mean.py"
+
+
+rule aggregate_probability_of_improvement:
+    input:
+        batches=city_batches(CITIES["headline"]),
+    output:
+        results("aggregates/probability_of_improvement.csv"),
+    log:
+        logs("aggregate/probability_of_improvement.log"),
+    localrule: True
+    params:
+        code=code("tables/probability_of_improvement.py"),
+        resamples=config["claims"]["bootstrap_resamples"],
+        root_seed=config["root_seed"],
+    script:
+        "../scripts/tables/probability_of_improvement.py"
+
+
+rule aggregate_performance_profile:
+    input:
+        batches=city_batches(CITIES["headline"]),
+    output:
+        results("aggregates/performance_profile.csv"),
+    log:
+        logs("aggregate/performance_profile.log"),
+    localrule: True
+    params:
+        code=code("tables/performance_profile.py"),
+        resamples=config["claims"]["bootstrap_resamples"],
+        root_seed=config["root_seed"],
+        points=FIG["profile_points"],
+    script:
+        "../scripts/tables/performance_profile.py"

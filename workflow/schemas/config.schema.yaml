@@ -183,6 +183,7 @@ properties:
       representative_seed: {type: integer, minimum: 0, default: 0, description: "the seed Fig. 3 shows"}
       los_region_slot: {type: integer, minimum: 0, default: 0, description: "the slot whose LoS regions Fig. 1 shades"}
       occupancy_from_slot: {type: integer, minimum: 0, default: 0, description: "Fig. 3's occupancy map counts the slots from this one on"}
+      profile_points: {type: integer, minimum: 2, default: 101, description: "the performance profiles of fig9_profiles (and aggregates/performance_profile.csv) are drawn at this many thresholds tau, evenly spaced from the smallest to the largest score of any design for the reference, each with its pointwise 95% band. Ours, pre-registered (docs/preregistration.md)"}
   claims:
     description: "how the claims are decided (docs/claims.md)"
     type: object

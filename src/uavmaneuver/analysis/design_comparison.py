@@ -14,7 +14,6 @@ import numpy as np
 import pandas as pd
 
 from ..names import CITY_POLICIES, FAIR_POLICIES, SWEEP_PREFIX
-from .claim_context import within_horizon
 from .design_scores import _finite, _pair, comparisons, iqm, performance_profile, probability_of_improvement
 from .design_scores import trimmed_count
 from .pooling import LEVEL, quantity_stream
@@ -131,9 +130,13 @@ def designs(summaries):
 
 
 def run_values(summaries):
-    """{design: (cities, seeds) average throughput over the horizon, bps/Hz}, in :func:`designs`' order."""
-    s, _ = within_horizon(summaries, [int(n) for n in summaries["durations"]], int(summaries["block_slots"]))
-    return {d: np.asarray(s[f"prefix__{d}"][..., -1], dtype=float) for d in designs(summaries)}
+    """{design: (cities, seeds) average throughput over the horizon, bps/Hz}, in :func:`designs`' order:
+    the last ``prefix__`` duration, which must be the horizon (as the claims require)."""
+    durations, horizon = summaries["durations"], summaries["blocks__rl"].shape[-1] * int(summaries["block_slots"])
+    if int(durations[-1]) != horizon:
+        raise ValueError(f"figures.durations {[int(n) for n in durations]}: the last must be the horizon "
+                         f"({horizon} slots), whose average throughput every design is scored by")
+    return {d: np.asarray(summaries[f"prefix__{d}"][..., -1], dtype=float) for d in designs(summaries)}
 
 
 def scores(values, reference):
