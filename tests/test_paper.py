@@ -17,8 +17,9 @@ from uavmaneuver import names
 from uavmaneuver.report import claim_labels
 from uavmaneuver.analysis.verdicts import predicate
 
-#: Every figure of the pipeline is in the report (the test config has a multiverse).
-N_FIGURES = len(names.FIGURES)
+#: Every figure of the pipeline is in the report (the test config has a multiverse), but those it
+#: names as files beside it.
+N_FIGURES = len(names.FIGURES) - len(names.REPORT_FILE_FIGURES)
 #: The report stays short (the claims table once ran over 9 pages on its own): each verdict is stated
 #: once, in its verdict list, with why, and the figures take about half of its 11 pages (the test
 #: config's report and the default run's alike).

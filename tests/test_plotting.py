@@ -26,7 +26,8 @@ from uavmaneuver.analysis import claims as claim_text
 from uavmaneuver.analysis.aggregate import locations_table, occupancy_table, study_table
 from uavmaneuver.physics.geometry import Grid
 from uavmaneuver.physics.scenario import Scenario
-from uavmaneuver.report import plotting, plotting_cities, plotting_multiverse, plotting_studies, plotting_style, plotting_text
+from uavmaneuver.report import plotting, plotting_cities, plotting_designs, plotting_multiverse, plotting_studies
+from uavmaneuver.report import plotting_style, plotting_text
 
 REPORT_TEX = Path(__file__).parents[1] / "paper" / "report.tex"
 #: The figures of the default run and the report (the multiverse's come with its own target).
@@ -162,6 +163,43 @@ def fairness_table():
     return pd.DataFrame(rows)
 
 
+def profile_table():
+    """Performance profiles of every design against both references, as
+    aggregates/performance_profile.csv holds them (101 thresholds, shares falling from 1 to 0)."""
+    rows = []
+    for ref in ("heuristic", "oracle"):
+        taus = np.linspace(0.5, 1.3, 101)
+        for i, d in enumerate(FAIR_DESIGNS):
+            share = 1 / (1 + np.exp((taus - 0.7 - 0.04 * i) / 0.05))
+            share[-1] = 0.0
+            rows.append(pd.DataFrame({"design": d, "reference": ref, "tau": taus, "share": share,
+                                      "ci_low": np.clip(share - 0.1, 0, 1), "ci_high": np.clip(share + 0.1, 0, 1),
+                                      "n_cities": N_CITIES, "n_seeds": CITY_SEEDS}))
+    return pd.concat(rows, ignore_index=True)
+
+
+#: The claim rows of aggregates/city_effects.csv as the default run has them (1-21 with the parts).
+EFFECT_CLAIMS = ("1", "2", "3", "4", "5", "5a", "5b", "6", "6a", "6b", "7", "8", *map(str, range(9, 22)))
+CLAIMS_CFG = {"rl_convergence_band_slots": [2000, 6000], "fair_equal_share_below": 0.5, "fair_sum_rate_loss_below": 0.1}
+
+
+def city_effects_table(family="dense_urban_40m"):
+    """aggregates/city_effects.csv for the headline family (and a map level, which fig10 leaves out):
+    every claim row's effect per city with its interval and verdict, in the claims' units."""
+    g = np.random.default_rng(21)
+    rows = []
+    for fam, n in ((family, N_CITIES), ("built0.3", 2)):
+        for c in EFFECT_CLAIMS:
+            scale = {"1": 4000.0, "2": 1500.0, "3": 1500.0, "4": 0.3}.get(c, 1.0)
+            effect = g.normal(0.2 * scale, scale, n)
+            half = np.abs(g.normal(0.5 * scale, 0.2 * scale, n))
+            word = np.where(effect - half > 0, "holds", np.where(effect + half < 0, "refuted", "not shown"))
+            rows.append(pd.DataFrame({"city": np.arange(n), "claim_id": c, "effect": effect, "ci_low": effect - half,
+                                      "ci_high": effect + half, "verdict": word, "unit": claim_text.unit(c),
+                                      "n_seeds": CITY_SEEDS, "family": fam}))
+    return pd.concat(rows, ignore_index=True)
+
+
 MV_SPECS, MV_CITIES, MV_SEEDS = 64, 8, 8  # the multiverse's joint design
 #: Band of claim 1 in the synthetic claims table.
 BAND = (2000.0, 6000.0)
@@ -277,6 +315,12 @@ def build(name):
         return plotting.regime_map(regime_table(), **main)
     if name == "fig7_fairness":
         return plotting.fig7_fairness(fairness_table(), FAIR_DESIGNS, **main)
+    if name == "fig9_profiles":
+        return plotting.fig9_profiles(profile_table(), FAIR_DESIGNS, **main)
+    if name == "fig10_city_effects":
+        drawn = plotting.city_effects_drawn(city_effects_table(), "dense_urban_40m",
+                                            lambda claim: claim_text.rule_of(claim, CLAIMS_CFG))
+        return plotting.fig10_city_effects(drawn, **main)
     if name == "multiverse":
         table, choices = specification_curve_inputs()
         return plotting.specification_curve(table, choices, n_cities=MV_CITIES, n_seeds=MV_SEEDS, **main)
@@ -327,9 +371,13 @@ def report_boxes():
 
 
 def test_print_boxes_match_report_tex():
+    """Every figure is drawn for the box report.tex prints it in; one the report names as a file
+    (names.REPORT_FILE_FIGURES) for a box of the report's own, as if it printed it."""
     macros, used = report_boxes()
-    assert used == plotting_style.FIGURE_BOX
-    assert set(PLOTTED) == set(used)
+    drawn = {name: box for name, box in plotting_style.FIGURE_BOX.items() if name not in names.REPORT_FILE_FIGURES}
+    assert used == drawn
+    assert set(PLOTTED) == set(used) | set(names.REPORT_FILE_FIGURES)
+    assert set(names.REPORT_FILE_FIGURES) <= set(plotting_style.FIGURE_BOX)
     for macro, share in plotting_style.PRINT_BOXES.items():
         assert macros[macro] == pytest.approx(list(share)), macro
     assert f"margin={plotting_style.MARGIN_MM}mm" in REPORT_TEX.read_text() and "a4paper" in REPORT_TEX.read_text()
@@ -379,6 +427,7 @@ def test_title_says_what_is_drawn_and_on_what(figures, name):
     title = _title(fig).replace("\n", " ")
     scope = {"fig2_ensemble": f"{N_CITIES} headline cities", "fig4_ensemble": f"{N_CITIES} headline cities",
              "fig7_fairness": f"{N_CITIES} headline cities", "regime_map": "level's n cities",
+             "fig9_profiles": f"{N_CITIES} headline cities", "fig10_city_effects": f"{N_CITIES} headline cities",
              "multiverse": f"{MV_SPECS} joint specifications"}
     if name.startswith("study"):
         expected = plotting_studies.STUDY_TITLES[name.removeprefix("study_")]
@@ -778,3 +827,58 @@ def test_a_title_too_wide_for_its_box_breaks_after_a_comma_before_it_breaks_a_no
     long = pack_lines(["one two three four five six seven eight nine ten"], text_width_in("one two three"))
     assert all(text_width_in(line) <= text_width_in("one two three") for line in long.split("\n"))
     assert long.replace("\n", " ") == "one two three four five six seven eight nine ten"
+
+
+def test_fig9_draws_each_designs_profile_and_band_from_its_table(figures):
+    """One panel per reference; in each, every design's line is its table's share against tau, in
+    its colour and marker, over its 95% band."""
+    fig = figures["fig9_profiles"][0]
+    table = profile_table()
+    panels = [ax for ax in fig.axes if ax.get_title()]
+    assert [ax.get_title() for ax in panels] == ["against the heuristic", "against the oracle"]
+    for ax, ref in zip(panels, ("heuristic", "oracle")):
+        lines = {line.get_label(): line for line in ax.lines}
+        assert list(lines) == [plotting.SHORT_LABELS[d] for d in FAIR_DESIGNS]
+        for d in FAIR_DESIGNS:
+            curve = table[(table.design == d) & (table.reference == ref)]
+            line = lines[plotting.SHORT_LABELS[d]]
+            np.testing.assert_allclose(line.get_xdata(), curve.tau)
+            np.testing.assert_allclose(line.get_ydata(), curve.share)
+            assert line.get_marker() == plotting.MARKERS[d]
+            assert matplotlib.colors.to_hex(line.get_color()) == plotting_style.colour(d).lower()
+        bands = ax.collections
+        assert len(bands) == len(FAIR_DESIGNS)
+        top = bands[0].get_paths()[0].vertices[:, 1]
+        first = table[(table.design == FAIR_DESIGNS[0]) & (table.reference == ref)]
+        assert top.max() == pytest.approx(first.ci_high.max()) and top.min() == pytest.approx(first.ci_low.min())
+
+
+def test_fig10_draws_the_headline_cities_sorted_with_each_claims_rule():
+    """Only the headline family's cities, one panel per claim in table order, each city's effect
+    sorted and coloured by its own verdict; claim 1's band shaded, claim 4's majority line, 0 for
+    the others, no line for a conjunction (claims 5 and 6)."""
+    drawn = plotting.city_effects_drawn(city_effects_table(), "dense_urban_40m",
+                                        lambda claim: claim_text.rule_of(claim, CLAIMS_CFG))
+    assert list(drawn.columns) == list(plotting_designs.CITY_EFFECT_COLUMNS)
+    assert list(dict.fromkeys(drawn.claim_id)) == list(EFFECT_CLAIMS)
+    assert (drawn.groupby("claim_id").size() == N_CITIES).all()  # the map level's two cities left out
+    fig = plotting.fig10_city_effects(drawn, horizon_slots=HORIZON)
+    panels = {ax.get_title().split(" ")[1]: ax for ax in fig.axes if ax.get_visible() and ax.get_title()}
+    assert list(panels) == list(EFFECT_CLAIMS)
+    for claim, ax in panels.items():
+        rows = drawn[drawn.claim_id == claim].sort_values("effect")
+        points = ax.collections[-1]
+        np.testing.assert_allclose(points.get_offsets()[:, 1], rows.effect)
+        assert [matplotlib.colors.to_hex(c) for c in points.get_facecolors()] == \
+               [plotting.VERDICT_COLOURS[v].lower() for v in rows.verdict]
+        lines = sorted(line.get_ydata()[0] for line in ax.lines)
+        shaded = [p for p in ax.patches if p.get_visible()]
+        if claim == "1":
+            assert lines == [2000, 6000] and len(shaded) == 1
+        elif claim in ("5", "6"):
+            assert lines == [] and not shaded
+        else:
+            assert lines == [0.5 if claim == "4" else 0.0] and not shaded
+    plotting_style.plt.close(fig)
+    with pytest.raises(ValueError, match="headline family 'elsewhere'"):
+        plotting.city_effects_drawn(city_effects_table(), "elsewhere", lambda claim: None)

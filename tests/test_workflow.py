@@ -293,7 +293,8 @@ def test_a_package_installed_without_e_keeps_the_cache_and_tracks_its_modules(fu
     with wh.edited_module(copy, "claims", package=site / "uavmaneuver"):
         edited = wh.run_snakemake(copy, "-n", env=env)
     wh.assert_ok(edited, "the dry run after editing the installed claims.py")
-    claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1}
+    claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1,
+              "fig10": 1}
     assert wh.job_counts(edited.stdout) == {**claims, "all": 1}, wh.tail(edited.stdout)
 
 
@@ -318,7 +319,8 @@ def test_moving_average_reruns_convergence_figure_claims_and_notebook(full_run):
         config["figures"]["moving_average_slots"] += 10
 
     run = dry_run_with(full_run, "moving_average", edit)
-    claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1}
+    claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1,
+              "fig10": 1}
     ensemble = {"aggregate_ensemble_convergence": 1, "fig2_ensemble": 1}  # the ensemble Fig. 2 smooths too
     decline = {"aggregate_decline": 1, "aggregate_decline_mechanism": 1}  # the decline's curves too, no simulation
     assert run.counts == {"aggregate_convergence": 1, "fig2": 1, "notebook": 1, "all": 1, **claims, **ensemble,
@@ -455,7 +457,8 @@ def test_html_report_shows_every_figure_with_its_caption(full_run, tmp_path):
 def test_editing_claims_code_reruns_only_the_claims(full_run):
     """Report-side code is tracked apart from the simulation side, module by module."""
     run = dry_run_after_editing(full_run, "claims")
-    claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1}
+    claims = {"claims": 1, "claims_illustrative": 1, "aggregate_regime_map": 1, "regime_map": 1, "glance": 1,
+              "fig10": 1}
     assert run.counts == {**claims, "all": 1}, run.counts
 
 

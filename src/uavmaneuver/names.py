@@ -118,13 +118,18 @@ FIGURES = {
     "study_density": "study_density",
     "regime_map": "regime_map",
     "fig7": "fig7_fairness",
+    "fig9": "fig9_profiles",
+    "fig10": "fig10_city_effects",
     "multiverse": "multiverse",
 }
 #: Figures of the multiverse: their own target (`snakemake multiverse`), not in the default run.
 MULTIVERSE_FIGURES = ("multiverse",)
+#: Figures the report names as files beside it instead of drawing them (its 11 pages have no room).
+REPORT_FILE_FIGURES = ("fig9_profiles", "fig10_city_effects")
 PAPER_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("fig"))
-#: Figures of the city ensemble: the paper's Figs. 2 and 4 over the headline cities, the regime map.
-CITY_FIGURES = ("fig2_ensemble", "fig4_ensemble", "regime_map")
+#: Figures of the city ensemble: the paper's Figs. 2 and 4 over the headline cities, the regime map,
+#: the designs' performance profiles and every city's own effects.
+CITY_FIGURES = ("fig2_ensemble", "fig4_ensemble", "regime_map", "fig9_profiles", "fig10_city_effects")
 STUDY_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("study"))
 
 #: Aggregate tables of the main scenario (results/aggregates/<name>.csv), one rule each.

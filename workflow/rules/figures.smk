@@ -242,3 +242,37 @@ rule fig7:
         horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/fig7_fairness.py"
+
+
+# Every design's performance profile over the headline cities (ours).
+rule fig9:
+    input:
+        table=results("aggregates/performance_profile.csv"),
+    output:
+        **figure_outputs("fig9"),
+    log:
+        logs("figures/fig9_profiles.log"),
+    localrule: True
+    params:
+        code=code("figures/fig9_profiles.py"),
+        horizon_slots=config["horizon_slots"],
+    script:
+        "../scripts/figures/fig9_profiles.py"
+
+
+# Each claim's effect city by city over the headline cities (ours).
+rule fig10:
+    input:
+        table=results("aggregates/city_effects.csv"),
+    output:
+        **figure_outputs("fig10"),
+    log:
+        logs("figures/fig10_city_effects.log"),
+    localrule: True
+    params:
+        code=code("figures/fig10_city_effects.py"),
+        headline=CITIES["headline"],
+        claims=config["claims"],
+        horizon_slots=config["horizon_slots"],
+    script:
+        "../scripts/figures/fig10_city_effects.py"

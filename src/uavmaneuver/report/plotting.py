@@ -4,8 +4,8 @@ Every figure is drawn at the size it prints at in the report (plotting_style.FIG
 title says what it draws, on what (the illustrative city, or how many cities), over how many seeds
 and over which horizon, all read from its table. Points with CI whiskers where differences are
 small; bars only for quantities measured from zero (regret). This module draws the illustrative
-city's figures and their twins over the headline cities; :mod:`.plotting_cities` the other
-figures of the city ensemble, :mod:`.plotting_studies` the sensitivity studies (both re-exported
+city's figures and their twins over the headline cities; :mod:`.plotting_cities` and :mod:`.plotting_designs`
+the other figures of the city ensemble, :mod:`.plotting_studies` the studies (all re-exported
 here, so that every figure is ``plotting.<name>``).
 """
 
@@ -19,6 +19,7 @@ from ..names import DESIGN_LABELS as LABELS  # noqa: F401  (re-exported: noteboo
 from ..names import DESIGN_SHORT_LABELS as SHORT_LABELS
 from ..names import PAPER_LEARNING_SET
 from .plotting_cities import fig7_fairness, regime_map, regime_map_cells  # noqa: F401
+from .plotting_designs import city_effects_drawn, fig9_profiles, fig10_city_effects  # noqa: F401
 from .plotting_multiverse import CHOICE_LABELS, claim_threshold, specification_curve, specification_rows  # noqa: F401
 from .plotting_studies import mismatch_cells, study_density, study_mismatch, study_speed, study_users  # noqa: F401
 from .plotting_style import (  # noqa: F401  (re-exported: notebooks use plotting.<name>)

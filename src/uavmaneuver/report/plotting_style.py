@@ -109,6 +109,8 @@ FIGURE_BOX = {
     "fig2_ensemble": "fighalf",
     "fig4_ensemble": "fighalf",
     "fig7_fairness": "figfull",
+    "fig9_profiles": "figwide",
+    "fig10_city_effects": "figpage",
     "multiverse": "figpage",
 }
 
