@@ -75,6 +75,8 @@ def test_report_has_every_figure_caption(built_report):
     text, _, _ = built_report
     numbers = {int(m) for m in re.findall(r"Figure (\d+):", text)}
     assert numbers >= set(range(1, N_FIGURES + 1)), sorted(numbers)
+    for name in names.REPORT_FILE_FIGURES:  # named by its file instead
+        assert normalise(f"figures/{name}.pdf") in normalise(text), name
 
 
 def test_report_has_claims_and_setup_tables(built_report):
@@ -160,3 +162,21 @@ def test_report_fits_in_about_eleven_pages(built_report):
     info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True, check=True).stdout
     pages = int(re.search(r"^Pages:\s+(\d+)", info, re.M).group(1))
     assert pages <= MAX_PAGES, f"the report has {pages} pages"
+
+
+def test_the_designs_paragraph_gives_each_registered_pair_the_wording_of_its_table(built_report):
+    """The paragraph across designs, read back from the PDF: each registered P(X > Y) with its
+    interval and the wording its interval calls for, from the run's own table."""
+    from uavmaneuver.report import design_text
+    from uavmaneuver.report.formatting import value_ci_text
+
+    text, _, pdf = built_report
+    table = pd.read_csv(pdf.parents[1] / "aggregates" / "probability_of_improvement.csv").set_index(
+        ["design_x", "design_y"])
+    flat = normalise(text)
+    pairs = [(d, "heuristic") for d in design_text.DESIGNS] + list(design_text.LEARNER_PAIRS)
+    for x, y in pairs:
+        r = table.loc[(x, y)]
+        said = f"P({x} > {y}) = {value_ci_text(r.p, r.ci_low, r.ci_high)}: " \
+               f"{design_text.improvement_words(x, y, r.ci_low, r.ci_high)}"
+        assert normalise(said) in flat, said

@@ -41,6 +41,7 @@ REPORT = "report_verdicts.py"
 REPORT_TEXT = "report_text.py"
 SCORES = "design_scores.py"
 COMPARE = "design_comparison.py"
+DESIGN_TEXT = "design_text.py"
 
 MUTANTS = [
     # -- the verdict rules ----------------------------------------------------------------------------
@@ -502,6 +503,14 @@ MUTANTS = [
            'quantity_stream(rng, "probability of improvement", x, y))',
            'quantity_stream(rng, "probability of improvement"))',
            "every pair draws the same resamples (one stream, not one per quantity)"),
+    Mutant("designs.words_on_the_lower_edge", DESIGN_TEXT, "if low > EVEN:", "if low >= EVEN:",
+           "a pair whose interval starts at 1/2 is worded 'X out-earns Y'"),
+    Mutant("designs.words_below_by_the_lower_bound", DESIGN_TEXT, "if high < EVEN:", "if low < EVEN:",
+           "a pair whose interval holds 1/2 is worded 'Y out-earns X'"),
+    Mutant("designs.words_winner_swapped", DESIGN_TEXT,
+           'return f"{_words(y)} out-earns {_words(x)} in most pairs of runs"',
+           'return f"{_words(x)} out-earns {_words(y)} in most pairs of runs"',
+           "a pair below 1/2 names the losing design as the one that out-earns"),
     Mutant("designs.profile_taus_of_the_design", COMPARE,
            "share, low, high = profile_bands(s, taus,",
            "share, low, high = profile_bands(s, np.linspace(s.min(), s.max(), int(points)),",

@@ -41,6 +41,8 @@ rule paper_inputs:
         locations=results("aggregates/locations.csv"),
         studies=expand(results("aggregates/study_{study}.csv"), study=names.STUDIES),
         fairness=results("aggregates/fairness.csv"),
+        interquartile_mean=results("aggregates/interquartile_mean.csv"),
+        improvement=results("aggregates/probability_of_improvement.csv"),
         robustness=results("multiverse/robustness.csv") if PAPER_MULTIVERSE else [],
         specifications=(
             results("multiverse/specifications.csv") if PAPER_MULTIVERSE else []

@@ -15,7 +15,8 @@ from uavmaneuver.ensembles.studies import changes_phrase, mixed_phrase
 from uavmaneuver.physics.channel import elevation_deg, los_probability
 from uavmaneuver.physics.scenario import Scenario
 from uavmaneuver.pipeline.configuration import n_users
-from uavmaneuver.report import decline_text, multiverse_text, phrases, report_tables, report_verdicts, study_findings, why
+from uavmaneuver.report import decline_text, design_text, multiverse_text, phrases, report_tables, report_verdicts
+from uavmaneuver.report import study_findings, why
 from uavmaneuver.report.claim_labels import claim_suffix, macro_name
 from uavmaneuver.report.macros import claim_macros, macros_to_latex
 from uavmaneuver.report.render import latex_escape
@@ -81,6 +82,9 @@ fair = read_table(i.fairness)
 numbers["FairSharePhraseFair"] = phrases.fairness_phrase(fair, "equal_share_ratio", names.FAIR_POLICIES)
 numbers["FairJainPhrase"] = phrases.fairness_phrase(fair, "jain_index", ["rl", *names.FAIR_LEARNERS])
 numbers["FairSumRatePhrase"] = phrases.fairness_phrase(fair, "sum_rate", [*names.FAIR_COUNTERPART.values(), *names.FAIR_LEARNERS])
+# Every design against every other over the headline cities (registered wording, design_text).
+numbers["DesignsPhrase"] = latex_escape(design_text.designs_sentences(read_table(i.interquartile_mean),
+                                                                      read_table(i.improvement)))
 # The multiverse: would the verdicts survive another reading of the original? Where this config has one.
 mv = config["multiverse"]
 if p.multiverse_absent is None:
