@@ -39,6 +39,9 @@ GLANCE = "glance.py"
 WHY = "why.py"
 REPORT = "report_verdicts.py"
 REPORT_TEXT = "report_text.py"
+SCORES = "design_scores.py"
+COMPARE = "design_comparison.py"
+DESIGN_TEXT = "design_text.py"
 
 MUTANTS = [
     # -- the verdict rules ----------------------------------------------------------------------------
@@ -469,6 +472,49 @@ MUTANTS = [
            "held = sum(word(v) != REFUTED for v in rows.verdict)", "sanity checks not shown counted as holding"),
     Mutant("report.phrase_singular_for_several", REPORT_TEXT, 'parts.append(f"{len(ids)} {predicate(w, len(ids))}")',
            'parts.append(f"{len(ids)} {predicate(w)}")', "'5 is refuted' in the report's counts of our rows"),
+    # -- the statistics across designs -------------------------------------------------------------
+    Mutant("designs.iqm_cut_rounded", SCORES, "return int(n) // 4", "return int(round(n / 4))",
+           "the IQM cuts round(n / 4) values off each end, not floor(n / 4) as trim_mean does"),
+    Mutant("designs.ties_count_nothing", SCORES, "(left > right) + 0.5 * (left == right)",
+           "(left > right) + 0.0 * (left == right)", "a tie between two runs counts 0, not one half"),
+    Mutant("designs.improvement_pooled_across_cities", SCORES, "return float(comparisons(x, y).mean())",
+           "return float(comparisons(x.reshape(1, -1), y.reshape(1, -1)).mean())",
+           "P(X > Y) compares runs of different cities"),
+    Mutant("designs.profile_at_or_above", SCORES, 'np.searchsorted(x, taus, side="right")',
+           'np.searchsorted(x, taus, side="left")', "the profile counts scores at tau, not strictly above"),
+    Mutant("designs.improvement_y_not_resampled", COMPARE, 'np.einsum("ns,st,nt->n", w, wins[city], w)',
+           'np.einsum("ns,st,nt->n", w, wins[city], np.ones_like(w)) * n_seeds',
+           "the bootstrap of P(X > Y) resamples X's seeds but not Y's"),
+    Mutant("designs.iqm_seeds_only", COMPARE, "drawn = np.sort(scores[cities[..., None], seeds]",
+           "drawn = np.sort(scores[np.arange(scores.shape[0])[None, :, None], seeds]",
+           "the IQM's bootstrap resamples seeds but not cities"),
+    Mutant("designs.improvement_seeds_only", COMPARE, "        r = len(cities)\n        slots",
+           "        r = len(cities)\n        cities = np.broadcast_to(np.arange(n_cities), cities.shape)\n        slots",
+           "the bootstrap of P(X > Y) resamples seeds but not cities"),
+    Mutant("designs.profile_band_at_or_above", COMPARE, "above = (scores[..., None] > taus)",
+           "above = (scores[..., None] >= taus)", "the profile's bands count scores at tau"),
+    Mutant("designs.run_value_of_the_first_duration", COMPARE, 'summaries[f"prefix__{d}"][..., -1]',
+           'summaries[f"prefix__{d}"][..., 0]', "a run is valued by its shortest flight, not by the horizon"),
+    Mutant("designs.sweep_variants_compared", COMPARE, "not in known and not p.startswith(SWEEP_PREFIX)]",
+           "not in known]", "the learning-sweep variants are compared as designs"),
+    Mutant("designs.reverse_pair_not_mirrored", COMPARE, "(1 - p, 1 - high, 1 - low)", "(1 - p, 1 - low, 1 - high)",
+           "P(Y > X)'s interval is not the mirror of P(X > Y)'s"),
+    Mutant("designs.improvement_stream_shared", COMPARE,
+           'quantity_stream(rng, "probability of improvement", x, y))',
+           'quantity_stream(rng, "probability of improvement"))',
+           "every pair draws the same resamples (one stream, not one per quantity)"),
+    Mutant("designs.words_on_the_lower_edge", DESIGN_TEXT, "if low > EVEN:", "if low >= EVEN:",
+           "a pair whose interval starts at 1/2 is worded 'X out-earns Y'"),
+    Mutant("designs.words_below_by_the_lower_bound", DESIGN_TEXT, "if high < EVEN:", "if low < EVEN:",
+           "a pair whose interval holds 1/2 is worded 'Y out-earns X'"),
+    Mutant("designs.words_winner_swapped", DESIGN_TEXT,
+           'return f"{_words(y)} out-earns {_words(x)} in most pairs of runs"',
+           'return f"{_words(x)} out-earns {_words(y)} in most pairs of runs"',
+           "a pair below 1/2 names the losing design as the one that out-earns"),
+    Mutant("designs.profile_taus_of_the_design", COMPARE,
+           "share, low, high = profile_bands(s, taus,",
+           "share, low, high = profile_bands(s, np.linspace(s.min(), s.max(), int(points)),",
+           "each design's profile spans its own scores, not every design's"),
 ]
 
 
