@@ -49,11 +49,15 @@ rule multiverse_part:
         batches=mv_part_batches,
         joint=lambda w: mv_joint_tables() if w.design == "favourable_fresh" else [],
     output:
-        results("multiverse/parts/{design}/{group}.csv"),
+        claims=results("multiverse/parts/{design}/{group}.csv"),
+        # each specification's per-city effects, from the same evaluation as its claims
+        cities=results("multiverse/parts/{design}/{group}.cities.csv"),
     log:
         logs("multiverse/parts/{design}/{group}.log"),
     benchmark:
         benchmarks("multiverse/parts/{design}/{group}.tsv")
+    wildcard_constraints:
+        group=r"[^/.]+",
     params:
         code=code("multiverse_part.py", "ensemble_claims"),
         multiverse=config["multiverse"],

@@ -1,8 +1,10 @@
 """Decide the claims of some multiverse specifications with the one claims engine: rows of
-specifications.csv (the favourable reading's fresh run is named by the joint tables)."""
+specifications.csv and, beside them, each specification's per-city effects (the favourable
+reading's fresh run is named by the joint tables)."""
 import pandas as pd
 
-from uavmaneuver.analysis.multiverse import Choices, pick_favourable, specification, specification_table, unpack
+from uavmaneuver.analysis.multiverse import Choices, pick_favourable, specification, unpack
+from uavmaneuver.analysis.multiverse_cities import specification_tables
 from uavmaneuver.core.artifacts import load_npz, read_table, write_table
 from uavmaneuver.core.progress import log, log_to
 from uavmaneuver.core.streams import stream
@@ -22,7 +24,8 @@ if w.group in ("headline", "analysis"):  # the headline's own batches: one speci
 else:
     parts = [unpack(batch) for batch in loaded]
     by_spec = lambda spec: merge_batches([part[spec.spec_id] for part in parts])  # noqa: E731
-table = specification_table(specs, by_spec, choices, p.config,
-                            lambda: stream(p.root_seed, "claims", "ensemble bootstrap"))
-write_table(table, snakemake.output[0])
+table, cities = specification_tables(specs, by_spec, choices, p.config,
+                                     lambda: stream(p.root_seed, "claims", "ensemble bootstrap"))
+write_table(table, snakemake.output.claims)
+write_table(cities, snakemake.output.cities)
 log.info("%s/%s: %d specifications decided", w.design, w.group, len(specs))

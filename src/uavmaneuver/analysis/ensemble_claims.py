@@ -37,7 +37,7 @@ from .pooling import Pooling
 from .stats import share_ci
 
 __all__ = ["CLAIMS", "COLUMNS", "CITY_COLUMNS", "ONE_CITY_COLUMNS", "PAIR_COLUMNS", "city_effects_table",
-           "city_summaries", "claims_and_pairs",
+           "city_summaries", "claims_and_pairs", "claims_pairs_and_cities",
            "convergence_tables", "evaluate_city_claims", "evaluate_ensemble_claims", "regime_map_table", "unit"]
 
 CITY_PROPERTIES = ("los_share", "heuristic_no_los_share", "built_share")
@@ -122,12 +122,27 @@ def claims_and_pairs(summaries, durations, block_slots, cfg, rng, method="nested
     designs and durations lists each (design, N); ``role`` is "deciding" for the pair its row
     shows, "pair" for the others, "context" for a reference that decides nothing, such as the
     oracle's share of slots with a majority in LoS beside claim 4's)."""
+    return _tables(summaries, durations, block_slots, cfg, rng, method, cities=False)
+
+
+def claims_pairs_and_cities(summaries, durations, block_slots, cfg, rng, method="nested"):
+    """(claims, pairs, cities) of one evaluation of the engine: :func:`claims_and_pairs`' two
+    tables and :func:`city_effects_table`'s, all from the same Ensemble (the multiverse keeps every
+    specification's city effects beside its claims without deciding them twice). Arguments as
+    :func:`evaluate_ensemble_claims`; the summaries carry the city properties."""
+    return _tables(summaries, durations, block_slots, cfg, rng, method, cities=True)
+
+
+def _tables(summaries, durations, block_slots, cfg, rng, method, cities):
+    """(claims, pairs), and the city effects when `cities`, of one evaluation."""
     ens = _ensemble(summaries, durations, block_slots, cfg, rng, method)
     rows, pairs = _rows(ens), []
+    frame = _city_frame(rows, summaries, ens) if cities else None
     for r in rows:
         pairs += [(r["claim_id"], pair_label(label), *rest) for label, *rest in r.pop("pairs")]
         r.update(share_columns(r.pop("city"), ens.n_cities), n_seeds=ens.n_seeds, n_cities=ens.n_cities)
-    return pd.DataFrame(rows, columns=list(COLUMNS)), pd.DataFrame(pairs, columns=list(PAIR_COLUMNS))
+    tables = pd.DataFrame(rows, columns=list(COLUMNS)), pd.DataFrame(pairs, columns=list(PAIR_COLUMNS))
+    return (*tables, frame) if cities else tables
 
 
 def pair_label(label):
@@ -198,9 +213,13 @@ def city_effects_table(summaries, durations, block_slots, cfg, rng):
     own deciding pair, ``effect`` is in ``unit``; ``direction`` says whether the city's point
     estimate lies on the claim's side.
     """
-    ens = _ensemble(summaries, durations, block_slots, cfg, rng)
+    return claims_pairs_and_cities(summaries, durations, block_slots, cfg, rng)[2]
+
+
+def _city_frame(rows, summaries, ens):
+    """:func:`city_effects_table`'s table from the engine's `rows` (each with its ``city`` dict)."""
     frames = []
-    for r in _rows(ens):
+    for r in rows:
         city = r["city"]
         frames.append(pd.DataFrame({
             "city": summaries["cities"], "claim_id": r["claim_id"], "source": r["source"],
