@@ -80,11 +80,14 @@ rule multiverse_part:
 rule multiverse_tables:
     input:
         parts=[results(f"multiverse/parts/{d}/{g}.csv") for d, g in mv_parts()],
+        # the joint specifications' city effects: the joint null test
+        cities=[results(f"multiverse/parts/joint/{g}.cities.csv") for g in MV_GROUPS["joint"]],
     output:
         specifications=results("multiverse/specifications.csv"),
         csv=results("multiverse/robustness.csv"),
         md=results("multiverse/robustness.md"),
         tex=results("multiverse/robustness.tex"),
+        sensitivity=results("multiverse/decision_sensitivity.csv"),
     log:
         logs("multiverse/tables.log"),
     localrule: True
@@ -92,6 +95,8 @@ rule multiverse_tables:
         code=code("multiverse_tables.py"),
         multiverse=config["multiverse"],
         block_slots=CITIES["block_slots"],
+        claims=config["claims"],
+        root_seed=config["root_seed"],
     script:
         "../scripts/multiverse_tables.py"
 

@@ -40,6 +40,7 @@ MV_OUTPUTS = [
         "robustness.csv",
         "robustness.md",
         "robustness.tex",
+        "decision_sensitivity.csv",
     )
 ] + figure_files(["multiverse"])
 
