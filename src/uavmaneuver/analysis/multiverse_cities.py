@@ -24,16 +24,8 @@ def specification_tables(specs, summaries, choices, config, rng_of):
     """(rows, cities): ``specifications.csv`` rows of `specs` and their cities' effects, each
     specification decided once by the claims engine under its analysis readings.
 
-    Parameters
-    ----------
-    specs : list of Specification
-    summaries : callable(spec) -> merged city summaries of the spec's batches
-    choices : Choices
-    config : dict
-        With ``claims``, ``figures`` (``moving_average_slots``) and ``cities.block_slots``.
-    rng_of : callable() -> numpy.random.Generator
-        A fresh bootstrap stream for each specification (the headline's), as for
-        :func:`uavmaneuver.analysis.multiverse.specification_table`, whose rows the first table is.
+    Parameters as :func:`uavmaneuver.analysis.multiverse.specification_table`, whose rows the first
+    table is: a fresh bootstrap stream for each specification (the headline's).
 
     Returns
     -------
