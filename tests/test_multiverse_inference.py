@@ -310,3 +310,79 @@ def test_the_null_test_columns_follow_the_robustness_tables_own_and_are_rendered
     assert "The joint null test ran on 2 claims; its p-values are not adjusted for that number." in text
     assert "7 & holds & 6 / 0 of 6 & holds & holds under every reading & 6 of 6 & 0.024 \\\\" in robustness_latex(tested)
     assert "null test" not in robustness_markdown(robustness)  # a table without the test, as before
+
+
+# --- step 3: the report's wording, generated from the tables --------------------------------------------
+
+
+def report_claims():
+    """The claims table's ids and sources as the report reads them: the paper's with parts, ours."""
+    ids = ["1", "2", "5", "5a", "5b", "7", "9"]
+    return pd.DataFrame({"claim_id": ids, "source": ["paper"] * 6 + ["ours"]})
+
+
+def robustness_with_null(p_values):
+    """Robustness rows with the null test's columns, one per claim of `p_values` ({id: p})."""
+    return pd.DataFrame({"claim_id": list(p_values), "joint_holding": 3, "joint_total": 8, "joint_holding_t": 2,
+                         "joint_null_p": list(p_values.values()), "joint_share_ci_low": 0.1,
+                         "joint_share_ci_high": 0.6, "flipped_by": "", "verdict_preregistered": "holds",
+                         "verdict_favourable_fresh": "refuted", "wording": "depends on combinations of choices"})
+
+
+@pytest.mark.parametrize("p_values, said", [
+    ({"1": 0.01, "2": 0.2, "5": 0.049, "5a": 0.05, "5b": 1.0, "7": 0.5, "9": 0.001},
+     "for each of claims~I and V, more joint readings hold than if it had no effect; for each of the original's other "
+     "claims and parts, no more joint readings hold than if it had no effect (at $p<0.05$; 7 claims tested, every "
+     "row of the robustness table, $p$ not adjusted for that number)"),
+    ({"1": 0.3, "2": 0.002, "5": 0.9, "5a": 0.9, "5b": 0.9, "7": 0.9, "9": np.nan},
+     "for claim~II, more joint readings hold than if it had no effect; for each of the original's other claims and "
+     "parts, no more joint readings hold than if it had no effect (at $p<0.05$; 6 claims tested"),
+    ({"1": 0.5, "2": 0.5, "5": 0.5, "5a": 0.5, "5b": 0.5, "7": 0.06, "9": 0.01},
+     "for each of the original's claims and parts, no more joint readings hold than if it had no effect (at"),
+    ({"1": 0.01, "2": 0.01, "5": 0.01, "5a": 0.01, "5b": 0.01, "7": 0.5, "9": 0.5},
+     "for each of claims~I, II, V, V(a) and V(b), more joint readings hold than if it had no effect; for the "
+     "original's other claims and parts, no more"),
+])
+def test_the_null_test_is_worded_per_claim_as_registered(p_values, said):
+    from uavmaneuver.report.multiverse_text import null_test_phrase
+
+    assert null_test_phrase(robustness_with_null(p_values), report_claims()).startswith(said)
+
+
+def sensitivity_rows(shares):
+    """Decision-sensitivity rows from {claim: {choice: share}}."""
+    return pd.DataFrame([{"claim_id": c, "choice": k, "variance_share": v}
+                         for c, row in shares.items() for k, v in row.items()])
+
+
+def test_the_choice_that_moves_each_paper_claim_is_worded_as_registered():
+    from uavmaneuver.report.multiverse_text import sensitivity_phrase
+
+    choices = ("scenario.users.speed_m_per_slot", "pretrain.budget_episodes", "claims.convergence_tolerance")
+    claims = pd.DataFrame({"claim_id": ["1", "2", "3", "4", "5", "5a", "6", "7", "9"], "source": ["paper"] * 8 + ["ours"]})
+    table = sensitivity_rows({
+        "1": dict(zip(choices, [0.5, 0.2, 0.1]), residual=0.2),  # at least 0.5: mainly
+        "2": dict(zip(choices, [0.3, 0.45, 0.1]), residual=0.6),  # below 0.5: the two largest (not the residual)
+        "3": dict(zip(choices, [0.1, 0.2, 0.3]), residual=0.4),
+        "4": dict(zip(choices, [0.2, 0.7, 0.0]), residual=0.1),
+        "5": dict(zip(choices, [np.nan] * 3), residual=np.nan),  # no variance
+        "5a": dict(zip(choices, [0.9, 0, 0]), residual=0.1),  # a part: not named
+        "6": dict(zip(choices, [0.004, 0.0, 0.001]), residual=0.0),  # every share prints as 0.00
+        "7": dict(zip(choices, [0.8, 0.1, 0.0]), residual=0.1),
+        "9": dict(zip(choices, [0.9, 0, 0]), residual=0.1),  # ours: not named
+    })
+    assert sensitivity_phrase(table, claims) == (
+        "claims~I and VII are moved mainly by how slow the users walk (0.50 and 0.80); claim~IV is moved mainly by "
+        "how long pre-training runs (0.70); claim~II is moved most by how long pre-training runs and how slow the "
+        "users walk (0.45, 0.30); claim~III most by the convergence tolerance and how long pre-training runs (0.30, "
+        "0.20); for claim~VI no single choice explains a share of the effect beyond the others (every share 0.00: "
+        "the joint readings confound them); the effect of claim~V does not vary across the joint readings")
+
+
+def test_the_reports_robustness_table_gives_the_t_rule_count_and_the_null_p():
+    from uavmaneuver.report.multiverse_text import robustness_table_latex
+
+    robustness = robustness_with_null({"1": 0.0123, "2": 0.5, "5": 1.0, "5a": 1.0, "5b": 1.0, "7": np.nan, "9": 0.001})
+    tex = robustness_table_latex(robustness, report_claims(), caption="c", label="tab:r")
+    assert r"I & holds & 3 of 8 [0.10, 0.60] & 2; 0.012 & refuted & depends on combinations of choices \\" in tex
+    assert r"VII & holds & 3 of 8 [0.10, 0.60] & -- &" in tex and r"null $p$" in tex and "IX &" not in tex

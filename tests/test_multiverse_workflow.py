@@ -54,3 +54,30 @@ def test_robustness_tables_and_figure(results):
         assert f"- Claim {row.claim_id} {row.wording}." in text
     for ext in ("pdf", "png", "csv"):
         assert (results / "figures" / f"multiverse.{ext}").stat().st_size > 0
+
+
+def test_the_joint_inference_tables_follow_the_robustness_tables_own(results, test_yaml_config):
+    """robustness.csv ends with the joint null test's columns; every joint specification's city
+    effects sit beside its claims job's rows; the decision sensitivity has a share of every choice
+    and the residual for every claim."""
+    from uavmaneuver.analysis.multiverse_cities import CITY_EFFECT_COLUMNS
+    from uavmaneuver.analysis.multiverse_inference import INFERENCE_COLUMNS, RESIDUAL, SENSITIVITY_COLUMNS
+
+    robustness = pd.read_csv(results / "multiverse" / "robustness.csv", dtype={"claim_id": str})
+    assert list(robustness.columns) == [*ROBUSTNESS_COLUMNS, "wording", *INFERENCE_COLUMNS]
+    assert robustness.joint_null_p.between(0, 1).all()
+    assert (robustness.joint_holding_t <= robustness.joint_total).all()
+    specs = pd.read_csv(results / "multiverse" / "specifications.csv", dtype={"claim_id": str})
+    joint = specs[specs.design == "joint"]
+    cities = pd.concat([pd.read_csv(p, dtype={"claim_id": str})
+                        for p in sorted((results / "multiverse" / "parts" / "joint").glob("*.cities.csv"))])
+    assert tuple(cities.columns) == CITY_EFFECT_COLUMNS
+    assert len(cities) == len(joint) * test_yaml_config["multiverse"]["joint"]["cities"]
+    assert set(zip(cities.spec_id, cities.claim_id)) == set(zip(joint.spec_id, joint.claim_id))
+    sensitivity = pd.read_csv(results / "multiverse" / "decision_sensitivity.csv", dtype={"claim_id": str})
+    choices = Choices.from_config(test_yaml_config)
+    assert tuple(sensitivity.columns) == SENSITIVITY_COLUMNS
+    assert sensitivity.groupby("claim_id", sort=False).choice.apply(list).tolist() == (
+        [[*choices.keys, RESIDUAL]] * joint.claim_id.nunique())
+    for ext in ("pdf", "png", "csv"):
+        assert (results / "figures" / f"decision_sensitivity.{ext}").stat().st_size > 0

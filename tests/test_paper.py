@@ -15,10 +15,11 @@ import workflow_helpers as wh
 
 from uavmaneuver import names
 from uavmaneuver.report import claim_labels
+from uavmaneuver.report.figure_names import INFERENCE_FIGURES
 from uavmaneuver.analysis.verdicts import predicate
 
 #: Every figure of the pipeline is in the report (the test config has a multiverse).
-N_FIGURES = len(names.FIGURES)
+N_FIGURES = len(names.FIGURES) + len(INFERENCE_FIGURES)
 #: The report stays short (the claims table once ran over 9 pages on its own): each verdict is stated
 #: once, in its verdict list, with why, and the figures take about half of its 11 pages (the test
 #: config's report and the default run's alike).

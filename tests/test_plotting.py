@@ -26,11 +26,22 @@ from uavmaneuver.analysis import claims as claim_text
 from uavmaneuver.analysis.aggregate import locations_table, occupancy_table, study_table
 from uavmaneuver.physics.geometry import Grid
 from uavmaneuver.physics.scenario import Scenario
-from uavmaneuver.report import plotting, plotting_cities, plotting_multiverse, plotting_studies, plotting_style, plotting_text
+from uavmaneuver.report import (
+    claim_labels,
+    plotting,
+    plotting_cities,
+    plotting_multiverse,
+    plotting_sensitivity,
+    plotting_studies,
+    plotting_style,
+    plotting_text,
+)
+from uavmaneuver.report.figure_names import INFERENCE_FIGURES
 
 REPORT_TEX = Path(__file__).parents[1] / "paper" / "report.tex"
-#: The figures of the default run and the report (the multiverse's come with its own target).
-PLOTTED = list(names.FIGURES.values())
+#: The figures of the default run and the report (the multiverse's come with its own target, its
+#: inference's named apart from the name registry).
+PLOTTED = [*names.FIGURES.values(), *INFERENCE_FIGURES.values()]
 N_SEEDS, HORIZON = 5, 60  # main scenario
 #: Fig. 4's durations as the default config flies them: on a log axis the last three crowd.
 DURATIONS = (100, 250, 500, 1000, 2000, 4000, 7000, 10000)
@@ -227,6 +238,27 @@ def specification_curve_inputs():
     return plotting.specification_rows(curve_table(specs, choices), specs, claim_definitions()), choices
 
 
+PAPER_IDS = [str(i) for i in range(1, 9)]
+
+
+def sensitivity_table():
+    """A decision-sensitivity table of every choice of the default config for claims 1 to 8 (one
+    claim whose effect does not vary: no shares) and one of ours, which the figure leaves out."""
+    from uavmaneuver.analysis.multiverse_inference import RESIDUAL
+
+    choices = [*layered_multiverse()["choices"], *layered_multiverse()["analysis"], RESIDUAL]
+    shares = np.random.default_rng(11).dirichlet(np.ones(len(choices)), size=len(PAPER_IDS) + 1)
+    shares[2] = np.nan
+    return pd.DataFrame([{"claim_id": c, "choice": k, "variance_share": v} for c, row in zip([*PAPER_IDS, "9"], shares)
+                         for k, v in zip(choices, row)])
+
+
+def layered_multiverse():
+    from uavmaneuver.pipeline.validation import layered_config
+
+    return layered_config()["multiverse"]
+
+
 def _changes():
     from uavmaneuver.ensembles.studies import changes_phrase
     from uavmaneuver.pipeline.validation import layered_config
@@ -280,6 +312,9 @@ def build(name):
     if name == "multiverse":
         table, choices = specification_curve_inputs()
         return plotting.specification_curve(table, choices, n_cities=MV_CITIES, n_seeds=MV_SEEDS, **main)
+    if name == "decision_sensitivity":
+        return plotting_sensitivity.decision_sensitivity(sensitivity_table(), PAPER_IDS, MV_SPECS, MV_CITIES, MV_SEEDS,
+                                                         **main)
     raise KeyError(f"no synthetic inputs for figure {name}: add them to tests/test_plotting.py")
 
 
@@ -357,7 +392,7 @@ def test_states_n_and_horizon(figures, name):
         n = 2 * STUDY_SEEDS  # seeds x layouts, from the table's n_seeds
     if name in names.CITY_FIGURES or name == "fig7_fairness":
         n = rf"{N_CITIES} cities \u00d7 {CITY_SEEDS} seeds"
-    if name == "multiverse":
+    if name in ("multiverse", "decision_sensitivity"):
         n, horizon = rf"{MV_CITIES} cities \u00d7 {MV_SEEDS} seeds", HORIZON
     if name == "regime_map":  # each level's own n, under its share
         n = "|".join(rf"{a:g}\nn = {c}\n{s} seeds\b" for a, c, s in LEVELS)
@@ -379,7 +414,8 @@ def test_title_says_what_is_drawn_and_on_what(figures, name):
     title = _title(fig).replace("\n", " ")
     scope = {"fig2_ensemble": f"{N_CITIES} headline cities", "fig4_ensemble": f"{N_CITIES} headline cities",
              "fig7_fairness": f"{N_CITIES} headline cities", "regime_map": "level's n cities",
-             "multiverse": f"{MV_SPECS} joint specifications"}
+             "multiverse": f"{MV_SPECS} joint specifications",
+             "decision_sensitivity": f"{MV_SPECS} joint specifications"}
     if name.startswith("study"):
         expected = plotting_studies.STUDY_TITLES[name.removeprefix("study_")]
         note = " ".join(t for _, t, _ in drawn).replace("\n", " ")
@@ -778,3 +814,18 @@ def test_a_title_too_wide_for_its_box_breaks_after_a_comma_before_it_breaks_a_no
     long = pack_lines(["one two three four five six seven eight nine ten"], text_width_in("one two three"))
     assert all(text_width_in(line) <= text_width_in("one two three") for line in long.split("\n"))
     assert long.replace("\n", " ") == "one two three four five six seven eight nine ten"
+
+
+def test_decision_sensitivity_prints_every_share_of_the_papers_claims_in_its_cell(figures):
+    """The figure is its table too: one row per paper claim (ours left out), the residual last, each
+    cell's text its share to two decimals, "n/a" for a claim whose effect does not vary."""
+    from uavmaneuver.analysis.multiverse_inference import RESIDUAL
+
+    fig = figures["decision_sensitivity"][0]
+    (ax,) = fig.axes
+    shares, rows, choices = plotting_sensitivity.sensitivity_cells(sensitivity_table(), PAPER_IDS)
+    assert rows == PAPER_IDS and choices[-1] == RESIDUAL and shares.shape == (8, len(choices))
+    cells = {(round(t.get_position()[1]), round(t.get_position()[0])): t.get_text() for t in ax.texts}
+    assert cells == {(i, j): "n/a" if np.isnan(v) else f"{v:.2f}" for (i, j), v in np.ndenumerate(shares)}
+    assert [t.get_text() for t in ax.get_yticklabels()] == [f"claim {claim_labels.claim_label(c)}" for c in PAPER_IDS]
+    assert ax.get_xticklabels()[-1].get_text() == RESIDUAL

@@ -117,7 +117,7 @@ def robustness_rows(rows):
                           "flipped_by": f, "favourable_spec_id": "spec-b", "holds_favourable_fresh": fresh,
                           "verdict_preregistered": "holds" if h else "refuted", "joint_refuted": 64 - k,
                           "joint_not_shown": 0, "verdict_favourable_fresh": "holds" if fresh else "refuted",
-                          "wording": w} for c, h, k, f, fresh, w in rows])
+                          "wording": w, "joint_holding_t": k // 2, "joint_null_p": 0.5} for c, h, k, f, fresh, w in rows])
 
 
 MV = robustness_rows([

@@ -12,6 +12,7 @@ from uavmaneuver import names
 from uavmaneuver.pipeline import validation
 from uavmaneuver.agents.learning import FAIR_SUFFIX, fair_expert_key
 from uavmaneuver.core.sources import code_digest, script_imports
+from uavmaneuver.report.figure_names import INFERENCE_FIGURES
 
 # config/config.yaml is the base (Snakefile); --configfile files and --config values layer over it.
 BASE_CONFIG = validation.read_yaml(f"{workflow.basedir}/config/config.yaml")
@@ -150,10 +151,14 @@ def main_runs(policies):
     return {policy: run_files(MAIN, policy) for policy in policies}
 
 
+# Every figure's name by target: the name registry's and the multiverse inference's.
+FIGURE_NAMES = {**names.FIGURES, **INFERENCE_FIGURES}
+
+
 def figure_outputs(target):
     """PDF, PNG (in `snakemake --report`, with the caption named after the figure) and the CSV of
     exactly what is drawn."""
-    name = names.FIGURES[target]
+    name = FIGURE_NAMES[target]
     return {
         "pdf": results(f"figures/{name}.pdf"),
         "png": report(
@@ -167,7 +172,7 @@ def figure_outputs(target):
 
 def figure_files(targets):
     return [
-        results(f"figures/{names.FIGURES[t]}.{ext}")
+        results(f"figures/{FIGURE_NAMES[t]}.{ext}")
         for t in targets
         for ext in ("pdf", "png", "csv")
     ]

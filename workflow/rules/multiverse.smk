@@ -81,7 +81,10 @@ rule multiverse_tables:
     input:
         parts=[results(f"multiverse/parts/{d}/{g}.csv") for d, g in mv_parts()],
         # the joint specifications' city effects: the joint null test
-        cities=[results(f"multiverse/parts/joint/{g}.cities.csv") for g in MV_GROUPS["joint"]],
+        cities=[
+            results(f"multiverse/parts/joint/{g}.cities.csv")
+            for g in MV_GROUPS["joint"]
+        ],
     output:
         specifications=results("multiverse/specifications.csv"),
         csv=results("multiverse/robustness.csv"),
@@ -117,6 +120,22 @@ rule multiverse_figure:
         horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/multiverse.py"
+
+
+rule multiverse_sensitivity_figure:
+    input:
+        sensitivity=results("multiverse/decision_sensitivity.csv"),
+    output:
+        **figure_outputs("decision_sensitivity"),
+    log:
+        logs("figures/decision_sensitivity.log"),
+    localrule: True
+    params:
+        code=code("figures/decision_sensitivity.py"),
+        multiverse=config["multiverse"],
+        horizon_slots=config["horizon_slots"],
+    script:
+        "../scripts/figures/decision_sensitivity.py"
 
 
 rule multiverse_check:

@@ -42,7 +42,7 @@ MV_OUTPUTS = [
         "robustness.tex",
         "decision_sensitivity.csv",
     )
-] + figure_files(["multiverse"])
+] + figure_files(["multiverse", *INFERENCE_FIGURES])
 
 
 def mv_readings(specs):

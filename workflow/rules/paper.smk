@@ -10,7 +10,7 @@ PAPER_FIGURES = [
     f
     for t, f in names.FIGURES.items()
     if PAPER_MULTIVERSE or t not in names.MULTIVERSE_FIGURES
-]
+] + (list(INFERENCE_FIGURES.values()) if PAPER_MULTIVERSE else [])
 PAPER_GENERATED = [
     "params",
     "claims",
@@ -44,6 +44,9 @@ rule paper_inputs:
         robustness=results("multiverse/robustness.csv") if PAPER_MULTIVERSE else [],
         specifications=(
             results("multiverse/specifications.csv") if PAPER_MULTIVERSE else []
+        ),
+        sensitivity=(
+            results("multiverse/decision_sensitivity.csv") if PAPER_MULTIVERSE else []
         ),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},

@@ -95,12 +95,14 @@ if p.multiverse_absent is None:
         "MvFreshCities": mv["favourable"]["cities"], "MvFreshSeeds": mv["favourable"]["seeds"],
         "MvFavourablePhrase": multiverse_text.favourable_phrase(specs, robustness, claims, [*choices.simulation, *choices.analysis]),
         "MvOursPhrase": multiverse_text.ours_robustness_phrase(robustness, claims),
+        "MvNullPhrase": multiverse_text.null_test_phrase(robustness, claims),
+        "MvSensitivityPhrase": multiverse_text.sensitivity_phrase(read_table(i.sensitivity), claims),
     })
     write_text(out.robustness, multiverse_text.robustness_table_latex(
         robustness, claims, label="tab:robustness",
-        caption=rf"The original's claims under the multiverse: verdict as registered, in how many of the "
-                rf"{mv['joint']['samples']} joint readings the claim holds, which single choice (one at a time, "
-                r"headline ensemble) flips it, and the favourable reading's verdict on fresh cities."))
+        caption=rf"The original's claims under the multiverse: registered verdict, in how many of the "
+                rf"{mv['joint']['samples']} joint readings it holds (then by the t rule, with the null test's $p$), "
+                r"the favourable reading on fresh cities, and its robustness (naming the single choices that flip it)."))
 else:
     robustness = None
     numbers["MvAbsent"] = latex_escape(p.multiverse_absent)

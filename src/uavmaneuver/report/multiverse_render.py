@@ -21,12 +21,17 @@ def _tested(robustness):
     return set(INFERENCE_COLUMNS) <= set(robustness.columns)
 
 
+def p_text(p):
+    """A p-value as the tables print it (three decimals; "--" for none)."""
+    return "--" if np.isnan(float(p)) else f"{float(p):.3f}"
+
+
 def null_cells(r):
     """A claim's joint null test as two cells: "k of n" specifications holding by the t rule, and
     its p-value ("--" for a claim without joint readings)."""
     if not r.joint_total or np.isnan(float(r.joint_null_p)):
         return ["--", "--"]
-    return [f"{int(r.joint_holding_t)} of {r.joint_total}", f"{float(r.joint_null_p):.3f}"]
+    return [f"{int(r.joint_holding_t)} of {r.joint_total}", p_text(r.joint_null_p)]
 
 
 def n_tested(robustness):

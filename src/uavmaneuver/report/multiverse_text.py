@@ -17,13 +17,16 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.claims import is_part
+from ..analysis.multiverse_inference import ALPHA, RESIDUAL
+from ..analysis.multiverse_robustness import PAPER_CLAIMS
 from ..analysis.verdicts import HOLDS, word
 from .claim_labels import claim_label, in_claim_order
+from .multiverse_render import n_tested, p_text
 from .phrases import join_words
 from .render import WRAP, latex_escape, latex_float
 
-__all__ = ["CHOICE_WORDS", "choices_phrase", "favourable_phrase", "ours_robustness_phrase", 
-           "robustness_table_latex"]
+__all__ = ["CHOICE_WORDS", "choices_phrase", "favourable_phrase", "null_test_phrase", "ours_robustness_phrase",
+           "robustness_table_latex", "sensitivity_phrase"]
 
 #: How the report's prose names the multiverse's choices (a key path without words here is printed as it is).
 CHOICE_WORDS = {"learning.epsilon_decay_per_slot": "the exploration decay",
@@ -61,28 +64,89 @@ def _agreeing(text: str, n: int) -> str:
     return text if n == 1 else re.sub(r"^(fail|depend|hold)s\b", r"\1", text)
 
 
-def _keys_text(flipped: Any) -> str:
-    """The robustness table's ``flipped_by`` cell (key paths joined by ";") as typewriter keys, "none" when empty."""
-    keys = [k for k in str(flipped).split(";") if k and k != "nan"]
-    return ", ".join(_key(k) for k in keys) if keys else "none"
-
-
 def robustness_table_latex(robustness: pd.DataFrame, claims: pd.DataFrame, caption: str, label: str) -> str:
     """The multiverse's verdicts of the original's claims: pre-registered verdict, how many joint
-    readings it holds in (with the CI of that share), the choices whose single change flips it,
-    the favourable reading's verdict on fresh cities and the pre-registered wording."""
+    readings it holds in (with the CI of that share), how many by the t rule and the joint null
+    test's p-value, the favourable reading's verdict on fresh cities and the pre-registered
+    wording, which names the choices whose single change flips the verdict (robustness.csv's
+    ``flipped_by``)."""
     rows = _robustness_rows(robustness, claims)
-    spec = (f"@{{}}l l {WRAP}p{{0.15\\linewidth}}{WRAP}p{{0.33\\linewidth}} l "
-            f"{WRAP}p{{0.24\\linewidth}}@{{}}")
-    header = [r"\#", "Pre-reg.", r"Joint: holds in [95\,\% CI of share]", "Flipped by (one at a time)",
-              "Fresh cities", "Robustness"]
+    spec = f"@{{}}l l {WRAP}p{{0.16\\linewidth}} l l {WRAP}p{{0.42\\linewidth}}@{{}}"
+    header = [r"\#", "Pre-reg.", r"Joint: holds in [95\,\% CI of share]", r"t rule; null $p$", "Fresh cities",
+              "Robustness (the choices that flip it one at a time)"]
     body = []
     for r in rows.itertuples(index=False):
         share = latex_escape(f"[{r.joint_share_ci_low:.2f}, {r.joint_share_ci_high:.2f}]")
+        tested = "--" if np.isnan(float(r.joint_null_p)) else f"{int(r.joint_holding_t)}; {p_text(r.joint_null_p)}"
         body.append([claim_label(r.claim_id), word(r.verdict_preregistered),
-                     f"{int(r.joint_holding)} of {int(r.joint_total)} {share}", _keys_text(r.flipped_by),
-                     word(r.verdict_favourable_fresh), latex_escape(str(r.wording).replace("`", ""), breakable=True)])
+                     f"{int(r.joint_holding)} of {int(r.joint_total)} {share}", tested,
+                     word(r.verdict_favourable_fresh),
+                     latex_escape(str(r.wording).replace("`", ""), breakable=True)])
     return latex_float(spec, header, body, caption, label)  # one row per claim and part: one page at most
+
+
+def null_test_phrase(robustness: pd.DataFrame, claims: pd.DataFrame) -> str:
+    """The joint null test in its registered words for the original's claims and parts: those that
+    hold in more joint readings than if they had no effect (p below 0.05), then the others, how
+    many claims were tested and that the p-values are not adjusted for that number."""
+    rows = _robustness_rows(robustness, claims)
+    rows = rows[rows.joint_null_p.notna()]
+    more = [claim_label(c) for c, p in zip(rows.claim_id, rows.joint_null_p) if p < ALPHA]
+    fewer = len(rows) - len(more)
+
+    each = f"for each of {_claims_text(more)}" if len(more) > 1 else f"for {_claims_text(more)}" if more else ""
+    said = [f"{each}, more joint readings hold than if it had no effect"] if more else []
+    others = "the original's other claims and parts" if more else "the original's claims and parts"
+    said += [f"for {'each of ' if fewer > 1 else ''}{others}, no more joint readings hold than if it had no "
+             "effect"] if fewer else []
+    return (f"{'; '.join(said)} (at $p<{ALPHA:g}$; {n_tested(robustness)} claims tested, every row of the "
+            "robustness table, $p$ not adjusted for that number)")
+
+
+def _claims_text(labels: Sequence[str]) -> str:
+    """ "claim~II", "claims~II and VI"."""
+    return f"claim~{labels[0]}" if len(labels) == 1 else f"claims~{join_words(labels)}"
+
+
+def sensitivity_phrase(sensitivity: pd.DataFrame, claims: pd.DataFrame) -> str:
+    """Which choice moves each of the original's whole claims across the joint readings, in the
+    registered words: *moved mainly by* the choice with the largest share when it is at least 0.5
+    (the claims one choice moves mainly named together), otherwise its two largest choices with
+    their shares. A claim whose shares all print as 0.00 (the joint readings confound the
+    choices) or whose effect does not vary is said so, not given two arbitrary choices."""
+    t = sensitivity.assign(claim_id=sensitivity.claim_id.astype(str))
+    t = t[t.choice != RESIDUAL]
+    mainly, most, confounded, fixed = {}, [], [], []
+    for claim in in_claim_order(claims).claim_id:
+        shares = t[t.claim_id == claim].set_index("choice").variance_share
+        if claim not in PAPER_CLAIMS or shares.empty:
+            continue
+        name = claim_label(claim)
+        if shares.isna().all():
+            fixed.append(name)
+            continue
+        top = shares.sort_values(ascending=False, kind="stable").iloc[:2]
+        words = [CHOICE_WORDS.get(k, _key(k)) for k in top.index]
+        if round(float(top.iloc[0]), 2) == 0:
+            confounded.append(name)
+        elif top.iloc[0] >= 0.5:
+            mainly.setdefault(words[0], []).append((name, top.iloc[0]))
+        else:
+            verb = "is moved " if not most else ""  # the first says it; the others share it
+            most.append(f"claim~{name} {verb}most by {join_words(words)} ({', '.join(f'{v:.2f}' for v in top)})")
+    said = []
+    for choice, named in mainly.items():
+        labels, values = zip(*named)
+        verb = "is" if len(labels) == 1 else "are"
+        said.append(f"{_claims_text(labels)} {verb} moved mainly by {choice} "
+                    f"({join_words([f'{v:.2f}' for v in values])})")
+    said += most
+    if confounded:
+        said.append(f"for {_claims_text(confounded)} no single choice explains a share of the effect beyond the "
+                    "others (every share 0.00: the joint readings confound them)")
+    if fixed:
+        said.append(f"the effect of {_claims_text(fixed)} does not vary across the joint readings")
+    return "; ".join(said)
 
 
 def _reading_text(value: Any) -> str:

@@ -139,6 +139,19 @@ def _indicator_panel(low, rows, shown, first_column):
     low.xaxis.get_major_locator().set_params(integer=True)
 
 
+#: Heights the specification curve needs, inches: a row of curve panels, an indicator row (one
+#: reading) and the legend, titles and axis labels around them.
+CURVE_IN, INDICATOR_IN, FRAME_IN = 1.0, 0.14, 1.1
+
+
+def _height_share(rows, readings):
+    """The share of its print box's height the specification curve takes: what `rows` rows of
+    panels with `readings` indicator rows each need, at most all of it (the default config's
+    choices fill it; a multiverse of few readings leaves the rest of the page to the text)."""
+    need = rows * (CURVE_IN + INDICATOR_IN * readings) + FRAME_IN
+    return min(1.0, need / print_box_in("multiverse")[1])
+
+
 def specification_curve(table, choices, n_cities=None, n_seeds=None, horizon_slots=None):
     """The multiverse's specification curve: for each claim of `table` (rows of
     :func:`specification_rows`), the joint specifications' effects sorted with their CIs, each
@@ -154,7 +167,7 @@ def specification_curve(table, choices, n_cities=None, n_seeds=None, horizon_slo
     shown = [(path, value) for path, values in choices.readings.items() for value in values[1:]]
     ncols, nrows = min(len(claims), 4), int(np.ceil(len(claims) / 4))
     with plt.rc_context(STYLE):
-        fig = plt.figure(figsize=figsize("multiverse"), layout="constrained")
+        fig = plt.figure(figsize=figsize("multiverse", _height_share(nrows, len(shown))), layout="constrained")
         # each indicator row as high as a 7 pt label needs, the curves the rest
         grid = fig.add_gridspec(2 * nrows, ncols, height_ratios=[1, 0.25 * len(shown)] * nrows)
         for i, claim in enumerate(claims):

@@ -110,6 +110,7 @@ FIGURE_BOX = {
     "fig4_ensemble": "fighalf",
     "fig7_fairness": "figfull",
     "multiverse": "figpage",
+    "decision_sensitivity": "figwide",
 }
 
 
