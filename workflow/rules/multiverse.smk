@@ -49,11 +49,15 @@ rule multiverse_part:
         batches=mv_part_batches,
         joint=lambda w: mv_joint_tables() if w.design == "favourable_fresh" else [],
     output:
-        results("multiverse/parts/{design}/{group}.csv"),
+        claims=results("multiverse/parts/{design}/{group}.csv"),
+        # each specification's per-city effects, from the same evaluation as its claims
+        cities=results("multiverse/parts/{design}/{group}.cities.csv"),
     log:
         logs("multiverse/parts/{design}/{group}.log"),
     benchmark:
         benchmarks("multiverse/parts/{design}/{group}.tsv")
+    wildcard_constraints:
+        group=r"[^/.]+",
     params:
         code=code("multiverse_part.py", "ensemble_claims"),
         multiverse=config["multiverse"],
@@ -76,11 +80,17 @@ rule multiverse_part:
 rule multiverse_tables:
     input:
         parts=[results(f"multiverse/parts/{d}/{g}.csv") for d, g in mv_parts()],
+        # the joint specifications' city effects: the joint null test
+        cities=[
+            results(f"multiverse/parts/joint/{g}.cities.csv")
+            for g in MV_GROUPS["joint"]
+        ],
     output:
         specifications=results("multiverse/specifications.csv"),
         csv=results("multiverse/robustness.csv"),
         md=results("multiverse/robustness.md"),
         tex=results("multiverse/robustness.tex"),
+        sensitivity=results("multiverse/decision_sensitivity.csv"),
     log:
         logs("multiverse/tables.log"),
     localrule: True
@@ -88,6 +98,8 @@ rule multiverse_tables:
         code=code("multiverse_tables.py"),
         multiverse=config["multiverse"],
         block_slots=CITIES["block_slots"],
+        claims=config["claims"],
+        root_seed=config["root_seed"],
     script:
         "../scripts/multiverse_tables.py"
 
@@ -108,6 +120,22 @@ rule multiverse_figure:
         horizon_slots=config["horizon_slots"],
     script:
         "../scripts/figures/multiverse.py"
+
+
+rule multiverse_sensitivity_figure:
+    input:
+        sensitivity=results("multiverse/decision_sensitivity.csv"),
+    output:
+        **figure_outputs("decision_sensitivity"),
+    log:
+        logs("figures/decision_sensitivity.log"),
+    localrule: True
+    params:
+        code=code("figures/decision_sensitivity.py"),
+        multiverse=config["multiverse"],
+        horizon_slots=config["horizon_slots"],
+    script:
+        "../scripts/figures/decision_sensitivity.py"
 
 
 rule multiverse_check:

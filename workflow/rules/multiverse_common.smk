@@ -40,8 +40,9 @@ MV_OUTPUTS = [
         "robustness.csv",
         "robustness.md",
         "robustness.tex",
+        "decision_sensitivity.csv",
     )
-] + figure_files(["multiverse"])
+] + figure_files(["multiverse", *INFERENCE_FIGURES])
 
 
 def mv_readings(specs):

@@ -112,6 +112,7 @@ FIGURE_BOX = {
     "fig9_profiles": "figwide",
     "fig10_city_effects": "figpage",
     "multiverse": "figpage",
+    "decision_sensitivity": "figwide",
 }
 
 
