@@ -4,9 +4,8 @@ Every figure is drawn at the size it prints at in the report (plotting_style.FIG
 title says what it draws, on what (the illustrative city, or how many cities), over how many seeds
 and over which horizon, all read from its table. Points with CI whiskers where differences are
 small; bars only for quantities measured from zero (regret). This module draws the illustrative
-city's figures and their twins over the headline cities; :mod:`.plotting_cities` and :mod:`.plotting_designs`
-the other figures of the city ensemble, :mod:`.plotting_studies` the studies (all re-exported
-here, so that every figure is ``plotting.<name>``).
+city's figures and their twins over the headline cities; the other modules ``plotting_*`` the rest,
+re-exported here, so that every figure is ``plotting.<name>``.
 """
 
 import matplotlib.pyplot as plt
