@@ -10,14 +10,15 @@ import numpy as np
 
 def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress=None, mean_snr=None, stderr=True,
                    symmetric=False):
-    """Monte-Carlo estimate of E[sum rate] per (slot, cell) and its standard error.
+    """Monte-Carlo estimate of E[sum rate] per (slot, state) and its standard error; a state is a
+    (cell, level) pair, level-major as the scenario's LoS table (with one level, the cell).
 
     The same `n_samples` shadowing/fading draws are used for every (slot, cell), which keeps the
     estimate smooth in space and time (common random numbers). Every (slot, cell) is computed the
     same way whatever `chunk_slots`; small chunks keep the (slots, cells, samples) temporaries in
     the processor's cache (8 slots take about two thirds of the time of 128).
 
-    `mean_snr` (N, K, C), the links' SNR without fading and shadowing, may be passed when it is
+    `mean_snr` (N, K, L * C), the links' SNR without fading and shadowing, may be passed when it is
     at hand (an :class:`~uavmaneuver.physics.environment.Environment` holds it); ``stderr=False`` skips
     the standard error (returned as None). Neither changes the mean.
 
@@ -27,14 +28,14 @@ def expected_rates(scenario, channel, rng, n_samples=64, chunk_slots=8, progress
 
     Returns
     -------
-    mean, stderr : ndarray, shape (N, C), bps/Hz
-    symmetric_mean : ndarray, shape (N, C), bps/Hz (only with `symmetric`)
+    mean, stderr : ndarray, shape (N, L * C), bps/Hz
+    symmetric_mean : ndarray, shape (N, L * C), bps/Hz (only with `symmetric`)
     """
     k = scenario.n_users
     z = rng.standard_normal((3, n_samples, k))
     f_los = channel.los.random_factor(z[0], z[1], z[2])  # (M, K)
     f_nlos = channel.nlos.random_factor(z[0], z[1], z[2])
-    mean = np.empty((scenario.n_slots, scenario.grid.n_cells))
+    mean = np.empty((scenario.n_slots, scenario.n_states))
     error = np.empty_like(mean) if stderr else None
     if symmetric:
         from ..physics.symmetric import mean_symmetric  # compiled: only the jobs that plan for fairness load it

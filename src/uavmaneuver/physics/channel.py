@@ -268,7 +268,13 @@ class ExpertModel:
 
 def expert_rates(scenario, snr_scale, expert, slots, reward="sum_rate"):
     """Sum rate (or with ``reward="symmetric_rate"`` the symmetric rate) the expert model predicts
-    for every cell, shape (len(slots), C)."""
-    gain = expert.mean_gain(scenario.horizontal_distances(slots), scenario.uav_height_m)  # (T, K, C)
+    for every state (cell, level), shape (len(slots), L * C), bps/Hz, level-major as the
+    scenario's LoS table: each level's at its own altitude (the expert's elevation angle and
+    distance depend on it). With one level, shape (len(slots), C)."""
+    horizontal = scenario.horizontal_distances(slots)  # (T, K, C)
+    if len(scenario.altitudes_m) == 1:
+        gain = expert.mean_gain(horizontal, scenario.uav_height_m)  # (T, K, C)
+    else:
+        gain = np.concatenate([expert.mean_gain(horizontal, h) for h in scenario.altitudes_m], axis=-1)
     rate = {"sum_rate": sum_rate, "symmetric_rate": symmetric_rate}[reward]
     return rate(np.moveaxis(snr_scale * gain, 1, -1))

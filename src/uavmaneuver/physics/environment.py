@@ -22,7 +22,8 @@ from .channel import rician_gain
 class Chunk:
     """Slots ``slot0 .. slot0 + T - 1`` of the environment.
 
-    mean_snr, los : (T, K, C)  SNR without fading/shadowing given each link's state; LoS flags
+    mean_snr, los : (T, K, L * C)  SNR without fading/shadowing given each link's state; LoS flags, per
+        (slot, user, state): a state is (cell, level), level-major; with one level, the cell
     normals : (T, K, 3, S)  every seed's standard normals per (slot, user): shadowing, fading I, Q
     shadowing : (2, T, K, S)  log-normal shadowing if the link were NLoS (0) / LoS (1)
     coefficients : (2, 3)  :meth:`~uavmaneuver.physics.channel.SegmentedChannel.factor_coefficients`
@@ -72,7 +73,7 @@ class Environment:
         self.root_seed = root_seed
         self.scenario_name = scenario_name
         self.chunk_slots = int(chunk_slots)
-        self.mean_snr = np.empty(scenario.los.shape)  # (N, K, C)
+        self.mean_snr = np.empty(scenario.los.shape)  # (N, K, L * C)
         for lo in range(0, scenario.n_slots, self.chunk_slots):
             slots = np.arange(lo, min(lo + self.chunk_slots, scenario.n_slots))
             self.mean_snr[slots] = channel.mean_snr(scenario.los[slots], scenario.distances(slots))

@@ -11,6 +11,7 @@ import numpy as np
 from ..core.artifacts import load_npz, save_npz
 from ..core.streams import stream
 from .geometry import Grid, check_buildings, check_uav_height, inside_footprints, manhattan_layout
+from .maneuvers import StateSpace, check_altitudes, check_maneuvers
 from .mobility import random_waypoint_walk, walk_polyline
 
 
@@ -26,8 +27,14 @@ class Scenario:
     buildings : ndarray, shape (B, 5)
     users_xy : ndarray, shape (N, K, 2)
         User positions per slot, metres.
-    los : ndarray of bool, shape (N, K, C)
-        True where user k at slot n sees a UAV over cell c.
+    los : ndarray of bool, shape (N, K, L * C)
+        True where user k at slot n sees a UAV in state s = (cell, level), numbered
+        ``level * C + cell`` (:mod:`uavmaneuver.physics.maneuvers`); with one level (the paper's)
+        the state is the cell.
+    altitudes_m : tuple of float, shape (L,), optional
+        The altitude levels, m, increasing from ``uav_height_m`` (the default: that one level).
+    maneuvers : str, optional
+        The maneuver set (:data:`~uavmaneuver.physics.maneuvers.MANEUVERS`), default the paper's ``four``.
     """
 
     grid: Grid
@@ -36,6 +43,28 @@ class Scenario:
     buildings: np.ndarray
     users_xy: np.ndarray
     los: np.ndarray
+    altitudes_m: tuple | None = None
+    maneuvers: str = "four"
+
+    def __post_init__(self):
+        levels = (self.uav_height_m,) if self.altitudes_m is None else self.altitudes_m
+        self.altitudes_m = check_altitudes(levels, self.uav_height_m)
+        check_maneuvers(self.maneuvers)
+
+    @property
+    def space(self):
+        """The UAV's states and moves, a :class:`~uavmaneuver.physics.maneuvers.StateSpace`."""
+        return StateSpace(self.grid, self.altitudes_m, self.maneuvers)
+
+    @property
+    def n_states(self):
+        """L * C: the UAV's states (cell, level)."""
+        return len(self.altitudes_m) * self.grid.n_cells
+
+    def transitions(self):
+        """Next state and off flag of every (state, action), two (L * C, A) arrays; with one level
+        and ``four``, :meth:`Grid.transitions` exactly."""
+        return self.space.transitions()
 
     @property
     def n_slots(self):
@@ -61,8 +90,12 @@ class Scenario:
         return np.sqrt(self.squared_horizontal_distances(slots))
 
     def distances(self, slots):
-        """3D user-UAV distances, shape (len(slots), K, C), metres."""
-        return np.sqrt(self.squared_horizontal_distances(slots) + self.uav_height_m**2)
+        """3D user-UAV distances to every state, shape (len(slots), K, L * C), metres (level-major,
+        as :attr:`los`); each level's are ``sqrt(horizontal^2 + altitude^2)``."""
+        squared = self.squared_horizontal_distances(slots)
+        if len(self.altitudes_m) == 1:
+            return np.sqrt(squared + self.uav_height_m**2)
+        return np.sqrt(np.concatenate([squared + h**2 for h in self.altitudes_m], axis=-1))
 
     def los_fraction(self):
         """Share of (slot, user, cell) links that are LoS."""
@@ -79,34 +112,47 @@ class Scenario:
             "uav_height_m": np.float64(self.uav_height_m),
             "start_cell": np.int64(self.start_cell),
         }
+        if len(self.altitudes_m) > 1 or self.maneuvers != "four":  # the paper's files keep their members
+            arrays |= {"altitudes_m": np.array(self.altitudes_m), "maneuvers": np.array(self.maneuvers)}
         save_npz(path, arrays, meta)
 
     @classmethod
     def load(cls, path):
         a, _ = load_npz(path)
         grid = Grid(float(a["area_m"]), int(a["grid_cells"]), int(a["step_cells"]))
-        return cls(grid, float(a["uav_height_m"]), int(a["start_cell"]), a["buildings"], a["users_xy"], a["los"])
+        extra = {"altitudes_m": tuple(a["altitudes_m"].tolist()), "maneuvers": str(a["maneuvers"])} if "maneuvers" in a else {}
+        return cls(grid, float(a["uav_height_m"]), int(a["start_cell"]), a["buildings"], a["users_xy"], a["los"], **extra)
 
 
-def compute_los(users_xy, grid, buildings, uav_height_m, chunk_slots=32, progress=None):
-    """LoS flags of every (slot, user, cell) link, shape (N, K, C), computed in slot chunks.
+def compute_los(users_xy, grid, buildings, uav_height_m, chunk_slots=32, progress=None, altitudes_m=None):
+    """LoS flags of every (slot, user, state) link, shape (N, K, L * C), computed in slot chunks.
 
-    The flags are exactly :func:`~uavmaneuver.physics.geometry.line_of_sight`'s, decided link by link by
-    compiled code (:mod:`uavmaneuver.physics.sightlines`), about ten times faster than numpy's batches.
-    `progress(slots_done, n_slots)`, if given, is called after each chunk.
+    The flags are exactly :func:`~uavmaneuver.physics.geometry.line_of_sight`'s at each level's
+    altitude, decided link by link by compiled code (:mod:`uavmaneuver.physics.sightlines`), about
+    ten times faster than numpy's batches. `altitudes_m` (L,), m, defaults to ``(uav_height_m,)``:
+    the paper's one level, whose table is then (N, K, C); the states are level-major, as in
+    :class:`Scenario`. `progress(slots_done, n_slots)`, if given, is called after each chunk.
     """
     from .sightlines import los_flags  # compiled: importing this module needs no numba
 
     uav_height_m = check_uav_height(uav_height_m)
+    levels = check_altitudes((uav_height_m,) if altitudes_m is None else altitudes_m, uav_height_m)
     boxes = np.ascontiguousarray(check_buildings(buildings))
     users_xy = np.ascontiguousarray(users_xy, dtype=float)
     cells = np.ascontiguousarray(grid.centres)
-    n = users_xy.shape[0]
-    out = np.empty((n, users_xy.shape[1], grid.n_cells), dtype=bool)
+    n, k, c = users_xy.shape[0], users_xy.shape[1], grid.n_cells
+    out = np.empty((n, k, len(levels) * c), dtype=bool)
+    level_out = out if len(levels) == 1 else np.empty((min(chunk_slots, n), k, c), dtype=bool)
     for lo in range(0, n, chunk_slots):
-        los_flags(users_xy[lo : lo + chunk_slots], cells, boxes, uav_height_m, out[lo : lo + chunk_slots])
+        hi = min(lo + chunk_slots, n)
+        for j, height in enumerate(levels):
+            if len(levels) == 1:
+                los_flags(users_xy[lo:hi], cells, boxes, height, out[lo:hi])
+            else:  # the compiled loop fills a contiguous (T, K, C) block, copied into level j's columns
+                los_flags(users_xy[lo:hi], cells, boxes, height, level_out[: hi - lo])
+                out[lo:hi, :, j * c:(j + 1) * c] = level_out[: hi - lo]
         if progress is not None:
-            progress(min(lo + chunk_slots, n), n)
+            progress(hi, n)
     return out
 
 
@@ -164,7 +210,7 @@ def build_users(cfg, area_m, buildings, n_slots, root_seed, name):
     return users
 
 
-def build_scenario(cfg, n_slots, root_seed, name, progress=None):
+def build_scenario(cfg, n_slots, root_seed, name, progress=None, *, altitudes_m=None, maneuvers="four"):
     """Build a :class:`Scenario` from the ``scenario`` config section.
 
     Parameters
@@ -177,6 +223,10 @@ def build_scenario(cfg, n_slots, root_seed, name, progress=None):
     name : str
         Scenario name; random layouts and walks are keyed by it.
     progress : callable(slots_done, n_slots), optional
+    altitudes_m : sequence of float, optional
+        The UAV's altitude levels, m, from ``uav_height_m`` up (default: that one level).
+    maneuvers : str, optional
+        The maneuver set (:data:`~uavmaneuver.physics.maneuvers.MANEUVERS`).
     """
     if int(n_slots) < 1:
         raise ValueError(f"horizon_slots must be >= 1, got {n_slots}")
@@ -189,8 +239,9 @@ def build_scenario(cfg, n_slots, root_seed, name, progress=None):
     start = grid.cell_of(cfg["uav_start_m"], name="scenario.uav_start_m")
     buildings = build_buildings({**cfg["buildings"], "area_m": area}, root_seed, name)
     users = build_users(cfg["users"], area, buildings, int(n_slots), root_seed, name)
-    los = compute_los(users, grid, buildings, float(cfg["uav_height_m"]), progress=progress)
-    return Scenario(grid, float(cfg["uav_height_m"]), start, buildings, users, los)
+    height = float(cfg["uav_height_m"])
+    los = compute_los(users, grid, buildings, height, progress=progress, altitudes_m=altitudes_m)
+    return Scenario(grid, height, start, buildings, users, los, altitudes_m, check_maneuvers(maneuvers))
 
 
 def users_in_buildings(scenario):
