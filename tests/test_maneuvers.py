@@ -72,10 +72,9 @@ def brute_force_transitions(grid, altitudes, name):
 @pytest.mark.parametrize("levels", [(100.0,), (100.0, 130.0), (100.0, 120.0, 160.0)])
 @pytest.mark.parametrize("grid", GRIDS[:3], ids=lambda g: f"n{g.n}s{g.step_cells}")
 def test_transitions_match_a_move_by_move_brute_force(grid, levels, name):
-    space = StateSpace(grid, levels, name)
-    nxt, off = space.transitions()
+    nxt, off = state_transitions(grid, len(levels), name)
     want_n, want_o = brute_force_transitions(grid, levels, name)
-    assert nxt.shape == (len(levels) * grid.n_cells, space.n_actions)
+    assert nxt.shape == (len(levels) * grid.n_cells, len(maneuver_steps(name)[0]))
     assert np.array_equal(nxt, want_n) and np.array_equal(off, want_o)
 
 
@@ -111,3 +110,7 @@ def test_bad_sets_and_levels_are_refused_with_the_key():
     with pytest.raises(ValueError, match="at least one"):
         check_altitudes([], 100.0)
     assert check_altitudes([100, 130], 100.0) == (100.0, 130.0)
+    for horizontal in ("four", "eight"):  # levels it could never reach
+        with pytest.raises(ValueError, match=f"scenario.maneuvers = {horizontal} never leaves the first"):
+            StateSpace(Grid(200.0, 4), (100.0, 150.0), horizontal)
+    assert StateSpace(Grid(200.0, 4), (100.0,), "full").n_actions == 27  # one level: moves up and down are flagged

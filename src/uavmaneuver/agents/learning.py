@@ -12,7 +12,6 @@ import numpy as np
 
 from ..core.streams import stream
 from ..physics.channel import expert_rates
-from ..physics.geometry import N_ACTIONS
 
 PRETRAIN_METHODS = ("q_learning", "value_iteration")
 #: Marks the pre-training of a fair learner on an expert: ``plos.fair``.
@@ -63,13 +62,14 @@ class QLearningParams:
 
 
 def action_rewards(cell_rates, transitions, offgrid_penalty):
-    """Reward of every (cell, action): the rate of the cell it leads to, minus the off-grid penalty."""
+    """Reward of every (state, action), shape (S, A): the rate (S,) of the state it leads to, minus
+    the off-grid penalty where the move would leave the grid or the levels."""
     nxt, off = transitions
     return cell_rates[nxt] - offgrid_penalty * off
 
 
 def pretrain_value_iteration(rewards, transitions, gamma, tolerance=1e-9, max_iterations=100_000):
-    """Exact fixed point Q* of the Bellman optimality equation for a static reward table (C, A)."""
+    """Exact fixed point Q* of the Bellman optimality equation for a static reward table (S, A)."""
     nxt, _ = transitions
     q = np.zeros_like(rewards)
     for iteration in range(1, max_iterations + 1):
@@ -93,17 +93,18 @@ def pretrain_q_learning(rewards, transitions, params, start_cell, rng, episode_s
 
     Returns
     -------
-    q : ndarray, shape (C, A)
+    q : ndarray, shape (S, A)
     episodes : int
     """
     nxt = transitions[0].tolist()
     r = rewards.tolist()
-    q = [[0.0] * N_ACTIONS for _ in r]
+    n_actions = rewards.shape[1]
+    q = [[0.0] * n_actions for _ in r]
     alpha, gamma = params.alpha, params.gamma
     snapshot = np.zeros_like(rewards)
     for episode in range(1, (budget_episodes or max_episodes) + 1):
         s = start_cell
-        for a in rng.integers(0, N_ACTIONS, size=episode_slots).tolist():
+        for a in rng.integers(0, n_actions, size=episode_slots).tolist():
             s2 = nxt[s][a]
             row = q[s]
             row[a] += alpha * (r[s][a] + gamma * max(q[s2]) - row[a])
@@ -150,15 +151,16 @@ def pretrain(scenario, channel, expert, params, method, pretrain_cfg, rng, rewar
     positions (paper Section III-B), by Q-learning episodes or exactly by value iteration; an
     integer ``pretrain_cfg["budget_episodes"]`` runs exactly that many Q-learning episodes instead,
     whatever `method` says (:func:`pretrain_method`). The fair learner's is trained on the expert's
-    symmetric rate (``reward="symmetric_rate"``).
+    symmetric rate (``reward="symmetric_rate"``). Over the scenario's states (cell, level) and
+    maneuver set: the expert's rates at every level, each at its altitude.
 
     Returns
     -------
-    q : ndarray, shape (C, A)
+    q : ndarray, shape (S, A)
     info : dict  (method, iterations or episodes)
     """
     method = pretrain_method(method, pretrain_cfg)
-    transitions = scenario.grid.transitions()
+    transitions = scenario.transitions()
     rates = expert_rates(scenario, channel.snr_scale, expert, [0], reward)[0]
     rewards = action_rewards(rates, transitions, params.offgrid_penalty)
     if method == "value_iteration":

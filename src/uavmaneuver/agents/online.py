@@ -32,9 +32,9 @@ class OnlineQLearner:
         if reward not in REWARDS:
             raise ValueError(f"reward must be one of {', '.join(REWARDS)}, got {reward!r}")
         self.symmetric = reward == "symmetric_rate"  # else the sum rate, which rate_out records either way
-        self.q0 = np.asarray(q0, float)  # (C, A)
+        self.q0 = np.asarray(q0, float)  # (S, A) over states (cell, level) and the maneuver set's moves
         self.params = params
-        self.next_cell, off = transitions  # (C, A)
+        self.next_cell, off = transitions  # (S, A)
         self.penalty = -params.offgrid_penalty * off
 
     def start(self, rngs):

@@ -27,7 +27,10 @@ from ..physics.geometry import N_ACTIONS
 class Agent(Protocol):
     """What a plug-in agent implements (a class; nothing to inherit).
 
-    ``Agent(n_cells, n_actions, rngs, **params)`` builds the agent for S seeds: `rngs` is a list
+    ``Agent(n_cells, n_actions, rngs, **params)`` builds the agent for S seeds: `n_cells` counts
+    the UAV's states, the grid's cells times the altitude levels (with the paper's one level, the
+    cells), `n_actions` the moves of the scenario's maneuver set
+    (:mod:`uavmaneuver.physics.maneuvers`; the paper's five by default); `rngs` is a list
     of S numpy Generators, one per seed, from the pipeline's name-keyed streams (the agent's only
     source of randomness, so runs are reproducible and independent of batching), and `params`
     are the agent's own settings from the config.
@@ -41,10 +44,11 @@ class Agent(Protocol):
         Parameters
         ----------
         cells : ndarray of int64, shape (S,)
-            The UAV's cell per seed at this slot, in ``0 .. n_cells - 1`` (read-only).
+            The UAV's state per seed at this slot, in ``0 .. n_cells - 1`` (read-only): its cell,
+            or with several levels ``level * C + cell`` for a grid of C cells.
         rewards : ndarray of float64, shape (S,), or None
             Reward of the previous action (bps/Hz): the sum rate measured now at `cells`, minus
-            ``learning.offgrid_penalty`` if that action tried to leave the grid. None on the first
+            ``learning.offgrid_penalty`` if that action tried to leave the grid or the levels. None on the first
             slot, where there is no previous action.
 
         An agent whose ``act`` also takes a ``symmetric_rates`` argument is given, as
@@ -54,7 +58,8 @@ class Agent(Protocol):
         Returns
         -------
         actions : ndarray of int, shape (S,)
-            In ``0 .. n_actions - 1``, the paper's order (hover, left, right, forward, backward).
+            In ``0 .. n_actions - 1``, the maneuver set's order (for ``four``, the paper's: hover,
+            left, right, forward, backward).
             The action returned on the last slot is not flown.
         """
 
@@ -109,9 +114,10 @@ class PluginError(RuntimeError):
     """A plug-in agent failed while flying: the message names the policy, its seeds and the slot."""
 
 
-def checked_actions(actions, n_seeds, name):
+def checked_actions(actions, n_seeds, name, n_actions=N_ACTIONS):
     """`actions` as an intp array (S,), or a ValueError saying what the agent returned instead:
-    NaN, fractional values, floats holding whole numbers, a wrong shape or an action out of range."""
+    NaN, fractional values, floats holding whole numbers, a wrong shape or an action outside
+    ``0 .. n_actions - 1``."""
     a = np.asarray(actions)
     if a.shape != (n_seeds,):
         raise ValueError(f"{name}.act must return {n_seeds} integer actions, shape ({n_seeds},); "
@@ -123,14 +129,14 @@ def checked_actions(actions, n_seeds, name):
         if not np.isfinite(a).all() or (a != np.round(a)).any():
             bad = a[~np.isfinite(a) | (a != np.round(a))]
             raise ValueError(f"{name}.act returned non-integer actions (e.g. {bad[0].item()!r}); it must return "
-                             f"integers in 0..{N_ACTIONS - 1}")
+                             f"integers in 0..{n_actions - 1}")
         raise ValueError(f"{name}.act returned whole numbers as {a.dtype}; return integers (e.g. "
                          f"actions.astype(int))")
     if a.dtype.kind not in "iu":
         raise ValueError(f"{name}.act must return {n_seeds} integer actions, shape ({n_seeds},); "
                          f"got dtype {a.dtype}, shape {a.shape}")
-    if a.min() < 0 or a.max() >= N_ACTIONS:
-        raise ValueError(f"{name}.act returned actions {a.min()}..{a.max()}, outside 0..{N_ACTIONS - 1}")
+    if a.min() < 0 or a.max() >= n_actions:
+        raise ValueError(f"{name}.act returned actions {a.min()}..{a.max()}, outside 0..{n_actions - 1}")
     return a.astype(np.intp, copy=False)
 
 
@@ -145,8 +151,9 @@ class PluginPolicy:
     ----------
     agent_class : type
         A class following :class:`Agent`, e.g. from :func:`load_agent`.
-    transitions : (ndarray, ndarray), shapes (C, A)
-        Next cell and off-grid flag per (cell, action): ``Grid.transitions()``.
+    transitions : (ndarray, ndarray), shapes (S, A)
+        Next state and off flag per (state, action): ``Scenario.transitions()``; S and A are the
+        agent's `n_cells` and `n_actions`.
     offgrid_penalty : float
         bps/Hz subtracted from the reward of a move that tries to leave the grid.
     params : dict, optional
@@ -161,10 +168,10 @@ class PluginPolicy:
         self.agent_class, self.params = agent_class, dict(params or {})
         self.name, self.seeds = name or agent_class.__name__, seeds
         self.next_cell, off = transitions
-        self.penalty = offgrid_penalty * off  # (C, A)
+        self.penalty = offgrid_penalty * off  # (S, A)
 
     def start(self, rngs):
-        self.agent = self.agent_class(self.next_cell.shape[0], N_ACTIONS, list(rngs), **self.params)
+        self.agent = self.agent_class(*self.next_cell.shape, list(rngs), **self.params)
         self.prev_penalty = None  # penalty of each seed's previous action; None before the first
         self.symmetric = "symmetric_rates" in inspect.signature(self.agent.act).parameters
         self.slot0 = 0
@@ -182,7 +189,7 @@ class PluginPolicy:
             extra = {"symmetric_rates": self._symmetric_rates(chunk, t, cells)} if self.symmetric else {}
             try:
                 actions = checked_actions(self.agent.act(cells, rewards, **extra), len(cells),
-                                          self.agent_class.__name__)
+                                          self.agent_class.__name__, self.next_cell.shape[1])
             except Exception as err:  # the user's code: say where it failed
                 raise PluginError(f"plug-in policy {self.name!r}{self._seeds()}, slot {self.slot0 + t}: "
                                   f"{type(err).__name__}: {err}") from err
@@ -213,7 +220,7 @@ def run_plugin(entry, params, scenario, channel, seeds, *, root_seed, scenario_n
     holds, exactly as :func:`uavmaneuver.agents.runs.run_policy` returns them for a built-in policy."""
     from .runs import run_agent
 
-    policy = PluginPolicy(load_agent(entry), scenario.grid.transitions(), offgrid_penalty, params, name=name,
+    policy = PluginPolicy(load_agent(entry), scenario.transitions(), offgrid_penalty, params, name=name,
                           seeds=[int(s) for s in seeds])
     return run_agent(policy, name, scenario, channel, seeds, root_seed=root_seed, scenario_name=scenario_name,
                      chunk_slots=chunk_slots, progress=progress)

@@ -10,7 +10,8 @@ from ..core.streams import stream
 from ..names import FAIR_LEARNERS, FAIR_POLICIES, LEARNERS, POLICIES, REFERENCES  # noqa: F401 (interface)
 from ..physics.channel import expert_rates
 from ..physics.environment import Environment
-from ..physics.geometry import N_ACTIONS, Grid
+from ..physics.geometry import Grid
+from ..physics.maneuvers import state_transitions
 from .oracle import best_static_cell, plan_oracle
 
 
@@ -20,12 +21,26 @@ def check_policy(name):
     return name
 
 
-def toward_table(grid: Grid):
-    """Action that brings the UAV closest to each target cell, shape (C, C); hover wins ties."""
-    nxt, _ = grid.transitions()
-    ix, iy = np.arange(grid.n_cells) % grid.n, np.arange(grid.n_cells) // grid.n  # integer cell coordinates
-    dist2 = (ix[nxt][:, :, None] - ix) ** 2 + (iy[nxt][:, :, None] - iy) ** 2  # (C, A, C), exact in integers
-    return dist2.argmin(axis=1).astype(np.int8)  # argmin keeps the first minimum: hover is action 0
+def toward_table(grid: Grid, n_levels=1, maneuvers="four", block=64):
+    """Action that brings the UAV closest to each target state, shape (S, S) int8 with S = L * C
+    states (cell, level), level-major (with one level, the cells); hover wins ties.
+
+    Closest in the integer coordinates (ix, iy, level): cells along x and y, levels along the
+    altitude, the squared distance exact in integers. Targets are taken `block` at a time, so
+    the (S, A, block) temporary stays small whatever the states and moves (a table of every
+    (state, action, target) of ``full`` at three levels of 400 cells would take 300 MiB).
+    """
+    nxt, _ = state_transitions(grid, n_levels, maneuvers)
+    states = np.arange(nxt.shape[0])
+    cell, level = states % grid.n_cells, states // grid.n_cells
+    coords = np.stack([cell % grid.n, cell // grid.n, level])  # (3, S)
+    moved = coords[:, nxt][..., None]  # (3, S, A, 1)
+    toward = np.empty((len(states), len(states)), dtype=np.int8)
+    for lo in range(0, len(states), block):
+        target = coords[:, None, None, lo:lo + block]  # (3, 1, 1, B)
+        dist2 = ((moved - target) ** 2).sum(axis=0)  # (S, A, B)
+        toward[:, lo:lo + block] = dist2.argmin(axis=1)  # argmin keeps the first minimum: hover is action 0
+    return toward
 
 
 class SlotPolicy:
@@ -100,12 +115,13 @@ class DeterministicPolicy(OpenLoopPolicy):
 
 
 class TargetFollower(DeterministicPolicy):
-    """Flies toward a per-slot target cell (the heuristic, and static_best with a fixed target)."""
+    """Flies toward a per-slot target state (the heuristic, and static_best with a fixed target),
+    one move per slot, over the states (cell, level) and moves of `scenario`."""
 
-    def __init__(self, grid, targets):
+    def __init__(self, scenario, targets):
         self.targets = np.asarray(targets, dtype=np.intp)  # (N,)
-        self.next_cell = grid.transitions()[0]
-        self.toward = toward_table(grid)
+        self.next_cell = scenario.transitions()[0]
+        self.toward = toward_table(scenario.grid, len(scenario.altitudes_m), scenario.maneuvers)
 
     def start(self, rngs):
         pass
@@ -120,7 +136,9 @@ class TargetFollower(DeterministicPolicy):
 
 class Heuristic(TargetFollower):
     """Paper Section IV: each slot, maximise the probabilistic-LoS sum rate over the grid (P2.n)
-    for the current user positions, then take the action that moves toward that cell.
+    for the current user positions, then take the action that moves toward that cell; with
+    several altitude levels the maximum is over cells and levels, each level's model at its own
+    altitude (:func:`~uavmaneuver.physics.channel.expert_rates`).
 
     The targets are computed `chunk_slots` slots at a time; they do not depend on the chunk size,
     and small chunks keep the temporaries in the processor's cache (on a headline city, 16 slots
@@ -132,21 +150,22 @@ class Heuristic(TargetFollower):
             expert_rates(scenario, snr_scale, expert, np.arange(lo, min(lo + chunk_slots, scenario.n_slots))).argmax(axis=1)
             for lo in range(0, scenario.n_slots, chunk_slots)
         ])
-        super().__init__(scenario.grid, targets)
+        super().__init__(scenario, targets)
 
 
 class StaticBest(TargetFollower):
-    """Reference: fly to the cell with the best expected total rate in hindsight, then hover."""
+    """Reference: fly to the state (cell, level) with the best expected total rate in hindsight,
+    then hover."""
 
     def __init__(self, scenario, expected):
-        super().__init__(scenario.grid, np.full(scenario.n_slots, best_static_cell(expected)))
+        super().__init__(scenario, np.full(scenario.n_slots, best_static_cell(expected)))
 
 
 class Oracle(DeterministicPolicy):
     """Reference: the clairvoyant DP plan on expected rates (see :mod:`uavmaneuver.agents.oracle`)."""
 
     def __init__(self, scenario, expected):
-        self.transitions = scenario.grid.transitions()
+        self.transitions = scenario.transitions()
         self.plan, _ = plan_oracle(expected, self.transitions)
 
     def start(self, rngs):
@@ -160,16 +179,17 @@ class Oracle(DeterministicPolicy):
 
 
 class RandomWalk(OpenLoopPolicy):
-    """Reference: a uniformly random action every slot (moves off the grid keep it in place)."""
+    """Reference: a uniformly random action of the maneuver set every slot (moves off the grid or
+    the levels keep it in place)."""
 
-    def __init__(self, grid):
-        self.next_cell = grid.transitions()[0]
+    def __init__(self, scenario):
+        self.next_cell = scenario.transitions()[0]
 
     def start(self, rngs):
         self.rngs = rngs
 
     def prepare(self, slot0, n_slots):
-        self.actions = np.stack([g.integers(0, N_ACTIONS, n_slots) for g in self.rngs], axis=1)
+        self.actions = np.stack([g.integers(0, self.next_cell.shape[1], n_slots) for g in self.rngs], axis=1)
 
     def act(self, t, cells, rates):
         return self.next_cell[cells, self.actions[t]]
@@ -178,7 +198,9 @@ class RandomWalk(OpenLoopPolicy):
 def make_policy(name, scenario, channel, *, params=None, q0=None, expert=None, expected=None):
     """Build policy `name`; learners need `params` (:class:`~uavmaneuver.agents.learning.QLearningParams`
     or the equivalent dict) and `q0`, the heuristic an `expert`, the clairvoyant references the
-    `expected` rate table (N, C) (the fair oracle: the expected symmetric rate's). The fair
+    `expected` rate table (N, S) over the scenario's states (the fair oracle: the expected
+    symmetric rate's). Every design flies the scenario's states (cell, level) with its maneuver
+    set (:meth:`~uavmaneuver.physics.scenario.Scenario.transitions`); `q0` is (S, A). The fair
     learners are the same learner rewarded with the symmetric rate."""
     check_policy(name)
     if name in LEARNERS + FAIR_LEARNERS:
@@ -190,13 +212,13 @@ def make_policy(name, scenario, channel, *, params=None, q0=None, expert=None, e
         if not isinstance(params, QLearningParams):
             params = QLearningParams(**params)  # the ``learning`` config section
         reward = "symmetric_rate" if name in FAIR_LEARNERS else "sum_rate"
-        return OnlineQLearner(q0, params, scenario.grid.transitions(), reward)
+        return OnlineQLearner(q0, params, scenario.transitions(), reward)
     if name == "heuristic":
         if expert is None:
             raise ValueError("policy 'heuristic' needs the expert model it assumes")
         return Heuristic(scenario, channel.snr_scale, expert)
     if name == "random":
-        return RandomWalk(scenario.grid)
+        return RandomWalk(scenario)
     if expected is None:
         raise ValueError(f"policy {name!r} needs the expected-rate table")
     return StaticBest(scenario, expected) if name == "static_best" else Oracle(scenario, expected)
@@ -215,7 +237,8 @@ def simulate(policy, env: Environment, policy_key, progress=None):
 
     Returns
     -------
-    dict with ``rate`` (S, N) float32 bps/Hz, ``cell`` (S, N) int16, ``los_users`` (S, N) int8
+    dict with ``rate`` (S, N) float32 bps/Hz, ``cell`` (S, N) int16 (the UAV's state, level * C +
+    cell; with one level its cell), ``los_users`` (S, N) int8
     """
     sc = env.scenario
     n_seeds, n_slots = len(env.seeds), sc.n_slots

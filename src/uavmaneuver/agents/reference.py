@@ -11,7 +11,6 @@ import math
 import numpy as np
 
 from ..core.streams import stream
-from ..physics.geometry import N_ACTIONS
 
 
 def plain_online_q_learning(scenario, channel, seeds, root_seed, scenario_name, q0, params, policy_key, n_slots=None):
@@ -19,22 +18,24 @@ def plain_online_q_learning(scenario, channel, seeds, root_seed, scenario_name, 
 
     Draws exactly the random numbers of :class:`~uavmaneuver.agents.online.OnlineQLearner` run in
     :func:`~uavmaneuver.agents.policies.simulate` (the streams are sequential, so one draw per slot equals
-    one draw per chunk), hence gives the same cells and, up to rounding, the same rates.
+    one draw per chunk), hence gives the same cells and, up to rounding, the same rates; over the
+    scenario's states (cell, level) and moves, each at its cell's centre and its level's altitude.
 
     Returns
     -------
     rate : ndarray, shape (S, n_slots)
-    cell : ndarray, shape (S, n_slots)
+    cell : ndarray, shape (S, n_slots)  the UAV's state ``level * C + cell`` (one level: its cell)
     """
     sc = scenario
     n_slots = sc.n_slots if n_slots is None else n_slots
-    nxt, off = sc.grid.transitions()
-    nxt, off = nxt.tolist(), off.tolist()
+    nxt, off = sc.transitions()
+    nxt, off, n_actions = nxt.tolist(), off.tolist(), nxt.shape[1]
     centres = sc.grid.centres.tolist()
+    n_cells = len(centres)
     states = {True: channel.los, False: channel.nlos}
     beta = {s: 10 ** (st.beta_db / 10) for s, st in states.items()}
     k_factor = {s: st.k_linear for s, st in states.items()}
-    snr_scale, height = channel.snr_scale, sc.uav_height_m
+    snr_scale = channel.snr_scale
     rates = np.zeros((len(seeds), n_slots))
     cells = np.zeros((len(seeds), n_slots), dtype=int)
     for i, seed in enumerate(seeds):
@@ -48,7 +49,8 @@ def plain_online_q_learning(scenario, channel, seeds, root_seed, scenario_name, 
             snr = 0.0
             for k in range(sc.n_users):
                 ux, uy = sc.users_xy[n, k]
-                d = math.sqrt((ux - centres[s][0]) ** 2 + (uy - centres[s][1]) ** 2 + height**2)
+                (cx, cy), height = centres[s % n_cells], sc.altitudes_m[s // n_cells]
+                d = math.sqrt((ux - cx) ** 2 + (uy - cy) ** 2 + height**2)
                 los = bool(sc.los[n, k, s])
                 st = states[los]
                 xi = 10 ** (st.shadowing_std_db * z[k][0] / 10)
@@ -61,11 +63,11 @@ def plain_online_q_learning(scenario, channel, seeds, root_seed, scenario_name, 
                 ps, pa, penalty = prev
                 q[ps][pa] += params.alpha * (r + penalty + params.gamma * max(q[s]) - q[ps][pa])
             best = max(q[s])
-            ties = [a for a in range(N_ACTIONS) if q[s][a] == best]
+            ties = [a for a in range(n_actions) if q[s][a] == best]
             # decayed exploration, never below its floor (eq. of QLearningParams, in scalars)
             epsilon = max(params.epsilon * math.exp(-params.epsilon_decay_per_slot * n), params.epsilon_min)
             if u[0] < epsilon:
-                a = min(int(u[0] / epsilon * N_ACTIONS), N_ACTIONS - 1)
+                a = min(int(u[0] / epsilon * n_actions), n_actions - 1)
             else:
                 a = ties[int(u[1] * len(ties))]
             prev = (s, a, -params.offgrid_penalty if off[s][a] else 0.0)

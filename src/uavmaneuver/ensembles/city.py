@@ -38,7 +38,6 @@ from ..names import (
 from ..physics.channel import fit_los_probability
 from ..physics.cities import build_city, city_name, city_properties
 from ..physics.environment import Environment
-from ..physics.geometry import N_ACTIONS
 from .summaries import CITY_KEYS, summarise, summary_parts
 
 #: The expert whose (C, D) the fitted expert replaces.
@@ -224,7 +223,7 @@ class City:
 
 
 def expected_table(city, policy):
-    """The expected-rate table `policy` plans on (N, C): the fair oracle's comes from the same
+    """The expected-rate table `policy` plans on (N, S) over the city's states: the fair oracle's comes from the same
     draws, in the same pass, computed only where the specification decides fairness."""
     spec = city.spec
     tables = city.shared(CacheKey("expected", city.key, (spec.channel, spec.mc_samples, spec.fairness)),
@@ -236,10 +235,11 @@ def expected_table(city, policy):
 
 
 def learner_table(city, expert, set_name, objective):
-    """The Q-table a learner starts from (C, A): zeros without an expert, else pre-trained on
+    """The Q-table a learner starts from (S, A) over the city's states and moves: zeros without an
+    expert, else pre-trained on
     `expert`; sets and specifications that agree on what the table depends on share it."""
     if expert == "none":
-        return np.zeros((city.scenario.grid.n_cells, N_ACTIONS))
+        return np.zeros(city.scenario.transitions()[0].shape)
     spec, params = city.spec, city.spec.learning[set_name]
     inputs, uses_stream = pretrain_inputs(params, spec.pretrain.method, spec.pretrain.section())
     stream_of = (fair_expert_key(expert, objective), set_name) if uses_stream else ()
@@ -257,7 +257,7 @@ def build_agent(city, run):
     spec, sc = city.spec, city.scenario
     if run.policy == PLUGIN:  # a user's agent, on the same cities, seeds and channel draws
         plugin = spec.plugins[run.key]
-        return PluginPolicy(load_agent(plugin["entry"]), sc.grid.transitions(), spec.offgrid_penalty, plugin["params"])
+        return PluginPolicy(load_agent(plugin["entry"]), sc.transitions(), spec.offgrid_penalty, plugin["params"])
     if run.policy in LEARNERS + FAIR_LEARNERS:
         return make_policy(run.policy, sc, spec.channel, params=spec.learning_section(run.learning_set),
                            q0=learner_table(city, run.expert, run.learning_set, reward(run.policy)))

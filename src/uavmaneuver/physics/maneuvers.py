@@ -132,7 +132,8 @@ class StateSpace:
     altitudes_m : tuple of float, shape (L,)
         The altitude of each level, m, increasing; level 0 is the paper's H.
     maneuvers : str
-        One of :data:`MANEUVERS`.
+        One of :data:`MANEUVERS`; with several levels, one that moves between them (``vertical``
+        or ``full``): the levels of a horizontal set could never be reached.
     """
 
     grid: Grid
@@ -142,6 +143,9 @@ class StateSpace:
     def __post_init__(self):
         check_maneuvers(self.maneuvers)
         object.__setattr__(self, "altitudes_m", check_altitudes(self.altitudes_m, key="altitudes_m"))
+        if self.n_levels > 1 and not maneuver_steps(self.maneuvers)[1][:, 2].any():
+            raise ValueError(f"scenario.altitudes_m lists {self.n_levels} levels, but scenario.maneuvers = "
+                             f"{self.maneuvers} never leaves the first; use vertical or full, or one level")
 
     @property
     def n_levels(self):
