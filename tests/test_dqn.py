@@ -57,8 +57,8 @@ def test_features_are_the_registered_inputs(channel):
     sc.users_xy[:] = [[10.0, -20.0], [25.0, 5.0]]
     x = Features(sc)(np.array([0, 24]), 5)
     centre = sc.grid.centres[[0, 24]] / 25
-    np.testing.assert_allclose(x[:, :2], centre)
-    np.testing.assert_allclose(x[:, 2:6], [[0.4, -0.8, 1.0, 0.2]] * 2)
+    np.testing.assert_allclose(x[:, :2], centre, rtol=1e-6)  # float32
+    np.testing.assert_allclose(x[:, 2:6], [[0.4, -0.8, 1.0, 0.2]] * 2, rtol=1e-6)
     np.testing.assert_array_equal(x[:, 6], 0)  # one level: 0
     np.testing.assert_allclose(x[:, 7], 2 * 5 / 10 - 1)
 
@@ -108,5 +108,5 @@ def test_stored_transitions_are_the_flown_moves_rewarded_as_the_tabular_learner(
     np.testing.assert_array_equal(moved, cell[:, 1:])
     off = np.take_along_axis(learner.off[cell[:, :-1]], a[..., None], axis=2)[..., 0]
     assert off.any() and not off.all()
-    np.testing.assert_allclose(buf.rewards[:, :199], out["rate"][:, 1:] - 10.0 * off, rtol=1e-6, atol=1e-6)  # rate: float32
+    np.testing.assert_allclose(buf.rewards[:, :199], out["rate"][:, 1:] - 10.0 * off, rtol=1e-6, atol=3e-6)  # both float32
     np.testing.assert_array_equal(buf.x[:, 1:199], buf.next_x[:, :198])

@@ -50,6 +50,12 @@ FAIR_COUNTERPART = {"rl_fair": "rl", "enhanced_fair": "enhanced_plos"}
 #: The sum-rate designs whose worst user fairness claim F1 judges.
 SUM_RATE_DESIGNS = LEARNERS + ("heuristic",)
 DEFAULT_EXPERT.update(rl_fair="none", enhanced_fair="plos", oracle_fair="none")
+#: Q-network learners (ours: the paper's closing conjecture, docs/preregistration.md, "The paper's
+#: extension"): from He-uniform weights, and pre-trained on the plos expert. Flown only where a
+#: config's ``policies`` (or ``studies.policies``) names them; the city ensemble flies those the
+#: config's ``policies`` names.
+NETWORK_LEARNERS = ("dqn", "enhanced_dqn")
+DEFAULT_EXPERT.update(dqn="none", enhanced_dqn="plos")
 #: Rewards a learner can be given: the paper's sum rate, or the slot's symmetric (max-min) rate.
 REWARDS = ("sum_rate", "symmetric_rate")
 
@@ -58,7 +64,8 @@ DESIGN_WORDS = {"rl": "zero-initialised Q-learning", "enhanced_plos": "the proba
                 "enhanced_los": "the pure-LoS enhanced learner", "enhanced_fitted": "the city-fitted enhanced learner",
                 "heuristic": "the heuristic", "oracle": "the oracle", "static_best": "the best static cell",
                 "random": "the random walk", "rl_fair": "fair zero-initialised Q-learning",
-                "enhanced_fair": "the fair enhanced learner", "oracle_fair": "the fair oracle"}
+                "enhanced_fair": "the fair enhanced learner", "oracle_fair": "the fair oracle",
+                "dqn": "the Q-network learner", "enhanced_dqn": "the probabilistic-LoS pre-trained Q-network"}
 
 #: How a sentence names a learner's UAV ("the zero-Q UAV is 12 m from the nearest user").
 UAV_WORDS = {"rl": "zero-Q", "enhanced_plos": "probabilistic-LoS enhanced", "enhanced_los": "pure-LoS enhanced"}
@@ -74,6 +81,8 @@ DESIGN_LABELS = {
     "rl_fair": "Fair RL (zero Q-table)",
     "enhanced_fair": "Fair enhanced RL, prob.-LoS expert",
     "oracle_fair": "Fair oracle (clairvoyant DP)",
+    "dqn": "Q-network (He-uniform start)",
+    "enhanced_dqn": "Q-network, prob.-LoS pre-trained",
 }
 #: The same for the half-width figures, where the long ones do not fit at print size.
 DESIGN_SHORT_LABELS = {
@@ -88,6 +97,8 @@ DESIGN_SHORT_LABELS = {
     "rl_fair": "Fair RL",
     "enhanced_fair": "Fair enh. RL",
     "oracle_fair": "Fair oracle",
+    "dqn": "Q-network",
+    "enhanced_dqn": "Enh. Q-network",
 }
 #: Run keys of the showcase learner under the other learning sets: ``sweep.<set>``.
 SWEEP_PREFIX = "sweep."

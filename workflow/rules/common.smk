@@ -103,7 +103,9 @@ wildcard_constraints:
     scenario=r"[A-Za-z0-9.]+",
     expert=r"[A-Za-z0-9.]+",
     lset=r"[A-Za-z0-9.]+",
-    policy="|".join([*names.POLICIES, *names.FAIR_POLICIES, *PLUGINS]),
+    policy="|".join(
+        [*names.POLICIES, *names.FAIR_POLICIES, *names.NETWORK_LEARNERS, *PLUGINS]
+    ),
     first=r"\d+",
     last=r"\d+",
 
@@ -190,10 +192,13 @@ def simulate_inputs(w):
 
 
 def simulate_code(w):
-    """The code a simulation runs: the online learner is loaded only for learners, a plug-in's
-    module only for that plug-in, so editing either reruns only their jobs."""
+    """The code a simulation runs: the online learner is loaded only for learners, the Q-network
+    only for its designs, a plug-in's module only for that plug-in, so editing one reruns only
+    their jobs."""
     if w.policy in names.LEARNERS + names.FAIR_LEARNERS:
         return code("simulate.py", "online", "learning")
+    if w.policy in names.NETWORK_LEARNERS:
+        return code("simulate.py", "dqn")
     if w.policy in PLUGINS:
         return code("simulate.py", "plugins", plugins=[w.policy])
     return code("simulate.py")

@@ -21,5 +21,8 @@ rule simulate:
         root_seed=config["root_seed"],
         chunk_slots=config["chunk_slots"],
         plugin=lambda w: PLUGINS.get(w.policy, {}),
+        pretrain=lambda w: (
+            config["pretrain"] if w.policy in names.NETWORK_LEARNERS else {}
+        ),
     script:
         "../scripts/simulate.py"

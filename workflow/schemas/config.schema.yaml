@@ -44,7 +44,7 @@ $defs:
       epsilon_min: {type: number, minimum: 0, maximum: 1, description: "this set's exploration floor (see learning.epsilon_min)"}
   policy:
     type: string
-    description: "a policy name; the names are checked against uavmaneuver.names.POLICIES"
+    description: "a policy name; the names are checked against uavmaneuver.names.POLICIES and NETWORK_LEARNERS"
   plugin:
     type: object
     additionalProperties: false
@@ -167,7 +167,7 @@ properties:
         - {$ref: "#/$defs/plugin"}
     minItems: 1
     uniqueItems: true
-    description: "the policies run on the main scenario: rl, enhanced_plos, enhanced_los, heuristic (the paper's), oracle (clairvoyant finite-horizon DP on expected rates), static_best (the best single cell in hindsight), random (a random walk), or plug-in entries; the first six are needed by the figures and claims. A list replaces the inherited one"
+    description: "the policies run on the main scenario: rl, enhanced_plos, enhanced_los, heuristic (the paper's), oracle (clairvoyant finite-horizon DP on expected rates), static_best (the best single cell in hindsight), random (a random walk), or plug-in entries; the first six are needed by the figures and claims; dqn and enhanced_dqn (ours: the Q-network learners of the paper's extension, docs/agents.md) run only where named, here and in the city ensemble. A list replaces the inherited one"
   plugins:
     type: [array, "null"]
     items: {$ref: "#/$defs/plugin"}

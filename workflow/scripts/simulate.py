@@ -28,10 +28,11 @@ if p.plugin:  # a user's agent (README, "Bring your own agent"), on the same see
 else:
     out = run_policy(w.policy, sc, channel, seeds, root_seed=p.root_seed, scenario_name=w.scenario,
                      params=p.learning, q0=q0, expert=expert, expected=expected, chunk_slots=p.chunk_slots,
-                     progress=progress)
+                     progress=progress, episode_slots=p.pretrain.get("episode_slots"))
 log.info("%s on %s, seeds %d-%d: mean throughput %.4f bps/Hz", w.policy, w.scenario, seeds[0], seeds[-1],
          out["rate"].mean())
 save_npz(snakemake.output[0], out, provenance(
     {"channel": p.channel, "learning": p.learning, "expert": p.expert, "root_seed": p.root_seed,
-     "chunk_slots": p.chunk_slots, **({"plugin": p.plugin} if p.plugin else {})},
+     "chunk_slots": p.chunk_slots, **({"plugin": p.plugin} if p.plugin else {}),
+     **({"pretrain": p.pretrain} if p.pretrain else {})},
     policy=w.policy, scenario=w.scenario, lset=w.lset, expert=w.expert, seeds=seeds.tolist()))

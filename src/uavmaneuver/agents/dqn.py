@@ -25,20 +25,24 @@ from .qnetwork import Adam, NetworkParams, forward, he_uniform, layer_sizes, td_
 
 #: Uniforms each slot draws per seed: the exploration's, then the minibatch's.
 _EXPLORE = 1
+#: The network's numbers (weights, inputs, rewards in the buffer): float32 steps take about half
+#: the CPU time of float64 ones (benchmarks/bench_dqn.py), and a Q-network needs no more.
+DTYPE = np.float32
 
 
 class ReplayBuffer:
     """The last `capacity` transitions (x, a, r, x') of S seeds, stored in a ring.
 
     Every seed adds one transition per slot, so all share the fill level and the write position.
-    Inputs x, x' (S, capacity, F), actions (S, capacity) int, rewards (S, capacity) in bps/Hz.
+    Inputs x, x' (S, capacity, F), actions (S, capacity) int, rewards (S, capacity) in bps/Hz,
+    stored as `dtype`.
     """
 
-    def __init__(self, n_seeds, capacity, n_inputs):
-        self.x = np.zeros((n_seeds, capacity, n_inputs))
+    def __init__(self, n_seeds, capacity, n_inputs, dtype=np.float64):
+        self.x = np.zeros((n_seeds, capacity, n_inputs), dtype)
         self.next_x = np.zeros_like(self.x)
         self.actions = np.zeros((n_seeds, capacity), dtype=np.intp)
-        self.rewards = np.zeros((n_seeds, capacity))
+        self.rewards = np.zeros((n_seeds, capacity), dtype)
         self.capacity, self.size, self.position = int(capacity), 0, 0
 
     def add(self, x, actions, rewards, next_x):
@@ -76,10 +80,10 @@ class Features:
         self.n_inputs = self.uav.shape[1] + self.users.shape[1] + 1
 
     def __call__(self, states, slot, users_slot=None):
-        """Inputs (S, F) of states (S,) at slot `slot`, with the users where they are in slot
+        """Inputs (S, F), float32, of states (S,) at slot `slot`, with the users where they are in slot
         `users_slot` (default `slot`; the pre-training keeps them at slot 0)."""
         users = self.users[slot if users_slot is None else users_slot]
-        out = np.empty((len(states), self.n_inputs))
+        out = np.empty((len(states), self.n_inputs), DTYPE)
         out[:, :2], out[:, 2:-2], out[:, -2] = self.uav[states, :2], users, self.uav[states, 2]
         out[:, -1] = 2.0 * slot / self.n_slots - 1.0
         return out
@@ -115,7 +119,7 @@ class QNetworkLearner:
     def start(self, rngs):
         """Draw every seed's initial weights (and pre-train them, with an expert), and empty the buffer."""
         self.rngs = rngs
-        self.online = he_uniform(rngs, self.sizes)
+        self.online = he_uniform(rngs, self.sizes, DTYPE)
         if self.pretrain_rates is not None:
             self.pretrain()
         self._reset(len(rngs))
@@ -125,8 +129,8 @@ class QNetworkLearner:
         """A fresh optimiser, an empty buffer and a target network equal to the online one."""
         net = self.net
         self.target = self.online.copy()
-        self.adam = Adam(self.online.shape, net.step, net.beta1, net.beta2, net.adam_epsilon)
-        self.buffer = ReplayBuffer(n_seeds, net.replay, self.features.n_inputs)
+        self.adam = Adam(self.online.shape, net.step, net.beta1, net.beta2, net.adam_epsilon, DTYPE)
+        self.buffer = ReplayBuffer(n_seeds, net.replay, self.features.n_inputs, DTYPE)
 
     def learn(self, slot, uniforms):
         """The slot's training: the target network copied every ``target_period`` slots (slot 0

@@ -7,7 +7,7 @@ measured; `simulate` feeds it the true channel and records what the figures need
 import numpy as np
 
 from ..core.streams import stream
-from ..names import FAIR_LEARNERS, FAIR_POLICIES, LEARNERS, POLICIES, REFERENCES  # noqa: F401 (interface)
+from ..names import FAIR_LEARNERS, FAIR_POLICIES, LEARNERS, NETWORK_LEARNERS, POLICIES, REFERENCES  # noqa: F401 (interface)
 from ..physics.channel import expert_rates
 from ..physics.environment import Environment
 from ..physics.geometry import Grid
@@ -16,8 +16,8 @@ from .oracle import best_static_cell, plan_oracle
 
 
 def check_policy(name):
-    if name not in POLICIES + FAIR_POLICIES:
-        raise ValueError(f"unknown policy {name!r}; allowed: {', '.join(POLICIES + FAIR_POLICIES)}")
+    if name not in POLICIES + FAIR_POLICIES + NETWORK_LEARNERS:
+        raise ValueError(f"unknown policy {name!r}; allowed: {', '.join(POLICIES + FAIR_POLICIES + NETWORK_LEARNERS)}")
     return name
 
 
@@ -195,14 +195,20 @@ class RandomWalk(OpenLoopPolicy):
         return self.next_cell[cells, self.actions[t]]
 
 
-def make_policy(name, scenario, channel, *, params=None, q0=None, expert=None, expected=None):
+def make_policy(name, scenario, channel, *, params=None, q0=None, expert=None, expected=None, episode_slots=None):
     """Build policy `name`; learners need `params` (:class:`~uavmaneuver.agents.learning.QLearningParams`
     or the equivalent dict) and `q0`, the heuristic an `expert`, the clairvoyant references the
     `expected` rate table (N, S) over the scenario's states (the fair oracle: the expected
     symmetric rate's). Every design flies the scenario's states (cell, level) with its maneuver
     set (:meth:`~uavmaneuver.physics.scenario.Scenario.transitions`); `q0` is (S, A). The fair
-    learners are the same learner rewarded with the symmetric rate."""
+    learners are the same learner rewarded with the symmetric rate. The Q-network learners need
+    `params` too, and ``enhanced_dqn`` its `expert` and the pre-training's `episode_slots`
+    (:func:`~uavmaneuver.agents.dqn.network_learner`)."""
     check_policy(name)
+    if name in NETWORK_LEARNERS:
+        from .dqn import network_learner  # only the Q-network's jobs load it
+
+        return network_learner(name, scenario, channel, params, expert, episode_slots)
     if name in LEARNERS + FAIR_LEARNERS:
         if q0 is None or params is None:
             raise ValueError(f"policy {name!r} needs params and an initial Q-table q0")

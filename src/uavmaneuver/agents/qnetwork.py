@@ -3,8 +3,9 @@
 The paper's closing conjecture is that a larger maneuver set needs a deep Q-network; the design
 that tests it (:mod:`uavmaneuver.agents.dqn`) holds one network per seed and trains all of a
 batch's networks together. Every array here carries the seeds on its leading axis: the
-parameters of S networks are one flat (S, P) float64 array (each layer's weights and biases are
-views into it), inputs are (S, B, F), outputs (S, B, A), and every product is one batched
+parameters of S networks are one flat (S, P) array (each layer's weights and biases are
+views into it), inputs are (S, B, F), outputs (S, B, A) (every function keeps its inputs' dtype:
+float64 in the tests, float32 in the learner), and every product is one batched
 ``np.matmul`` over that axis. Each seed's numbers go through the same operations in the same
 order whatever the batch holds, so a seed's training does not depend on its batch (tested).
 
@@ -67,11 +68,11 @@ def layers(flat, sizes):
     return out
 
 
-def he_uniform(rngs, sizes):
-    """Initial parameters (S, P) of S networks: each weight uniform in ``+- sqrt(6 / fan_in)``
-    (He et al.'s uniform initialisation for ReLU layers), every bias 0; seed s draws its weights
-    from ``rngs[s]`` alone, layer by layer, in row-major order."""
-    flat = np.zeros((len(rngs), n_parameters(sizes)))
+def he_uniform(rngs, sizes, dtype=np.float64):
+    """Initial parameters (S, P) of S networks, of `dtype`: each weight uniform in
+    ``+- sqrt(6 / fan_in)`` (He et al.'s uniform initialisation for ReLU layers; drawn in float64),
+    every bias 0; seed s draws its weights from ``rngs[s]`` alone, layer by layer, in row-major order."""
+    flat = np.zeros((len(rngs), n_parameters(sizes)), dtype=dtype)
     for s, rng in enumerate(rngs):
         for w, _ in layers(flat[s:s + 1], sizes):
             limit = np.sqrt(6.0 / w.shape[1])
@@ -146,8 +147,8 @@ class Adam:
     ``theta -= step * m_hat / (sqrt(v_hat) + eps)`` with ``m_hat = m / (1 - b1^t)``,
     ``v_hat = v / (1 - b2^t)``."""
 
-    def __init__(self, shape, step=1e-3, beta1=0.9, beta2=0.999, epsilon=1e-8):
-        self.m, self.v, self.t = np.zeros(shape), np.zeros(shape), 0
+    def __init__(self, shape, step=1e-3, beta1=0.9, beta2=0.999, epsilon=1e-8, dtype=np.float64):
+        self.m, self.v, self.t = np.zeros(shape, dtype), np.zeros(shape, dtype), 0
         self.lr, self.beta1, self.beta2, self.epsilon = step, beta1, beta2, epsilon
 
     def update(self, flat, grad):

@@ -8,12 +8,14 @@ from .policies import check_policy, make_policy, simulate
 
 
 def run_policy(policy, scenario, channel, seeds, *, root_seed, scenario_name, params=None, q0=None,
-               expert=None, expected=None, chunk_slots=512, progress=None):
-    """Simulate `policy` for `seeds` on `scenario`; returns the arrays a run artifact holds."""
+               expert=None, expected=None, chunk_slots=512, progress=None, episode_slots=None):
+    """Simulate `policy` for `seeds` on `scenario`; returns the arrays a run artifact holds
+    (`episode_slots`: the pre-training episodes' length of ``enhanced_dqn``)."""
     check_policy(policy)
     if policy in ("rl", "rl_fair"):
         q0 = np.zeros(scenario.transitions()[0].shape)  # (S, A): the zero-initialised learners
-    agent = make_policy(policy, scenario, channel, params=params, q0=q0, expert=expert, expected=expected)
+    agent = make_policy(policy, scenario, channel, params=params, q0=q0, expert=expert, expected=expected,
+                        episode_slots=episode_slots)
     return run_agent(agent, policy, scenario, channel, seeds, root_seed=root_seed, scenario_name=scenario_name,
                      chunk_slots=chunk_slots, progress=progress)
 

@@ -21,20 +21,9 @@ from ..agents.per_user import fair_summaries, user_rates
 from ..agents.plugins import PluginPolicy, load_agent
 from ..agents.policies import make_policy, simulate
 from ..core.streams import stream
-from ..names import (
-    CITY_LEARNERS,
-    DEFAULT_EXPERT,
-    FAIR_LEARNERS,
-    FAIR_ORACLE,
-    FAIR_POLICIES,
-    FITTED_EXPERT,
-    FITTED_LEARNER,
-    LEARNERS,
-    PAPER_LEARNING_SET,
-    REFERENCES,
-    SHOWCASE_LEARNER,
-    SWEEP_PREFIX,
-)
+from ..names import (CITY_LEARNERS, DEFAULT_EXPERT, FAIR_LEARNERS, FAIR_ORACLE, FAIR_POLICIES, FITTED_EXPERT,
+                     FITTED_LEARNER, LEARNERS, NETWORK_LEARNERS, PAPER_LEARNING_SET, REFERENCES, SHOWCASE_LEARNER,
+                     SWEEP_PREFIX)
 from ..physics.channel import fit_los_probability
 from ..physics.cities import build_city, city_name, city_properties
 from ..physics.environment import Environment
@@ -75,15 +64,15 @@ def sweep_key(set_name):
 def city_runs(spec):
     """Every :class:`Run` of a city, in order: the policies, then the learning sweep without the
     paper's set. ``enhanced_fitted`` is the showcase learner started from the fitted expert's
-    table, on its own stream; the fairness-aware designs come last, in the families that decide
-    the fairness claims (``cities.fairness``)."""
+    table, on its own stream; then the fairness-aware designs, in the families that decide
+    the fairness claims (``cities.fairness``), and last the Q-network learners the config names."""
     builds = {FITTED_LEARNER: SHOWCASE_LEARNER}
     runs = [Run(p, builds.get(p, p), p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in CITY_LEARNERS + REFERENCES]
     runs += [Run(name, PLUGIN, name, "none", PAPER_LEARNING_SET) for name in spec.plugins]
     runs += [Run(sweep_key(s), SHOWCASE_LEARNER, SHOWCASE_LEARNER, DEFAULT_EXPERT[SHOWCASE_LEARNER], s)
              for s in spec.learning if s != PAPER_LEARNING_SET]
     fair = FAIR_POLICIES if spec.fairness else ()
-    return runs + [Run(p, p, p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in fair]
+    return runs + [Run(p, p, p, DEFAULT_EXPERT[p], PAPER_LEARNING_SET) for p in fair + spec.networks]
 
 
 def reward(policy):
@@ -155,6 +144,8 @@ def built_from(spec, experts, run):
     """What `run`'s policy is built from, beyond the city and channel."""
     if run.policy == PLUGIN:
         return (repr(spec.plugins[run.key]), spec.offgrid_penalty)
+    if run.policy in NETWORK_LEARNERS:
+        return (spec.learning[run.learning_set], experts.get(run.expert), spec.pretrain.episode_slots)
     if run.policy in LEARNERS + FAIR_LEARNERS:
         start = (experts[run.expert], spec.pretrain) if run.expert != "none" else ()
         return (spec.learning[run.learning_set], reward(run.policy), *start)
@@ -258,6 +249,9 @@ def build_agent(city, run):
     if run.policy == PLUGIN:  # a user's agent, on the same cities, seeds and channel draws
         plugin = spec.plugins[run.key]
         return PluginPolicy(load_agent(plugin["entry"]), sc.transitions(), spec.offgrid_penalty, plugin["params"])
+    if run.policy in NETWORK_LEARNERS:  # its own pre-training, per seed, inside the run
+        return make_policy(run.policy, sc, spec.channel, params=spec.learning_section(run.learning_set),
+                           expert=city.experts.get(run.expert), episode_slots=spec.pretrain.episode_slots)
     if run.policy in LEARNERS + FAIR_LEARNERS:
         return make_policy(run.policy, sc, spec.channel, params=spec.learning_section(run.learning_set),
                            q0=learner_table(city, run.expert, run.learning_set, reward(run.policy)))

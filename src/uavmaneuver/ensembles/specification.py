@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 from ..agents.learning import PRETRAIN_METHODS, QLearningParams
 from ..core.keypaths import canonical, with_readings
-from ..names import PAPER_LEARNING_SET
+from ..names import NETWORK_LEARNERS, PAPER_LEARNING_SET
 from ..physics.channel import ExpertModel, SegmentedChannel
 from ..physics.cities import FAMILY_KEYS
 from ..physics.maneuvers import without_paper_space
@@ -52,7 +52,8 @@ class CitySpec:
     ``learning`` maps every learning set (the paper's first, then the sweep's) to its parameters;
     ``experts`` the configured experts; ``plugins`` the plug-in agents (name -> entry and params);
     ``readings`` the multiverse readings applied, as (key path, value) pairs; ``fairness``
-    (``cities.fairness``) adds the fair designs and every run's per-user rates.
+    (``cities.fairness``) adds the fair designs and every run's per-user rates; ``networks`` the
+    Q-network learners the config's ``policies`` names (none by default), in its order.
     """
 
     family: str
@@ -71,6 +72,7 @@ class CitySpec:
     mc_samples: int
     readings: tuple = field(default=())
     fairness: bool = False
+    networks: tuple = ()
 
     @classmethod
     def from_config(cls, config, family, readings=()):
@@ -109,7 +111,8 @@ class CitySpec:
                                   int(pre.get("max_episodes", 200_000)), pre.get("budget_episodes")),
             plugins=plugin_policies(section), durations=durations, block_slots=block,
             mc_samples=int(section["cities"]["mc_samples"]), readings=readings,
-            fairness=bool(section["cities"].get("fairness", False)))
+            fairness=bool(section["cities"].get("fairness", False)),
+            networks=tuple(p for p in section.get("policies", ()) if p in NETWORK_LEARNERS))
 
     @property
     def offgrid_penalty(self):

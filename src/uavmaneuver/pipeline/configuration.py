@@ -9,7 +9,7 @@ import copy
 import numpy as np
 
 from ..agents.learning import QLearningParams
-from ..names import MAIN_SCENARIO, PAPER_LEARNING_SET, POLICIES, REQUIRED_POLICIES
+from ..names import MAIN_SCENARIO, NETWORK_LEARNERS, PAPER_LEARNING_SET, POLICIES, REQUIRED_POLICIES
 from ..physics.channel import ExpertModel, SegmentedChannel
 from ..physics.maneuvers import scenario_space, without_paper_space
 from .plugin_config import check_plugins, plugin_policies, plugin_source, policy_names
@@ -154,12 +154,13 @@ def check_config(config):
 
 
 def _check_policies(config):
-    """The built-in policies are known and include the required ones; the plug-ins load."""
+    """The built-in policies are known (the paper's, the references and the Q-network learners)
+    and include the required ones; the plug-ins load."""
     builtin = [p for p in config["policies"] if not isinstance(p, dict)]
     for key, policies in (("policies", builtin), ("studies.policies", config.get("studies", {}).get("policies", []))):
         for policy in policies:
-            if policy not in POLICIES:
-                raise ValueError(f"{key}: unknown policy {policy!r}; allowed: {', '.join(POLICIES)}, "
+            if policy not in POLICIES + NETWORK_LEARNERS:
+                raise ValueError(f"{key}: unknown policy {policy!r}; allowed: {', '.join(POLICIES + NETWORK_LEARNERS)}, "
                                  "or a plug-in {name: ..., entry: 'module:Class', params: {...}}")
     for required in REQUIRED_POLICIES:
         if required not in builtin:

@@ -17,9 +17,9 @@ def check_plugins(config):
     """Each plug-in imports and has the agent interface, under a name of its own (a built-in's
     name would share that policy's random stream); a ValueError naming the entry otherwise."""
     from ..agents.plugins import check_entry
-    from ..names import CITY_POLICIES, FAIR_POLICIES
+    from ..names import CITY_POLICIES, FAIR_POLICIES, NETWORK_LEARNERS
 
-    built_in = CITY_POLICIES + FAIR_POLICIES
+    built_in = CITY_POLICIES + FAIR_POLICIES + NETWORK_LEARNERS
     for name in dict.fromkeys(p["name"] for p in config["policies"] if isinstance(p, dict)):
         entries = [p["entry"] for p in config["policies"] if isinstance(p, dict) and p["name"] == name]
         if name in built_in:
