@@ -15,6 +15,8 @@ scenario:                   # config/README.md, `scenario`
   step_m: 10
   uav_height_m: 100
   uav_start_m: [-95, -95]
+  maneuvers: four
+  altitudes_m: null
   buildings:
     layout: explicit
     boxes:

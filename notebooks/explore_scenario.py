@@ -41,7 +41,7 @@ plt.rcParams.update(plotting.STYLE)
 # The run's results folder: set by the pipeline; by hand, the paper's run next to this notebook.
 RESULTS = Path(os.environ.get("UAVMANEUVER_RESULTS", "../results/paper")).resolve()
 SCENARIO_FILE = RESULTS / "scenarios" / f"{MAIN_SCENARIO}.npz"
-scenario = Scenario.load(SCENARIO_FILE)
+scenario = Scenario.load(SCENARIO_FILE).first_level()  # the city at the paper's altitude H
 scenario_cfg = load_npz(SCENARIO_FILE)[1]["config"]
 
 

@@ -31,7 +31,7 @@ from matplotlib.colors import ListedColormap
 from uavmaneuver.analysis.stats import moving_average
 from uavmaneuver.core.artifacts import load_npz, load_runs, read_table
 from uavmaneuver.names import MAIN_SCENARIO
-from uavmaneuver.physics.geometry import ACTION_STEPS, ACTIONS
+from uavmaneuver.physics.maneuvers import maneuver_steps
 from uavmaneuver.physics.scenario import Scenario
 from uavmaneuver.report import plotting
 
@@ -72,7 +72,8 @@ SEED = 0
 files = sorted((RESULTS / "runs" / MAIN_SCENARIO / "paper" / "enhanced_plos" / "plos").glob("seeds*.npz"))
 runs = load_runs(files)
 row = int(np.flatnonzero(runs["seeds"] == SEED)[0])
-scenario = Scenario.load(RESULTS / "scenarios" / f"{MAIN_SCENARIO}.npz")
+flown = Scenario.load(RESULTS / "scenarios" / f"{MAIN_SCENARIO}.npz")
+scenario = flown.first_level()  # the city at the paper's altitude H (the run may fly more levels)
 meta = load_npz(files[0])[1]["config"]
 print("learning:", meta["learning"])
 print("expert:", meta["expert"])
@@ -127,12 +128,12 @@ axes[1].legend(loc="lower right");
 
 # %%
 q = next(a["q_final"][list(a["seeds"]).index(SEED)] for a in (load_npz(f)[0] for f in files) if SEED in a["seeds"])
-best = q.argmax(axis=1)
+best = q[:scenario.grid.n_cells].argmax(axis=1)  # at the first level (the paper's one)
 n, half = scenario.grid.n, scenario.grid.area_m / 2
-step = ACTION_STEPS[best] * scenario.grid.cell_m * 0.45
-moving = best != ACTIONS.index("hover")
+step = maneuver_steps(flown.maneuvers)[1][best, :2] * scenario.grid.cell_m * 0.45  # the move's x and y
+moving = best != 0  # action 0 is hover in every maneuver set
 fig, ax = plt.subplots(figsize=(5.2, 4.4))
-im = ax.imshow(q.max(axis=1).reshape(n, n), origin="lower", extent=(-half, half, -half, half), cmap="Greys")
+im = ax.imshow(q[:scenario.grid.n_cells].max(axis=1).reshape(n, n), origin="lower", extent=(-half, half, -half, half), cmap="Greys")
 for b in scenario.buildings:
     ax.add_patch(plt.Rectangle(b[:2], b[2] - b[0], b[3] - b[1], fill=False, edgecolor="#0072B2", linewidth=0.6))
 ax.quiver(*centres[moving].T, *step[moving].T, angles="xy", scale_units="xy", scale=1, width=0.005,

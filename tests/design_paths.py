@@ -36,7 +36,7 @@ PRETRAIN = {"episode_slots": 60, "tolerance": 1e-4, "max_episodes": 20000}
 
 def tiny(**space):
     """The tiny scenario of the tests' fixtures (`space`: ``altitudes_m``, ``maneuvers``)."""
-    return build_scenario(copy.deepcopy(_SCENARIO), HORIZON_SLOTS, ROOT_SEED, SCENARIO_NAME, **space)
+    return build_scenario({**copy.deepcopy(_SCENARIO), **space}, HORIZON_SLOTS, ROOT_SEED, SCENARIO_NAME)
 
 
 def design_paths(sc):

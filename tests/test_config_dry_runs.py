@@ -255,6 +255,13 @@ BAD_CONFIGS = {
     "plugin_named_twice": (_plugin_twice, ["2 plug-ins are named 'sarsa'", "examples.q_learning:QLearning"]),
     "plugin_named_like_a_builtin": (_plugin_named_like_a_builtin, ["'heuristic' is a built-in policy's"]),
     "unknown_headline": (_set(["cities", "headline"], "nope"), ["cities.headline", "'nope'", "dense_urban_40m"]),
+    # the maneuver set and the altitude levels
+    "unknown_maneuvers": (_set(["scenario", "maneuvers"], "six"), ["scenario.maneuvers", "'six'", "'vertical'", "'full'"]),
+    "levels_not_from_h": (_set(["scenario", "altitudes_m"], [120, 140]),
+                          ["scenario.altitudes_m", "must start at scenario.uav_height_m = 100"]),
+    "levels_out_of_reach": (_set(["scenario", "altitudes_m"], [100, 120]),
+                            ["scenario.altitudes_m", "scenario.maneuvers = four never leaves the first", "vertical or full"]),
+    "levels_not_increasing": (_set(["scenario", "altitudes_m"], [100, 100]), ["scenario.altitudes_m", "strictly increasing"]),
 }
 
 

@@ -52,7 +52,8 @@ rule paper_inputs:
     localrule: True
     params:
         code=code("paper_inputs.py"),
-        config=config,
+        # the scenario as its jobs see it: the paper's maneuvers and one level leave no keys
+        config={**config, "scenario": conf.scenario_section(config, MAIN)[0]},
         durations=FIG["durations"],
         studies=list(names.STUDIES),
         plugins=list(PLUGINS),

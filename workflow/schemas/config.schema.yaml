@@ -73,6 +73,8 @@ properties:
       step_m: {type: number, exclusiveMinimum: 0, description: "UAV displacement per slot, a whole number of cells, m; paper: lambda = 10 m"}
       uav_height_m: {type: number, exclusiveMinimum: 0, description: "fixed UAV altitude H, m; paper: 100 m"}
       uav_start_m: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "UAV start [x, y], a cell centre, m; paper: (-95 m, -95 m)"}
+      maneuvers: {type: string, enum: [four, eight, vertical, full], default: four, description: "the UAV's moves per slot: four (the paper's hover, left, right, forward, backward, in that order), eight (those and the four diagonals, each one step in x and in y), vertical (the paper's five and up and down one altitude level) or full (the nine horizontal moves of eight, hover included, at the same level, one level up and one down: 27). A move off the grid or the levels is not flown and gets learning.offgrid_penalty. Ours beyond four: the paper's closing extension (any direction in 3D)"}
+      altitudes_m: {type: [array, "null"], items: {type: number, exclusiveMinimum: 0}, minItems: 1, default: null, description: "the UAV's altitude levels, m, strictly increasing from uav_height_m (the paper's H, the regulatory minimum and where the UAV starts); null (the default): that one level, the paper's. Several levels need maneuvers vertical or full. Ours: the extension's levels are chosen, with their reasons, before the first run that uses them"}
       buildings:
         type: object
         additionalProperties: false

@@ -161,6 +161,6 @@ def load_runs(paths):
     parts = [load_npz(p)[0] for p in paths]
     seeds = np.concatenate([p["seeds"] for p in parts])
     order = np.argsort(seeds, kind="stable")
-    keys = ("rate", "cell", "los_users") + tuple(k for k in ("user_rate", "user_rate_sic", "symmetric_rate")
-                                                   if k in parts[0])  # every user's rates, where recorded
+    keys = ("rate", "cell", "los_users") + tuple(k for k in ("user_rate", "user_rate_sic", "symmetric_rate", "level")
+                                                   if k in parts[0])  # every user's rates and the level, where recorded
     return {"seeds": seeds[order], **{k: np.concatenate([p[k] for p in parts])[order] for k in keys}}

@@ -15,6 +15,7 @@ from ..core.keypaths import canonical, with_readings
 from ..names import PAPER_LEARNING_SET
 from ..physics.channel import ExpertModel, SegmentedChannel
 from ..physics.cities import FAMILY_KEYS
+from ..physics.maneuvers import without_paper_space
 from ..pipeline.configuration import city_config, city_families, learning_params, plugin_policies
 
 
@@ -97,7 +98,8 @@ class CitySpec:
                              f"figures.durations {list(durations)} lie in 1..{horizon}")
         pre = section["pretrain"]
         return cls(
-            family=family, family_params=params, scenario=copy.deepcopy(section["scenario"]), horizon_slots=horizon,
+            family=family, family_params=params, scenario=without_paper_space(copy.deepcopy(section["scenario"])),
+            horizon_slots=horizon,
             root_seed=int(section["root_seed"]), chunk_slots=int(section.get("chunk_slots", 512)),
             channel=SegmentedChannel.from_config(section["channel"]),
             experts={name: _expert(name, e) for name, e in section["experts"].items()},
@@ -121,7 +123,9 @@ class CitySpec:
     def city_key(self, index):
         """What city `index` (buildings, walks, LoS flags) depends on, as text: equal keys, equal cities."""
         users = self.scenario["users"]
-        scenario = {k: self.scenario[k] for k in ("area_m", "grid_cells", "step_m", "uav_height_m", "uav_start_m")}
+        space = ("altitudes_m", "maneuvers")  # only where they are not the paper's (city_config drops those)
+        scenario = {k: self.scenario[k] for k in ("area_m", "grid_cells", "step_m", "uav_height_m", "uav_start_m")
+                    + space if k in self.scenario}
         return canonical([self.family, int(index), self.family_params, scenario, users["speed_m_per_slot"],
                           self.horizon_slots, self.root_seed])
 

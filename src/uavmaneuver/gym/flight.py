@@ -114,6 +114,10 @@ class Flight:
         self.reward = reward
         if scenario.n_slots < 2:
             raise ValueError(f"an episode needs a horizon of at least 2 slots, the scenario has {scenario.n_slots}")
+        if scenario.maneuvers != "four" or len(scenario.altitudes_m) > 1:
+            raise ValueError(f"the Gymnasium environment flies the paper's maneuvers at one level only, for now; "
+                             f"this scenario has scenario.maneuvers = {scenario.maneuvers} and scenario.altitudes_m = "
+                             f"{list(scenario.altitudes_m)}")
         self.scenario, self.channel, self.scenario_name = scenario, channel, scenario_name
         self.root_seed, self.offgrid_penalty = root_seed, offgrid_penalty
         # the per-scenario mean-SNR table, computed once; reset() only swaps the seeds

@@ -12,6 +12,7 @@ import numpy as np
 
 from ..core.streams import stream
 from .geometry import Grid, inside_footprints, itu_city
+from .maneuvers import scenario_space
 from .mobility import street_walk
 from .scenario import Scenario, compute_los
 
@@ -42,7 +43,8 @@ def build_city(family_cfg, scenario_cfg, n_slots, root_seed, family, index, prog
         ``n_users`` (K, default 3) and ``speed_m_per_slot`` (default the main scenario's).
     scenario_cfg : dict
         The main ``scenario`` section: ``area_m``, ``grid_cells``, ``step_m``, ``uav_height_m``,
-        ``uav_start_m`` and ``users.speed_m_per_slot`` (its buildings and walks are not used).
+        ``uav_start_m``, ``users.speed_m_per_slot`` and optionally ``altitudes_m`` and ``maneuvers``
+        (the UAV's states and moves; its buildings and walks are not used).
     n_slots : int
         Horizon N.
     root_seed : int
@@ -77,8 +79,9 @@ def build_city(family_cfg, scenario_cfg, n_slots, root_seed, family, index, prog
     users = np.stack([street_walk(stream(root_seed, name, "users", k), area, buildings, speed, n_slots)
                       for k in range(n_users)], axis=1)  # (N, K, 2)
     height = float(scenario_cfg["uav_height_m"])
-    los = compute_los(users, grid, buildings, height, progress=progress)
-    return Scenario(grid, height, start, buildings, users, los)
+    altitudes_m, maneuvers = scenario_space(scenario_cfg)
+    los = compute_los(users, grid, buildings, height, progress=progress, altitudes_m=altitudes_m)
+    return Scenario(grid, height, start, buildings, users, los, altitudes_m, maneuvers)
 
 
 def _step_cells(scenario_cfg):

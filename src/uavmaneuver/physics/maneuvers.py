@@ -141,11 +141,9 @@ class StateSpace:
     maneuvers: str = "four"
 
     def __post_init__(self):
-        check_maneuvers(self.maneuvers)
-        object.__setattr__(self, "altitudes_m", check_altitudes(self.altitudes_m, key="altitudes_m"))
-        if self.n_levels > 1 and not maneuver_steps(self.maneuvers)[1][:, 2].any():
-            raise ValueError(f"scenario.altitudes_m lists {self.n_levels} levels, but scenario.maneuvers = "
-                             f"{self.maneuvers} never leaves the first; use vertical or full, or one level")
+        levels = check_altitudes(self.altitudes_m, key="altitudes_m")
+        scenario_space({"uav_height_m": levels[0], "altitudes_m": levels, "maneuvers": self.maneuvers})
+        object.__setattr__(self, "altitudes_m", levels)
 
     @property
     def n_levels(self):
@@ -185,3 +183,26 @@ class StateSpace:
         maneuver tables are differences of these (x and y in cells)."""
         cell, level = self.cell_level(np.arange(self.n_states))
         return np.column_stack([cell % self.grid.n, cell // self.grid.n, level])
+
+
+def scenario_space(cfg):
+    """The altitude levels and maneuver set a ``scenario`` config section asks for, checked:
+    ``(altitudes_m, maneuvers)``, the levels a tuple (L,) in m (``scenario.altitudes_m``; absent or
+    null: the one level ``scenario.uav_height_m``) and the set's name (``scenario.maneuvers``;
+    absent: ``four``). A ValueError names the key and the allowed values."""
+    maneuvers = check_maneuvers(cfg.get("maneuvers") or "four")
+    levels = cfg.get("altitudes_m")
+    levels = check_altitudes((cfg["uav_height_m"],) if levels is None else levels, cfg["uav_height_m"])
+    if len(levels) > 1 and not maneuver_steps(maneuvers)[1][:, 2].any():
+        raise ValueError(f"scenario.altitudes_m lists {len(levels)} levels, but scenario.maneuvers = {maneuvers} "
+                         "never leaves the first; use vertical or full, or one level")
+    return levels, maneuvers
+
+
+def without_paper_space(cfg):
+    """A copy of the ``scenario`` section `cfg` without ``maneuvers`` and ``altitudes_m`` where they
+    say the paper's (``four`` at the one level H): what the paper's jobs depend on, and record in
+    their provenance, stays what it was before these keys existed."""
+    levels, maneuvers = scenario_space(cfg)
+    paper = maneuvers == "four" and len(levels) == 1
+    return {k: v for k, v in cfg.items() if not (paper and k in ("maneuvers", "altitudes_m"))}

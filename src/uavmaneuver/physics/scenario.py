@@ -11,7 +11,7 @@ import numpy as np
 from ..core.artifacts import load_npz, save_npz
 from ..core.streams import stream
 from .geometry import Grid, check_buildings, check_uav_height, inside_footprints, manhattan_layout
-from .maneuvers import StateSpace, check_altitudes, check_maneuvers
+from .maneuvers import StateSpace, check_altitudes, scenario_space
 from .mobility import random_waypoint_walk, walk_polyline
 
 
@@ -47,9 +47,8 @@ class Scenario:
     maneuvers: str = "four"
 
     def __post_init__(self):
-        levels = (self.uav_height_m,) if self.altitudes_m is None else self.altitudes_m
-        self.altitudes_m = check_altitudes(levels, self.uav_height_m)
-        check_maneuvers(self.maneuvers)
+        space = {"uav_height_m": self.uav_height_m, "altitudes_m": self.altitudes_m, "maneuvers": self.maneuvers}
+        self.altitudes_m, self.maneuvers = scenario_space(space)
 
     @property
     def space(self):
@@ -98,8 +97,17 @@ class Scenario:
         return np.sqrt(np.concatenate([squared + h**2 for h in self.altitudes_m], axis=-1))
 
     def los_fraction(self):
-        """Share of (slot, user, cell) links that are LoS."""
+        """Share of (slot, user, state) links that are LoS."""
         return float(self.los.mean())
+
+    def first_level(self):
+        """The scenario at its first level only, the paper's H: LoS flags (N, K, C), the paper's
+        maneuvers; itself when it has one level. For what shows the city at H (its figure, the
+        notebooks' maps); the designs fly the whole scenario."""
+        if len(self.altitudes_m) == 1:
+            return self
+        return Scenario(self.grid, self.uav_height_m, self.start_cell, self.buildings, self.users_xy,
+                        self.los[..., :self.grid.n_cells])
 
     def save(self, path, meta):
         arrays = {
@@ -210,26 +218,24 @@ def build_users(cfg, area_m, buildings, n_slots, root_seed, name):
     return users
 
 
-def build_scenario(cfg, n_slots, root_seed, name, progress=None, *, altitudes_m=None, maneuvers="four"):
+def build_scenario(cfg, n_slots, root_seed, name, progress=None):
     """Build a :class:`Scenario` from the ``scenario`` config section.
 
     Parameters
     ----------
     cfg : dict
-        ``area_m, grid_cells, step_m, uav_height_m, uav_start_m, buildings, users``.
+        ``area_m, grid_cells, step_m, uav_height_m, uav_start_m, buildings, users``; optional
+        ``altitudes_m`` and ``maneuvers`` (:func:`~uavmaneuver.physics.maneuvers.scenario_space`).
     n_slots : int
         Horizon N.
     root_seed : int
     name : str
         Scenario name; random layouts and walks are keyed by it.
     progress : callable(slots_done, n_slots), optional
-    altitudes_m : sequence of float, optional
-        The UAV's altitude levels, m, from ``uav_height_m`` up (default: that one level).
-    maneuvers : str, optional
-        The maneuver set (:data:`~uavmaneuver.physics.maneuvers.MANEUVERS`).
     """
     if int(n_slots) < 1:
         raise ValueError(f"horizon_slots must be >= 1, got {n_slots}")
+    altitudes_m, maneuvers = scenario_space(cfg)
     area = float(cfg["area_m"])
     cell_m = area / cfg["grid_cells"]
     step_cells = cfg["step_m"] / cell_m
@@ -241,7 +247,7 @@ def build_scenario(cfg, n_slots, root_seed, name, progress=None, *, altitudes_m=
     users = build_users(cfg["users"], area, buildings, int(n_slots), root_seed, name)
     height = float(cfg["uav_height_m"])
     los = compute_los(users, grid, buildings, height, progress=progress, altitudes_m=altitudes_m)
-    return Scenario(grid, height, start, buildings, users, los, altitudes_m, check_maneuvers(maneuvers))
+    return Scenario(grid, height, start, buildings, users, los, altitudes_m, maneuvers)
 
 
 def users_in_buildings(scenario):

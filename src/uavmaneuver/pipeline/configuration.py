@@ -11,6 +11,7 @@ import numpy as np
 from ..agents.learning import QLearningParams
 from ..names import MAIN_SCENARIO, PAPER_LEARNING_SET, POLICIES, REQUIRED_POLICIES
 from ..physics.channel import ExpertModel, SegmentedChannel
+from ..physics.maneuvers import scenario_space, without_paper_space
 from .plugin_config import check_plugins, plugin_policies, plugin_source, policy_names
 
 __all__ = ["channel_model", "check_config", "check_plugins", "city_config", "city_families", "expert_model",
@@ -75,8 +76,9 @@ def study_scenarios(config):
 
 
 def scenario_section(config, name):
-    """(scenario config dict, horizon_slots) for a scenario name."""
-    base = copy.deepcopy(config["scenario"])
+    """(scenario config dict, horizon_slots) for a scenario name; the paper's maneuvers and one
+    level leave no ``maneuvers`` and ``altitudes_m`` in it (:func:`~uavmaneuver.physics.maneuvers.without_paper_space`)."""
+    base = without_paper_space(copy.deepcopy(config["scenario"]))
     if name == MAIN_SCENARIO:
         return base, int(config["horizon_slots"])
     studies = config.get("studies", {})
@@ -147,6 +149,7 @@ def check_config(config):
     grid = _check_scenario(config["scenario"])
     _check_buildings(config["scenario"]["buildings"])
     _check_users(config["scenario"]["users"], grid)
+    scenario_space(config["scenario"])  # the levels start at uav_height_m and the moves can reach them
     _check_figures(config)
 
 
@@ -264,6 +267,7 @@ def city_config(config, family, fairness=True):
     keys = ("root_seed", "horizon_slots", "chunk_slots", "scenario", "channel", "experts", "learning",
             "learning_sweep", "pretrain", "policies")
     cities = {k: v for k, v in config["cities"].items() if k in ("mc_samples", "pretrain_method", "block_slots")}
-    return {**{k: config[k] for k in keys}, "figures": {"durations": config["figures"]["durations"]},
+    section = {k: without_paper_space(config[k]) if k == "scenario" else config[k] for k in keys}
+    return {**section, "figures": {"durations": config["figures"]["durations"]},
             "cities": {**cities, "families": {family: city_families(config)[family][0]},
                        "fairness": fairness and family == config["cities"]["headline"]}}

@@ -6,7 +6,7 @@ from uavmaneuver.physics.scenario import Scenario
 from uavmaneuver.report import plotting
 
 log_to(snakemake.log[0])
-sc, p, out = Scenario.load(snakemake.input.scenario), snakemake.params, snakemake.output
+sc, p, out = Scenario.load(snakemake.input.scenario).first_level(), snakemake.params, snakemake.output  # the city at H
 write_table(setup_table(sc, p.los_slot), out.csv)
 fig = plotting.fig1_setup(sc, p.los_slot, horizon_slots=p.horizon_slots, n_seeds=p.n_seeds)
 plotting.save_figure(fig, out.pdf, out.png)
