@@ -173,3 +173,19 @@ def test_sarsa_example_flies_full_with_grown_tables(monkeypatch, layered, channe
     nxt, _ = layered.transitions()
     state = states_of(run, layered)
     assert all(b in nxt[a] for a, b in zip(state[0, :-1], state[0, 1:]))
+
+
+def test_the_fair_oracles_table_and_the_fair_learner_span_the_states(layered, channel, root_seed, scenario_name,
+                                                                     params):
+    flat = tiny()
+    c = flat.grid.n_cells
+    _, _, fair = expected_rates(layered, channel, np.random.default_rng(3), 16, symmetric=True)
+    _, _, flat_fair = expected_rates(flat, channel, np.random.default_rng(3), 16, symmetric=True)
+    assert fair.shape == (layered.n_slots, 2 * c) and np.array_equal(fair[:, :c], flat_fair)
+    path = simulate(make_policy("oracle_fair", layered, channel, expected=fair),
+                    Environment(layered, channel, SEEDS[:1], root_seed, scenario_name), "oracle_fair")["cell"][0]
+    _, value = plan_oracle(fair, layered.transitions())
+    assert fair[np.arange(layered.n_slots), path].sum() == pytest.approx(value[layered.start_cell], rel=1e-12)
+    run = run_policy("rl_fair", layered, channel, SEEDS, root_seed=root_seed, scenario_name=scenario_name,
+                     params=params)
+    assert run["q_final"].shape == (len(SEEDS), 2 * c, 27) and set(np.unique(run["level"])) == {0, 1}
