@@ -12,9 +12,10 @@ from dataclasses import dataclass, field
 
 from ..agents.learning import PRETRAIN_METHODS, QLearningParams
 from ..core.keypaths import canonical, with_readings
-from ..names import PAPER_LEARNING_SET
+from ..names import NETWORK_LEARNERS, PAPER_LEARNING_SET
 from ..physics.channel import ExpertModel, SegmentedChannel
 from ..physics.cities import FAMILY_KEYS
+from ..physics.maneuvers import without_paper_space
 from ..pipeline.configuration import city_config, city_families, learning_params, plugin_policies
 
 
@@ -51,7 +52,8 @@ class CitySpec:
     ``learning`` maps every learning set (the paper's first, then the sweep's) to its parameters;
     ``experts`` the configured experts; ``plugins`` the plug-in agents (name -> entry and params);
     ``readings`` the multiverse readings applied, as (key path, value) pairs; ``fairness``
-    (``cities.fairness``) adds the fair designs and every run's per-user rates.
+    (``cities.fairness``) adds the fair designs and every run's per-user rates; ``networks`` the
+    Q-network learners the config's ``policies`` names (none by default), in its order.
     """
 
     family: str
@@ -70,6 +72,7 @@ class CitySpec:
     mc_samples: int
     readings: tuple = field(default=())
     fairness: bool = False
+    networks: tuple = ()
 
     @classmethod
     def from_config(cls, config, family, readings=()):
@@ -97,7 +100,8 @@ class CitySpec:
                              f"figures.durations {list(durations)} lie in 1..{horizon}")
         pre = section["pretrain"]
         return cls(
-            family=family, family_params=params, scenario=copy.deepcopy(section["scenario"]), horizon_slots=horizon,
+            family=family, family_params=params, scenario=without_paper_space(copy.deepcopy(section["scenario"])),
+            horizon_slots=horizon,
             root_seed=int(section["root_seed"]), chunk_slots=int(section.get("chunk_slots", 512)),
             channel=SegmentedChannel.from_config(section["channel"]),
             experts={name: _expert(name, e) for name, e in section["experts"].items()},
@@ -107,7 +111,8 @@ class CitySpec:
                                   int(pre.get("max_episodes", 200_000)), pre.get("budget_episodes")),
             plugins=plugin_policies(section), durations=durations, block_slots=block,
             mc_samples=int(section["cities"]["mc_samples"]), readings=readings,
-            fairness=bool(section["cities"].get("fairness", False)))
+            fairness=bool(section["cities"].get("fairness", False)),
+            networks=tuple(p for p in section.get("policies", ()) if p in NETWORK_LEARNERS))
 
     @property
     def offgrid_penalty(self):
@@ -121,7 +126,9 @@ class CitySpec:
     def city_key(self, index):
         """What city `index` (buildings, walks, LoS flags) depends on, as text: equal keys, equal cities."""
         users = self.scenario["users"]
-        scenario = {k: self.scenario[k] for k in ("area_m", "grid_cells", "step_m", "uav_height_m", "uav_start_m")}
+        space = ("altitudes_m", "maneuvers")  # only where they are not the paper's (city_config drops those)
+        scenario = {k: self.scenario[k] for k in ("area_m", "grid_cells", "step_m", "uav_height_m", "uav_start_m")
+                    + space if k in self.scenario}
         return canonical([self.family, int(index), self.family_params, scenario, users["speed_m_per_slot"],
                           self.horizon_slots, self.root_seed])
 
