@@ -313,7 +313,8 @@ def build(name):
         table, choices = specification_curve_inputs()
         return plotting.specification_curve(table, choices, n_cities=MV_CITIES, n_seeds=MV_SEEDS, **main)
     if name == "decision_sensitivity":
-        return plotting_sensitivity.decision_sensitivity(sensitivity_table(), PAPER_IDS, MV_SPECS, MV_CITIES, MV_SEEDS,
+        labels = {c: f"claim {claim_labels.claim_label(c)}" for c in PAPER_IDS}
+        return plotting_sensitivity.decision_sensitivity(sensitivity_table(), labels, MV_SPECS, MV_CITIES, MV_SEEDS,
                                                          **main)
     raise KeyError(f"no synthetic inputs for figure {name}: add them to tests/test_plotting.py")
 

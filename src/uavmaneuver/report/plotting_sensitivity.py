@@ -7,8 +7,6 @@ is printed in its cell, so the figure is that table too.
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..analysis.multiverse_inference import RESIDUAL
-from .claim_labels import claim_label
 from .plotting_multiverse import CHOICE_LABELS
 from .plotting_style import LAYOUT, STYLE, figsize
 from .plotting_text import horizon_note, title
@@ -18,9 +16,10 @@ NAME = "decision_sensitivity"
 
 def sensitivity_cells(table, claims):
     """The shares drawn: the rows of `table` (``claim_id, choice, variance_share``) of `claims`,
-    as a (claims, choices) array with the residual last, and the choices in the table's order."""
+    as a (claims, choices) array, the claims present in `claims`' order and the choices in the
+    table's (the residual last, as the table has it)."""
     t = table.assign(claim_id=table.claim_id.astype(str))
-    choices = [c for c in dict.fromkeys(t.choice) if c != RESIDUAL] + [RESIDUAL]
+    choices = list(dict.fromkeys(t.choice))
     grid = t.pivot(index="claim_id", columns="choice", values="variance_share")
     rows = [c for c in claims if c in grid.index]
     return grid.loc[rows, choices].to_numpy(float), rows, choices
@@ -28,13 +27,13 @@ def sensitivity_cells(table, claims):
 
 def decision_sensitivity(table, claims, n_specs, n_cities, n_seeds, horizon_slots=None):
     """Each choice's share of the variance of each claim's effect across the joint readings: one row
-    per claim of `claims` (ids, in order), one column per choice and the residual; a cell's shade
-    and number are its share (a claim whose effect does not vary: no shares, "n/a").
+    per claim of `claims`, one column per choice and the residual; a cell's shade and number are its
+    share (a claim whose effect does not vary: no shares, "n/a").
 
     Parameters
     ----------
     table : DataFrame, ``multiverse/decision_sensitivity.csv``
-    claims : sequence of str
+    claims : dict claim id -> row label (the report's name of the claim), in row order
     n_specs, n_cities, n_seeds : int
         The joint design: specifications, and the cities and seeds each runs on.
     horizon_slots : int, optional
@@ -48,7 +47,7 @@ def decision_sensitivity(table, claims, n_specs, n_cities, n_seeds, horizon_slot
             ax.text(j, i, "n/a" if np.isnan(v) else f"{v:.2f}", ha="center", va="center", fontsize=7,
                     color="white" if v > 0.6 else "black")
         ax.set_xticks(range(len(choices)), [CHOICE_LABELS.get(c, c.split(".")[-1]) for c in choices], fontsize=7)
-        ax.set_yticks(range(len(rows)), [f"claim {claim_label(c)}" for c in rows], fontsize=7)
+        ax.set_yticks(range(len(rows)), [claims[c] for c in rows], fontsize=7)
         ax.tick_params(length=0)
         ax.grid(False)
         for spine in ax.spines.values():
