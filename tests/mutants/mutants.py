@@ -34,6 +34,9 @@ ENGINE = "ensemble_claims.py"
 FAIR = "fairness.py"
 MULTI = "multiverse.py"
 RENDER = "multiverse_render.py"
+INFERENCE = "multiverse_inference.py"
+CITIES = "multiverse_cities.py"
+MV_TEXT = "multiverse_text.py"
 DIGEST = "digest.py"
 GLANCE = "glance.py"
 WHY = "why.py"
@@ -390,6 +393,37 @@ MUTANTS = [
     Mutant("multiverse.markdown_refuted_is_not_shown", RENDER, 'refuted = f"{r.joint_refuted} of {r.joint_total}"',
            'refuted = f"{r.joint_not_shown} of {r.joint_total}"',
            "the robustness table's 'refuted in' column gives the not-shown count"),
+    # -- the joint multiverse's inference -------------------------------------------------------------------
+    Mutant("multiverse.null_p_strictly_more", INFERENCE, "np.sum(counts >= observed)", "np.sum(counts > observed)",
+           "the null test's p counts only the draws holding more specifications than the data"),
+    Mutant("multiverse.null_unshifted", INFERENCE, "t_holds(null_shift(values, rules[part])[:, draws]",
+           "t_holds(np.asarray(values, float)[:, draws]", "the null draws resample the data without shifting it"),
+    Mutant("multiverse.null_draws_per_specification", INFERENCE, "null_shift(values, rules[part])[:, draws]",
+           "null_shift(values, rules[part])[np.arange(len(values))[:, None, None], "
+           "rng.integers(0, n, size=(len(values),) + draws.shape)]",
+           "each specification draws its own cities, losing their correlation"),
+    Mutant("multiverse.null_farther_band_edge", INFERENCE, "np.abs(mean - low) <= np.abs(mean - high), low, high",
+           "np.abs(mean - low) <= np.abs(mean - high), high, low", "a band claim is shifted to its farther edge"),
+    Mutant("multiverse.conjunction_any_part", INFERENCE, "holding = holding & t_holds", "holding = holding | t_holds",
+           "a conjunction holds where any one part holds"),
+    Mutant("multiverse.null_stream_of_every_claim", INFERENCE,
+           'stream(root_seed, "multiverse", "joint null test", claim))',
+           'stream(root_seed, "multiverse", "joint null test"))', "every claim's null test draws the same cities"),
+    Mutant("multiverse.sensitivity_not_drop_one", INFERENCE,
+           "return {**{c: max(0.0, (ssr(c) - full) / sst) for c in codes}",
+           "return {**{c: max(0.0, (sst - ssr(c)) / sst) for c in codes}",
+           "a choice's share is the R-squared without it, not the drop"),
+    Mutant("multiverse.sensitivity_without_intercept", INFERENCE, "x = np.hstack([np.ones((len(y), 1)), ",
+           "x = np.hstack([np.zeros((len(y), 0)), ", "the fit has no intercept"),
+    Mutant("multiverse.city_effects_preregistered_readings", CITIES, "claims_settings(config, spec, choices)",
+           "claims_settings(config, specs[0], choices)",
+           "every specification's city effects use the first specification's analysis readings"),
+    Mutant("multiverse.null_wording_at_the_level", MV_TEXT, "if p < ALPHA]", "if p <= ALPHA]",
+           "a p-value of exactly 0.05 is worded as more joint readings holding"),
+    Mutant("multiverse.moved_mainly_above_half", MV_TEXT, "elif top.iloc[0] >= 0.5:", "elif top.iloc[0] > 0.5:",
+           "a share of exactly 0.5 is not 'moved mainly by'"),
+    Mutant("multiverse.residual_named_as_a_choice", MV_TEXT, "    t = t[t.choice != RESIDUAL]\n", "",
+           "the residual can be named as the choice that moves a claim"),
     # -- the check ---------------------------------------------------------------------------------------------
     Mutant("check.tolerance_ignored", DIGEST, "<= tolerance * half[i] + 1e-12]", "<= half[i] + 1e-12]",
            "values within one half-width are consistent whatever the tolerance"),
