@@ -156,9 +156,9 @@ def test_a_key_typo_names_the_key_and_the_closest_one_without_a_schema_dump(fres
 
 
 def test_an_unknown_target_lists_the_valid_ones(fresh_copy):
-    proc = _dry_run(fresh_copy, "fig9")
+    proc = _dry_run(fresh_copy, "fig99")
     out = proc.stdout + proc.stderr
-    assert proc.returncode != 0 and "unknown target 'fig9'" in out and "fig7" in out and "claims" in out, wh.tail(out)
+    assert proc.returncode != 0 and "unknown target 'fig99'" in out and "fig7" in out and "claims" in out, wh.tail(out)
 
 
 def test_overriding_a_multiverse_reading_keeps_the_workflow_and_explains_the_multiverse(fresh_copy):
