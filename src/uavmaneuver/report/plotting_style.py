@@ -87,7 +87,7 @@ STYLE = {
 LAYOUT = "constrained"
 
 #: report.tex's page margin, mm (\usepackage[margin=20mm]{geometry} on A4).
-MARGIN_MM = 20
+MARGIN_MM = 18
 TEXT_WIDTH_IN = (210 - 2 * MARGIN_MM) / 25.4
 TEXT_HEIGHT_IN = (297 - 2 * MARGIN_MM) / 25.4
 #: report.tex's figure macros: (share of \textwidth, share of \textheight) of the box a figure is
