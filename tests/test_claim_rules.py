@@ -9,7 +9,6 @@ import pytest
 import yaml
 
 from uavmaneuver.analysis.claims import PARTS, Rule, rule_of
-from uavmaneuver.analysis.verdicts import holds_beyond, inside, outside, refuted_beyond
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -19,13 +18,6 @@ def _claims_cfg(name):
     if name == "test":
         cfg.update(yaml.safe_load((ROOT / "config" / "test.yaml").read_text()).get("claims", {}))
     return cfg
-
-
-def _decide(rule, low, high):
-    if rule.band is not None:
-        return bool(inside(low, high, rule.band)), bool(outside(low, high, rule.band))
-    return (bool(holds_beyond(low, high, rule.threshold, rule.side)),
-            bool(refuted_beyond(low, high, rule.threshold, rule.side)))
 
 
 @pytest.mark.parametrize("name", ["paper", "test"])
@@ -38,7 +30,7 @@ def test_each_row_holds_exactly_when_its_rule_says(name):
         if rule is None:
             assert holds[r.claim_id] == all(holds[p] for p in PARTS[r.claim_id]), r.claim_id
             continue
-        held, refuted = _decide(rule, r.ci_low, r.ci_high)
+        held, refuted = bool(rule.holds(r.ci_low, r.ci_high)), bool(rule.refuted(r.ci_low, r.ci_high))
         assert held == holds[r.claim_id], (r.claim_id, rule, r.ci_low, r.ci_high)
         if refuted:  # the deciding pair's own interval on the wrong side refutes the row
             assert r.verdict == "refuted", (r.claim_id, rule)

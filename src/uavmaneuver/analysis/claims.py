@@ -12,6 +12,8 @@ The rules that decide them live in :mod:`uavmaneuver.analysis.ensemble_claims`.
 import re
 from typing import NamedTuple, Optional
 
+from .verdicts import holds_beyond, inside, outside, refuted_beyond
+
 CONVERGENCE_MEASURE = ("convergence slot: first slot after which the seed-mean {window}-slot moving average, "
                        "divided by the oracle's, stays within {tol:.0%} of its mean over the last {final} slots")
 
@@ -87,6 +89,18 @@ class Rule(NamedTuple):
     threshold: float = 0.0
     side: str = "above"
     band: Optional[tuple] = None
+
+    def holds(self, low, high):
+        """Whether intervals [low, high] (arrays) lie where the claim says (elementwise)."""
+        if self.band is not None:
+            return inside(low, high, self.band)
+        return holds_beyond(low, high, self.threshold, self.side)
+
+    def refuted(self, low, high):
+        """Whether intervals [low, high] lie wholly where the claim says the effect is not."""
+        if self.band is not None:
+            return outside(low, high, self.band)
+        return refuted_beyond(low, high, self.threshold, self.side)
 
 
 def rule_of(claim_id, cfg):

@@ -20,7 +20,6 @@ from ..core.progress import log
 from ..core.streams import stream
 from .claims import PARTS, rule_of, sort_key
 from .stats import mean_ci
-from .verdicts import holds_beyond, inside
 
 LEVEL = 0.95
 #: The null test's significance level: the report's wording below it and at or above it.
@@ -48,9 +47,7 @@ def t_holds(values, rule):
         side, or wholly inside its band; False where an effect is NaN (or C is 1).
     """
     _, low, high, _ = mean_ci(values, axis=-1, level=LEVEL)
-    if rule.band is not None:
-        return inside(low, high, rule.band)
-    return holds_beyond(low, high, rule.threshold, rule.side)
+    return rule.holds(low, high)
 
 
 def null_shift(values, rule):
