@@ -21,6 +21,7 @@ include: "workflow/rules/decline.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/claims.smk"
 include: "workflow/rules/notebooks.smk"
+include: "workflow/rules/maneuvers.smk"
 include: "workflow/rules/paper.smk"
 
 

@@ -181,3 +181,10 @@ multiverse:                 # config/README.md, `multiverse`
     first_city: 200
     cities: 32
     seeds: 16
+
+maneuvers:                  # config/README.md, `maneuvers`
+  altitudes_m: [100, 110, 120]
+  cities: 16
+  seeds: 8
+  cities_per_job: 2
+  networks: [dqn, enhanced_dqn]

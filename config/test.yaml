@@ -84,3 +84,9 @@ multiverse:                 # a tiny multiverse: two readings of a few choices, 
     claims.final_window_slots: null
   joint: {samples: 3, first_city: 100, cities: 2, seeds: 2}
   favourable: {first_city: 200, cities: 2, seeds: 2}
+
+maneuvers:                  # the extension's study on 2 cities x 2 seeds, two levels; the Q-network without its pre-training
+  altitudes_m: [100, 110]
+  cities: 2
+  seeds: 2
+  networks: [dqn]

@@ -12,7 +12,7 @@ from uavmaneuver import names
 from uavmaneuver.pipeline import validation
 from uavmaneuver.agents.learning import FAIR_SUFFIX, fair_expert_key
 from uavmaneuver.core.sources import code_digest, script_imports
-from uavmaneuver.report.figure_names import INFERENCE_FIGURES
+from uavmaneuver.report.figure_names import INFERENCE_FIGURES, MANEUVER_FIGURES
 
 # config/config.yaml is the base (Snakefile); --configfile files and --config values layer over it.
 BASE_CONFIG = validation.read_yaml(f"{workflow.basedir}/config/config.yaml")
@@ -153,8 +153,8 @@ def main_runs(policies):
     return {policy: run_files(MAIN, policy) for policy in policies}
 
 
-# Every figure's name by target: the name registry's and the multiverse inference's.
-FIGURE_NAMES = {**names.FIGURES, **INFERENCE_FIGURES}
+# Every figure's name by target: the name registry's, the multiverse inference's, the extension's.
+FIGURE_NAMES = {**names.FIGURES, **INFERENCE_FIGURES, **MANEUVER_FIGURES}
 
 
 def figure_outputs(target):

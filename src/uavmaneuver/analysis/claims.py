@@ -79,6 +79,9 @@ PARTS = {"5": ("5a", "5b"), "6": ("6a", "6b")}
 
 #: Claim 4's threshold: a majority of users is more than half of them.
 MAJORITY_SHARE = 0.5
+#: Claim M4's margin (docs/preregistration.md, "The paper's extension"): the Q-network with the
+#: paper's four moves earns less than 1% more than tabular Q-learning.
+M4_MARGIN = 0.01
 
 
 class Rule(NamedTuple):
@@ -105,7 +108,7 @@ class Rule(NamedTuple):
 
 def rule_of(claim_id, cfg):
     """The registered rule of a claim row, or None for a conjunction (:data:`PARTS`: its parts
-    decide it). Every rule but claim 1's band, claim 4's majority and the fairness claims' bounds
+    decide it). Every rule but claim 1's band, claim 4's majority, claim M4's margin and the fairness claims' bounds
     (read from the ``claims`` config section `cfg`) is "above 0"; the claims engine decides
     with the same values, and a test checks every row of the committed claims table against them."""
     claim_id = str(claim_id)
@@ -115,6 +118,8 @@ def rule_of(claim_id, cfg):
         return Rule(band=tuple(float(b) for b in cfg["rl_convergence_band_slots"]))
     if claim_id == "4":
         return Rule(MAJORITY_SHARE)
+    if claim_id == "M4":
+        return Rule(M4_MARGIN, "below")
     bounds = {"F1": "fair_equal_share_below", "F3": "fair_sum_rate_loss_below"}
     if claim_id in bounds:
         return Rule(float(cfg[bounds[claim_id]]), "below")
@@ -135,7 +140,8 @@ FIRST_PLUGIN_ID = 22
 #: Rows true by construction (sanity checks, not findings): the clairvoyant oracle maximises the
 #: expected throughput over every flight the movement rule allows, static ones included, so its
 #: regret against any design is positive in expectation (claim 9 and the oracle's regret rows).
-SANITY_IDS = frozenset({"9", *(str(11 + i) for i in range(len(ORACLE_REGRET)))})
+#: M1 too (the extension's): ``full`` at its first level holds every flight of ``four``.
+SANITY_IDS = frozenset({"9", "M1", *(str(11 + i) for i in range(len(ORACLE_REGRET)))})
 
 _ID = re.compile(r"([A-Z]?)(\d+)([a-z]*)")
 
@@ -207,7 +213,10 @@ def kind(claim_id):
 
 
 def unit(claim_id):
-    """Unit of a claim's value: convergence claims count slots, claim 4 is a share of slots."""
+    """Unit of a claim's value: convergence claims count slots, claim 4 is a share of slots, claim
+    M4 a ratio."""
+    if str(claim_id) == "M4":
+        return "ratio"
     if series(claim_id):
         return "bps/Hz"
     return {1: "slots", 2: "slots", 3: "slots", 4: "share"}.get(split_id(claim_id)[0], "bps/Hz")

@@ -27,7 +27,7 @@ from ..names import (CITY_LEARNERS, DEFAULT_EXPERT, FAIR_LEARNERS, FAIR_ORACLE, 
 from ..physics.channel import fit_los_probability
 from ..physics.cities import build_city, city_name, city_properties
 from ..physics.environment import Environment
-from .summaries import CITY_KEYS, summarise, summary_parts
+from .summaries import CITY_KEYS, altitude_blocks, summarise, summary_parts
 
 #: The expert whose (C, D) the fitted expert replaces.
 FITTED_BASE = "plos"
@@ -273,6 +273,8 @@ def simulate_run(city, run):
         summary["properties"] = city_properties(city.scenario, agent.targets)
     if spec.fairness:  # every user's rates, from the run's own channel draws
         summary.update(fair_summaries(user_rates(city.env, records["cell"]), spec.block_slots))
+    if "altitude" in summary_parts(spec):
+        summary["altitude"] = altitude_blocks(records["cell"], city.scenario.space, spec.block_slots)
     return summary
 
 

@@ -6,14 +6,19 @@ import numpy as np
 from ..agents.per_user import FAIR_SUMMARIES
 
 SUMMARIES = ("prefix", "blocks", "majority")
+#: Kept where the UAV flies several altitude levels: ``altitude`` (S, N / block) float32, the
+#: UAV's mean altitude over each block, m (:func:`altitude_blocks`).
+SPACE_SUMMARIES = ("altitude",)
 #: Per-city scalars, each a (B,) array: city index, :func:`~uavmaneuver.physics.cities.city_properties`,
 #: and the (C, D) fitted to the building map.
 CITY_KEYS = ("cities", "built_share", "n_boxes", "los_share", "heuristic_no_los_share", "fit_C", "fit_D")
 
 
 def summary_parts(spec):
-    """The summaries kept of every run of `spec`: the per-user ones too where it decides fairness."""
-    return SUMMARIES + (FAIR_SUMMARIES if spec.fairness else ())
+    """The summaries kept of every run of `spec`: the per-user ones too where it decides fairness,
+    the altitude too where it flies several levels."""
+    layered = len(spec.scenario.get("altitudes_m") or ()) > 1
+    return SUMMARIES + (FAIR_SUMMARIES if spec.fairness else ()) + (SPACE_SUMMARIES if layered else ())
 
 
 def summarise(rate, los_users, durations, block_slots, n_users):
@@ -43,3 +48,12 @@ def summarise(rate, los_users, durations, block_slots, n_users):
         "blocks": rate.reshape(shape).mean(axis=2, dtype=np.float64).astype(np.float32),
         "majority": (los_users >= n_users // 2 + 1).reshape(shape).mean(axis=2).astype(np.float32),
     }
+
+
+def altitude_blocks(states, space, block_slots):
+    """The UAV's mean altitude per block of `block_slots` slots, (S, N / block) float32 in m, from
+    its states (S, N) (numbered as :class:`~uavmaneuver.physics.maneuvers.StateSpace` does): how
+    high a design chooses to fly, and when."""
+    altitude = space.state_altitudes()[np.asarray(states)]
+    n_seeds, n_slots = altitude.shape
+    return altitude.reshape(n_seeds, n_slots // block_slots, block_slots).mean(axis=2).astype(np.float32)

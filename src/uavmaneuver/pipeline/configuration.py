@@ -151,6 +151,8 @@ def check_config(config):
     _check_users(config["scenario"]["users"], grid)
     scenario_space(config["scenario"])  # the levels start at uav_height_m and the moves can reach them
     _check_figures(config)
+    if "maneuvers" in config:
+        check_maneuvers(config)
 
 
 def _check_policies(config):
@@ -272,3 +274,25 @@ def city_config(config, family, fairness=True):
     return {**section, "figures": {"durations": config["figures"]["durations"]},
             "cities": {**cities, "families": {family: city_families(config)[family][0]},
                        "fairness": fairness and family == config["cities"]["headline"]}}
+
+
+def check_maneuvers(config):
+    """The ``maneuvers`` section (the extension's study, :mod:`uavmaneuver.ensembles.maneuvers`),
+    checked before any simulation: a ValueError names the key and the allowed values."""
+    section = config["maneuvers"]
+    scenario_space({**config["scenario"], "maneuvers": "full", "altitudes_m": section["altitudes_m"]})
+    for key, least in (("cities", 2), ("seeds", 2), ("cities_per_job", 1)):
+        value = section[key]
+        if isinstance(value, bool) or not isinstance(value, int) or value < least:
+            raise ValueError(f"maneuvers.{key} must be an integer >= {least}, got {value!r}")
+    networks = list(section["networks"])
+    unknown = [n for n in networks if n not in NETWORK_LEARNERS]
+    if unknown or "dqn" not in networks or len(set(networks)) != len(networks):
+        raise ValueError(f"maneuvers.networks must list dqn (claims M3 and M4 compare it) and may add "
+                         f"enhanced_dqn, each once; allowed: {', '.join(NETWORK_LEARNERS)}; got {networks}")
+
+
+def maneuver_batches(config):
+    """The study's jobs: (first, last) city index of each, ``maneuvers.cities_per_job`` cities each."""
+    n, per = config["maneuvers"]["cities"], config["maneuvers"]["cities_per_job"]
+    return [(first, min(first + per, n) - 1) for first in range(0, n, per)]

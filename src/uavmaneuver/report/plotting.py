@@ -19,6 +19,7 @@ from ..names import DESIGN_SHORT_LABELS as SHORT_LABELS
 from ..names import PAPER_LEARNING_SET
 from .plotting_cities import fig7_fairness, regime_map, regime_map_cells  # noqa: F401
 from .plotting_designs import city_effects_drawn, fig9_profiles, fig10_city_effects  # noqa: F401
+from .plotting_maneuvers import fig8_maneuvers  # noqa: F401
 from .plotting_multiverse import CHOICE_LABELS, claim_threshold, specification_curve, specification_rows  # noqa: F401
 from .plotting_sensitivity import decision_sensitivity  # noqa: F401
 from .plotting_studies import mismatch_cells, study_density, study_mismatch, study_speed, study_users  # noqa: F401
@@ -40,19 +41,8 @@ from .plotting_style import (  # noqa: F401  (re-exported: notebooks use plottin
     verdicts,
 )
 from .plotting_text import (  # noqa: F401
-    cities_note,
-    cities_scope,
-    compact_count,
-    errorbar_lines,
-    horizon_note,
-    label,
-    learning_labels,
-    n_text,
-    seeds_note,
-    seeds_per_curve,
-    thin_tick_labels,
-    ticks_at,
-    title,
+    cities_note, cities_scope, compact_count, errorbar_lines, horizon_note, label, learning_labels, n_text,
+    seeds_note, seeds_per_curve, thin_tick_labels, ticks_at, title,
 )
 
 

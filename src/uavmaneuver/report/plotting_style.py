@@ -32,6 +32,8 @@ COLOURS = {
     "enhanced_fair": "#44AA99",
     "oracle_fair": "#666666",
     "enhanced_fitted": "#332288",  # indigo, from Paul Tol's colour-blind-safe palette
+    "dqn": "#88CCEE",  # cyan and
+    "enhanced_dqn": "#117733",  # green, from Paul Tol's palette too
 }
 PLUGIN_COLOUR = "#882255"  # wine, from Paul Tol's colour-blind-safe palette
 #: One colour per user in fig1 (its paths and LoS cells), Okabe-Ito without its blues, which
@@ -55,6 +57,8 @@ MARKERS = {
     "rl_fair": "<",
     "enhanced_fair": ">",
     "oracle_fair": "p",
+    "dqn": "h",
+    "enhanced_dqn": "H",
 }
 PLUGIN_MARKER = "d"
 #: fig3's UAV markers: the learners' entries of MARKERS.
@@ -113,6 +117,7 @@ FIGURE_BOX = {
     "fig10_city_effects": "figpage",
     "multiverse": "figpage",
     "decision_sensitivity": "figwide",
+    "fig8_maneuvers": "figwide",
 }
 
 
