@@ -11,6 +11,7 @@ from uavmaneuver.report.digest import (
     digest,
     glance_of,
     main,
+    maneuvers_path,
     map_path,
     multiverse_path,
     with_glance,
@@ -91,7 +92,9 @@ def test_the_readme_glance_matches_the_committed_numbers():
     multiverse = multiverse_path(expected)
     robustness = pd.read_csv(multiverse, dtype={"claim_id": str}) if multiverse.is_file() else None
     censoring = pd.read_csv(censoring_path(expected), dtype={"claim_id": str})
-    assert glance_of(readme) == glance_markdown(pd.read_csv(expected), regime, robustness, censoring)
+    extension = maneuvers_path(expected)
+    maneuvers = pd.read_csv(extension, dtype={"claim_id": str}) if extension.is_file() else None
+    assert glance_of(readme) == glance_markdown(pd.read_csv(expected), regime, robustness, censoring, maneuvers)
     assert with_glance(readme, glance_of(readme)) == readme
 
 

@@ -147,7 +147,7 @@ def glance_rows():
     rows = {}
     for line in block.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) > 2 and re.fullmatch(r"[0-9]+[a-z]*", cells[0]):
+        if len(cells) > 2 and re.fullmatch(r"[A-Z]?[0-9]+[a-z]*", cells[0]):
             rows[cells[0]] = cells[2]
     return rows
 
@@ -157,14 +157,15 @@ def test_glance_verdict_words_agree_with_the_committed_claims_table():
     exactly where the registered rule does."""
     import pandas as pd
 
-    expected = pd.read_csv(ROOT / "expected" / "paper.csv", dtype={"claim_id": str})
+    tables = [ROOT / "expected" / "paper.csv", ROOT / "expected" / "paper-maneuvers.csv"]
+    expected = pd.concat([pd.read_csv(t, dtype={"claim_id": str}) for t in tables if t.is_file()])
     verdict = dict(zip(expected.claim_id, expected.verdict))
     holds = dict(zip(expected.claim_id, expected.holds.astype(str) == "True"))
     rows = glance_rows()
     assert rows, "no glance rows found between the README's markers"
     wrong = {cid: text for cid, text in rows.items()
              if re.split("[:;(]", text)[0].strip() != verdict[cid] or (verdict[cid] == "holds") != holds[cid]}
-    assert not wrong, f"glance verdicts that disagree with expected/paper.csv: {wrong}"
+    assert not wrong, f"glance verdicts that disagree with expected/paper.csv or paper-maneuvers.csv: {wrong}"
 
 
 def schema_key_paths(schema, node=None, prefix=()):

@@ -150,14 +150,24 @@ class Adam:
     def __init__(self, shape, step=1e-3, beta1=0.9, beta2=0.999, epsilon=1e-8, dtype=np.float64):
         self.m, self.v, self.t = np.zeros(shape, dtype), np.zeros(shape, dtype), 0
         self.lr, self.beta1, self.beta2, self.epsilon = step, beta1, beta2, epsilon
+        # Two work arrays the step computes in, in place: (S, P) temporaries allocated afresh at
+        # every step cost six times the arithmetic (benchmarks/bench_dqn.py); same operations, same order.
+        self._a, self._b = np.empty(shape, dtype), np.empty(shape, dtype)
 
     def update(self, flat, grad):
         """One step on `flat` (S, P), in place, with gradient `grad` (S, P)."""
         self.t += 1
+        a, b = self._a, self._b
         self.m *= self.beta1
-        self.m += (1.0 - self.beta1) * grad
+        self.m += np.multiply(1.0 - self.beta1, grad, out=a)
         self.v *= self.beta2
-        self.v += (1.0 - self.beta2) * grad * grad
-        m_hat = self.m / (1.0 - self.beta1 ** self.t)
-        v_hat = self.v / (1.0 - self.beta2 ** self.t)
-        flat -= self.lr * m_hat / (np.sqrt(v_hat) + self.epsilon)
+        np.multiply(1.0 - self.beta2, grad, out=a)
+        a *= grad
+        self.v += a
+        np.divide(self.m, 1.0 - self.beta1 ** self.t, out=a)  # m_hat
+        np.divide(self.v, 1.0 - self.beta2 ** self.t, out=b)  # v_hat
+        np.sqrt(b, out=b)
+        b += self.epsilon
+        a *= self.lr
+        a /= b
+        flat -= a

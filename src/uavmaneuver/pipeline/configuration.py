@@ -11,7 +11,7 @@ import numpy as np
 from ..agents.learning import QLearningParams
 from ..names import MAIN_SCENARIO, NETWORK_LEARNERS, PAPER_LEARNING_SET, POLICIES, REQUIRED_POLICIES
 from ..physics.channel import ExpertModel, SegmentedChannel
-from ..physics.maneuvers import scenario_space, without_paper_space
+from ..physics.maneuvers import check_altitudes, scenario_space, without_paper_space
 from .plugin_config import check_plugins, plugin_policies, plugin_source, policy_names
 
 __all__ = ["channel_model", "check_config", "check_plugins", "city_config", "city_families", "expert_model",
@@ -280,7 +280,7 @@ def check_maneuvers(config):
     """The ``maneuvers`` section (the extension's study, :mod:`uavmaneuver.ensembles.maneuvers`),
     checked before any simulation: a ValueError names the key and the allowed values."""
     section = config["maneuvers"]
-    scenario_space({**config["scenario"], "maneuvers": "full", "altitudes_m": section["altitudes_m"]})
+    check_altitudes(section["altitudes_m"], config["scenario"]["uav_height_m"], key="maneuvers.altitudes_m")
     for key, least in (("cities", 2), ("seeds", 2), ("cities_per_job", 1)):
         value = section[key]
         if isinstance(value, bool) or not isinstance(value, int) or value < least:

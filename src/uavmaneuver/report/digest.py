@@ -125,16 +125,26 @@ def main(argv=None):
 
         robustness = robustness_digest(pd.read_csv(folder / "multiverse" / "robustness.csv", dtype={"claim_id": str}))
         robustness.to_csv(multiverse_path(expected), index=False)
+    maneuvers = None
+    if (folder / "maneuvers" / "claims.csv").is_file():  # after `snakemake maneuvers`
+        maneuvers = digest(pd.read_csv(folder / "maneuvers" / "claims.csv"))
+        maneuvers.to_csv(maneuvers_path(expected), index=False, float_format="%.6g")
     print(f"wrote {expected}")
     if args.readme != "none":
         readme = Path(args.readme)
-        readme.write_text(with_glance(readme.read_text(), glance_markdown(claims, regime, robustness, censoring)))
+        glance = glance_markdown(claims, regime, robustness, censoring, maneuvers)
+        readme.write_text(with_glance(readme.read_text(), glance))
         print(f"wrote the glance in {readme}")
 
 
 def multiverse_path(expected):
     """Where the multiverse's committed verdict counts sit next to a run's committed numbers."""
     return expected.with_name(expected.stem + "-multiverse.csv")
+
+
+def maneuvers_path(expected):
+    """Where the extension's committed claims (M1-M5) sit next to a run's committed numbers."""
+    return expected.with_name(expected.stem + "-maneuvers.csv")
 
 
 def censoring_path(expected):

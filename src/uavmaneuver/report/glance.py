@@ -106,10 +106,11 @@ def robustness_cell(robustness, claim_id):
             f"{int(r.joint_total)}; {wording(verdicts, flipped)}")
 
 
-def glance_markdown(claims, regime=None, robustness=None, censoring=None):
+def glance_markdown(claims, regime=None, robustness=None, censoring=None, maneuvers=None):
     """The glance: a tally of the paper's claims by verdict, then one line per claim (verdict part
     by part, effect with its CI, the shares of cities, and where the regime map and the multiverse
-    have run, their verdicts), then our fairness claims."""
+    have run, their verdicts), then our fairness claims, then (where the ``maneuvers`` target has
+    run: its claims table `maneuvers`) our claims on the paper's extension."""
     from .digest import digest
 
     rows = digest(claims)
@@ -125,7 +126,8 @@ def glance_markdown(claims, regime=None, robustness=None, censoring=None):
                      robustness_cell(robustness, r.claim_id) if robustness is not None else "not run"])
     lines = [f"Of the paper's {len(paper)} claims, over {n_cities} cities: {tally(paper)}.", "",
              *markdown_table(HEADER, body, align="rllllll")]
-    return "\n".join(lines + fairness_lines(rows)) + "\n"
+    extension = maneuver_lines(digest(maneuvers)) if maneuvers is not None else []
+    return "\n".join(lines + fairness_lines(rows) + extension) + "\n"
 
 
 def fairness_lines(rows):
@@ -137,3 +139,13 @@ def fairness_lines(rows):
     body = [[r.claim_id, r.claim, word(r.verdict), _effect(r), cities_cell(r)] for r in fair.itertuples(index=False)]
     return ["", "Our fairness claims on every user's rate (the paper's future work; thresholds fixed before the "
             f"first run), on the same cities: {tally(fair)}.", "", *markdown_table(FAIR_HEADER, body, align="rllll")]
+
+
+def maneuver_lines(rows):
+    """Our claims on the paper's extension (M1-M5, docs/preregistration.md) as a third table, with
+    the verdict, effect and cities columns, and the cities and seeds they were decided on."""
+    body = [[r.claim_id, r.claim, word(r.verdict), _effect(r), cities_cell(r)] for r in rows.itertuples(index=False)]
+    scope = f"{int(rows.n_cities.max())} cities x {int(rows.n_seeds.max())} seeds each"
+    return ["", "Our claims on the paper's extension (27 moves at several altitudes, a Q-network; `snakemake -j2 "
+            f"maneuvers`; registered before its first run), on the headline family's first {scope}: "
+            f"{tally(rows)}.", "", *markdown_table(FAIR_HEADER, body, align="rllll")]
