@@ -51,6 +51,7 @@ def test_dry_run_lists_jobs_and_writes_nothing(fresh_copy):
     assert PIPELINE_RULES <= set(run.counts), f"planned: {run.counts}"
     assert run.counts["all"] == 1
     assert sum(len(wh.outputs_of(run.jobs, rule)) for rule in FIGURE_RULES) == 3 * len(FIGURES)
+    assert not {"maneuvers_batch", "fig8"} & set(run.counts), "the default run flies the extension's study"
     assert not (workdir / "results").exists(), sorted(wh.result_files(workdir))
 
 

@@ -11,7 +11,9 @@ import numpy as np
 import pytest
 import workflow_helpers as wh
 
-from uavmaneuver.core.artifacts import load_npz
+from uavmaneuver.analysis.ensemble_claims import COLUMNS
+from uavmaneuver.analysis.multiverse_jobs import unpack
+from uavmaneuver.core.artifacts import load_npz, read_table
 
 pytestmark = pytest.mark.workflow
 FULL = Path(__file__).parent / "data" / "full_two_levels.yaml"
@@ -36,3 +38,29 @@ def test_the_full_maneuvers_at_two_levels_run_through_the_workflow(workflow_snap
             assert run["q_final"].shape[1:] == (2 * n_cells, 27), path
     assert any((load_npz(p)[0]["level"] == 1).any() for p in runs)  # some design climbs
     assert (workdir / batch).is_file()
+
+
+def test_the_maneuvers_target_decides_m1_to_m5_on_runs_the_city_ensemble_shares(workflow_snapshot, tmp_path):
+    """`snakemake maneuvers` on the test config: claims M1-M5 with the claims table's columns, every
+    design under both sets, fig8; and the four set's runs are the city ensemble's own (the same
+    cities and seeds fly the same numbers in both batches), so the study is paired with the headline."""
+    workdir = wh.copy_workflow(tmp_path / "wf", workflow_snapshot)
+    config = wh.load_test_config(workdir)
+    family, study = config["cities"]["headline"], config["maneuvers"]
+    headline = f"results/test/cities/{family}/cities0-1.npz"
+    proc = wh.run_snakemake(workdir, "maneuvers", headline)
+    wh.assert_ok(proc, "the maneuvers target")
+    claims = read_table(workdir / "results/test/maneuvers/claims.csv", dtype={"claim_id": str})
+    assert list(claims.columns) == list(COLUMNS) and claims.claim_id.tolist() == ["M1", "M2", "M3", "M4", "M5"]
+    assert (claims.n_cities == study["cities"]).all() and (claims.n_seeds == study["seeds"]).all()
+    designs = read_table(workdir / "results/test/maneuvers/designs.csv")
+    assert set(designs.set) == {"four", "full"} and {"dqn", "oracle", "rl"} <= set(designs.design)
+    for ext in ("pdf", "png", "csv"):
+        assert (workdir / f"results/test/figures/fig8_maneuvers.{ext}").is_file()
+    batch = unpack(load_npz(workdir / f"results/test/maneuvers/batches/cities0-{study['cities'] - 1}.npz")[0])
+    ensemble = load_npz(workdir / headline)[0]
+    seeds = study["seeds"]
+    for design in ("rl", "enhanced_plos", "heuristic", "oracle"):
+        np.testing.assert_array_equal(batch["four"][f"prefix__{design}"], ensemble[f"prefix__{design}"][:, :seeds])
+    levels = batch["full"]["altitude__rl"]
+    assert levels.min() >= study["altitudes_m"][0] and levels.max() <= study["altitudes_m"][-1]

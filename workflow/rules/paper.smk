@@ -6,11 +6,15 @@ import os
 # The multiverse's section reads its tables and figure where this config has a multiverse (its
 # readings are the config's own values); otherwise the section says why it is absent.
 PAPER_MULTIVERSE = multiverse_unavailable() is None
-PAPER_FIGURES = [
-    f
-    for t, f in names.FIGURES.items()
-    if PAPER_MULTIVERSE or t not in names.MULTIVERSE_FIGURES
-] + (list(INFERENCE_FIGURES.values()) if PAPER_MULTIVERSE else [])
+PAPER_FIGURES = (
+    [
+        f
+        for t, f in names.FIGURES.items()
+        if PAPER_MULTIVERSE or t not in names.MULTIVERSE_FIGURES
+    ]
+    + (list(INFERENCE_FIGURES.values()) if PAPER_MULTIVERSE else [])
+    + list(MANEUVER_FIGURES.values())
+)
 PAPER_GENERATED = [
     "params",
     "claims",
@@ -19,6 +23,7 @@ PAPER_GENERATED = [
     "robustness",
     "verdicts",
     "findings",
+    "maneuvers",
 ]
 PAPER_GENERATED_DIR = results("report/generated")
 
@@ -50,6 +55,8 @@ rule paper_inputs:
         sensitivity=(
             results("multiverse/decision_sensitivity.csv") if PAPER_MULTIVERSE else []
         ),
+        maneuver_claims=results("maneuvers/claims.csv"),
+        maneuver_designs=results("maneuvers/designs.csv"),
     output:
         **{name: f"{PAPER_GENERATED_DIR}/{name}.tex" for name in PAPER_GENERATED},
     log:

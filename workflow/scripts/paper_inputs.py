@@ -15,7 +15,8 @@ from uavmaneuver.ensembles.studies import changes_phrase, mixed_phrase
 from uavmaneuver.physics.channel import elevation_deg, los_probability
 from uavmaneuver.physics.scenario import Scenario
 from uavmaneuver.pipeline.configuration import n_users
-from uavmaneuver.report import decline_text, design_text, multiverse_text, phrases, report_tables, report_verdicts
+from uavmaneuver.report import decline_text, design_text, maneuver_text, multiverse_text, phrases, report_tables
+from uavmaneuver.report import report_verdicts
 from uavmaneuver.report import study_findings, why
 from uavmaneuver.report.claim_labels import claim_suffix, macro_name
 from uavmaneuver.report.macros import claim_macros, macros_to_latex
@@ -85,6 +86,15 @@ numbers["FairSumRatePhrase"] = phrases.fairness_phrase(fair, "sum_rate", [*names
 # Every design against every other over the headline cities (registered wording, design_text).
 numbers["DesignsPhrase"] = latex_escape(design_text.designs_sentences(read_table(i.interquartile_mean),
                                                                       read_table(i.improvement)))
+# The paper's extension (ours): every design under four and under full, and claims M1-M5 as a verdict list.
+extension = read_table(i.maneuver_designs)
+numbers.update({
+    "ManeuverScopePhrase": latex_escape(maneuver_text.scope_sentence(extension, config["maneuvers"]["altitudes_m"])),
+    "ManeuverRegretPhrase": latex_escape(maneuver_text.regret_sentence(extension)),
+    "ManeuverAltitudePhrase": latex_escape(maneuver_text.altitude_sentence(extension)),
+})
+write_text(out.maneuvers, report_verdicts.verdict_list(read_table(i.maneuver_claims, dtype={"claim_id": str}),
+                                                      source="ours"))
 # The multiverse: would the verdicts survive another reading of the original? Where this config has one.
 mv = config["multiverse"]
 if p.multiverse_absent is None:
