@@ -18,7 +18,7 @@ import uavmaneuver.gym  # noqa: E402
 from uavmaneuver.agents.learning import QLearningParams  # noqa: E402
 from uavmaneuver.agents.runs import run_policy  # noqa: E402
 from uavmaneuver.core.artifacts import provenance  # noqa: E402
-from uavmaneuver.gym import flight  # noqa: E402
+from uavmaneuver.gym import observations  # noqa: E402
 from uavmaneuver.physics.channel import ExpertModel, SegmentedChannel  # noqa: E402
 from uavmaneuver.physics.geometry import ACTIONS  # noqa: E402
 
@@ -96,7 +96,7 @@ def test_flat_observation_is_the_rich_one_and_the_slot_in_the_unit_box(config, s
         assert flat.observation_space.contains(obs)
         np.testing.assert_allclose(obs[:2], (grid.centres[obs_r["cell"]] + half) / grid.area_m, rtol=1e-6)
         assert obs[2] == np.float32(slot / (scenario.n_slots - 1))
-        np.testing.assert_allclose(obs[3] / (1 - obs[3]) * flight.RATE_HALF_BPS, info["rate"], rtol=1e-5)
+        np.testing.assert_allclose(obs[3] / (1 - obs[3]) * observations.RATE_HALF_BPS, info["rate"], rtol=1e-5)
         np.testing.assert_allclose(obs[4:].reshape(-1, 2), (obs_r["users_xy"] + half) / grid.area_m, rtol=1e-6)
         if slot < scenario.n_slots - 1:
             action = slot % 5

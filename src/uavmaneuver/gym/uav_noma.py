@@ -8,7 +8,8 @@ from gymnasium import spaces
 from gymnasium.wrappers import TimeLimit
 
 from ..physics.geometry import N_ACTIONS, inside_footprints
-from .flight import draw_seed, flight_from, observation_space, observe
+from .flight import draw_seed, flight_from
+from .observations import observation_space, observe
 
 
 class UavNomaEnv(gymnasium.Env):
@@ -18,7 +19,7 @@ class UavNomaEnv(gymnasium.Env):
     left, right, forward, backward). The observation is the UAV's cell, ``Discrete(C)``, or with
     ``observation="rich"`` a ``Dict`` with the cell, the users' current positions (metres) and the
     rate just measured (bps/Hz, unbounded above), or with ``observation="flat"`` the same and the
-    slot as one ``Box(0, 1)`` vector for networks (:func:`~uavmaneuver.gym.flight.flat`). The
+    slot as one ``Box(0, 1)`` vector for networks (:func:`~uavmaneuver.gym.observations.flat`). The
     reward of an action is the sum rate (bps/Hz) measured at the cell it leads to, minus
     ``learning.offgrid_penalty`` if it tried to leave the grid: what the paper's learners are
     given, times `reward_scale`. ``reset(seed=s)`` flies the channel of the pipeline's seed s; the

@@ -6,7 +6,8 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ..physics.geometry import N_ACTIONS
-from .flight import draw_seed, flight_from, observation_space, observe
+from .flight import draw_seed, flight_from
+from .observations import observation_space, observe
 from .uav_noma import checked_scale
 
 
