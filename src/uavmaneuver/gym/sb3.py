@@ -43,7 +43,7 @@ class Sb3VecEnv(VecEnv):
     num_envs : int
         S, the number of seeds flown at once.
     **kwargs
-        As :class:`~uavmaneuver.gym.UavNomaVectorEnv` (config, scenario, observation, reward_scale...).
+        As :class:`~uavmaneuver.gym.UavNomaVectorEnv` (config, scenario, observation, reward_scale, maneuvers, altitudes_m...).
 
     Attributes
     ----------

@@ -7,7 +7,7 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.wrappers import TimeLimit
 
-from ..physics.geometry import N_ACTIONS, inside_footprints
+from ..physics.geometry import inside_footprints
 from .flight import draw_seed, flight_from
 from .observations import observation_space, observe
 
@@ -15,17 +15,22 @@ from .observations import observation_space, observe
 class UavNomaEnv(gymnasium.Env):
     """The UAV of the paper over its grid, one channel seed per episode.
 
-    Actions ``Discrete(5)`` in the paper's order (:data:`uavmaneuver.physics.geometry.ACTIONS`: hover,
-    left, right, forward, backward). The observation is the UAV's cell, ``Discrete(C)``, or with
-    ``observation="rich"`` a ``Dict`` with the cell, the users' current positions (metres) and the
-    rate just measured (bps/Hz, unbounded above), or with ``observation="flat"`` the same and the
-    slot as one ``Box(0, 1)`` vector for networks (:func:`~uavmaneuver.gym.observations.flat`). The
-    reward of an action is the sum rate (bps/Hz) measured at the cell it leads to, minus
-    ``learning.offgrid_penalty`` if it tried to leave the grid: what the paper's learners are
-    given, times `reward_scale`. ``reset(seed=s)`` flies the channel of the pipeline's seed s; the
-    episode starts at the start cell at slot 0 (its rate is in reset's info) and is truncated after
-    N - 1 steps, at the horizon N. Info: ``slot``, ``rate`` (bps/Hz), ``los_users``, ``snr`` (K,) linear, and at reset
-    the ``seed``.
+    Actions ``Discrete(A)``, the moves of the scenario's maneuver set in the order of
+    :mod:`uavmaneuver.physics.maneuvers` (names in :attr:`action_names`): with the paper's ``four``,
+    ``Discrete(5)``, hover, left, right, forward, backward; ``eight`` 9, ``vertical`` 7, ``full`` 27.
+    The observation is the UAV's state, ``Discrete(L * C)`` numbered ``level * C + cell`` (with
+    one altitude level, the cell, ``Discrete(C)``), or with ``observation="rich"`` a ``Dict`` with
+    the cell, the users' current positions (metres) and the rate just measured (bps/Hz, unbounded
+    above), and with several levels the UAV's altitude (metres), or with ``observation="flat"``
+    the same and the slot as one ``Box(0, 1)`` vector for networks
+    (:func:`~uavmaneuver.gym.observations.observation_space`). The reward of an action is the sum
+    rate (bps/Hz) measured at the state it leads to, minus ``learning.offgrid_penalty`` if it tried
+    to leave the grid or the levels (such a move is not flown: ``scenario.transitions()``, as in
+    the pipeline): what the paper's learners are given, times `reward_scale`. ``reset(seed=s)``
+    flies the channel of the pipeline's seed s; the episode starts at the start cell at the first
+    level (H) at slot 0 (its rate is in reset's info) and is truncated after N - 1 steps, at the
+    horizon N. Info: ``slot``, ``rate`` (bps/Hz), ``los_users``, ``snr`` (K,) linear, and at
+    reset the ``seed``.
 
     Parameters
     ----------
@@ -36,6 +41,13 @@ class UavNomaEnv(gymnasium.Env):
     scenario_name : str, optional
         Keys the channel streams; default ``"paper"`` (or the name a cached file records).
     observation : {"cell", "rich", "flat"}
+    maneuvers : {"four", "eight", "vertical", "full"}, optional
+        The maneuver set; default the config's ``scenario.maneuvers``.
+    altitudes_m : sequence of float, optional
+        The altitude levels (L,), m, strictly increasing from ``scenario.uav_height_m``; default
+        the config's ``scenario.altitudes_m`` (null: the one level H). Several levels need
+        ``vertical`` or ``full``. With `scenario` given, `maneuvers` and `altitudes_m` must be
+        its own (or left out).
     reward : {"sum_rate", "symmetric_rate"}
         ``"symmetric_rate"`` rewards the slot's symmetric (max-min) rate instead of the sum rate,
         what the fair learners ``rl_fair`` and ``enhanced_fair`` are given; info's ``rate`` stays the
@@ -52,21 +64,24 @@ class UavNomaEnv(gymnasium.Env):
     ----------
     scenario : Scenario
     flight : Flight
-        The simulation core (:class:`~uavmaneuver.gym.flight.Flight`): channel, stream names, cells.
+        The simulation core (:class:`~uavmaneuver.gym.flight.Flight`): channel, stream names, states.
+    action_names : tuple of str, shape (A,)
+        The name of each action, ``"hover"`` first.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(self, config=None, scenario=None, scenario_name=None, observation="cell", render_mode=None,
-                 reward_scale=1.0, reward="sum_rate"):
+                 reward_scale=1.0, reward="sum_rate", maneuvers=None, altitudes_m=None):
         self.reward_scale = checked_scale(reward_scale)
-        self.flight = flight_from(config, scenario, scenario_name, reward)
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        self.flight = flight_from(config, scenario, scenario_name, reward, maneuvers, altitudes_m)
         self.scenario = self.flight.scenario
         self.observation_kind = observation
         self.observation_space = observation_space(observation, self.scenario)
-        self.action_space = spaces.Discrete(N_ACTIONS)
-        if render_mode not in (None, *self.metadata["render_modes"]):
-            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        self.action_space = spaces.Discrete(self.flight.n_actions)
+        self.action_names = self.scenario.space.action_names
         self.render_mode = render_mode
 
     def reset(self, *, seed=None, options=None):
@@ -79,7 +94,7 @@ class UavNomaEnv(gymnasium.Env):
 
     def step(self, action):
         if not self.action_space.contains(action):
-            raise ValueError(f"action must be an integer in 0..{N_ACTIONS - 1}, got {action!r}")
+            raise ValueError(f"action must be an integer in 0..{self.flight.n_actions - 1}, got {action!r}")
         reward, rate, los_users, snr = self.flight.step(np.array([action], dtype=np.intp))
         return (self._observation(rate), float(reward[0] * self.reward_scale), False, self.flight.done,
                 self._info(rate, los_users, snr))
@@ -90,7 +105,7 @@ class UavNomaEnv(gymnasium.Env):
             return int(obs[0])
         if self.observation_kind == "flat":
             return obs[0]
-        return {"cell": int(obs["cell"][0]), "users_xy": obs["users_xy"][0], "rate": obs["rate"][0]}
+        return {key: int(value[0]) if key == "cell" else value[0] for key, value in obs.items()}
 
     def _info(self, rate, los_users, snr):
         return {"slot": self.flight.slot, "rate": float(rate[0]), "los_users": int(los_users[0]),

@@ -5,7 +5,6 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from ..physics.geometry import N_ACTIONS
 from .flight import draw_seed, flight_from
 from .observations import observation_space, observe
 from .uav_noma import checked_scale
@@ -27,32 +26,35 @@ class UavNomaVectorEnv(VectorEnv):
     ----------
     num_envs : int
         S, the number of seeds.
-    config, scenario, scenario_name, observation, reward_scale, reward
+    config, scenario, scenario_name, observation, reward_scale, reward, maneuvers, altitudes_m
         As :class:`~uavmaneuver.gym.UavNomaEnv`.
 
     Attributes
     ----------
     scenario : Scenario
     flight : Flight
-        The simulation core (:class:`~uavmaneuver.gym.flight.Flight`): channel, stream names, cells.
+        The simulation core (:class:`~uavmaneuver.gym.flight.Flight`): channel, stream names, states.
+    action_names : tuple of str, shape (A,)
+        The name of each action, ``"hover"`` first.
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
     def __init__(self, num_envs=1, config=None, scenario=None, scenario_name=None, observation="cell",
-                 render_mode=None, reward_scale=1.0, reward="sum_rate"):
+                 render_mode=None, reward_scale=1.0, reward="sum_rate", maneuvers=None, altitudes_m=None):
         if int(num_envs) != num_envs or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         if render_mode is not None:
             raise ValueError("the vector environment does not render; use UavNomaEnv(render_mode='rgb_array')")
         self.num_envs, self.render_mode = int(num_envs), None
         self.reward_scale = checked_scale(reward_scale)
-        self.flight = flight_from(config, scenario, scenario_name, reward)
+        self.flight = flight_from(config, scenario, scenario_name, reward, maneuvers, altitudes_m)
         self.scenario = self.flight.scenario
         self.observation_kind = observation
         self.single_observation_space = observation_space(observation, self.scenario)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self.single_action_space = spaces.Discrete(N_ACTIONS)
+        self.single_action_space = spaces.Discrete(self.flight.n_actions)
+        self.action_names = self.scenario.space.action_names
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._autoreset = False
 
@@ -71,8 +73,8 @@ class UavNomaVectorEnv(VectorEnv):
         if actions.shape != (self.num_envs,) or actions.dtype.kind not in "iu":
             raise ValueError(f"actions must be {self.num_envs} integers, shape ({self.num_envs},); "
                              f"got dtype {actions.dtype}, shape {actions.shape}")
-        if actions.min() < 0 or actions.max() >= N_ACTIONS:
-            raise ValueError(f"actions must lie in 0..{N_ACTIONS - 1}, got {actions.min()}..{actions.max()}")
+        if actions.min() < 0 or actions.max() >= self.flight.n_actions:
+            raise ValueError(f"actions must lie in 0..{self.flight.n_actions - 1}, got {actions.min()}..{actions.max()}")
         reward, rate, los_users, snr = self.flight.step(actions)
         self._autoreset = self.flight.done
         truncated = np.full(self.num_envs, self.flight.done)
