@@ -41,6 +41,14 @@ def load_config(config):
     return config
 
 
+def as_levels(altitudes_m):
+    """The keyword `altitudes_m` as a float array (L,), or a ValueError naming it."""
+    try:
+        return np.atleast_1d(np.asarray(altitudes_m, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"altitudes_m must be a list of altitudes (m); got {altitudes_m!r}") from None
+
+
 def with_space(config, maneuvers=None, altitudes_m=None):
     """`config` with ``scenario.maneuvers`` and ``scenario.altitudes_m`` replaced by the keywords
     given (None keeps the config's), checked before any scenario is built.
@@ -64,11 +72,7 @@ def with_space(config, maneuvers=None, altitudes_m=None):
     if maneuvers is not None:
         section["maneuvers"] = check_maneuvers(maneuvers, "maneuvers")
     if altitudes_m is not None:
-        try:
-            levels = np.asarray(altitudes_m, dtype=float)
-        except (TypeError, ValueError):
-            raise ValueError(f"altitudes_m must be a list of altitudes (m); got {altitudes_m!r}") from None
-        section["altitudes_m"] = list(check_altitudes(levels, section["uav_height_m"], key="altitudes_m"))
+        section["altitudes_m"] = list(check_altitudes(as_levels(altitudes_m), section["uav_height_m"], key="altitudes_m"))
     try:
         scenario_space(section)
     except ValueError as err:  # the pair: a horizontal set cannot reach the other levels
@@ -81,8 +85,8 @@ def check_space(scenario, maneuvers=None, altitudes_m=None):
     """`scenario`, or a ValueError if the keywords given ask for another maneuver set or other
     levels than it was built with (its LoS table holds its own levels only)."""
     built = {"maneuvers": scenario.maneuvers, "altitudes_m": list(scenario.altitudes_m)}
-    levels = None if altitudes_m is None else np.atleast_1d(np.asarray(altitudes_m, dtype=float)).tolist()
-    asked = {"maneuvers": maneuvers, "altitudes_m": levels}
+    asked = {"maneuvers": None if maneuvers is None else check_maneuvers(maneuvers, "maneuvers"),
+             "altitudes_m": None if altitudes_m is None else as_levels(altitudes_m).tolist()}
     for key, value in asked.items():
         if value is not None and value != built[key]:
             raise ValueError(f"{key}={value!r}, but the scenario given was built with {key} = {built[key]!r}; "
@@ -237,7 +241,9 @@ def flight_from(config=None, scenario=None, scenario_name=None, reward="sum_rate
     :func:`load_scenario`); the penalty is the config's ``learning.offgrid_penalty``. `maneuvers`
     and `altitudes_m` override the config's ``scenario.maneuvers`` and ``scenario.altitudes_m``
     (:func:`with_space`), or must agree with a scenario given (:func:`check_space`)."""
-    config = with_space(load_config(config), maneuvers, altitudes_m)
+    config = load_config(config)
+    if scenario is None:
+        config = with_space(config, maneuvers, altitudes_m)
     scenario, scenario_name = load_scenario(scenario, config, scenario_name)
     check_space(scenario, maneuvers, altitudes_m)
     return Flight(scenario, channel_model(config), int(config["root_seed"]), scenario_name,
