@@ -2,6 +2,7 @@
 
     pip install -e ".[sb3]"
     python examples/sb3_dqn.py --config config/test.yaml
+    python examples/sb3_dqn.py --config config/test.yaml --maneuvers full --altitudes-m 100 110 120
 
 Both learn on the flat observation (UAV, users, slot and last rate in [0, 1]) through
 :class:`uavmaneuver.gym.sb3.Sb3VecEnv`, on training seeds from ``--train-seed`` upwards (then
@@ -12,6 +13,9 @@ Each trained policy then flies, frozen and greedy, the evaluation seeds ``0 .. s
 pipeline's seeds) on the pipeline's channel draws; the script prints every policy's throughput
 and regret against the clairvoyant oracle on those seeds, beside the pipeline's zero-Q online
 learner ``rl`` (which learns during the evaluation episode itself) and the heuristic.
+``--maneuvers`` and ``--altitudes-m`` override the config's ``scenario.maneuvers`` and
+``scenario.altitudes_m`` for all of them (with ``full``, 27 actions, and the altitude in the
+observation).
 """
 
 import argparse
@@ -27,9 +31,10 @@ from uavmaneuver.agents.runs import run_policy
 from uavmaneuver.analysis.stats import mean_ci
 from uavmaneuver.core.streams import stream
 from uavmaneuver.gym import UavNomaVectorEnv
-from uavmaneuver.gym.flight import load_config
+from uavmaneuver.gym.flight import load_config, with_space
 from uavmaneuver.gym.sb3 import Sb3VecEnv
 from uavmaneuver.physics.channel import ExpertModel
+from uavmaneuver.physics.maneuvers import MANEUVERS
 from uavmaneuver.pipeline.configuration import learning_params
 
 
@@ -82,6 +87,10 @@ def main(argv=None):
                         help="PPO's rewards through SB3's VecNormalize")
     parser.add_argument("--ppo-n-steps", type=int, default=256, help="PPO rollout steps per training seed")
     parser.add_argument("--algorithms", default="dqn,ppo", help="comma-separated: dqn, ppo")
+    parser.add_argument("--maneuvers", choices=MANEUVERS, default=None,
+                        help="the maneuver set (default: the config's scenario.maneuvers)")
+    parser.add_argument("--altitudes-m", type=float, nargs="+", default=None, metavar="H",
+                        help="the altitude levels, m, from scenario.uav_height_m up (default: the config's)")
     args = parser.parse_args(argv)
     algorithms = args.algorithms.split(",")
     if not set(algorithms) <= {"dqn", "ppo"} or args.seeds < 2 or args.steps < 1:
@@ -90,7 +99,10 @@ def main(argv=None):
         parser.error(f"--train-seed must be >= --seeds ({args.seeds}): training seeds are not evaluation seeds")
 
     torch.set_num_threads(1)  # small networks: a second thread costs more than it gives
-    config = load_config(args.config)
+    try:
+        config = with_space(load_config(args.config), args.maneuvers, args.altitudes_m)
+    except ValueError as err:
+        parser.error(str(err))
     seeds = np.arange(args.seeds)
     rows, timings = {}, {}
     for algorithm in algorithms:
@@ -109,7 +121,9 @@ def main(argv=None):
     for policy in ("rl", "heuristic"):
         rows[f"{policy} (pipeline)"] = pipeline_rates(policy, envs, config, seeds)
 
-    print(f"scenario {envs.flight.scenario_name!r}, {envs.scenario.n_slots} slots; evaluation seeds 0..{seeds[-1]}; "
+    space = "" if envs.scenario.n_states == envs.scenario.grid.n_cells and envs.scenario.maneuvers == "four" else (
+        f" (maneuvers {envs.scenario.maneuvers}, altitudes {', '.join(f'{h:g}' for h in envs.scenario.altitudes_m)} m)")
+    print(f"scenario {envs.flight.scenario_name!r}{space}, {envs.scenario.n_slots} slots; evaluation seeds 0..{seeds[-1]}; "
           f"training: {args.steps} steps per algorithm on {args.train_envs} seeds at once from seed {args.train_seed}")
     print(f"oracle throughput: {oracle.mean():.3f} bps/Hz per slot")
     for label, rate in rows.items():

@@ -116,3 +116,27 @@ def test_the_worked_example_runs_a_short_version(capsys):
     for throughput, regret in rows.values():
         assert regret == pytest.approx(oracle - throughput, abs=2e-3) and 0 < throughput < oracle
     assert [line.split(":")[0] for line in lines[6:]] == ["dqn training", "ppo training"]
+
+
+def test_the_worked_example_trains_on_full_at_three_levels(sb3, config, capsys):
+    """``full`` at three levels: 27 actions and the altitude in the flat observation, through the
+    example's own training (PPO, a few updates) and evaluation, and DQN's Q-network over 27 actions."""
+    from stable_baselines3 import DQN
+
+    from examples.sb3_dqn import evaluate, main, train
+    from uavmaneuver.gym.flight import with_space
+
+    full = with_space(config, "full", [100, 110, 120])
+    args = SimpleNamespace(train_envs=2, train_seed=1000, steps=128, ppo_n_steps=32, ppo_reward_scale=0.1,
+                           ppo_normalise=True)
+    model, trained_on = train("ppo", full, args)
+    assert model.action_space == gymnasium.spaces.Discrete(27) and model._n_updates > 0
+    assert model.observation_space.shape == (5 + 2 * 3,) and not np.isin(trained_on, [0, 1]).any()
+    rates = evaluate(model, full, np.arange(2))
+    assert rates.shape == (2, 600) and np.isfinite(rates).all() and (rates > 0).all()
+    envs = sb3.Sb3VecEnv(2, config=config, maneuvers="full", altitudes_m=[100, 110, 120], observation="flat")
+    dqn = DQN("MlpPolicy", envs, learning_starts=16, batch_size=16, seed=0, device="cpu").learn(64)
+    assert dqn.q_net.action_space.n == 27 and dqn._n_updates > 0
+    with pytest.raises(SystemExit):
+        main(["--config", str(ROOT / "config" / "test.yaml"), "--maneuvers", "four", "--altitudes-m", "100", "110"])
+    assert "maneuvers='four' with altitudes_m=[100.0, 110.0]" in capsys.readouterr().err
