@@ -254,6 +254,7 @@ def test_the_readme_examples_run():
     for block in re.findall(r"```python\n(.*?)```", section, re.S):
         exec(block, namespace)  # noqa: S102 (our own README)
     assert not namespace["truncated"].any() and namespace["cells"].shape == (64,)
+    assert namespace["env3d"].action_space.n == 27 and namespace["obs3d"]["altitude_m"].tolist() == [110.0]
     env = namespace["env"].unwrapped
     policy = PluginPolicy(namespace["AlwaysForward"], env.scenario.grid.transitions(), 10.0)
     out = simulate(policy, Environment(env.scenario, env.flight.channel, [0], 7, "paper"), "forward")

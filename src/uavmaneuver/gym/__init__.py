@@ -4,7 +4,9 @@ Importing this module registers ``uavmaneuver/UavNoma-v0`` (:data:`ENV_ID`): ``g
 gives :class:`UavNomaEnv`, one seed per episode (under a ``TimeLimit`` of its N - 1 steps, so
 ``env.spec.max_episode_steps`` is the config's episode length), and ``gymnasium.make_vec(...,
 vectorization_mode="vector_entry_point")`` gives :class:`UavNomaVectorEnv`, a batch of seeds
-stepped at once. Both fly the pipeline's channel draws: seed s here is seed s of every run.
+stepped at once. Both fly the pipeline's channel draws: seed s here is seed s of every run, and
+any maneuver set at any altitude levels (``maneuvers=``, ``altitudes_m=``, or the config's
+``scenario`` keys), with the pipeline's moves.
 :mod:`uavmaneuver.gym.sb3` (imported only when asked for: it needs the ``sb3`` extra) makes the
 batch a Stable-Baselines3 ``VecEnv``.
 """
