@@ -87,7 +87,7 @@ def fixed_actions(names, n_steps):
 def test_an_episode_follows_the_transitions_and_pays_for_leaving_the_levels(config, layered):
     envs = {kind: make(config, layered, observation=kind) for kind in ("cell", "rich", "flat")}
     names, (nxt, off) = envs["cell"].unwrapped.action_names, layered.transitions()
-    penalty, n_cells = config["learning"]["offgrid_penalty"], layered.grid.n_cells
+    penalty = config["learning"]["offgrid_penalty"]
     actions = fixed_actions(names, layered.n_slots - 1)
     obs = {kind: env.reset(seed=4)[0] for kind, env in envs.items()}
     states, rewards, offs = [layered.start_cell], [], []
@@ -97,7 +97,7 @@ def test_an_episode_follows_the_transitions_and_pays_for_leaving_the_levels(conf
         states.append(nxt[states[-1], a])
         offs.append(off[states[-2], a])
         rewards.append(reward)
-        cell, level = divmod_state(states[-1], n_cells)
+        cell, level = layered.space.cell_level(states[-1])
         assert obs["cell"] == states[-1] and obs["rich"]["cell"] == cell, t
         assert obs["rich"]["altitude_m"][0] == LEVELS[level] and obs["rich"]["altitude_m"].dtype == np.float32
         assert obs["flat"].shape == (5 + 2 * layered.n_users,) and obs["flat"][-1] == np.float32((LEVELS[level] - 100) / 20)
@@ -106,14 +106,9 @@ def test_an_episode_follows_the_transitions_and_pays_for_leaving_the_levels(conf
     states = np.array(states)
     assert states[:9].tolist() == [0, 400, 800, 800, 400, 0, 0, 0, 421]  # the top's "up" and the bottom's "down" stay
     assert offs[:8] == [False, False, True, False, False, True, True, False]
-    assert set(divmod_state(states, n_cells)[1]) == {0, 1, 2}
+    assert set(layered.space.cell_level(states)[1]) == {0, 1, 2}
     rates = chunk_rates(layered, config, 4, states)
     np.testing.assert_array_equal(np.array(rewards), rates[1:] - penalty * np.array(offs))
-
-
-def divmod_state(states, n_cells):
-    """(cell, level) of a state ``level * C + cell``."""
-    return np.asarray(states) % n_cells, np.asarray(states) // n_cells
 
 
 def actions_between(scenario, states):
@@ -219,3 +214,12 @@ def test_keywords_must_agree_with_a_scenario_given(config, layered):
     with pytest.raises(ValueError, match="maneuvers must be one of four, eight, vertical, full; got 'six'"):
         make(config, layered, maneuvers="six")
     assert make(config, layered, maneuvers="full", altitudes_m=np.array(LEVELS)).action_space.n == 27
+
+
+def test_the_frame_shows_the_uavs_cell_at_any_level(config, layered):
+    env = make(config, layered, render_mode="rgb_array")
+    env.reset(seed=0)
+    env.step(env.unwrapped.action_names.index("right_forward_up"))  # to cell 21 at the second level
+    frame = env.render()[::-1][::16, ::16]  # one pixel per cell, row iy = 0 first
+    assert frame.shape == (20, 20, 3) and frame[1, 1].tolist() == [220, 40, 40]
+    assert (frame.reshape(-1, 3) == [220, 40, 40]).all(axis=1).sum() == 1
