@@ -15,7 +15,7 @@ import workflow_helpers as wh
 
 from uavmaneuver import names
 from uavmaneuver.report import claim_labels
-from uavmaneuver.report.figure_names import INFERENCE_FIGURES
+from uavmaneuver.report.figure_names import INFERENCE_FIGURES, MANEUVER_FIGURES
 from uavmaneuver.analysis.verdicts import predicate
 
 #: Every figure of the pipeline is in the report (the test config has a multiverse), but those it
@@ -76,7 +76,7 @@ def test_report_has_every_figure_caption(built_report):
     text, _, _ = built_report
     numbers = {int(m) for m in re.findall(r"Figure (\d+):", text)}
     assert numbers >= set(range(1, N_FIGURES + 1)), sorted(numbers)
-    for name in names.REPORT_FILE_FIGURES:  # named by its file instead
+    for name in [*names.REPORT_FILE_FIGURES, *MANEUVER_FIGURES.values()]:  # named by its file instead
         assert normalise(f"figures/{name}.pdf") in normalise(text), name
 
 

@@ -93,8 +93,8 @@ numbers.update({
     "ManeuverRegretPhrase": latex_escape(maneuver_text.regret_sentence(extension)),
     "ManeuverAltitudePhrase": latex_escape(maneuver_text.altitude_sentence(extension)),
 })
-write_text(out.maneuvers, report_verdicts.verdict_list(read_table(i.maneuver_claims, dtype={"claim_id": str}),
-                                                      source="ours"))
+write_text(out.maneuvers, report_verdicts.verdict_paragraph(read_table(i.maneuver_claims, dtype={"claim_id": str}),
+                                                           maneuver_text.cities_scope(extension)))
 # The multiverse: would the verdicts survive another reading of the original? Where this config has one.
 mv = config["multiverse"]
 if p.multiverse_absent is None:

@@ -23,26 +23,23 @@ from .pooling import Pooling, decide_pairs
 
 #: Wording of each claim, as :data:`uavmaneuver.analysis.claims.TEXT`: (claim, metric, measure, rule).
 TEXT = {
-    "M1": ("Beyond the paper: with the 27 moves of full at several altitudes, the oracle out-earns the oracle "
-           "flying the paper's four moves at one altitude.",
-           "paired gain oracle (full) - oracle (four) over the horizon, bps/Hz",
+    "M1": ("The oracle with full out-earns the oracle with four.",
+           "oracle (full) - oracle (four), bps/Hz",
            "per seed, difference of the two oracles' average throughputs over the whole horizon", "holds if above 0"),
-    "M2": ("Beyond the paper: zero-initialised Q-learning falls further short of its own oracle with full than "
-           "with four.", "(oracle - rl) with full minus (oracle - rl) with four, bps/Hz",
-           "per seed, the difference of rl's regrets against the oracle of its own maneuver set over the horizon",
+    "M2": ("Zero-initialised Q-learning's regret against its own oracle is larger with full.",
+           "regret of rl against its set's oracle, full minus four, bps/Hz",
+           "per seed, (oracle - rl) with full minus (oracle - rl) with four, average throughputs over the horizon",
            "holds if above 0"),
-    "M3": ("Beyond the paper: with full, the Q-network out-earns zero-initialised tabular Q-learning.",
-           "paired gain dqn - rl with full over the horizon, bps/Hz",
+    "M3": ("With full, the Q-network beats tabular Q-learning.", "dqn - rl with full, bps/Hz",
            "per seed, difference of average throughputs over the whole horizon", "holds if above 0"),
-    "M4": ("Beyond the paper: with four, tabular Q-learning does at least as well as the Q-network (within "
-           "{margin:.0%}).", "dqn / rl - 1 with four over the horizon (ratio)",
+    "M4": ("With four, tabular Q-learning does as well as the Q-network, within {margin:.0%}.",
+           "dqn / rl - 1 with four (ratio)",
            "per seed, the Q-network's average throughput over the whole horizon divided by rl's, less 1",
            "holds if below {margin}"),
-    "M5": ("Beyond the paper: pre-training on the probabilistic-LoS expert gains more over zero-initialised "
-           "learning with full than with four.",
-           "(enhanced_plos - rl) with full minus (enhanced_plos - rl) with four, bps/Hz",
-           "per seed, the difference of the expert's gains over rl in average throughput over the horizon",
-           "holds if above 0"),
+    "M5": ("The expert's pre-training gains more over zero-initialised learning with full.",
+           "gain of enhanced_plos over rl, full minus four, bps/Hz",
+           "per seed, (enhanced_plos - rl) with full minus (enhanced_plos - rl) with four, average throughputs "
+           "over the horizon", "holds if above 0"),
 }
 
 

@@ -11,5 +11,7 @@ report's multiverse section like them. Plain data, importable while the workflow
 #: workflow/scripts/figures/<name>.py), as in :data:`uavmaneuver.names.FIGURES`.
 INFERENCE_FIGURES = {"decision_sensitivity": "decision_sensitivity"}
 
-#: The paper's extension (``snakemake maneuvers``): target -> figure name, as above.
+#: The paper's extension (``snakemake maneuvers``): target -> figure name, as above. The report
+#: names its file instead of printing it (its pages have no room, as for
+#: :data:`uavmaneuver.names.REPORT_FILE_FIGURES`).
 MANEUVER_FIGURES = {"fig8": "fig8_maneuvers"}

@@ -9,10 +9,11 @@ import numpy as np
 from .formatting import format_number, value_ci_text
 from .phrases import join_words
 
-__all__ = ["altitude_sentence", "regret_sentence", "scope_sentence"]
+__all__ = ["altitude_sentence", "cities_scope", "regret_sentence", "scope_sentence"]
 
-#: The learners whose regret the report gives under both sets, in this order (those the table has).
-REGRET_DESIGNS = ("rl", "enhanced_plos", "dqn", "enhanced_dqn")
+#: The learners whose regret the report gives under both sets, in this order (those the table has):
+#: the two the conjecture compares.
+REGRET_DESIGNS = ("rl", "dqn")
 
 
 def _row(designs, maneuver_set, design):
@@ -22,13 +23,18 @@ def _row(designs, maneuver_set, design):
     return rows.iloc[0]
 
 
+def cities_scope(designs):
+    """'its 16 cities': what each claim's verdict is over (the study's, which the scope sentence names)."""
+    return f"its {int(designs.n_cities.iloc[0])} cities"
+
+
 def scope_sentence(designs, levels_m):
     """'On the headline family's first 16 cities x 8 seeds each, ... at 100, 110 and 120 m.'"""
     first = designs.iloc[0]
     levels = join_words([format_number(h) for h in levels_m])
     return (f"On the headline family's first {int(first.n_cities)} cities, {int(first.n_seeds)} seeds each, every "
-            f"design flies the paper's five moves at one altitude (four) and the 27 moves of full at {levels} m, "
-            "with the same users, buildings and channel draws in both.")
+            f"design flies the paper's five moves at one altitude (four) and 27 moves at {levels} m (full), "
+            "over the same users, buildings and channel draws.")
 
 
 def regret_sentence(designs, learners=REGRET_DESIGNS):
@@ -49,6 +55,7 @@ def altitude_sentence(designs):
         return ""
     low, high = full.iloc[0], full.iloc[-1]
     oracle = full[full.design == "oracle"]
-    where = f"; the oracle at {format_number(oracle.mean_altitude_m.iloc[0])} m" if len(oracle) else ""
+    between = len(oracle) and "oracle" not in (low.design, high.design)
+    where = f"; the oracle at {format_number(oracle.mean_altitude_m.iloc[0])} m" if between else ""
     return (f"With full the designs fly {format_number(low.mean_altitude_m)} m ({low.design}) to "
             f"{format_number(high.mean_altitude_m)} m ({high.design}) high on average{where}.")

@@ -2,10 +2,9 @@
 at several altitudes, and how high one flight flies. Re-exported by :mod:`.plotting`."""
 
 import matplotlib.pyplot as plt
-import numpy as np
 
 from ..names import DESIGN_SHORT_LABELS as SHORT_LABELS
-from .plotting_style import LAYOUT, STYLE, colour, figsize, marker
+from .plotting_style import LAYOUT, LINESTYLES, STYLE, colour, figsize, marker
 from .plotting_text import cities_note, horizon_note, title
 
 #: How each maneuver set is drawn: (legend words, marker fill, horizontal offset of its point).
@@ -13,7 +12,8 @@ SET_STYLE = {"four": ("four moves, one altitude", "none", -0.17), "full": ("full
                                                                            "full", 0.17)}
 #: fig8's lower panel: the designs whose altitude it draws (those the table has), in this order.
 ALTITUDE_DESIGNS = ("oracle", "rl", "enhanced_plos", "dqn", "enhanced_dqn", "heuristic")
-#: Blocks of the altitude panel's running mean (its raw per-block means flicker with exploration).
+#: Blocks of the altitude panel's trailing running mean (its raw per-block means flicker with
+#: exploration; the first blocks average those there are).
 ALTITUDE_SMOOTH_BLOCKS = 20
 
 
@@ -28,7 +28,8 @@ def _points(ax, designs, value, column):
             err = [[r[column] - r[f"{column}_ci_low"]], [r[f"{column}_ci_high"] - r[column]]]
             ax.errorbar(i + offset, r[column], yerr=err, fmt=marker(d), color=colour(d), markersize=4,
                         markerfacecolor=colour(d) if fill == "full" else "white", capsize=2, linewidth=0.8)
-    ax.set_xticks(range(len(designs)), [SHORT_LABELS.get(d, d) for d in designs], rotation=30, ha="right")
+    ax.set_xticks(range(len(designs)), [SHORT_LABELS.get(d, d) for d in designs], rotation=50, ha="right",
+                  rotation_mode="anchor")
 
 
 def fig8_maneuvers(designs, altitude, horizon_slots=None):
@@ -56,8 +57,8 @@ def fig8_maneuvers(designs, altitude, horizon_slots=None):
         axes[1].set_title("regret against its set's oracle")
         for d in [d for d in ALTITUDE_DESIGNS if (altitude.design == d).any()]:
             rows = altitude[altitude.design == d].sort_values("slot")
-            smooth = np.convolve(rows.altitude_m, np.ones(ALTITUDE_SMOOTH_BLOCKS) / ALTITUDE_SMOOTH_BLOCKS, "valid")
-            axes[2].plot(rows.slot.to_numpy()[ALTITUDE_SMOOTH_BLOCKS - 1:], smooth, color=colour(d), linewidth=0.9,
+            smooth = rows.altitude_m.rolling(ALTITUDE_SMOOTH_BLOCKS, min_periods=1).mean()
+            axes[2].plot(rows.slot, smooth, color=colour(d), linestyle=LINESTYLES.get(d, "-"), linewidth=0.9,
                          label=SHORT_LABELS.get(d, d))
         axes[2].set_xlabel("slot")
         axes[2].set_ylabel("altitude, m")
@@ -69,5 +70,5 @@ def fig8_maneuvers(designs, altitude, horizon_slots=None):
         fig.legend(handles=handles, loc="outside lower center", ncols=2)
         fig.suptitle(title("fig8_maneuvers", "The paper's extension: the paper's four moves against 27 moves at "
                            "several altitudes", *cities_note(designs), horizon_note(horizon_slots),
-                           f"altitude: mean over {ALTITUDE_SMOOTH_BLOCKS}-block windows"))
+                           f"altitude: mean over the last {ALTITUDE_SMOOTH_BLOCKS} blocks"))
     return fig

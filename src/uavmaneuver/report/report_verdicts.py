@@ -63,11 +63,13 @@ def multiverse_sentence(robustness, claim_id):
             f"in {int(r.joint_refuted)} and not shown in {int(r.joint_not_shown)} ({wording}).")
 
 
-def claim_item(r, parts=(), illustrative=None, regime=None, robustness=None, why=None, durations=()):
-    """One ``\\item`` of the verdict list, for claims-table row `r` and its part rows."""
+def claim_item(r, parts=(), illustrative=None, regime=None, robustness=None, why=None, durations=(),
+               scope="the headline cities"):
+    """One ``\\item`` of the verdict list, for claims-table row `r` and its part rows; `scope` names
+    the cities it was decided on."""
     why = why or {}
     text = [f"\\item[Claim~{claim_label(r.claim_id)}.] \\emph{{{latex_escape(r.claim)}}} It "
-            f"\\textbf{{{predicate(r.verdict)}}} over the headline cities: the {latex_escape(r.metric, breakable=True)} "
+            f"\\textbf{{{predicate(r.verdict)}}} over {scope}: the {latex_escape(r.metric, breakable=True)} "
             f"is {_ci(r)}.", cities_sentence(r)]
     censored = getattr(r, "censored_share", float("nan"))
     if censored == censored and censored is not None:
@@ -97,7 +99,7 @@ def claim_item(r, parts=(), illustrative=None, regime=None, robustness=None, why
 def verdict_list(claims, source="paper", kinds=None, **context):
     """The description list of the claims of `source` (and, for ours, of `kinds`), parts inside
     their claim's item; `context` as :func:`claim_item` (``illustrative``, ``regime``,
-    ``robustness``, ``why``, ``durations``)."""
+    ``robustness``, ``why``, ``durations``, ``scope``)."""
     rows = claims.assign(claim_id=claims.claim_id.astype(str))
     rows = rows[rows.source == source]
     if kinds is not None:
@@ -108,6 +110,21 @@ def verdict_list(claims, source="paper", kinds=None, **context):
         parts = list(rows[rows.claim_id.map(parent) == r.claim_id].itertuples(index=False)) if r.claim_id in PARTS else []
         items.append(claim_item(r, [p for p in parts if p.claim_id != r.claim_id], **context))
     return "\\begin{description}\\setlength{\\itemsep}{0pt}\n" + "\n".join(items) + "\n\\end{description}\n"
+
+
+def verdict_paragraph(claims, scope):
+    """Claims without parts in one paragraph (where a list would not fit the report's pages), each
+    as the verdict list words it: its text, its verdict in bold, its metric and value with the CI,
+    and its cities. `scope` names the cities ("its 16 cities")."""
+    sentences = []
+    for r in claims.assign(claim_id=claims.claim_id.astype(str)).itertuples(index=False):
+        n = int(r.n_cities)
+        sentences.append(
+            f"Claim~{claim_label(r.claim_id)}, \\emph{{{latex_escape(lower_first(r.claim)).rstrip('.')}}}, "
+            f"\\textbf{{{predicate(r.verdict)}}} over {scope}: the {latex_escape(r.metric, breakable=True)} is "
+            f"{_ci(r)} (of {n} cities, {_count(r.share_of_cities_in_direction, n)} point its way, "
+            f"{_count(r.share_of_cities_holding, n)} hold it, {_count(r.share_of_cities_refuted, n)} refute it).")
+    return " ".join(sentences) + "\n"
 
 
 def sanity_sentence(claims):
