@@ -20,7 +20,7 @@ from uavmaneuver.analysis.verdicts import predicate
 
 #: Every figure of the pipeline is in the report (the test config has a multiverse), but those it
 #: names as files beside it.
-N_FIGURES = len(names.FIGURES) + len(INFERENCE_FIGURES) - len(names.REPORT_FILE_FIGURES)
+N_FIGURES = len(names.FIGURES) + len(INFERENCE_FIGURES) + len(MANEUVER_FIGURES) - len(names.REPORT_FILE_FIGURES)
 #: The report stays short (the claims table once ran over 9 pages on its own): each verdict is stated
 #: once, in its verdict list, with why, and the figures take about half of its 11 pages (the test
 #: config's report and the default run's alike).
@@ -76,7 +76,7 @@ def test_report_has_every_figure_caption(built_report):
     text, _, _ = built_report
     numbers = {int(m) for m in re.findall(r"Figure (\d+):", text)}
     assert numbers >= set(range(1, N_FIGURES + 1)), sorted(numbers)
-    for name in [*names.REPORT_FILE_FIGURES, *MANEUVER_FIGURES.values()]:  # named by its file instead
+    for name in names.REPORT_FILE_FIGURES:  # named by its file instead
         assert normalise(f"figures/{name}.pdf") in normalise(text), name
 
 

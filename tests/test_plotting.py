@@ -37,12 +37,12 @@ from uavmaneuver.report import (
     plotting_style,
     plotting_text,
 )
-from uavmaneuver.report.figure_names import INFERENCE_FIGURES
+from uavmaneuver.report.figure_names import INFERENCE_FIGURES, MANEUVER_FIGURES
 
 REPORT_TEX = Path(__file__).parents[1] / "paper" / "report.tex"
 #: The figures of the default run and the report (the multiverse's come with its own target, its
 #: inference's named apart from the name registry).
-PLOTTED = [*names.FIGURES.values(), *INFERENCE_FIGURES.values()]
+PLOTTED = [*names.FIGURES.values(), *INFERENCE_FIGURES.values(), *MANEUVER_FIGURES.values()]
 N_SEEDS, HORIZON = 5, 60  # main scenario
 #: Fig. 4's durations as the default config flies them: on a log axis the last three crowd.
 DURATIONS = (100, 250, 500, 1000, 2000, 4000, 7000, 10000)
@@ -297,6 +297,24 @@ def layered_multiverse():
     return layered_config()["multiverse"]
 
 
+def maneuver_tables():
+    """fig8's inputs: every design under both sets (``maneuvers/designs.csv``) and one flight's
+    altitude per block (``maneuvers/altitude.csv``)."""
+    designs = ("rl", "enhanced_plos", "heuristic", "oracle", "dqn", "enhanced_dqn")
+    rows = []
+    for s in ("four", "full"):
+        for d in designs:
+            t, g = 10 + rng.random(), 0.0 if d == "oracle" else rng.random()
+            rows.append({"set": s, "design": d, "throughput": t, "throughput_ci_low": t - 0.2, "throughput_ci_high": t + 0.2,
+                         "regret": g, "regret_ci_low": g * 0.8, "regret_ci_high": g * 1.2,
+                         "mean_altitude_m": np.nan if s == "four" else 100 + 10 * rng.random(),
+                         "n_cities": N_CITIES, "n_seeds": CITY_SEEDS})
+    blocks = np.arange(HORIZON // 5) * 5
+    altitude = pd.concat([pd.DataFrame({"city": 0, "seed": 0, "design": d, "slot": blocks,
+                                        "altitude_m": 100 + 10 * rng.integers(0, 3, len(blocks))}) for d in designs])
+    return pd.DataFrame(rows), altitude
+
+
 def _changes():
     from uavmaneuver.ensembles.studies import changes_phrase
     from uavmaneuver.pipeline.validation import layered_config
@@ -360,6 +378,8 @@ def build(name):
         labels = {c: f"claim {claim_labels.claim_label(c)}" for c in PAPER_IDS}
         return plotting_sensitivity.decision_sensitivity(sensitivity_table(), labels, MV_SPECS, MV_CITIES, MV_SEEDS,
                                                          **main)
+    if name == "fig8_maneuvers":
+        return plotting.fig8_maneuvers(*maneuver_tables(), **main)
     raise KeyError(f"no synthetic inputs for figure {name}: add them to tests/test_plotting.py")
 
 
@@ -439,7 +459,7 @@ def test_states_n_and_horizon(figures, name):
         horizon = HORIZON  # flown on the main scenario's horizon
     if name == "study_density":
         n = 2 * STUDY_SEEDS  # seeds x layouts, from the table's n_seeds
-    if name in names.CITY_FIGURES or name == "fig7_fairness":
+    if name in names.CITY_FIGURES or name in ("fig7_fairness", "fig8_maneuvers"):
         n = rf"{N_CITIES} cities \u00d7 {CITY_SEEDS} seeds"
     if name in ("multiverse", "decision_sensitivity"):
         n, horizon = rf"{MV_CITIES} cities \u00d7 {MV_SEEDS} seeds", HORIZON
@@ -465,7 +485,8 @@ def test_title_says_what_is_drawn_and_on_what(figures, name):
              "fig7_fairness": f"{N_CITIES} headline cities", "regime_map": "level's n cities",
              "fig9_profiles": f"{N_CITIES} headline cities", "fig10_city_effects": f"{N_CITIES} headline cities",
              "multiverse": f"{MV_SPECS} joint specifications",
-             "decision_sensitivity": f"{MV_SPECS} joint specifications"}
+             "decision_sensitivity": f"{MV_SPECS} joint specifications",
+             "fig8_maneuvers": f"first {N_CITIES} headline cities"}
     if name.startswith("study"):
         expected = plotting_studies.STUDY_TITLES[name.removeprefix("study_")]
         note = " ".join(t for _, t, _ in drawn).replace("\n", " ")

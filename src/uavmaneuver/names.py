@@ -135,8 +135,9 @@ FIGURES = {
 }
 #: Figures of the multiverse: their own target (`snakemake multiverse`), not in the default run.
 MULTIVERSE_FIGURES = ("multiverse",)
-#: Figures the report names as files beside it instead of drawing them (its 11 pages have no room).
-REPORT_FILE_FIGURES = ("fig9_profiles", "fig10_city_effects")
+#: Figures the report names as files beside it instead of drawing them (its 11 pages have no room),
+#: the extension's fig8 (report/figure_names.MANEUVER_FIGURES) among them.
+REPORT_FILE_FIGURES = ("fig9_profiles", "fig10_city_effects", "fig8_maneuvers")
 PAPER_FIGURES = tuple(name for name in FIGURES.values() if name.startswith("fig"))
 #: Figures of the city ensemble: the paper's Figs. 2 and 4 over the headline cities, the regime map,
 #: the designs' performance profiles and every city's own effects.
