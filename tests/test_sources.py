@@ -11,7 +11,7 @@ import pytest
 
 import uavmaneuver
 from uavmaneuver import names
-from uavmaneuver.report.figure_names import INFERENCE_FIGURES
+from uavmaneuver.report.figure_names import INFERENCE_FIGURES, MANEUVER_FIGURES
 from uavmaneuver.core.sources import code_digest, imported_modules, module_name, script_modules, tree_digest
 
 REPO = Path(__file__).resolve().parents[1]
@@ -59,7 +59,7 @@ def test_a_module_name_that_is_no_module_is_an_error():
         module_name("onlin")
 
 
-@pytest.mark.parametrize("name", [*names.FIGURES.values(), *INFERENCE_FIGURES.values()])
+@pytest.mark.parametrize("name", [*names.FIGURES.values(), *INFERENCE_FIGURES.values(), *MANEUVER_FIGURES.values()])
 def test_figure_scripts_track_plotting_and_no_simulation_code(name):
     found = modules(script_modules(SCRIPTS / "figures" / f"{name}.py"))
     assert "plotting" in found
@@ -68,7 +68,7 @@ def test_figure_scripts_track_plotting_and_no_simulation_code(name):
 
 def test_every_table_and_figure_has_its_script():
     scripts = {p.stem for p in (SCRIPTS / "figures").glob("*.py")}
-    assert scripts == {*names.FIGURES.values(), *INFERENCE_FIGURES.values()}
+    assert scripts == {*names.FIGURES.values(), *INFERENCE_FIGURES.values(), *MANEUVER_FIGURES.values()}
     for table in names.TABLES:
         assert (SCRIPTS / "tables" / f"{table}.py").is_file(), table
 
