@@ -273,7 +273,9 @@ def specification_curve_inputs():
     from uavmaneuver.analysis.multiverse import curve_table
 
     specs, choices = specifications_table()
-    return plotting.specification_rows(curve_table(specs, choices), specs, claim_definitions()), choices
+    rows = plotting.specification_rows(curve_table(specs, choices), specs,
+                                       lambda claim: claim_text.rule_of(claim, CLAIMS_CFG))
+    return rows, choices
 
 
 PAPER_IDS = [str(i) for i in range(1, 9)]
@@ -818,18 +820,13 @@ def test_study_figures_pair_each_learner_with_the_heuristic(figures):
     assert any(line.get_ydata()[0] == 0 for line in bottom.lines)
 
 
-def test_claim_threshold_reads_every_rule_of_the_claims_engine():
-    """Known answers: claim 1's band, claim 4's 0.5, 0 for the others; a conjunction's own rule
-    ("also requires ...") names none, so its panel is judged by the part it draws."""
-    definitions = claim_definitions().set_index("claim_id").definition
-    for claim, definition in definitions.items():
-        if claim == "6":
-            with pytest.raises(ValueError, match="names no threshold"):
-                plotting.claim_threshold(definition)
-            continue
-        assert plotting.claim_threshold(definition) == claim_threshold_of(claim), claim
-    assert plotting.claim_threshold("x; holds if the CI's upper bound is below 0.5; y") == (-np.inf, 0.5)
-    assert plotting.claim_threshold("holds if the CI lies in [2,000, 6,000] slots") == (2000.0, 6000.0)
+def test_each_rules_bounds_are_where_its_claim_says_the_effect_lies():
+    """Known answers: claim 1's band, claim 4's 0.5, 0 for the others (the figures draw these); a
+    conjunction has no rule of its own (its parts decide it), and a "below" rule bounds from above."""
+    for claim in claim_definitions().claim_id:
+        rule = claim_text.rule_of(claim, CLAIMS_CFG)
+        assert (rule is None) if claim in ("5", "6") else rule.bounds() == claim_threshold_of(claim), claim
+    assert claim_text.Rule(0.5, "below").bounds() == (-np.inf, 0.5)
 
 
 def test_specification_curve_colours_each_mark_by_the_interval_it_draws(figures):

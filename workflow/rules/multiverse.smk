@@ -107,8 +107,6 @@ rule multiverse_tables:
 rule multiverse_figure:
     input:
         specifications=results("multiverse/specifications.csv"),
-        # the claims' definitions: the threshold each rule judges an interval against
-        claims=results("claims/claims.csv"),
     output:
         **figure_outputs("multiverse"),
     log:
@@ -118,6 +116,8 @@ rule multiverse_figure:
         code=code("figures/multiverse.py"),
         multiverse=config["multiverse"],
         horizon_slots=config["horizon_slots"],
+        # each claim's registered rule: the threshold an interval is judged against
+        claims=config["claims"],
     script:
         "../scripts/figures/multiverse.py"
 

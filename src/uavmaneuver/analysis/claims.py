@@ -105,6 +105,13 @@ class Rule(NamedTuple):
             return outside(low, high, self.band)
         return refuted_beyond(low, high, self.threshold, self.side)
 
+    def bounds(self):
+        """(low, high): where the claim says its effect lies, as a figure draws it: the band, or
+        (threshold, inf) for "above", (-inf, threshold) for "below"."""
+        if self.band is not None:
+            return tuple(self.band)
+        return (self.threshold, float("inf")) if self.side == "above" else (float("-inf"), self.threshold)
+
 
 def rule_of(claim_id, cfg):
     """The registered rule of a claim row, or None for a conjunction (:data:`PARTS`: its parts

@@ -20,7 +20,7 @@ from ..names import PAPER_LEARNING_SET
 from .plotting_cities import fig7_fairness, regime_map, regime_map_cells  # noqa: F401
 from .plotting_designs import city_effects_drawn, fig9_profiles, fig10_city_effects  # noqa: F401
 from .plotting_maneuvers import fig8_maneuvers  # noqa: F401
-from .plotting_multiverse import CHOICE_LABELS, claim_threshold, specification_curve, specification_rows  # noqa: F401
+from .plotting_multiverse import CHOICE_LABELS, specification_curve, specification_rows  # noqa: F401
 from .plotting_sensitivity import decision_sensitivity  # noqa: F401
 from .plotting_studies import mismatch_cells, study_density, study_mismatch, study_speed, study_users  # noqa: F401
 from .plotting_style import (  # noqa: F401  (re-exported: notebooks use plotting.<name>)

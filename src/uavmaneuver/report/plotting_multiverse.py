@@ -3,8 +3,6 @@ paper's open choices, each interval coloured by its verdict, with indicator pane
 reading of each choice a specification uses. Re-exported by :mod:`.plotting`.
 """
 
-import re
-
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.lines import Line2D
@@ -27,47 +25,22 @@ def _reading_label(path, value):
     return f"{CHOICE_LABELS.get(path, path.split('.')[-1])} {'to tol.' if value is None else value}"
 
 
-_NUMBER = r"(-?\d[\d,]*(?:\.\d+)?(?:e[-+]?\d+)?)"
-
-
-def claim_threshold(definition):
-    """Where a claim says its effect lies, read from the rule in its ``definition`` (the claims
-    table's column, "...; holds if ...; ..."): "holds if the CI lies in [lo, hi] ..." gives
-    (lo, hi), "holds if ... above x" gives (x, inf), "holds if ... below x" gives (-inf, x).
-
-    Raises
-    ------
-    ValueError naming the definition when it has no such rule.
-    """
-    found = re.search(r"holds if [^;]*", str(definition))
-    rule = found[0] if found else ""
-    number = lambda s: float(s.replace(",", ""))  # noqa: E731
-    band = re.search(rf"lies in \[{_NUMBER}, {_NUMBER}\]", rule)
-    if band:
-        return number(band[1]), number(band[2])
-    for word, side in (("above", 0), ("below", 1)):
-        bound = re.search(rf"\b{word} {_NUMBER}", rule)
-        if bound:
-            x = number(bound[1])
-            return (x, np.inf) if side == 0 else (-np.inf, x)
-    raise ValueError(f"claim definition {definition!r}: its rule names no threshold ('lies in [lo, hi]', "
-                     "'above x' or 'below x')")
-
-
-def specification_rows(curve, specifications, claims):
+def specification_rows(curve, specifications, rule):
     """The specification curve's rows with what each mark is judged by: ``drawn_claim``, the claim
     or part whose interval the row draws (a conjunctive claim's row carries the interval of one of
     its parts, such as claim 6's the interval of 6a: the part of the same specification whose
     value and interval are the row's own), its ``verdict`` (:func:`~.plotting_style.verdicts`),
-    the ``threshold_low, threshold_high`` its rule draws (:func:`claim_threshold` of its
-    definition in `claims`), and ``preregistered_value``, the claim's effect under the
-    pre-registered specification (empty where the table has none).
+    the ``threshold_low, threshold_high`` its registered rule draws (:meth:`Rule.bounds
+    <uavmaneuver.analysis.claims.Rule.bounds>`), and ``preregistered_value``, the claim's effect
+    under the pre-registered specification (empty where the table has none).
 
     Parameters
     ----------
     curve : DataFrame, :func:`~uavmaneuver.analysis.multiverse.curve_table`
     specifications : DataFrame, the multiverse's ``specifications.csv``
-    claims : DataFrame with ``claim_id, definition`` (the headline claims table)
+    rule : callable
+        claim id -> :class:`~uavmaneuver.analysis.claims.Rule`, or None for a conjunction
+        (:func:`uavmaneuver.analysis.claims.rule_of` with the run's ``claims`` section).
     """
     from ..analysis.claims import PARTS
 
@@ -76,7 +49,6 @@ def specification_rows(curve, specifications, claims):
     prereg = dict(zip(prereg.claim_id, prereg.value))
     specs = every[every.design == "joint"]
     specs = specs.assign(verdict=verdicts(specs).to_numpy()).set_index(["spec_id", "claim_id"])
-    definitions = dict(zip(claims.claim_id.astype(str), claims.definition))
     drawn, words = [], []
     for r in curve.itertuples(index=False):
         key = str(r.claim_id)
@@ -87,10 +59,12 @@ def specification_rows(curve, specifications, claims):
                 break
         drawn.append(key)
         words.append(specs.loc[(r.spec_id, key)].verdict)
-    unknown = sorted(set(drawn) - set(definitions))
-    if unknown:
-        raise ValueError(f"specification curve: no definition of claims {unknown} in the claims table")
-    rules = {c: claim_threshold(definitions[c]) for c in set(drawn)}
+    rules = {c: rule(c) for c in set(drawn)}
+    unruled = sorted(c for c, r in rules.items() if r is None)
+    if unruled:
+        raise ValueError(f"specification curve: claims {unruled} are conjunctions, decided by their parts, "
+                         "and none of their parts' intervals is the one drawn")
+    rules = {c: r.bounds() for c, r in rules.items()}
     return curve.assign(drawn_claim=drawn, verdict=words, threshold_low=[rules[c][0] for c in drawn],
                         threshold_high=[rules[c][1] for c in drawn],
                         preregistered_value=[prereg.get(str(c), np.nan) for c in curve.claim_id])
