@@ -54,6 +54,7 @@ numbers.update({
     "HeadlineNoLoSTargetPct": 100 * headline.heuristic_no_los_share.mean(),
     "MapSizes": phrases.map_sizes_phrase(regime, {cities["map"]["count"]: cities["map"]["seeds"],
                                              cities["count"]: cities["seeds"]}),
+    "PaperPLoSC": plos["C"], "PaperPLoSD": plos["D"],
     "PaperPLoSMinPct": 100 * float(los_probability(elevation_deg(farthest, scenario["uav_height_m"]), plos["C"], plos["D"])),
 })
 for cid, rows in regime.groupby("claim_id"):  # the paper's claims, level by level

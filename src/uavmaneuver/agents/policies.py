@@ -7,7 +7,9 @@ measured; `simulate` feeds it the true channel and records what the figures need
 import numpy as np
 
 from ..core.streams import stream
-from ..names import FAIR_LEARNERS, FAIR_POLICIES, LEARNERS, NETWORK_LEARNERS, POLICIES, REFERENCES  # noqa: F401 (interface)
+from ..names import (  # noqa: F401 (interface)
+    FAIR_LEARNERS, FAIR_POLICIES, LEARNERS, NETWORK_LEARNERS, POLICIES, REFERENCES,
+)
 from ..physics.channel import expert_rates
 from ..physics.environment import Environment
 from ..physics.geometry import Grid
