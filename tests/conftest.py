@@ -242,14 +242,15 @@ def pipeline_run(workflow_snapshot, tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def multiverse_run(pipeline_run, tmp_path_factory):
-    """`snakemake multiverse` on a copy of the session's finished full run (the multiverse takes the
-    headline's city batches as its pre-registered runs), shared by the multiverse and report tests:
-    the report's multiverse section reads its tables."""
+    """`snakemake multiverse maneuvers` on a copy of the session's finished full run (the multiverse
+    takes the headline's city batches as its pre-registered runs), shared by the multiverse, the
+    extension's and the report tests: the report's multiverse and extension sections read their
+    tables."""
     import workflow_helpers as wh
 
     run = _session_run(tmp_path_factory, "multiverse",
-                       lambda wf: wh.copy_finished_run(pipeline_run.workdir, wf), "multiverse")
-    wh.assert_ok(run.proc, "snakemake multiverse on the full run of config/test.yaml")
+                       lambda wf: wh.copy_finished_run(pipeline_run.workdir, wf), "multiverse", "maneuvers")
+    wh.assert_ok(run.proc, "snakemake multiverse maneuvers on the full run of config/test.yaml")
     return run
 
 

@@ -40,25 +40,22 @@ def test_the_full_maneuvers_at_two_levels_run_through_the_workflow(workflow_snap
     assert (workdir / batch).is_file()
 
 
-def test_the_maneuvers_target_decides_m1_to_m5_on_runs_the_city_ensemble_shares(workflow_snapshot, tmp_path):
-    """`snakemake maneuvers` on the test config: claims M1-M5 with the claims table's columns, every
-    design under both sets, fig8; and the four set's runs are the city ensemble's own (the same
-    cities and seeds fly the same numbers in both batches), so the study is paired with the headline."""
-    workdir = wh.copy_workflow(tmp_path / "wf", workflow_snapshot)
-    config = wh.load_test_config(workdir)
-    family, study = config["cities"]["headline"], config["maneuvers"]
-    headline = f"results/test/cities/{family}/cities0-1.npz"
-    proc = wh.run_snakemake(workdir, "maneuvers", headline)
-    wh.assert_ok(proc, "the maneuvers target")
-    claims = read_table(workdir / "results/test/maneuvers/claims.csv", dtype={"claim_id": str})
+def test_the_maneuvers_target_decides_m1_to_m5_on_runs_the_city_ensemble_shares(multiverse_run, test_yaml_config):
+    """`snakemake maneuvers` on the test config (the session's run asks for it beside the
+    multiverse): claims M1-M5 with the claims table's columns, every design under both sets, fig8;
+    and the four set's runs are the city ensemble's own (the same cities and seeds fly the same
+    numbers in both batches), so the study is paired with the headline."""
+    results = multiverse_run.workdir / wh.RESULTS
+    family, study = test_yaml_config["cities"]["headline"], test_yaml_config["maneuvers"]
+    claims = read_table(results / "maneuvers/claims.csv", dtype={"claim_id": str})
     assert list(claims.columns) == list(COLUMNS) and claims.claim_id.tolist() == ["M1", "M2", "M3", "M4", "M5"]
     assert (claims.n_cities == study["cities"]).all() and (claims.n_seeds == study["seeds"]).all()
-    designs = read_table(workdir / "results/test/maneuvers/designs.csv")
+    designs = read_table(results / "maneuvers/designs.csv")
     assert set(designs.set) == {"four", "full"} and {"dqn", "oracle", "rl"} <= set(designs.design)
     for ext in ("pdf", "png", "csv"):
-        assert (workdir / f"results/test/figures/fig8_maneuvers.{ext}").is_file()
-    batch = unpack(load_npz(workdir / f"results/test/maneuvers/batches/cities0-{study['cities'] - 1}.npz")[0])
-    ensemble = load_npz(workdir / headline)[0]
+        assert (results / f"figures/fig8_maneuvers.{ext}").is_file()
+    batch = unpack(load_npz(results / f"maneuvers/batches/cities0-{study['cities'] - 1}.npz")[0])
+    ensemble = load_npz(results / f"cities/{family}/cities0-1.npz")[0]
     seeds = study["seeds"]
     for design in ("rl", "enhanced_plos", "heuristic", "oracle"):
         np.testing.assert_array_equal(batch["four"][f"prefix__{design}"], ensemble[f"prefix__{design}"][:, :seeds])

@@ -18,9 +18,11 @@ def results(multiverse_run):
 
 
 def test_the_multiverse_runs_only_its_own_jobs_on_a_finished_run(multiverse_run):
-    """It reuses the full run's headline batches and claims: nothing of the default DAG reruns."""
+    """It reuses the full run's headline batches and claims: nothing of the default DAG reruns (the
+    session's run asks for the extension's study too, which has jobs of its own)."""
     jobs = set(wh.job_counts(multiverse_run.proc.stdout))
-    assert jobs and all(job.startswith("multiverse") for job in jobs), jobs
+    assert jobs and all(job.startswith(("multiverse", "maneuvers")) or job == "fig8" for job in jobs), jobs
+    assert any(job.startswith("multiverse") for job in jobs), jobs
 
 
 def test_specifications_have_the_agreed_columns_and_designs(results, test_yaml_config):
