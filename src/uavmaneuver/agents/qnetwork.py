@@ -81,34 +81,34 @@ def he_uniform(rngs, sizes, dtype=np.float64):
 
 
 def forward(flat, sizes, x):
-    """Q-values (S, B, A) of inputs `x` (S, B, F) under parameters `flat` (S, P), and the
-    pre-activations of every layer (the cache :func:`backward` needs): ReLU hidden layers, a
-    linear output layer."""
+    """Q-values (S, B, A) of inputs `x` (S, B, F) under parameters `flat` (S, P), and every
+    layer's input (the cache :func:`backward` needs: `x`, then each hidden layer's ReLU output):
+    ReLU hidden layers, a linear output layer."""
     cache, h = [x], x
     params = layers(flat, sizes)
     for j, (w, b) in enumerate(params):
-        z = np.matmul(h, w) + b[:, None, :]
+        h = np.matmul(h, w)
+        h += b[:, None, :]
         if j < len(params) - 1:
-            cache.append(z)
-            h = np.maximum(z, 0.0)
-        else:
-            h = z
+            np.maximum(h, 0.0, out=h)
+            cache.append(h)
     return h, cache
 
 
 def backward(flat, sizes, cache, dq):
     """Gradient (S, P) of a loss with respect to the parameters, given its gradient `dq` (S, B, A)
-    with respect to the outputs of :func:`forward` (whose `cache` it takes), laid out as `flat`."""
+    with respect to the outputs of :func:`forward` (whose `cache` it takes), laid out as `flat`.
+    A hidden unit passes the gradient where its ReLU output is positive (where its input was)."""
     grad = np.empty_like(flat)
     params, grads = layers(flat, sizes), layers(grad, sizes)
     dz = dq
     for j in range(len(params) - 1, -1, -1):
-        h = cache[0] if j == 0 else np.maximum(cache[j], 0.0)
         gw, gb = grads[j]
-        np.matmul(h.transpose(0, 2, 1), dz, out=gw)
+        np.matmul(cache[j].transpose(0, 2, 1), dz, out=gw)
         gb[:] = dz.sum(axis=1)
         if j:
-            dz = np.matmul(dz, params[j][0].transpose(0, 2, 1)) * (cache[j] > 0)
+            dz = np.matmul(dz, params[j][0].transpose(0, 2, 1))
+            dz *= cache[j] > 0
     return grad
 
 
@@ -134,10 +134,10 @@ def td_loss_grad(flat, sizes, x, actions, targets, delta=1.0):
     """Mean Huber loss (S,) of ``Q(x, a) - target`` over each seed's minibatch, and its gradient
     (S, P): inputs (S, B, F), actions (S, B) int, targets (S, B)."""
     q, cache = forward(flat, sizes, x)
-    chosen = np.take_along_axis(q, actions[:, :, None], axis=2)[:, :, 0]
-    d = chosen - targets
+    seeds, rows = np.arange(len(q))[:, None], np.arange(q.shape[1])[None, :]
+    d = q[seeds, rows, actions] - targets
     dq = np.zeros_like(q)
-    np.put_along_axis(dq, actions[:, :, None], (huber_grad(d, delta) / d.shape[1])[:, :, None], axis=2)
+    dq[seeds, rows, actions] = huber_grad(d, delta) / d.shape[1]
     return huber(d, delta).mean(axis=1), backward(flat, sizes, cache, dq)
 
 
