@@ -110,3 +110,19 @@ def test_glance_adds_our_fairness_claims_as_a_second_table_only_when_the_table_h
     assert "Fair beats unfair." not in first
     assert "on the same cities: 1 holds (F2)." in second
     assert "| F2 | Fair beats unfair. | holds | 0.16 [0.05, 0.28] | 50% [25%, 75%]; " in second
+
+
+def test_glance_adds_the_extensions_claims_last_with_its_sanity_check_apart_from_the_findings():
+    table = parted()
+    assert "extension" not in glance_markdown(table)
+    rows = [{"claim_id": cid, "source": "ours", "claim": f"Claim {cid}.", "value": 0.5, "ci_low": 0.1, "ci_high": 0.9,
+             "holds": verdict == "holds", "verdict": verdict, "kind": kind, "n_cities": 16, "n_seeds": 8,
+             **{k: v[0] for k, v in _shares(1).items()}}
+            for cid, verdict, kind in (("M1", "holds", "sanity"), ("M2", "not shown", "finding"),
+                                       ("M3", "holds", "finding"))]
+    text = glance_markdown(table, maneuvers=pd.DataFrame(rows))
+    before, _, extension = text.partition("paper's extension")
+    assert "Claim M1." not in before
+    assert "first 16 cities \u00d7 8 seeds each: sanity checks: 1 holds (M1); findings: 1 holds (M3) and 1 is not " \
+           "shown (M2)." in extension
+    assert "| M1 | Claim M1. | holds (a sanity check) |" in extension and "| M3 | Claim M3. | holds |" in extension

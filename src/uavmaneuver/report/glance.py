@@ -143,9 +143,13 @@ def fairness_lines(rows):
 
 def maneuver_lines(rows):
     """Our claims on the paper's extension (M1-M5, docs/preregistration.md) as a third table, with
-    the verdict, effect and cities columns, and the cities and seeds they were decided on."""
-    body = [[r.claim_id, r.claim, word(r.verdict), _effect(r), cities_cell(r)] for r in rows.itertuples(index=False)]
-    scope = f"{int(rows.n_cities.max())} cities x {int(rows.n_seeds.max())} seeds each"
+    the verdict, effect and cities columns, and the cities and seeds they were decided on; a row
+    true by construction is marked a sanity check and left out of the findings' tally."""
+    body = [[r.claim_id, r.claim, word(r.verdict) + (" (a sanity check)" if r.kind == "sanity" else ""), _effect(r),
+             cities_cell(r)] for r in rows.itertuples(index=False)]
+    scope = f"{int(rows.n_cities.max())} cities \u00d7 {int(rows.n_seeds.max())} seeds each"
+    sanity, findings = rows[rows.kind == "sanity"], rows[rows.kind != "sanity"]
+    checks = f"sanity checks: {tally(sanity)}; " if len(sanity) else ""
     return ["", "Our claims on the paper's extension (27 moves at several altitudes, a Q-network; `snakemake -j2 "
-            f"maneuvers`; registered before its first run), on the headline family's first {scope}: "
-            f"{tally(rows)}.", "", *markdown_table(FAIR_HEADER, body, align="rllll")]
+            f"maneuvers`; registered before its first run), on the headline family's first {scope}: {checks}"
+            f"findings: {tally(findings)}.", "", *markdown_table(FAIR_HEADER, body, align="rllll")]

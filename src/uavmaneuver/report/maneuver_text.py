@@ -56,6 +56,7 @@ def altitude_sentence(designs):
     low, high = full.iloc[0], full.iloc[-1]
     oracle = full[full.design == "oracle"]
     between = len(oracle) and "oracle" not in (low.design, high.design)
-    where = f"; the oracle at {format_number(oracle.mean_altitude_m.iloc[0])} m" if between else ""
-    return (f"With full the designs fly {format_number(low.mean_altitude_m)} m ({low.design}) to "
-            f"{format_number(high.mean_altitude_m)} m ({high.design}) high on average{where}.")
+    metres = lambda h: format_number(h, 4)  # noqa: E731  (the levels are 10 m apart: 0.1 m shows a climb)
+    where = f"; the oracle at {metres(oracle.mean_altitude_m.iloc[0])} m" if between else ""
+    return (f"With full the designs fly {metres(low.mean_altitude_m)} m ({low.design}) to "
+            f"{metres(high.mean_altitude_m)} m ({high.design}) high on average{where}.")

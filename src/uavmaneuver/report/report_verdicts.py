@@ -120,7 +120,8 @@ def verdict_paragraph(claims, scope):
     for r in claims.assign(claim_id=claims.claim_id.astype(str)).itertuples(index=False):
         n = int(r.n_cities)
         sentences.append(
-            f"Claim~{claim_label(r.claim_id)}, \\emph{{{latex_escape(lower_first(r.claim)).rstrip('.')}}}, "
+            f"Claim~{claim_label(r.claim_id)}{' (a sanity check)' if r.kind == 'sanity' else ''}, "
+            f"\\emph{{{latex_escape(lower_first(r.claim)).rstrip('.')}}}, "
             f"\\textbf{{{predicate(r.verdict)}}} over {scope}: the {latex_escape(r.metric, breakable=True)} is "
             f"{_ci(r)} (of {n} cities, {_count(r.share_of_cities_in_direction, n)} point its way, "
             f"{_count(r.share_of_cities_holding, n)} hold it, {_count(r.share_of_cities_refuted, n)} refute it).")
