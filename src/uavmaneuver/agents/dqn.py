@@ -58,10 +58,16 @@ class ReplayBuffer:
         return np.minimum((uniforms * self.size).astype(np.intp), self.size - 1)
 
     def sample(self, uniforms):
-        """The minibatch at :meth:`indices`: x, next_x (S, B, F), actions and rewards (S, B)."""
+        """The minibatch at :meth:`indices`: x, next_x (S, B, F), actions and rewards (S, B)
+        (gathered by flat position along the seeds' rows: ``take`` is about twice as fast as
+        indexing by (row, position) pairs, with the same values)."""
         idx = self.indices(uniforms)
-        rows = np.arange(len(idx))[:, None]
-        return self.x[rows, idx], self.actions[rows, idx], self.rewards[rows, idx], self.next_x[rows, idx]
+        n_seeds, batch = idx.shape
+        flat = (np.arange(n_seeds)[:, None] * self.capacity + idx).ravel()
+        f = self.x.shape[2]
+        gather = lambda a: a.reshape(n_seeds * self.capacity, -1).take(flat, axis=0)  # noqa: E731
+        return (gather(self.x).reshape(n_seeds, batch, f), gather(self.actions).reshape(n_seeds, batch),
+                gather(self.rewards).reshape(n_seeds, batch), gather(self.next_x).reshape(n_seeds, batch, f))
 
 
 class Features:
@@ -157,13 +163,14 @@ class QNetworkLearner:
         for _ in range(self.net.pretrain_episodes):
             draws = np.stack([g.random((self.episode_slots, 1 + self.net.batch)) for g in self.rngs], axis=1)
             states = np.full(n_seeds, self.start_state, dtype=np.intp)
+            x = self.features(states, 0, 0)
             for n in range(self.episode_slots):
                 actions = np.minimum((draws[n, :, 0] * n_actions).astype(np.intp), n_actions - 1)
                 nxt = self.next_state[states, actions]
-                self.buffer.add(self.features(states, n, 0), actions, rewards[states, actions],
-                                self.features(nxt, n + 1, 0))
+                next_x = self.features(nxt, n + 1, 0)  # the next slot's inputs, computed once
+                self.buffer.add(x, actions, rewards[states, actions], next_x)
                 self.learn(slot, draws[n, :, 1:])
-                states, slot = nxt, slot + 1
+                states, x, slot = nxt, next_x, slot + 1
 
     def prepare(self, slot0, n_slots):
         """This chunk's uniforms (T, S, 1 + B), each seed's from its own generator, and epsilons (T,)."""
