@@ -48,6 +48,6 @@ def test_the_verdict_paragraph_states_each_claims_verdict_value_and_cities():
          "share_of_cities_in_direction": 0.125, "share_of_cities_holding": 0.0625, "share_of_cities_refuted": 0.0625}])
     text = verdict_paragraph(claims, "its 16 cities")
     assert "Claim~MI (a sanity check), \\emph{the oracle gains}, \\textbf{holds} over its 16 cities" in text
-    assert "(of 16 cities, 16 point its way, 12 hold it, 0 refute it)" in text
+    assert "(it holds in 12 of 16 cities and is refuted in 0)" in text
     assert "Claim~MIV, \\emph{tabular does as well}, \\textbf{is refuted}" in text
-    assert "(of 16 cities, 2 point its way, 1 hold it, 1 refute it)" in text
+    assert "(it holds in 1 of 16 cities and is refuted in 1)" in text

@@ -34,7 +34,7 @@ def scope_sentence(designs, levels_m):
     levels = join_words([format_number(h) for h in levels_m])
     return (f"On the headline family's first {int(first.n_cities)} cities, {int(first.n_seeds)} seeds each, every "
             f"design flies the paper's five moves at one altitude (four) and 27 moves at {levels} m (full), "
-            "over the same users, buildings and channel draws.")
+            "paired per run.")
 
 
 def regret_sentence(designs, learners=REGRET_DESIGNS):

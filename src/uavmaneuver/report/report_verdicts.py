@@ -115,7 +115,7 @@ def verdict_list(claims, source="paper", kinds=None, **context):
 def verdict_paragraph(claims, scope):
     """Claims without parts in one paragraph (where a list would not fit the report's pages), each
     as the verdict list words it: its text, its verdict in bold, its metric and value with the CI,
-    and its cities. `scope` names the cities ("its 16 cities")."""
+    and in how many cities it holds and is refuted. `scope` names the cities ("its 16 cities")."""
     sentences = []
     for r in claims.assign(claim_id=claims.claim_id.astype(str)).itertuples(index=False):
         n = int(r.n_cities)
@@ -123,8 +123,8 @@ def verdict_paragraph(claims, scope):
             f"Claim~{claim_label(r.claim_id)}{' (a sanity check)' if r.kind == 'sanity' else ''}, "
             f"\\emph{{{latex_escape(lower_first(r.claim)).rstrip('.')}}}, "
             f"\\textbf{{{predicate(r.verdict)}}} over {scope}: the {latex_escape(r.metric, breakable=True)} is "
-            f"{_ci(r)} (of {n} cities, {_count(r.share_of_cities_in_direction, n)} point its way, "
-            f"{_count(r.share_of_cities_holding, n)} hold it, {_count(r.share_of_cities_refuted, n)} refute it).")
+            f"{_ci(r)} (it holds in {_count(r.share_of_cities_holding, n)} of {n} cities and is refuted in "
+            f"{_count(r.share_of_cities_refuted, n)}).")
     return " ".join(sentences) + "\n"
 
 
