@@ -13,7 +13,7 @@ from uavmaneuver.ensembles.maneuvers import SETS, maneuver_specs
 from uavmaneuver.ensembles.summaries import altitude_blocks, summary_parts
 from uavmaneuver.physics.geometry import Grid
 from uavmaneuver.physics.maneuvers import StateSpace
-from uavmaneuver.pipeline.configuration import check_maneuvers, maneuver_batches
+from uavmaneuver.pipeline.configuration import check_maneuvers, seed_batches, study_config
 from uavmaneuver.pipeline.validation import layered_config
 
 HORIZON, BLOCK = 100, 10
@@ -121,7 +121,9 @@ def test_the_study_flies_four_at_one_level_and_full_at_the_registered_levels():
     assert full.scenario["maneuvers"] == "full" and four.networks == full.networks == ("dqn", "enhanced_dqn")
     assert list(four.learning) == list(full.learning) == ["paper"] and not four.fairness
     assert "altitude" in summary_parts(full) and "altitude" not in summary_parts(four)
-    assert maneuver_batches(config) == [(i, i + 1) for i in range(0, 16, 2)]
+    study = config["maneuvers"]
+    assert seed_batches(study["cities"], study["cities_per_job"]) == [(i, i + 1) for i in range(0, 16, 2)]
+    assert maneuver_specs(study_config(config)) == specs  # a batch job's config gives the same study
 
 
 @pytest.mark.parametrize("key, value, message", [

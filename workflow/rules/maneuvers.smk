@@ -7,27 +7,6 @@ MANEUVER_OUTPUTS = [
     results(f"maneuvers/{table}")
     for table in ("claims.csv", "claims.md", "designs.csv", "altitude.csv")
 ] + figure_files(MANEUVER_FIGURES)
-# What a chunk of the study depends on: a changed key elsewhere reruns no chunk.
-MANEUVER_CONFIG = {
-    **{
-        k: config[k]
-        for k in (
-            "root_seed",
-            "horizon_slots",
-            "chunk_slots",
-            "scenario",
-            "channel",
-            "experts",
-            "learning",
-            "learning_sweep",
-            "pretrain",
-            "policies",
-            "maneuvers",
-        )
-    },
-    "figures": {"durations": FIG["durations"]},
-    "cities": CITIES,
-}
 
 
 rule maneuvers:
@@ -45,7 +24,8 @@ rule maneuvers_batch:
         benchmarks("maneuvers/batches/cities{first}-{last}.tsv")
     params:
         code=code("maneuvers_batch.py", "online", "dqn", plugins=PLUGINS),
-        config=MANEUVER_CONFIG,
+        # what a chunk depends on: a changed key elsewhere reruns no chunk
+        config=conf.study_config(config),
     script:
         "../scripts/maneuvers_batch.py"
 
@@ -54,7 +34,9 @@ rule maneuvers_tables:
     input:
         batches=[
             results(f"maneuvers/batches/cities{first}-{last}.npz")
-            for first, last in conf.maneuver_batches(config)
+            for first, last in conf.seed_batches(
+                config["maneuvers"]["cities"], config["maneuvers"]["cities_per_job"]
+            )
         ],
     output:
         claims=results("maneuvers/claims.csv"),

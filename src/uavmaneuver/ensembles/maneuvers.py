@@ -14,7 +14,7 @@ else agrees (:func:`~uavmaneuver.ensembles.ensemble.run_specs`).
 import copy
 
 from ..names import NETWORK_LEARNERS, PAPER_LEARNING_SET
-from ..pipeline.configuration import check_maneuvers, city_config
+from ..pipeline.configuration import check_maneuvers, study_config
 from .specification import CitySpec
 
 #: The two maneuver sets the study compares, in table order: the paper's, then the extension's.
@@ -22,16 +22,19 @@ SETS = ("four", "full")
 
 
 def maneuver_specs(config):
-    """{set name: CitySpec} of the study, in :data:`SETS` order, from the pipeline's config."""
+    """{set name: CitySpec} of the study, in :data:`SETS` order, from the pipeline's config or from
+    what a batch job depends on (:func:`~uavmaneuver.pipeline.configuration.study_config`)."""
     check_maneuvers(config)
-    section, family = config["maneuvers"], config["cities"]["headline"]
+    section = config["maneuvers"]
+    base = study_config(config) if "map" in config["cities"] else config
+    family = next(iter(base["cities"]["families"]))
     specs = {}
     for name in SETS:
-        cfg = copy.deepcopy(config)
+        cfg = copy.deepcopy(base)
         levels = None if name == "four" else list(section["altitudes_m"])
         cfg["scenario"].update(maneuvers=name, altitudes_m=levels)
         cfg["policies"] = [p for p in cfg["policies"] if p not in NETWORK_LEARNERS]
         cfg["policies"] += list(section["networks"])
         cfg["learning_sweep"] = {PAPER_LEARNING_SET: cfg["learning_sweep"].get(PAPER_LEARNING_SET) or {}}
-        specs[name] = CitySpec.from_config(city_config(cfg, family, fairness=False), family)
+        specs[name] = CitySpec.from_config(cfg, family)
     return specs

@@ -42,18 +42,23 @@ def summarise(rate, los_users, durations, block_slots, n_users):
         raise ValueError(f"cities: block_slots ({block_slots}) must divide and durations {durations.tolist()} "
                          f"lie within the horizon ({n_slots} slots)")
     csum = np.cumsum(rate.astype(float), axis=1)
-    shape = (n_seeds, n_slots // block_slots, block_slots)
     return {
         "prefix": csum[:, durations - 1] / durations,
-        "blocks": rate.reshape(shape).mean(axis=2, dtype=np.float64).astype(np.float32),
-        "majority": (los_users >= n_users // 2 + 1).reshape(shape).mean(axis=2).astype(np.float32),
+        "blocks": block_means(rate, block_slots),
+        "majority": block_means(los_users >= n_users // 2 + 1, block_slots),
     }
+
+
+def block_means(values, block_slots):
+    """Mean of `values` (S, N) over each block of `block_slots` slots (which divides N), computed in
+    float64 and kept as float32: (S, N / block), the resolution every block summary keeps."""
+    n_seeds, n_slots = values.shape
+    blocks = values.reshape(n_seeds, n_slots // block_slots, block_slots)
+    return blocks.mean(axis=2, dtype=np.float64).astype(np.float32)
 
 
 def altitude_blocks(states, space, block_slots):
     """The UAV's mean altitude per block of `block_slots` slots, (S, N / block) float32 in m, from
     its states (S, N) (numbered as :class:`~uavmaneuver.physics.maneuvers.StateSpace` does): how
     high a design chooses to fly, and when."""
-    altitude = space.state_altitudes()[np.asarray(states)]
-    n_seeds, n_slots = altitude.shape
-    return altitude.reshape(n_seeds, n_slots // block_slots, block_slots).mean(axis=2).astype(np.float32)
+    return block_means(space.state_altitudes()[np.asarray(states)], block_slots)

@@ -14,9 +14,10 @@ from ..physics.channel import ExpertModel, SegmentedChannel
 from ..physics.maneuvers import check_altitudes, scenario_space, without_paper_space
 from .plugin_config import check_plugins, plugin_policies, plugin_source, policy_names
 
-__all__ = ["channel_model", "check_config", "check_plugins", "city_config", "city_families", "expert_model",
+__all__ = ["channel_model", "check_config", "check_maneuvers", "check_plugins", "city_config", "city_families", "expert_model",
            "expert_sections", "learning_params", "learning_section", "map_family", "mismatch_expert_name", "n_users",
-           "plugin_policies", "plugin_source", "policy_names", "scenario_section", "seed_batches", "study_scenarios"]
+           "plugin_policies", "plugin_source", "policy_names", "scenario_section", "seed_batches", "study_config",
+           "study_scenarios"]
 
 
 def learning_params(config, set_name=PAPER_LEARNING_SET):
@@ -292,7 +293,8 @@ def check_maneuvers(config):
                          f"enhanced_dqn, each once; allowed: {', '.join(NETWORK_LEARNERS)}; got {networks}")
 
 
-def maneuver_batches(config):
-    """The study's jobs: (first, last) city index of each, ``maneuvers.cities_per_job`` cities each."""
-    n, per = config["maneuvers"]["cities"], config["maneuvers"]["cities_per_job"]
-    return [(first, min(first + per, n) - 1) for first in range(0, n, per)]
+def study_config(config):
+    """What the extension's batches depend on (:mod:`uavmaneuver.ensembles.maneuvers`): the
+    headline family's city batch config without the fair designs (:func:`city_config`) and the
+    ``maneuvers`` section, so that a key the study does not read reruns none of its jobs."""
+    return {**city_config(config, config["cities"]["headline"], fairness=False), "maneuvers": config["maneuvers"]}
